@@ -1,0 +1,168 @@
+//! The WebAssembly binding: the only file that uses wasm_bindgen. Thin by design —
+//! configuration crosses once as JSON, genomes and results cross as flat `Float64Array`s.
+//!
+//! Flat layouts:
+//! - evaluation: `[fitness, valid (1|0), reasonCode, term₀, term₁, …]` (see
+//!   [`crate::physics::Invalid`] for the codes; 0 = valid).
+//! - trace: header `[nodeCount, senseLen, frameCount, frameStride, valid, reasonCode,
+//!   fitness, termCount]`, then `termCount` term values, then `frameCount` frames of
+//!   `frameStride` values: `[time, rule, comX, comY, x₀, y₀, x₁, y₁, …, S₀, S₁, …]`.
+
+use crate::scenario::{Evaluation, Scenario};
+use crate::{figure, fitness, physics};
+use wasm_bindgen::prelude::*;
+
+
+/// Version of the simulation results (see `PHYSICS_VERSION`).
+#[wasm_bindgen]
+pub fn physics_version() -> u32 {
+    crate::PHYSICS_VERSION
+}
+
+/// Presets as JSON: `{ figures: [{id, name, figure}], problems: [{id, name, fitness,
+/// description}], physics, defaultConfig }`.
+#[wasm_bindgen]
+pub fn presets_json() -> String {
+    let figures: Vec<_> = figure::presets::all()
+        .into_iter()
+        .map(|(id, f)| serde_json::json!({ "id": id, "name": f.name, "figure": f }))
+        .collect();
+    let problems: Vec<_> = fitness::problems::all()
+        .into_iter()
+        .map(|(id, name, f)| serde_json::json!({ "id": id, "name": name, "description": f.describe(), "fitness": f }))
+        .collect();
+    serde_json::json!({
+        "figures": figures,
+        "problems": problems,
+        "physics": physics::PhysicsSettings::default(),
+        "defaultConfig": crate::scenario::Config::default_problem(),
+    })
+    .to_string()
+}
+
+/// The default configuration (Mr. Star-Man jump) as JSON.
+#[wasm_bindgen]
+pub fn default_config_json() -> String {
+    serde_json::to_string(&crate::scenario::Config::default_problem()).unwrap_or_default()
+}
+
+/// Validate a figure given as JSON: `{ ok: bool, errors: [{kind, rod, node, message}] }`.
+#[wasm_bindgen]
+pub fn validate_figure(figure_json: &str) -> String {
+    match serde_json::from_str::<figure::Figure>(figure_json) {
+        Err(e) => serde_json::json!({ "ok": false, "errors": [{ "kind": "parse", "rod": null, "node": null, "message": e.to_string() }] }),
+        Ok(f) => match f.validate() {
+            Ok(_) => serde_json::json!({ "ok": true, "errors": [] }),
+            Err(errors) => serde_json::json!({ "ok": false, "errors": errors }),
+        },
+    }
+    .to_string()
+}
+
+/// Human-readable reason for an invalid-evaluation code.
+#[wasm_bindgen]
+pub fn invalid_reason(code: u8) -> String {
+    physics::Invalid::from_code(code).map(|r| r.message()).unwrap_or("").to_string()
+}
+
+/// A validated configuration living in one WASM instance.
+#[wasm_bindgen]
+pub struct Core {
+    scenario: Scenario,
+}
+
+#[wasm_bindgen]
+impl Core {
+    /// Build from a configuration JSON (`{figure, physics, fitness}`); throws a clear
+    /// message if it is invalid.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config_json: &str) -> Result<Core, JsError> {
+        Scenario::from_json(config_json).map(|scenario| Core { scenario }).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Genes per genome.
+    pub fn genome_len(&self) -> usize {
+        self.scenario.layout.len()
+    }
+
+    /// Nodes of the figure.
+    pub fn node_count(&self) -> usize {
+        self.scenario.config.figure.node_count()
+    }
+
+    /// Number of fitness terms.
+    pub fn term_count(&self) -> usize {
+        self.scenario.config.fitness.terms.len()
+    }
+
+    /// Values per flat evaluation (3 + terms).
+    pub fn eval_stride(&self) -> usize {
+        Evaluation::FLAT_HEADER + self.term_count()
+    }
+
+    /// The genome layout as JSON (rules, senses, joints, ruleLen, jointLimits, senseNames…).
+    pub fn layout_json(&self) -> String {
+        serde_json::to_string(&self.scenario.layout).unwrap_or_default()
+    }
+
+    /// The fitness in words.
+    pub fn describe_fitness(&self) -> String {
+        self.scenario.config.fitness.describe()
+    }
+
+    /// Node positions at t = 0, `[x₀, y₀, x₁, y₁, …]`, metres.
+    pub fn initial_nodes(&self) -> Vec<f64> {
+        let w = self.scenario.initial_world();
+        (0..w.node_count()).flat_map(|i| {
+            let p = w.node(i);
+            [p.x, p.y]
+        }).collect()
+    }
+
+    /// Node indices of each rod, `[a₀, b₀, a₁, b₁, …]`.
+    pub fn rod_nodes(&self) -> Vec<u32> {
+        self.scenario.config.figure.rods.iter().flat_map(|r| [r.a as u32, r.b as u32]).collect()
+    }
+
+    /// A random initial genome; `seed` must be an integer in [0, 2⁵³].
+    pub fn random_genome(&self, seed: f64) -> Result<Vec<f64>, JsError> {
+        if !(seed.is_finite() && seed >= 0.0 && seed <= 9_007_199_254_740_992.0 && seed.fract() == 0.0) {
+            return Err(JsError::new(&format!("seed {seed} must be a whole number between 0 and 2^53")));
+        }
+        Ok(self.scenario.random_genome(seed as u64))
+    }
+
+    fn check_len(&self, len: usize) -> Result<(), JsError> {
+        if len != self.genome_len() {
+            return Err(JsError::new(&format!("genome has {len} genes; this figure's controller needs {}", self.genome_len())));
+        }
+        Ok(())
+    }
+
+    /// Evaluate one genome: `[fitness, valid, reasonCode, terms…]`.
+    pub fn evaluate(&self, genome: &[f64]) -> Result<Vec<f64>, JsError> {
+        self.check_len(genome.len())?;
+        let mut out = Vec::with_capacity(self.eval_stride());
+        self.scenario.evaluate(genome).write_flat(&mut out);
+        Ok(out)
+    }
+
+    /// Evaluate many genomes laid end to end; returns one flat evaluation per genome.
+    pub fn evaluate_batch(&self, genomes: &[f64]) -> Result<Vec<f64>, JsError> {
+        let dim = self.genome_len();
+        if genomes.len() % dim != 0 {
+            return Err(JsError::new(&format!("batch has {} genes, not a multiple of the genome length {dim}", genomes.len())));
+        }
+        let mut out = Vec::with_capacity(genomes.len() / dim * self.eval_stride());
+        for g in genomes.chunks_exact(dim) {
+            self.scenario.evaluate(g).write_flat(&mut out);
+        }
+        Ok(out)
+    }
+
+    /// Evaluate one genome and return replay frames (layout in the module docs).
+    pub fn trace(&self, genome: &[f64]) -> Result<Vec<f64>, JsError> {
+        self.check_len(genome.len())?;
+        Ok(self.scenario.trace_flat(genome))
+    }
+}

@@ -1,0 +1,80 @@
+//! Quantities of the motion that fitness terms are computed from, gathered every step.
+
+use crate::physics::World;
+
+/// Running statistics of one simulated motion.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Recorder {
+    /// Highest centre-of-mass height, m.
+    pub max_height: f64,
+    /// Initial centre-of-mass x, m.
+    pub start_x: f64,
+    /// Final centre-of-mass x, m.
+    pub final_x: f64,
+    /// Highest height of the lowest node, m.
+    pub max_clearance: f64,
+    /// Seconds with no node below the ground.
+    pub airtime: f64,
+    /// Horizontal centre-of-mass distance covered while airborne, m.
+    pub leap: f64,
+    /// Initial reference rod angle, rad.
+    pub start_phi: f64,
+    /// Final reference rod angle, rad (unwrapped).
+    pub final_phi: f64,
+    /// Σ |Δx| of the centre of mass, m.
+    pub path_x: f64,
+    /// ∫ Σ |θ̇| dt, rad.
+    pub effort: f64,
+    /// Seconds must-not-touch nodes spend on the ground (summed over nodes).
+    pub no_touch_time: f64,
+    /// Simulated seconds.
+    pub duration: f64,
+}
+
+impl Recorder {
+    /// Start recording at the world's initial state.
+    pub fn new(world: &World) -> Recorder {
+        let lowest = (0..world.node_count()).map(|i| world.node(i).y).fold(f64::INFINITY, f64::min);
+        Recorder {
+            max_height: world.com.y,
+            start_x: world.com.x,
+            final_x: world.com.x,
+            max_clearance: lowest,
+            start_phi: world.phi,
+            final_phi: world.phi,
+            ..Default::default()
+        }
+    }
+
+    /// Record one step that moved the centre of mass from `prev_x` (m). `lowest` is the
+    /// height of the lowest node (m), `airborne` true when no node touched the ground.
+    #[inline(never)]
+    pub fn record(&mut self, world: &World, prev_x: f64, lowest: f64, airborne: bool, no_touch: &[usize]) {
+        let dt = world.settings.dt;
+        let dx = world.com.x - prev_x;
+        if world.com.y > self.max_height {
+            self.max_height = world.com.y;
+        }
+        if lowest > self.max_clearance {
+            self.max_clearance = lowest;
+        }
+        if airborne {
+            self.airtime += dt;
+            self.leap += dx.abs();
+        }
+        self.path_x += dx.abs();
+        let mut e = 0.0;
+        for r in world.rates() {
+            e += r.abs();
+        }
+        self.effort += e * dt;
+        for &k in no_touch {
+            if world.normal()[k] > 0.0 {
+                self.no_touch_time += dt;
+            }
+        }
+        self.final_x = world.com.x;
+        self.final_phi = world.phi;
+        self.duration += dt;
+    }
+}

@@ -1,0 +1,20 @@
+//! EvoMotion core: 2D articulated figures, kinematic-shape / dynamic-body physics, the
+//! banked stimulus–response (BSR) controller, fitness terms and evolutionary search.
+//!
+//! The crate has no web code except [`api`], the thin wasm-bindgen binding; everything
+//! else builds and tests natively. See `../shared/SPEC.md` for the model.
+#![warn(missing_docs)]
+
+pub mod api;
+pub mod controller;
+pub mod figure;
+pub mod fitness;
+pub mod math;
+pub mod physics;
+pub mod rng;
+pub mod scenario;
+pub mod search;
+
+/// Version of the simulation results. Any change that alters a trajectory or a fitness
+/// value must bump it (and the golden hashes under `tests/golden/`).
+pub const PHYSICS_VERSION: u32 = 1;

@@ -1,0 +1,232 @@
+//! Penalty ground contact (ground is the line y = 0) and its linearly implicit solve.
+//!
+//! The body has three free velocities u = (vₓ, v_y, ω), ω the reference rod's angular
+//! velocity; a node at r from the centre of mass with shape velocity s moves at
+//! v = (vₓ − ω r_y + sₓ, v_y + ω rₓ + s_y). Normal force F_n = −k y − c ẏ (only pushes),
+//! friction F_t = −μ F_n clamp(ẋ / v_ε, −1, 1). Backward Euler on the spring
+//! (y' = y + dt ẏ') and on the viscous part of friction gives a 3×3 symmetric positive
+//! system in the new velocities; the active set (which nodes push, which slide) is
+//! settled by a few fixed-point passes.
+
+use crate::math::Vec2;
+
+/// Ground parameters for one step.
+#[derive(Clone, Copy, Debug)]
+pub struct Ground {
+    /// Stiffness k, N/m.
+    pub k: f64,
+    /// Damping c, N·s/m.
+    pub c: f64,
+    /// Friction coefficient μ.
+    pub mu: f64,
+    /// Friction regularisation speed v_ε, m/s.
+    pub v_eps: f64,
+}
+
+/// One node below or about to reach the ground.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Contact {
+    /// Node index.
+    pub node: usize,
+    /// Position relative to the centre of mass, m.
+    pub r: Vec2,
+    /// Shape velocity of the node relative to the centre of mass, m/s.
+    pub s: Vec2,
+    /// Height of the node at the start of the step (negative: penetration), m.
+    pub y: f64,
+    /// Normal force found, N (≥ 0 for an active contact).
+    pub normal: f64,
+    /// Friction force found, N.
+    pub tangent: f64,
+    active: bool,
+    /// 0: viscous (sticking), ±1: sliding in that direction.
+    pub slide: f64,
+}
+
+impl Contact {
+    /// A node at height `y` < 0.
+    pub fn new(node: usize, r: Vec2, s: Vec2, y: f64, slide: f64) -> Self {
+        Contact { node, r, s, y, slide, ..Default::default() }
+    }
+}
+
+/// Solve a 3×3 system by Gaussian elimination with partial pivoting (sliding friction
+/// makes the matrix non-symmetric).
+fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
+    for col in 0..3 {
+        let mut piv = col;
+        for row in col + 1..3 {
+            if a[row][col].abs() > a[piv][col].abs() {
+                piv = row;
+            }
+        }
+        a.swap(col, piv);
+        b.swap(col, piv);
+        let inv = 1.0 / a[col][col];
+        for row in col + 1..3 {
+            let f = a[row][col] * inv;
+            for k in col..3 {
+                a[row][k] -= f * a[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let x2 = b[2] / a[2][2];
+    let x1 = (b[1] - a[1][2] * x2) / a[1][1];
+    let x0 = (b[0] - a[0][1] * x1 - a[0][2] * x2) / a[0][0];
+    [x0, x1, x2]
+}
+
+/// Most fixed-point passes over the active set; one or two suffice almost always.
+const MAX_PASSES: usize = 6;
+/// Relative change of a sticking node's normal force that triggers another pass (its
+/// viscous friction coefficient is proportional to the normal force).
+const NORMAL_TOLERANCE: f64 = 1e-3;
+
+/// New body velocities u' = (vₓ, v_y, ω) after one step of `dt` with the contacts
+/// treated implicitly. `mass` kg and `inertia` kg·m² of the whole figure, `u0` the
+/// velocities before the step, `gravity` m/s². Fills each contact's forces.
+///
+/// Normal force (backward Euler on the spring): F_n = −k y − (c + k dt) ẏ'. Sliding
+/// friction F_t = −σ μ F_n is linear in u' and enters the system exactly; sticking
+/// (viscous) friction F_t = −μ F_n ẋ' / v_ε uses F_n from the previous pass, and passes
+/// repeat until the modes and those normal forces settle.
+pub fn solve_implicit(
+    contacts: &mut [Contact],
+    ground: &Ground,
+    mass: f64,
+    inertia: f64,
+    u0: [f64; 3],
+    gravity: f64,
+    dt: f64,
+) -> [f64; 3] {
+    let c_eff = ground.c + ground.k * dt;
+    // Explicit estimates seed the normal forces and the friction modes.
+    for ct in contacts.iter_mut() {
+        let vy = u0[1] + u0[2] * ct.r.x + ct.s.y;
+        let vx = u0[0] - u0[2] * ct.r.y + ct.s.x;
+        ct.normal = (-ground.k * (ct.y + dt * vy) - ground.c * vy).max(0.0);
+        ct.active = true;
+        ct.slide = if vx > ground.v_eps {
+            1.0
+        } else if vx < -ground.v_eps {
+            -1.0
+        } else {
+            0.0
+        };
+    }
+    let mut u = u0;
+    for _ in 0..MAX_PASSES {
+        let mut a = [[mass, 0.0, 0.0], [0.0, mass, 0.0], [0.0, 0.0, inertia]];
+        let mut b = [mass * u0[0], mass * (u0[1] - gravity * dt), inertia * u0[2]];
+        for ct in contacts.iter() {
+            if !ct.active {
+                continue;
+            }
+            // Rows: normal jn = (0, 1, rₓ), tangent jt = (1, 0, −r_y).
+            let jn = [0.0, 1.0, ct.r.x];
+            let jt = [1.0, 0.0, -ct.r.y];
+            let f0 = -ground.k * ct.y - c_eff * ct.s.y; // F_n = f0 − c_eff jn·u'
+            for r in 0..3 {
+                b[r] += dt * f0 * jn[r];
+                for c in 0..3 {
+                    a[r][c] += dt * c_eff * jn[r] * jn[c];
+                }
+            }
+            if ct.slide == 0.0 {
+                let visc = ground.mu * ct.normal / ground.v_eps;
+                for r in 0..3 {
+                    b[r] -= dt * visc * ct.s.x * jt[r];
+                    for c in 0..3 {
+                        a[r][c] += dt * visc * jt[r] * jt[c];
+                    }
+                }
+            } else {
+                // F_t = −σ μ (f0 − c_eff jn·u').
+                let sm = ct.slide * ground.mu;
+                for r in 0..3 {
+                    b[r] -= dt * sm * f0 * jt[r];
+                    for c in 0..3 {
+                        a[r][c] -= dt * sm * c_eff * jt[r] * jn[c];
+                    }
+                }
+            }
+        }
+        u = solve3(a, b);
+        // Forces at the new velocities; settle the modes.
+        let mut changed = false;
+        for ct in contacts.iter_mut() {
+            if !ct.active {
+                continue;
+            }
+            let vy = u[1] + u[2] * ct.r.x + ct.s.y;
+            let vx = u[0] - u[2] * ct.r.y + ct.s.x;
+            let normal = -ground.k * ct.y - c_eff * vy;
+            if normal < 0.0 {
+                // The ground would pull: this node is leaving.
+                ct.active = false;
+                ct.normal = 0.0;
+                ct.tangent = 0.0;
+                changed = true;
+                continue;
+            }
+            if ct.slide == 0.0 {
+                ct.tangent = -ground.mu * ct.normal / ground.v_eps * vx;
+                if vx.abs() > ground.v_eps {
+                    ct.slide = if vx > 0.0 { 1.0 } else { -1.0 };
+                    changed = true;
+                } else if (normal - ct.normal).abs() > NORMAL_TOLERANCE * normal.max(1e-9) {
+                    changed = true;
+                }
+            } else {
+                ct.tangent = -ct.slide * ground.mu * normal;
+                if ct.slide * vx < ground.v_eps {
+                    // Slowed below v_ε (or reversed): friction is viscous again.
+                    ct.slide = 0.0;
+                    changed = true;
+                }
+            }
+            ct.normal = normal;
+        }
+        if !changed {
+            break;
+        }
+    }
+    u
+}
+
+/// Explicit penalty forces at the current velocities (semi-implicit Euler).
+pub fn explicit_forces(contacts: &mut [Contact], ground: &Ground, u0: [f64; 3]) {
+    for ct in contacts.iter_mut() {
+        let vy = u0[1] + u0[2] * ct.r.x + ct.s.y;
+        let vx = u0[0] - u0[2] * ct.r.y + ct.s.x;
+        ct.normal = (-ground.k * ct.y - ground.c * vy).max(0.0);
+        ct.tangent = -ground.mu * ct.normal * crate::math::clamp(vx / ground.v_eps, -1.0, 1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn elimination_solves() {
+        let a = [[0.1, 1.0, 0.5], [1.0, 3.0, 0.2], [0.7, 0.2, 2.0]];
+        let x = [1.0, -2.0, 0.5];
+        let b = [0, 1, 2].map(|r| a[r][0] * x[0] + a[r][1] * x[1] + a[r][2] * x[2]);
+        let y = solve3(a, b);
+        for i in 0..3 {
+            assert!((y[i] - x[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn resting_point_mass_feels_its_weight() {
+        // A 1 kg point resting at the static depth y = −m g / k gets F_n = m g.
+        let g = Ground { k: 2e4, c: 450.0, mu: 1.0, v_eps: 0.05 };
+        let mut cts = [Contact::new(0, Vec2::ZERO, Vec2::ZERO, -9.81 / 2e4, 0.0)];
+        let u = solve_implicit(&mut cts, &g, 1.0, 1.0, [0.0; 3], 9.81, 0.002);
+        assert!(u[1].abs() < 1e-12, "{u:?}");
+        assert!((cts[0].normal - 9.81).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,54 @@
+//! Physics: the kinematic-shape, dynamic-body model of SPEC §2.
+//!
+//! Joint angles follow the controller (servoed, rate-limited, clamped to their limits);
+//! the figure as a whole obeys Newton–Euler under gravity and penalty ground forces. In
+//! flight, linear momentum (minus gravity's impulse) and angular momentum about the
+//! centre of mass are conserved exactly, whatever the joints do.
+
+pub mod contact;
+pub mod rotation;
+pub mod settings;
+pub mod world;
+
+pub use settings::{ContactSolver, PhysicsModel, PhysicsSettings};
+pub use world::World;
+
+/// Why an evaluation was ended as invalid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Invalid {
+    /// A position, velocity or momentum became NaN or infinite.
+    NonFinite = 1,
+    /// A node sank deeper below the ground than `max_depth`.
+    TooDeep = 2,
+    /// A node moved faster than `max_speed`.
+    TooFast = 3,
+    /// The genome had non-finite genes.
+    BadGenome = 4,
+}
+
+impl Invalid {
+    /// Numeric code used in flat results (0 means valid).
+    pub fn code(self) -> u8 {
+        self as u8
+    }
+    /// Short explanation for the user.
+    pub fn message(self) -> &'static str {
+        match self {
+            Invalid::NonFinite => "the simulation produced a non-finite number",
+            Invalid::TooDeep => "a node sank too deep into the ground",
+            Invalid::TooFast => "a node moved faster than the speed limit",
+            Invalid::BadGenome => "the genome contains non-finite genes",
+        }
+    }
+    /// The reason for a numeric code.
+    pub fn from_code(code: u8) -> Option<Invalid> {
+        match code {
+            1 => Some(Invalid::NonFinite),
+            2 => Some(Invalid::TooDeep),
+            3 => Some(Invalid::TooFast),
+            4 => Some(Invalid::BadGenome),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,87 @@
+//! Incremental rotation of unit direction vectors.
+//!
+//! Each step turns every rod by a small angle. Rotating the stored (cos, sin) pair by a
+//! Taylor-series rotation costs a few multiplications instead of two libm calls per rod
+//! per step, which is most of the per-step work otherwise. Pure + and × keep it
+//! bit-identical across platforms.
+
+use crate::math::Vec2;
+
+/// Below this step angle (rad) the Taylor series is used; its error there is a few ulp.
+const TAYLOR_LIMIT: f64 = 0.25;
+/// Below this the short series suffices (next terms < 1e-19).
+const SHORT_LIMIT: f64 = 0.03;
+
+const S3: f64 = 1.0 / 6.0;
+const S5: f64 = 1.0 / 20.0;
+const S7: f64 = 1.0 / 42.0;
+const S9: f64 = 1.0 / 72.0;
+const S11: f64 = 1.0 / 110.0;
+const C2: f64 = 1.0 / 2.0;
+const C4: f64 = 1.0 / 12.0;
+const C6: f64 = 1.0 / 30.0;
+const C8: f64 = 1.0 / 56.0;
+const C10: f64 = 1.0 / 90.0;
+const C12: f64 = 1.0 / 132.0;
+
+/// sin and cos of a small angle.
+#[inline]
+pub fn small_sin_cos(d: f64) -> (f64, f64) {
+    let a = d.abs();
+    if a < SHORT_LIMIT {
+        // Joint steps are mostly this small; four terms each reach full precision.
+        let d2 = d * d;
+        let s = d * (1.0 - d2 * S3 * (1.0 - d2 * S5 * (1.0 - d2 * S7)));
+        let c = 1.0 - d2 * C2 * (1.0 - d2 * C4 * (1.0 - d2 * C6 * (1.0 - d2 * C8)));
+        (s, c)
+    } else if a < TAYLOR_LIMIT {
+        let d2 = d * d;
+        // Horner form with reciprocal constants: a division costs ~15 cycles on the
+        // dependency chain, a multiplication ~4.
+        let s = d * (1.0 - d2 * S3 * (1.0 - d2 * S5 * (1.0 - d2 * S7 * (1.0 - d2 * S9 * (1.0 - d2 * S11)))));
+        let c = 1.0 - d2 * C2 * (1.0 - d2 * C4 * (1.0 - d2 * C6 * (1.0 - d2 * C8 * (1.0 - d2 * C10 * (1.0 - d2 * C12)))));
+        (s, c)
+    } else {
+        (libm::sin(d), libm::cos(d))
+    }
+}
+
+/// Rotate the unit vector `dir` by `delta` radians and pull it back to unit length
+/// (one Newton step, no square root), so rounding never accumulates into its length.
+#[inline]
+pub fn rotate(dir: Vec2, delta: f64) -> Vec2 {
+    if delta == 0.0 {
+        return dir;
+    }
+    let (s, c) = small_sin_cos(delta);
+    let r = Vec2::new(dir.x * c - dir.y * s, dir.x * s + dir.y * c);
+    r * (1.5 - 0.5 * r.length_squared())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_libm() {
+        for i in -100..100 {
+            let d = i as f64 * 0.0049;
+            let (s, c) = small_sin_cos(d);
+            assert!((s - libm::sin(d)).abs() < 5e-16, "sin {d}");
+            assert!((c - libm::cos(d)).abs() < 5e-16, "cos {d}");
+        }
+    }
+
+    #[test]
+    fn many_small_turns_stay_on_the_circle() {
+        let mut v = Vec2::new(1.0, 0.0);
+        let mut a = 0.0;
+        for i in 0..100_000 {
+            let d = 0.003 * libm::sin(i as f64 * 0.01);
+            v = rotate(v, d);
+            a += d;
+        }
+        assert!((v.length() - 1.0).abs() < 1e-14);
+        assert!((v.x - libm::cos(a)).abs() < 1e-11 && (v.y - libm::sin(a)).abs() < 1e-11);
+    }
+}

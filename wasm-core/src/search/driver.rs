@@ -1,0 +1,362 @@
+//! The driver: the bookkeeping every algorithm shares, so each algorithm file holds only
+//! its own logic.
+//!
+//! It owns the run's [`Rng`] (`Rng::new(seed)`), counts evaluations against the budget
+//! exactly (the last batch is cut so that exactly `budget` evaluations happen), records
+//! the best-so-far fitness after every evaluation, counts invalid evaluations and keeps
+//! the best genome.
+//!
+//! It is steppable from outside, so a coordinator can farm a batch out to workers:
+//! ```text
+//! while let Some(batch) = driver.next_batch(&ops) {
+//!     let fitness = evaluate_rows_anywhere(batch);   // collected by row index
+//!     driver.report(&ops, &fitness)?;
+//! }
+//! ```
+//! Results depend only on the algorithm, the seed and the fitness *values* in row order,
+//! never on how the rows of a batch were split among workers or in which order they
+//! finished.
+
+use super::{Batch, Operators, Search};
+use crate::rng::Rng;
+
+/// The outcome of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunResult {
+    /// Best-so-far fitness after each evaluation; `curve[i]` is the best of evaluations
+    /// `0..=i`, −∞ while none was valid. Length = evaluations done (= budget when done).
+    pub curve: Vec<f64>,
+    /// Best fitness found (−∞ if no evaluation was valid).
+    pub best_fitness: f64,
+    /// The genome that scored `best_fitness` first; empty if no evaluation was valid.
+    pub best_genome: Vec<f64>,
+    /// Number of invalid evaluations (non-finite fitness).
+    pub invalid: usize,
+}
+
+impl RunResult {
+    /// Best-so-far at every `every` evaluations (see [`checkpoints`]).
+    pub fn checkpoints(&self, every: usize) -> Vec<Checkpoint> {
+        checkpoints(&self.curve, every)
+    }
+}
+
+/// The best-so-far fitness after a given number of evaluations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checkpoint {
+    /// Evaluations done (1-based count).
+    pub evaluations: usize,
+    /// Best-so-far fitness after them.
+    pub best: f64,
+}
+
+/// Best-so-far at fixed evaluation counts: after `every`, `2·every`, … evaluations, plus
+/// the end of the curve when its length is not a multiple of `every`. Empty for an empty
+/// curve or `every == 0`. Curves of runs with the same budget give the same counts, so
+/// checkpoints of several runs can be averaged index by index.
+pub fn checkpoints(curve: &[f64], every: usize) -> Vec<Checkpoint> {
+    if every == 0 {
+        return Vec::new();
+    }
+    let mut out: Vec<Checkpoint> = (every..=curve.len())
+        .step_by(every)
+        .map(|n| Checkpoint { evaluations: n, best: curve[n - 1] })
+        .collect();
+    if !curve.is_empty() && !curve.len().is_multiple_of(every) {
+        out.push(Checkpoint { evaluations: curve.len(), best: curve[curve.len() - 1] });
+    }
+    out
+}
+
+/// Runs one [`Search`] against an evaluation budget.
+pub struct Driver {
+    search: Box<dyn Search>,
+    rng: Rng,
+    dim: usize,
+    budget: usize,
+    curve: Vec<f64>,
+    best_fitness: f64,
+    best_genome: Vec<f64>,
+    invalid: usize,
+    /// The batch handed out by `next_batch` and not yet reported.
+    pending: Option<Batch>,
+    /// True when `pending` was cut short by the budget (it is then never told).
+    pending_cut: bool,
+}
+
+impl Driver {
+    /// A driver for `search` on genomes of `dim` genes, stopping after exactly `budget`
+    /// evaluations. The run's random stream is `Rng::new(seed)`; `search.start(seed)` is
+    /// called here so algorithms with sub-streams (dga's demes) derive them from `seed`.
+    pub fn new(mut search: Box<dyn Search>, dim: usize, budget: usize, seed: u64) -> Self {
+        search.start(seed);
+        Driver {
+            search,
+            rng: Rng::new(seed),
+            dim,
+            budget,
+            curve: Vec::with_capacity(budget),
+            best_fitness: f64::NEG_INFINITY,
+            best_genome: Vec::new(),
+            invalid: 0,
+            pending: None,
+            pending_cut: false,
+        }
+    }
+
+    /// The next rows to evaluate, or `None` when the budget is spent. Asking again before
+    /// reporting returns the same batch (the search is not asked twice). The last batch
+    /// holds only as many rows as the budget still allows.
+    ///
+    /// # Panics
+    /// If the search returns an empty batch or rows of the wrong length: both are bugs
+    /// in the algorithm or a mismatch between `dim` and the operators, never caused by a
+    /// genome or a fitness value.
+    pub fn next_batch(&mut self, ops: &dyn Operators) -> Option<&Batch> {
+        if self.pending.is_none() {
+            let remaining = self.budget - self.curve.len();
+            if remaining == 0 {
+                return None;
+            }
+            let mut batch = self.search.ask(&mut self.rng, ops);
+            assert_eq!(batch.dim, self.dim, "search produced rows of {} genes, driver expects {}", batch.dim, self.dim);
+            assert!(!batch.is_empty(), "search produced an empty batch");
+            assert_eq!(batch.genes.len(), batch.len() * batch.dim, "ragged batch");
+            self.pending_cut = batch.len() > remaining;
+            if self.pending_cut {
+                batch.truncate(remaining);
+            }
+            self.pending = Some(batch);
+        }
+        self.pending.as_ref()
+    }
+
+    /// Report the fitness of the pending batch, one value per row in row order. Any
+    /// non-finite value (−∞, NaN, +∞) counts as an invalid evaluation and is passed to
+    /// the search as −∞.
+    pub fn report(&mut self, ops: &dyn Operators, fitness: &[f64]) -> Result<(), String> {
+        let batch = self.pending.take().ok_or("report without a pending batch (call next_batch first)")?;
+        if fitness.len() != batch.len() {
+            let msg = format!("report: {} fitness values for a batch of {} rows", fitness.len(), batch.len());
+            self.pending = Some(batch);
+            return Err(msg);
+        }
+        let clean: Vec<f64> = fitness.iter().map(|&f| if f.is_finite() { f } else { f64::NEG_INFINITY }).collect();
+        for (i, &f) in clean.iter().enumerate() {
+            if f == f64::NEG_INFINITY {
+                self.invalid += 1;
+            } else if f > self.best_fitness {
+                self.best_fitness = f;
+                self.best_genome.clear();
+                self.best_genome.extend_from_slice(batch.row(i));
+            }
+            self.curve.push(self.best_fitness);
+        }
+        // A batch cut by the budget ends the run; the search never sees a partial batch.
+        if !self.pending_cut {
+            self.search.tell(&mut self.rng, ops, &batch, &clean);
+        }
+        self.pending_cut = false;
+        Ok(())
+    }
+
+    /// Run to the end, evaluating whole batches with `evaluate` (one value per row, in
+    /// order). Errors if `evaluate` returns the wrong number of values.
+    pub fn run(&mut self, ops: &dyn Operators, evaluate: &mut dyn FnMut(&Batch) -> Vec<f64>) -> Result<(), String> {
+        while let Some(batch) = self.next_batch(ops) {
+            let fitness = evaluate(batch);
+            self.report(ops, &fitness)?;
+        }
+        Ok(())
+    }
+
+    /// Run to the end, evaluating one genome at a time.
+    pub fn run_each(&mut self, ops: &dyn Operators, evaluate: &mut dyn FnMut(&[f64]) -> f64) {
+        while let Some(batch) = self.next_batch(ops) {
+            let fitness: Vec<f64> = batch.rows().map(&mut *evaluate).collect();
+            self.report(ops, &fitness).expect("one value per row by construction");
+        }
+    }
+
+    /// True when the budget is spent.
+    pub fn is_done(&self) -> bool {
+        self.curve.len() == self.budget
+    }
+
+    /// Evaluations done so far.
+    pub fn evaluations(&self) -> usize {
+        self.curve.len()
+    }
+
+    /// The evaluation budget.
+    pub fn budget(&self) -> usize {
+        self.budget
+    }
+
+    /// Genes per genome.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Best-so-far after each evaluation done so far.
+    pub fn curve(&self) -> &[f64] {
+        &self.curve
+    }
+
+    /// Best fitness so far (−∞ while no evaluation was valid).
+    pub fn best_fitness(&self) -> f64 {
+        self.best_fitness
+    }
+
+    /// Best genome so far, if any evaluation was valid.
+    pub fn best_genome(&self) -> Option<&[f64]> {
+        if self.best_fitness == f64::NEG_INFINITY {
+            None
+        } else {
+            Some(&self.best_genome)
+        }
+    }
+
+    /// Invalid evaluations so far.
+    pub fn invalid(&self) -> usize {
+        self.invalid
+    }
+
+    /// Best-so-far at every `every` evaluations done so far (see [`checkpoints`]).
+    pub fn checkpoints(&self, every: usize) -> Vec<Checkpoint> {
+        checkpoints(&self.curve, every)
+    }
+
+    /// A snapshot of the results so far.
+    pub fn result(&self) -> RunResult {
+        RunResult {
+            curve: self.curve.clone(),
+            best_fitness: self.best_fitness,
+            best_genome: self.best_genome.clone(),
+            invalid: self.invalid,
+        }
+    }
+
+    /// The results, consuming the driver.
+    pub fn into_result(self) -> RunResult {
+        RunResult { curve: self.curve, best_fitness: self.best_fitness, best_genome: self.best_genome, invalid: self.invalid }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Asks for batches of `size` numbered rows and records what it is told.
+    struct Counter {
+        size: usize,
+        next: f64,
+        told: std::rc::Rc<std::cell::RefCell<Vec<usize>>>,
+    }
+
+    impl Search for Counter {
+        fn ask(&mut self, _rng: &mut Rng, _ops: &dyn Operators) -> Batch {
+            let mut b = Batch::new(1);
+            for _ in 0..self.size {
+                b.push(&[self.next]);
+                self.next += 1.0;
+            }
+            b
+        }
+        fn tell(&mut self, _rng: &mut Rng, _ops: &dyn Operators, batch: &Batch, fitness: &[f64]) {
+            assert_eq!(batch.len(), fitness.len());
+            self.told.borrow_mut().push(batch.len());
+        }
+    }
+
+    struct NoOps;
+    impl Operators for NoOps {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn init(&self, _: &mut Rng, _: &mut [f64]) {}
+        fn mutate(&self, _: &mut Rng, _: &mut [f64]) {}
+        fn crossover(&self, _: &mut Rng, _: &mut [f64], _: &mut [f64]) {}
+        fn bounds(&self, _: usize) -> (f64, f64) {
+            (0.0, 1.0)
+        }
+        fn repair(&self, _: &mut [f64]) {}
+    }
+
+    fn counter(size: usize) -> (Box<dyn Search>, std::rc::Rc<std::cell::RefCell<Vec<usize>>>) {
+        let told = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+        (Box::new(Counter { size, next: 0.0, told: told.clone() }), told)
+    }
+
+    #[test]
+    fn last_batch_is_cut_and_never_told() {
+        let (s, told) = counter(4);
+        let mut d = Driver::new(s, 1, 10, 0);
+        let mut sizes = Vec::new();
+        d.run(&NoOps, &mut |b| {
+            sizes.push(b.len());
+            b.rows().map(|r| r[0]).collect()
+        })
+        .unwrap();
+        assert_eq!(sizes, vec![4, 4, 2]);
+        assert_eq!(*told.borrow(), vec![4, 4]);
+        assert_eq!(d.curve().len(), 10);
+        assert!(d.next_batch(&NoOps).is_none());
+        assert_eq!(d.best_fitness(), 9.0);
+        assert_eq!(d.best_genome(), Some(&[9.0][..]));
+    }
+
+    #[test]
+    fn invalid_values_are_counted_and_never_best() {
+        let (s, _) = counter(3);
+        let mut d = Driver::new(s, 1, 6, 0);
+        let vals = [[f64::NEG_INFINITY, f64::NAN, 2.0], [f64::INFINITY, 1.0, f64::NEG_INFINITY]];
+        let mut k = 0;
+        d.run(&NoOps, &mut |_| {
+            k += 1;
+            vals[k - 1].to_vec()
+        })
+        .unwrap();
+        assert_eq!(d.invalid(), 4);
+        assert_eq!(d.curve(), &[f64::NEG_INFINITY, f64::NEG_INFINITY, 2.0, 2.0, 2.0, 2.0]);
+        assert_eq!(d.best_genome(), Some(&[2.0][..]));
+    }
+
+    #[test]
+    fn stepping_errors_are_reported_not_panicked() {
+        let (s, _) = counter(2);
+        let mut d = Driver::new(s, 1, 5, 0);
+        assert!(d.report(&NoOps, &[1.0, 2.0]).is_err(), "report before next_batch");
+        let first = d.next_batch(&NoOps).unwrap().clone();
+        // Asking again without reporting hands out the same rows.
+        assert_eq!(d.next_batch(&NoOps).unwrap(), &first);
+        assert!(d.report(&NoOps, &[1.0]).is_err(), "wrong length");
+        assert!(d.report(&NoOps, &[1.0, 2.0]).is_ok(), "the batch is still pending after an error");
+        assert_eq!(d.evaluations(), 2);
+    }
+
+    #[test]
+    fn zero_budget_never_asks() {
+        let (s, told) = counter(2);
+        let mut d = Driver::new(s, 1, 0, 0);
+        assert!(d.next_batch(&NoOps).is_none());
+        assert!(d.is_done());
+        let r = d.into_result();
+        assert!(r.curve.is_empty() && r.best_genome.is_empty() && r.best_fitness == f64::NEG_INFINITY);
+        assert!(told.borrow().is_empty());
+    }
+
+    #[test]
+    fn checkpoint_counts() {
+        let curve: Vec<f64> = (0..250).map(|i| i as f64).collect();
+        let c = checkpoints(&curve, 100);
+        assert_eq!(c, vec![
+            Checkpoint { evaluations: 100, best: 99.0 },
+            Checkpoint { evaluations: 200, best: 199.0 },
+            Checkpoint { evaluations: 250, best: 249.0 },
+        ]);
+        assert_eq!(checkpoints(&curve[..200], 100).len(), 2);
+        assert!(checkpoints(&curve, 0).is_empty());
+        assert!(checkpoints(&[], 10).is_empty());
+    }
+}

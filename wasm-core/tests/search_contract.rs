@@ -1,0 +1,386 @@
+//! The search contract, checked for every preset: exact budgets, monotone best-so-far
+//! curves, bit-identical reruns, invalid evaluations handled, results independent of how
+//! evaluations are farmed out (including dga with whole demes on workers), and every EC
+//! algorithm ahead of random generate-and-test on a cheap synthetic problem.
+//!
+//! Uses only `evomotion_core::rng` and `evomotion_core::search`, with its own objectives.
+//! `cargo test --release --test search_contract -- --nocapture` prints the mean final
+//! fitness per preset.
+
+use evomotion_core::rng::Rng;
+use evomotion_core::search::dga::{route_migrants, Deme, Dga, DgaParams};
+use evomotion_core::search::{checkpoints, preset, preset_names, run_preset, AlgorithmSpec, Batch, Driver, Operators};
+
+/// A box-structured synthetic genome: `dim` genes in [0, 1], uniform start, mutation
+/// perturbs 1 + Poisson(1) genes by N(0, 0.1) (clipped), two-point crossover.
+struct Boxes {
+    dim: usize,
+}
+
+impl Operators for Boxes {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn init(&self, rng: &mut Rng, g: &mut [f64]) {
+        for x in g {
+            *x = rng.uniform();
+        }
+    }
+    fn mutate(&self, rng: &mut Rng, g: &mut [f64]) {
+        for _ in 0..1 + rng.poisson(1.0) {
+            let i = rng.below(g.len());
+            g[i] = (g[i] + 0.1 * rng.normal()).clamp(0.0, 1.0);
+        }
+    }
+    fn crossover(&self, rng: &mut Rng, a: &mut [f64], b: &mut [f64]) {
+        let (mut i, mut j) = (rng.below(a.len() + 1), rng.below(a.len() + 1));
+        if i > j {
+            std::mem::swap(&mut i, &mut j);
+        }
+        a[i..j].swap_with_slice(&mut b[i..j]);
+    }
+    fn bounds(&self, _gene: usize) -> (f64, f64) {
+        (0.0, 1.0)
+    }
+    fn repair(&self, g: &mut [f64]) {
+        for x in g {
+            *x = x.clamp(0.0, 1.0);
+        }
+    }
+}
+
+const DIM: usize = 30;
+const OPS: Boxes = Boxes { dim: DIM };
+
+/// Separable, trap-free: optimum 0 at x = 0.7 in every gene.
+fn sphere(g: &[f64]) -> f64 {
+    -g.iter().map(|x| (x - 0.7) * (x - 0.7)).sum::<f64>()
+}
+
+/// The sphere, but invalid (−∞) for about 30 % of random genomes and NaN for 5 %.
+fn holed(g: &[f64]) -> f64 {
+    if g[0] < 0.3 {
+        f64::NEG_INFINITY
+    } else if g[1] < 0.05 {
+        f64::NAN
+    } else {
+        sphere(g)
+    }
+}
+
+fn driver(name: &str, budget: usize, seed: u64) -> Driver {
+    let spec = preset(name).unwrap_or_else(|| panic!("no preset {name}"));
+    let search = spec.build(DIM).unwrap_or_else(|e| panic!("{name}: {e}"));
+    Driver::new(search, DIM, budget, seed)
+}
+
+fn bits(curve: &[f64]) -> Vec<u64> {
+    curve.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn preset_list_is_complete() {
+    let names = preset_names();
+    let expected = [
+        "RGT", "GGA-1", "GGA-2", "SSGA-1", "SSGA-2", "DGA-1", "DGA-2", "DGA-3", "DGA-4", "EP1-1", "EP1-2", "EP2-1",
+        "EP2-2", "SHC", "SPHC-1", "SPHC-2", "SPHC-3", "SPHC-4", "SPHC-5", "PGA", "CMA-ES",
+    ];
+    assert_eq!(names, expected);
+    for name in names {
+        let spec = preset(name).unwrap();
+        let json = serde_json::to_string(&spec).unwrap();
+        assert_eq!(serde_json::from_str::<AlgorithmSpec>(&json).unwrap(), spec, "{name}");
+        assert!(spec.build(DIM).is_ok(), "{name}");
+    }
+}
+
+#[test]
+fn budget_is_exact_for_every_preset() {
+    for name in preset_names() {
+        for budget in [0, 1, 7, 999, 1001] {
+            let mut d = driver(name, budget, 1);
+            let mut rows = 0;
+            let mut batches = 0;
+            d.run(&OPS, &mut |b: &Batch| {
+                assert_eq!(b.dim, DIM);
+                assert!(!b.is_empty(), "{name}: empty batch");
+                rows += b.len();
+                batches += 1;
+                b.rows().map(sphere).collect()
+            })
+            .unwrap();
+            assert_eq!(rows, budget, "{name}: evaluated {rows} rows for budget {budget}");
+            assert_eq!(d.evaluations(), budget, "{name}");
+            assert_eq!(d.curve().len(), budget, "{name}");
+            assert!(d.is_done() && d.next_batch(&OPS).is_none(), "{name}: asks past the budget");
+            assert!(budget == 0 || batches > 0);
+            let mut calls = 0;
+            let r = run_preset(&preset(name).unwrap(), &OPS, &mut |g| {
+                calls += 1;
+                sphere(g)
+            }, budget, 1)
+            .unwrap();
+            assert_eq!((calls, r.curve.len()), (budget, budget), "{name}: run_preset");
+        }
+    }
+}
+
+#[test]
+fn curve_is_the_running_maximum_of_the_evaluations() {
+    for name in preset_names() {
+        let mut d = driver(name, 1500, 2);
+        let mut seen = Vec::new();
+        d.run_each(&OPS, &mut |g| {
+            let f = sphere(g);
+            seen.push(f);
+            f
+        });
+        let curve = d.curve();
+        assert_eq!(curve.len(), 1500);
+        let mut best = f64::NEG_INFINITY;
+        for (i, &f) in seen.iter().enumerate() {
+            best = best.max(f);
+            assert_eq!(curve[i].to_bits(), best.to_bits(), "{name}: curve[{i}]");
+        }
+        assert!(curve.windows(2).all(|w| w[0] <= w[1]), "{name}: best-so-far decreased");
+        assert_eq!(d.best_fitness(), *curve.last().unwrap());
+        let g = d.best_genome().expect("a valid genome").to_vec();
+        assert_eq!(sphere(&g).to_bits(), d.best_fitness().to_bits(), "{name}: best genome does not score best");
+        assert!(d.best_fitness() > curve[0], "{name}: no progress at all in 1500 evaluations");
+    }
+}
+
+#[test]
+fn same_seed_same_curve_other_seed_other_curve() {
+    for name in preset_names() {
+        let run = |seed| {
+            let mut d = driver(name, 1200, seed);
+            d.run_each(&OPS, &mut sphere);
+            d.into_result()
+        };
+        let (a, b, c) = (run(7), run(7), run(8));
+        assert_eq!(bits(&a.curve), bits(&b.curve), "{name}: same seed, different curve");
+        assert_eq!(bits(&a.best_genome), bits(&b.best_genome), "{name}");
+        assert_ne!(bits(&a.curve), bits(&c.curve), "{name}: seeds 7 and 8 give the same curve");
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_how_batches_are_split() {
+    for name in preset_names() {
+        let budget = 1333;
+        let mut reference = driver(name, budget, 5);
+        reference.run_each(&OPS, &mut sphere);
+        // A "coordinator": every batch is cut into random chunks, the chunks are evaluated
+        // last one first, and the values are collected by row index.
+        let mut d = driver(name, budget, 5);
+        let mut split = Rng::new(12345);
+        while let Some(batch) = d.next_batch(&OPS) {
+            let batch = batch.clone();
+            assert_eq!(d.next_batch(&OPS), Some(&batch), "{name}: asking twice changed the batch");
+            let mut chunks = Vec::new();
+            let mut at = 0;
+            while at < batch.len() {
+                let len = (1 + split.below(5)).min(batch.len() - at);
+                chunks.push(at..at + len);
+                at += len;
+            }
+            let mut fitness = vec![f64::NAN; batch.len()];
+            for chunk in chunks.into_iter().rev() {
+                for i in chunk {
+                    fitness[i] = sphere(batch.row(i));
+                }
+            }
+            d.report(&OPS, &fitness).unwrap();
+        }
+        assert_eq!(bits(d.curve()), bits(reference.curve()), "{name}");
+        assert_eq!(d.best_genome(), reference.best_genome(), "{name}");
+    }
+}
+
+#[test]
+fn invalid_evaluations_are_counted_and_never_best() {
+    for name in preset_names() {
+        let mut d = driver(name, 2000, 3);
+        let mut invalid = 0;
+        let mut first_valid = None;
+        let mut n = 0;
+        d.run_each(&OPS, &mut |g| {
+            let f = holed(g);
+            if !f.is_finite() {
+                invalid += 1;
+            } else if first_valid.is_none() {
+                first_valid = Some(n);
+            }
+            n += 1;
+            f
+        });
+        assert!(invalid > 0, "{name}: the objective produced no invalid evaluation");
+        assert_eq!(d.invalid(), invalid, "{name}: invalid count");
+        let first = first_valid.expect("some valid evaluation");
+        let curve = d.curve();
+        assert!(curve[..first].iter().all(|&f| f == f64::NEG_INFINITY));
+        assert!(curve[first..].iter().all(|f| f.is_finite()), "{name}: an invalid value became the best");
+        let best = d.best_genome().unwrap();
+        assert!(holed(best).is_finite() && holed(best) == d.best_fitness(), "{name}");
+    }
+}
+
+#[test]
+fn degenerate_objectives_do_not_break_any_algorithm() {
+    type Objective = fn(&[f64]) -> f64;
+    let objectives: [(&str, Objective); 3] = [
+        ("always invalid", |_| f64::NEG_INFINITY),
+        ("always NaN", |_| f64::NAN),
+        ("flat", |_| 1.0),
+    ];
+    for name in preset_names() {
+        for (label, f) in objectives {
+            let mut d = driver(name, 900, 4);
+            d.run_each(&OPS, &mut |g| f(g));
+            assert_eq!(d.evaluations(), 900, "{name}, {label}");
+            if label == "flat" {
+                assert_eq!((d.invalid(), d.best_fitness()), (0, 1.0), "{name}, {label}");
+            } else {
+                assert_eq!(d.invalid(), 900, "{name}, {label}");
+                assert_eq!(d.best_fitness(), f64::NEG_INFINITY, "{name}, {label}");
+                assert!(d.best_genome().is_none(), "{name}, {label}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_ec_algorithm_beats_random_generate_and_test() {
+    const SEEDS: u64 = 5;
+    const BUDGET: usize = 4000;
+    let mean_final = |name: &str| {
+        (0..SEEDS)
+            .map(|seed| run_preset(&preset(name).unwrap(), &OPS, &mut sphere, BUDGET, seed).unwrap().best_fitness)
+            .sum::<f64>()
+            / SEEDS as f64
+    };
+    let rgt = mean_final("RGT");
+    println!("mean final fitness, −Σ(x − 0.7)² over {DIM} genes, {BUDGET} evaluations, {SEEDS} seeds:");
+    println!("  {:<7} {:>9.4}", "RGT", rgt);
+    let mut losers = Vec::new();
+    for name in preset_names().iter().filter(|&&n| n != "RGT") {
+        let m = mean_final(name);
+        println!("  {name:<7} {m:>9.4}");
+        if m <= rgt || m.is_nan() {
+            losers.push(format!("{name} ({m:.4})"));
+        }
+    }
+    assert!(losers.is_empty(), "not ahead of RGT ({rgt:.4}): {losers:?}");
+}
+
+/// The coordinator of `dga`'s doc: whole demes on `workers` workers, each running its demes
+/// for an epoch without contact, migrants exchanged at epoch boundaries. Returns the curve.
+fn dga_on_workers(params: &DgaParams, budget: usize, seed: u64, workers: usize) -> (Vec<f64>, usize) {
+    let d = params.demes;
+    // Deme k lives on worker k % workers; workers hold their demes in their own order.
+    let mut pool: Vec<Vec<Deme>> = (0..workers).map(|_| Vec::new()).collect();
+    for k in 0..d {
+        pool[k % workers].push(Deme::new(k, params, seed));
+    }
+    let mut log: Vec<(usize, f64)> = Vec::new();
+    let mut active = vec![true; d];
+    // One step of a deme: evaluate the rows inside the budget; a cut batch ends the deme.
+    let step = |deme: &mut Deme, active: &mut [bool], log: &mut Vec<(usize, f64)>| {
+        let k = deme.index();
+        if !active[k] {
+            return;
+        }
+        let batch = deme.ask(&OPS);
+        let base = deme.evaluations();
+        let mut fitness = Vec::new();
+        for (j, row) in batch.rows().enumerate() {
+            let at = params.evaluation_index(k, base + j);
+            if at >= budget {
+                active[k] = false;
+                return;
+            }
+            let f = sphere(row);
+            log.push((at, f));
+            fitness.push(f);
+        }
+        deme.tell(&batch, &fitness);
+    };
+    // Initial populations; workers run in reverse order to show that order is irrelevant.
+    for w in (0..workers).rev() {
+        for deme in &mut pool[w] {
+            step(deme, &mut active, &mut log);
+        }
+    }
+    let mut migrants_moved = 0;
+    while active.iter().any(|&a| a) {
+        for w in (0..workers).rev() {
+            for deme in &mut pool[w] {
+                for _ in 0..params.migration_interval {
+                    step(deme, &mut active, &mut log);
+                }
+            }
+        }
+        // Epoch boundary: gather outboxes in deme order, route, deliver.
+        let mut outgoing = Vec::new();
+        for k in 0..d {
+            outgoing.extend(pool[k % workers].iter_mut().find(|m| m.index() == k).unwrap().take_migrants());
+        }
+        migrants_moved += outgoing.len();
+        for (k, inbound) in route_migrants(outgoing, d).into_iter().enumerate() {
+            pool[k % workers].iter_mut().find(|m| m.index() == k).unwrap().receive(inbound);
+        }
+    }
+    log.sort_by_key(|&(at, _)| at);
+    assert!(log.iter().enumerate().all(|(i, &(at, _))| i == at), "evaluation indices are not 0..budget");
+    let mut best = f64::NEG_INFINITY;
+    (log.iter().map(|&(_, f)| { best = best.max(f); best }).collect(), migrants_moved)
+}
+
+#[test]
+fn dga_with_demes_on_workers_matches_the_driver_bit_for_bit() {
+    for (migration_rate, interval) in [(0.05, 1), (0.3, 1), (0.3, 3)] {
+        let params = DgaParams {
+            demes: 5,
+            population: 40,
+            mutation_rate: 0.1,
+            crossover_rate: 0.6,
+            selection_pressure: 2.0,
+            migration_rate,
+            migration_interval: interval,
+        };
+        let budget = 1237; // 200 initial + 103 rounds of 10 + 7: the last round is cut
+        let mut d = Driver::new(Box::new(Dga::new(params.clone())), DIM, budget, 9);
+        d.run_each(&OPS, &mut sphere);
+        for workers in [1, 2, 4] {
+            let (curve, moved) = dga_on_workers(&params, budget, 9, workers);
+            assert!(moved > 0, "no migration happened: the test would prove nothing");
+            assert_eq!(bits(&curve), bits(d.curve()), "rate {migration_rate}, interval {interval}, {workers} workers");
+        }
+    }
+    // The epoch length matters (so the test above is not vacuous about migration).
+    let curve_for = |interval| {
+        let p = DgaParams { demes: 5, population: 40, mutation_rate: 0.1, crossover_rate: 0.6, selection_pressure: 2.0, migration_rate: 0.3, migration_interval: interval };
+        dga_on_workers(&p, 1237, 9, 2).0
+    };
+    assert_ne!(bits(&curve_for(1)), bits(&curve_for(3)));
+}
+
+#[test]
+fn run_preset_results_and_checkpoints() {
+    let spec = preset("SPHC-1").unwrap();
+    let r = run_preset(&spec, &OPS, &mut sphere, 950, 0).unwrap();
+    assert_eq!(r.curve.len(), 950);
+    assert_eq!(r.best_fitness, r.curve[949]);
+    assert_eq!(sphere(&r.best_genome), r.best_fitness);
+    assert_eq!(r.invalid, 0);
+    let cp = checkpoints(&r.curve, 100);
+    let counts: Vec<usize> = cp.iter().map(|c| c.evaluations).collect();
+    assert_eq!(counts, vec![100, 200, 300, 400, 500, 600, 700, 800, 900, 950]);
+    assert!(cp.iter().all(|c| c.best == r.curve[c.evaluations - 1]));
+    assert_eq!(r.checkpoints(100), cp);
+    let mut bad = spec.clone();
+    bad.mutation_rate = Some(2.0);
+    let err = run_preset(&bad, &OPS, &mut sphere, 10, 0).unwrap_err();
+    assert!(err.contains("mutationRate"), "{err}");
+}
