@@ -166,3 +166,85 @@ impl Core {
         Ok(self.scenario.trace_flat(genome))
     }
 }
+
+/// Names of the algorithm presets (Table 2 of the study, then PGA and CMA-ES), as JSON.
+#[wasm_bindgen]
+pub fn algorithm_presets_json() -> String {
+    let presets: Vec<_> = crate::search::presets::preset_names()
+        .iter()
+        .map(|name| serde_json::json!({ "name": name, "spec": crate::search::presets::preset(name) }))
+        .collect();
+    serde_json::Value::Array(presets).to_string()
+}
+
+/// A search run (configuration + algorithm + budget + seed) living in one WASM instance.
+#[wasm_bindgen]
+pub struct SearchRun {
+    run: crate::experiment::Run,
+}
+
+#[wasm_bindgen]
+impl SearchRun {
+    /// Start a run from a RunSpec JSON: `{config, algorithm: {preset} | {algorithm, …},
+    /// budget, seed}`; throws a clear message if anything is invalid.
+    #[wasm_bindgen(constructor)]
+    pub fn new(run_json: &str) -> Result<SearchRun, JsError> {
+        crate::experiment::Run::from_json(run_json).map(|run| SearchRun { run }).map_err(|e| JsError::new(&e))
+    }
+
+    /// Evaluate up to `max_evaluations` more candidates; returns how many were done.
+    pub fn step(&mut self, max_evaluations: u32) -> u32 {
+        self.run.step(max_evaluations as usize) as u32
+    }
+
+    /// True when the budget is spent.
+    pub fn done(&self) -> bool {
+        self.run.driver().is_done()
+    }
+
+    /// Evaluations done so far.
+    pub fn evaluations(&self) -> u32 {
+        self.run.driver().evaluations() as u32
+    }
+
+    /// The budget.
+    pub fn budget(&self) -> u32 {
+        self.run.driver().budget() as u32
+    }
+
+    /// Invalid evaluations so far.
+    pub fn invalid(&self) -> u32 {
+        self.run.driver().invalid() as u32
+    }
+
+    /// Best fitness so far (−∞ while nothing valid was found).
+    pub fn best_fitness(&self) -> f64 {
+        self.run.driver().best_fitness()
+    }
+
+    /// The best genome so far (empty while nothing valid was found).
+    pub fn best_genome(&self) -> Vec<f64> {
+        self.run.driver().best_genome().map(|g| g.to_vec()).unwrap_or_default()
+    }
+
+    /// Best-so-far after each evaluation from `start` on (incremental live charts).
+    pub fn curve_from(&self, start: u32) -> Vec<f64> {
+        let curve = self.run.driver().curve();
+        curve[(start as usize).min(curve.len())..].to_vec()
+    }
+
+    /// The next batch to evaluate elsewhere (rows of genome_len genes); empty when done.
+    pub fn next_batch(&mut self) -> Vec<f64> {
+        self.run.next_batch().map(|b| b.to_vec()).unwrap_or_default()
+    }
+
+    /// Report the fitness of the batch from `next_batch`, in row order.
+    pub fn report(&mut self, fitness: &[f64]) -> Result<(), JsError> {
+        self.run.report(fitness).map_err(|e| JsError::new(&e))
+    }
+
+    /// Genes per genome.
+    pub fn genome_len(&self) -> usize {
+        self.run.scenario().layout.len()
+    }
+}

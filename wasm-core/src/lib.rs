@@ -7,6 +7,7 @@
 
 pub mod api;
 pub mod controller;
+pub mod experiment;
 pub mod figure;
 pub mod fitness;
 pub mod math;

@@ -168,6 +168,7 @@ impl Scenario {
                 return Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(reason), terms: values };
             }
         };
+        controller.prepare(self.config.physics.dt);
         let mut world = self.world0.clone();
         let mut rec = Recorder::new(&world);
         let no_touch = &self.config.figure.no_touch;
@@ -179,7 +180,7 @@ impl Scenario {
         let need_lowest = fitness.terms.iter().any(|t| matches!(t.term, crate::fitness::Term::Clearance));
         let mut invalid = None;
         for step in 1..=steps {
-            world.servo(controller.active_targets(), controller.active_rate());
+            world.servo(controller.active_targets(), controller.active_approach());
             let prev_x = world.com.x;
             if let Err(reason) = world.step() {
                 invalid = Some(reason);

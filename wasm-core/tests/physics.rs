@@ -90,7 +90,7 @@ fn free_flight_follows_the_parabola() {
     let settings = PhysicsSettings::default();
     let (dt, g) = (settings.dt, settings.gravity);
     let mut w = world(settings);
-    w.translate(Vec2::new(0.0, 30.0));
+    w.translate(Vec2::new(0.0, 200.0));
     let (v0, p0) = (Vec2::new(2.0, 12.0), w.com);
     w.set_motion(v0, 0.0);
     let steps = 1000;
@@ -181,7 +181,7 @@ fn joint_speed_cap_and_limits_hold() {
     for step in 0..3000 {
         let sign = if (step / 300) % 2 == 0 { 1.0 } else { -1.0 };
         let targets: Vec<f64> = (0..w.rod_count()).map(|_| sign * 100.0).collect();
-        w.servo(&targets, 1.0 / 0.001);
+        w.servo(&targets, 1.0);
         for (r, &rate) in w.rates().iter().enumerate() {
             assert!(rate.abs() <= cap * (1.0 + 1e-12), "rod {r} rate {rate}");
         }

@@ -27,6 +27,7 @@ pub struct Controller {
     /// Time constant per rule, s.
     pub tau: Vec<f64>,
     rods: usize,
+    approach: Vec<f64>, // per rule: 1 − e^(−dt/τ)
     /// Index of the active rule.
     pub active: usize,
 }
@@ -46,6 +47,7 @@ impl Controller {
             targets: vec![0.0; RULES * layout.rods],
             tau: vec![0.0; RULES],
             rods: layout.rods,
+            approach: vec![0.0; RULES],
             active: 0,
         };
         for rule in 0..RULES {
@@ -127,9 +129,14 @@ impl Controller {
         self.tau[self.active]
     }
 
-    /// 1 / τ of the active rule, 1/s.
-    pub fn active_rate(&self) -> f64 {
-        1.0 / self.tau[self.active]
+    /// Precompute each rule's servo approach fraction for steps of `dt` seconds.
+    pub fn prepare(&mut self, dt: f64) {
+        self.approach = self.tau.iter().map(|&t| crate::physics::world::approach_fraction(dt, t)).collect();
+    }
+
+    /// Servo approach fraction of the active rule for one step (after [`prepare`](Self::prepare)).
+    pub fn active_approach(&self) -> f64 {
+        self.approach[self.active]
     }
 }
 

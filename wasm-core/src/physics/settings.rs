@@ -29,8 +29,10 @@ pub struct PhysicsSettings {
     pub model: PhysicsModel,
     /// Contact treatment.
     pub contact: ContactSolver,
-    /// Time step in seconds. Default 2 ms, picked by the convergence study in
-    /// BENCHMARKS.md (largest step within 1% of the converged mean fitness).
+    /// Time step in seconds. Default 5 ms, picked by the convergence study in
+    /// BENCHMARKS.md: the largest step whose mean fitness over 200 random controllers
+    /// stays within 1% of the dt = 0.1 ms value and whose scripted trajectories stay
+    /// within 1 cm of it.
     pub dt: f64,
     /// Simulated duration in seconds. Usually 5.
     pub duration: f64,
@@ -59,7 +61,7 @@ impl Default for PhysicsSettings {
         PhysicsSettings {
             model: PhysicsModel::KinematicShape,
             contact: ContactSolver::Implicit,
-            dt: 0.002,
+            dt: 0.005,
             duration: 5.0,
             control_interval: 0.01,
             gravity: 9.81,

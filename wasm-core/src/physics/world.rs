@@ -15,6 +15,12 @@ pub const SLOTS: usize = 32;
 const MASK: usize = SLOTS - 1;
 const _: () = assert!(MAX_RODS + 1 <= SLOTS);
 
+/// Fraction of the way to its target that a servoed joint covers in one step of `dt`
+/// seconds with time constant `tau`: 1 − e^(−dt/τ) (the exact solution of θ̇ = (θ⁰ − θ)/τ).
+pub fn approach_fraction(dt: f64, tau: f64) -> f64 {
+    -libm::expm1(-dt / tau)
+}
+
 /// A figure in the world: constant body data, the dynamic state, and scratch values
 /// derived every step.
 #[derive(Clone, Debug)]
@@ -187,10 +193,12 @@ impl World {
         self.vel + r.perp() * self.omega + self.w[i & MASK] - self.shape_com_vel
     }
 
-    /// Joint rates the servo applies this step: θ̇ = (θ⁰ − θ)/τ, capped at ω_max and
-    /// stopped at the joint limits. `targets` per rod (reference entry ignored),
-    /// `inv_tau` = 1/τ in 1/s.
-    pub fn servo(&mut self, targets: &[f64], inv_tau: f64) {
+    /// Joint rates the servo applies this step. The servo law θ̇ = (θ⁰ − θ)/τ is
+    /// integrated exactly over the step: the joint covers the fraction
+    /// `approach` = 1 − e^(−dt/τ) of its distance to the target (see
+    /// [`approach_fraction`]); the rate is then capped at ω_max and stopped at the joint
+    /// limits. `targets` per rod (reference entry ignored).
+    pub fn servo(&mut self, targets: &[f64], approach: f64) {
         let dt = self.settings.dt;
         let inv_dt = 1.0 / dt;
         let cap = self.settings.omega_max;
@@ -200,7 +208,7 @@ impl World {
             }
             let r = r & MASK;
             let theta = self.theta[r];
-            let rate = clamp((target - theta) * inv_tau, -cap, cap);
+            let rate = clamp((target - theta) * approach * inv_dt, -cap, cap);
             let (lo, hi) = self.limits[r];
             let next = clamp(theta + rate * dt, lo, hi);
             self.rates[r] = (next - theta) * inv_dt;

@@ -1,0 +1,29 @@
+// Saves docs/screenshot.png (the README picture) from the production build in dist/.
+// Usage: npm run build && npm run screenshot
+import { existsSync, mkdirSync } from 'node:fs';
+import { chromium } from '@playwright/test';
+import { preview } from 'vite';
+
+const out = process.argv[2] ?? 'docs/screenshot.png';
+if (!existsSync('dist/index.html')) {
+  console.error('dist/ is missing: run `npm run build` first.');
+  process.exit(1);
+}
+
+const server = await preview({ preview: { port: 4179, strictPort: true, host: '127.0.0.1' } });
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update'],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
+  await page.goto('http://127.0.0.1:4179/');
+  await page.waitForSelector('#status[data-phase="ready"]', { timeout: 30_000 });
+  await page.waitForTimeout(300);
+  mkdirSync(out.replace(/\/[^/]*$/, ''), { recursive: true });
+  await page.screenshot({ path: out });
+  console.log(`saved ${out}`);
+} finally {
+  await browser.close();
+  await new Promise((resolve) => server.httpServer.close(resolve));
+}

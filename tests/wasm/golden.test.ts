@@ -1,0 +1,68 @@
+/**
+ * The determinism goldens of `wasm-core/tests/golden.rs`, checked on the WASM build in
+ * Node: the same figure, problem and genome give bit-identical fitness and traces.
+ */
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCoreNode } from '../../web/src/wasm/node';
+import type { CoreModule } from '../../web/src/wasm/core';
+import { f64Bits, fnv1aF64 } from '../support/fnv';
+
+interface GoldenCase {
+  figure: string;
+  problem: string;
+  seed: number;
+  fitness: number;
+  fitnessBits: string;
+  genomeHash: string;
+  traceHash: string;
+}
+
+const golden = JSON.parse(
+  readFileSync(fileURLToPath(new URL('../golden/determinism.json', import.meta.url)), 'utf8'),
+) as { physicsVersion: number; cases: GoldenCase[] };
+
+let core: CoreModule;
+let presets: {
+  figures: { id: string; figure: unknown }[];
+  problems: { id: string; fitness: unknown }[];
+  physics: unknown;
+};
+
+beforeAll(() => {
+  core = loadCoreNode();
+  presets = JSON.parse(core.presets_json());
+});
+
+describe('determinism goldens (same file as cargo test)', () => {
+  it('were made by this physics version', () => {
+    expect(core.physics_version()).toBe(golden.physicsVersion);
+  });
+
+  it.each(golden.cases.map((c) => [`${c.figure}/${c.problem}/seed ${c.seed}`, c] as const))(
+    '%s',
+    (_, c) => {
+      const figure = presets.figures.find((f) => f.id === c.figure)?.figure;
+      const fitness = presets.problems.find((p) => p.id === c.problem)?.fitness;
+      expect(figure).toBeDefined();
+      expect(fitness).toBeDefined();
+      const instance = new core.Core(JSON.stringify({ figure, physics: presets.physics, fitness }));
+      try {
+        const genome = instance.random_genome(c.seed);
+        expect(fnv1aF64(genome)).toBe(c.genomeHash);
+        const evaluation = instance.evaluate(genome);
+        expect(f64Bits(evaluation[0])).toBe(c.fitnessBits);
+        expect(evaluation[0]).toBe(c.fitness);
+        expect(fnv1aF64(instance.trace(genome))).toBe(c.traceHash);
+        // The batch path gives the same bits as one-by-one evaluation.
+        const batch = instance.evaluate_batch(Float64Array.from([...genome, ...genome]));
+        const stride = instance.eval_stride();
+        expect(f64Bits(batch[0])).toBe(c.fitnessBits);
+        expect(f64Bits(batch[stride])).toBe(c.fitnessBits);
+      } finally {
+        instance.free();
+      }
+    },
+  );
+});

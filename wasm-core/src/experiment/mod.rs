@@ -1,0 +1,150 @@
+//! Experiments: one search run on one configuration, steppable so that a worker can
+//! report progress between slices, or hand a batch's evaluations to other workers.
+
+use crate::scenario::{Config, Scenario};
+use crate::search::driver::Driver;
+use crate::search::presets::{preset, preset_names, AlgorithmSpec};
+use crate::search::Operators;
+use serde::{Deserialize, Serialize};
+
+/// Largest budget a run accepts (evaluations); beyond it a run would take days.
+pub const MAX_BUDGET: usize = 100_000_000;
+
+/// The algorithm of a run: a named preset of the study, or explicit parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Algorithm {
+    /// A preset by name, e.g. `{"preset": "SPHC-1"}`.
+    Preset {
+        /// Preset name (case-insensitive), see [`preset_names`].
+        preset: String,
+    },
+    /// Explicit parameters.
+    Spec(AlgorithmSpec),
+}
+
+impl Algorithm {
+    /// The parameters this algorithm stands for.
+    pub fn spec(&self) -> Result<AlgorithmSpec, String> {
+        match self {
+            Algorithm::Preset { preset: name } => preset(name).ok_or_else(|| {
+                format!("unknown algorithm preset '{name}'; known presets: {}", preset_names().join(", "))
+            }),
+            Algorithm::Spec(spec) => Ok(spec.clone()),
+        }
+    }
+}
+
+/// Everything a run depends on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct RunSpec {
+    /// Figure, physics and fitness.
+    pub config: Config,
+    /// The search algorithm.
+    pub algorithm: Algorithm,
+    /// Fitness evaluations allowed.
+    pub budget: usize,
+    /// Seed of the run.
+    pub seed: u64,
+}
+
+/// A search run in progress.
+pub struct Run {
+    scenario: Scenario,
+    driver: Driver,
+}
+
+impl Run {
+    /// Validate and start a run.
+    pub fn new(spec: &RunSpec) -> Result<Run, String> {
+        if spec.budget == 0 || spec.budget > MAX_BUDGET {
+            return Err(format!("budget {} is out of range: use 1 to {MAX_BUDGET} evaluations", spec.budget));
+        }
+        let scenario = Scenario::new(spec.config.clone()).map_err(|e| e.to_string())?;
+        let algorithm = spec.algorithm.spec()?;
+        let dim = scenario.ops().dim();
+        let search = algorithm.build(dim)?;
+        Ok(Run { driver: Driver::new(search, dim, spec.budget, spec.seed), scenario })
+    }
+
+    /// Parse a [`RunSpec`] from JSON and start it.
+    pub fn from_json(json: &str) -> Result<Run, String> {
+        let spec: RunSpec = serde_json::from_str(json).map_err(|e| format!("run: {e}"))?;
+        Run::new(&spec)
+    }
+
+    /// The validated configuration.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The driver (budget, curve, best genome, invalid count).
+    pub fn driver(&self) -> &Driver {
+        &self.driver
+    }
+
+    /// Evaluate up to `max_evaluations` more candidates here; returns how many were done.
+    /// Stops at batch boundaries only when the budget ends, so a generation is never split
+    /// across calls in a way that changes results.
+    pub fn step(&mut self, max_evaluations: usize) -> usize {
+        let start = self.driver.evaluations();
+        let ops = self.scenario.ops().clone();
+        while !self.driver.is_done() && self.driver.evaluations() - start < max_evaluations {
+            let fitness: Vec<f64> = match self.driver.next_batch(&ops) {
+                Some(batch) => batch.rows().map(|g| self.scenario.evaluate(g).fitness).collect(),
+                None => break,
+            };
+            // The batch came from this driver and every row got a fitness: cannot fail.
+            self.driver.report(&ops, &fitness).expect("a full report of the driver's own batch");
+        }
+        self.driver.evaluations() - start
+    }
+
+    /// The next batch to evaluate elsewhere (rows of genes), or `None` when done. Call
+    /// [`report`](Self::report) with its fitness before asking again.
+    pub fn next_batch(&mut self) -> Option<&[f64]> {
+        let ops = self.scenario.ops().clone();
+        self.driver.next_batch(&ops).map(|b| b.genes.as_slice())
+    }
+
+    /// Fitness of the batch from [`next_batch`](Self::next_batch), in row order.
+    pub fn report(&mut self, fitness: &[f64]) -> Result<(), String> {
+        let ops = self.scenario.ops().clone();
+        self.driver.report(&ops, fitness)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(preset: &str, budget: usize) -> RunSpec {
+        RunSpec { config: Config::default_problem(), algorithm: Algorithm::Preset { preset: preset.into() }, budget, seed: 3 }
+    }
+
+    #[test]
+    fn stepping_in_slices_equals_one_go_and_external_evaluation() {
+        let mut whole = Run::new(&spec("SSGA-1", 450)).unwrap();
+        whole.step(usize::MAX);
+        let mut sliced = Run::new(&spec("SSGA-1", 450)).unwrap();
+        while sliced.step(37) > 0 {}
+        assert_eq!(whole.driver().curve(), sliced.driver().curve());
+        let mut outside = Run::new(&spec("SSGA-1", 450)).unwrap();
+        let scenario = Scenario::new(Config::default_problem()).unwrap();
+        while let Some(genes) = outside.next_batch() {
+            let f: Vec<f64> = genes.chunks(290).map(|g| scenario.evaluate(g).fitness).collect();
+            outside.report(&f).unwrap();
+        }
+        assert_eq!(whole.driver().curve(), outside.driver().curve());
+        assert_eq!(whole.driver().curve().len(), 450);
+    }
+
+    #[test]
+    fn bad_runs_are_refused_with_a_reason() {
+        assert!(Run::new(&spec("SPHC-9", 10)).err().unwrap().contains("unknown algorithm preset 'SPHC-9'"));
+        assert!(Run::new(&spec("SHC", 0)).err().unwrap().contains("budget 0"));
+        assert!(Run::new(&spec("SHC", MAX_BUDGET + 1)).err().unwrap().contains("out of range"));
+        assert!(Run::from_json("{").err().unwrap().starts_with("run:"));
+    }
+}

@@ -1,0 +1,95 @@
+//! Determinism goldens: fitness bits and trace hashes for fixed figures, problems and
+//! genomes, committed under `tests/golden/` at the repository top. The vitest suite
+//! (`tests/wasm/golden.test.ts`) checks the same file against the WASM build.
+//!
+//! After an intended change of results: bump `PHYSICS_VERSION`, then regenerate with
+//! `UPDATE_GOLDEN=1 cargo test --release --test golden`.
+
+use evomotion_core::figure::presets;
+use evomotion_core::fitness::problems;
+use evomotion_core::physics::PhysicsSettings;
+use evomotion_core::scenario::{fnv1a_f64, Config, Scenario};
+use evomotion_core::PHYSICS_VERSION;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/golden")
+}
+
+/// The cases: every figure on the jump, and Mr. Star-Man on every problem, two seeds each.
+fn cases() -> Vec<(&'static str, &'static str, u64)> {
+    let mut out = vec![];
+    for (fig, _) in presets::all() {
+        for seed in [1, 2] {
+            out.push((fig, "jump", seed));
+        }
+    }
+    for (prob, _, _) in problems::all().into_iter().skip(1) {
+        for seed in [1, 2] {
+            out.push(("star-man", prob, seed));
+        }
+    }
+    out
+}
+
+fn compute() -> Value {
+    let mut rows = vec![];
+    for (fig, prob, seed) in cases() {
+        let fitness = problems::all().into_iter().find(|p| p.0 == prob).unwrap().2;
+        let s = Scenario::new(Config { figure: presets::by_id(fig).unwrap(), physics: PhysicsSettings::default(), fitness }).unwrap();
+        let g = s.random_genome(seed);
+        let e = s.evaluate(&g);
+        let trace = s.trace_flat(&g);
+        rows.push(json!({
+            "figure": fig,
+            "problem": prob,
+            "seed": seed,
+            "fitness": e.fitness,
+            "fitnessBits": format!("{:016x}", e.fitness.to_bits()),
+            "genomeHash": format!("{:016x}", fnv1a_f64(&g)),
+            "traceHash": format!("{:016x}", fnv1a_f64(&trace)),
+        }));
+    }
+    json!({ "physicsVersion": PHYSICS_VERSION, "cases": rows })
+}
+
+#[test]
+fn results_match_the_committed_goldens() {
+    let path = golden_dir().join("determinism.json");
+    let now = compute();
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
+        // The single value the foundation's e2e test shows in the page.
+        let star = &now["cases"][0];
+        assert_eq!((star["figure"].as_str(), star["seed"].as_u64()), (Some("star-man"), Some(1)));
+        let fit = json!({ "star_jump_random_seed1": star["fitness"] });
+        std::fs::write(golden_dir().join("fitness.json"), serde_json::to_string_pretty(&fit).unwrap() + "\n").unwrap();
+        return;
+    }
+    let committed: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/determinism.json")).unwrap();
+    assert_eq!(
+        committed["physicsVersion"], now["physicsVersion"],
+        "PHYSICS_VERSION changed: regenerate the goldens (UPDATE_GOLDEN=1) in the same commit"
+    );
+    let (a, b) = (committed["cases"].as_array().unwrap(), now["cases"].as_array().unwrap());
+    assert_eq!(a.len(), b.len());
+    for (c, n) in a.iter().zip(b) {
+        assert_eq!(c, n, "results changed without a PHYSICS_VERSION bump");
+    }
+    let fit: Value = serde_json::from_str(&std::fs::read_to_string(golden_dir().join("fitness.json")).unwrap()).unwrap();
+    assert_eq!(fit["star_jump_random_seed1"], now["cases"][0]["fitness"]);
+}
+
+#[test]
+fn evaluation_is_repeatable_and_order_independent() {
+    let s = Scenario::new(Config::default_problem()).unwrap();
+    let genomes: Vec<Vec<f64>> = (0..20).map(|k| s.random_genome(k)).collect();
+    let forward: Vec<u64> = genomes.iter().map(|g| s.evaluate(g).fitness.to_bits()).collect();
+    let backward: Vec<u64> = genomes.iter().rev().map(|g| s.evaluate(g).fitness.to_bits()).collect();
+    assert_eq!(forward, backward.into_iter().rev().collect::<Vec<_>>());
+    // The trace replays exactly the evaluated motion.
+    for g in &genomes[..3] {
+        assert_eq!(s.trace(g).0, s.evaluate(g));
+    }
+}

@@ -1,0 +1,194 @@
+/**
+ * The one message protocol between the coordinator (page or CLI) and a core worker.
+ *
+ * Every message that crosses a worker boundary is a member of {@link WorkerMessage}, a
+ * discriminated union on `type`. Requests carry a `method` from {@link CoreMethods};
+ * the response to a request carries the same `id`. Typed-array results travel as
+ * transferables (see {@link transferablesOf}), so large buffers are moved, not copied.
+ *
+ * Adding a method: add one entry to {@link CoreMethods} and one case to the worker's
+ * handler (web/src/workers/handler.ts); the compiler checks both sides.
+ */
+
+/** What a worker reports once its core is built. */
+export interface CoreInfo {
+  physicsVersion: number;
+  genomeLen: number;
+  nodeCount: number;
+  /** Name of the preset figure the configuration uses, or null for a custom figure. */
+  figureName: string | null;
+}
+
+/** Geometry of a figure: node coordinates (x0,y0,x1,y1,… metres, y up) and rods (a0,b0,…). */
+export interface FigureGeometry {
+  nodes: Float64Array;
+  rods: Uint32Array;
+}
+
+/** Output of one evaluation: `[fitness, valid (1|0), reasonCode, ...per-term values]`. */
+export interface EvaluationResult {
+  values: Float64Array;
+}
+
+/** Request parameters and result type of each method a core worker serves. */
+export interface CoreMethods {
+  /** Load the WASM core (if not loaded) and build the core object (default configuration if none). */
+  init: { params: { configJson?: string; wasmUrl?: string }; result: CoreInfo };
+  /** Initial pose of the configured figure. */
+  figure: { params: Record<string, never>; result: FigureGeometry };
+  /** A random genome, deterministic from the seed. */
+  randomGenome: { params: { seed: number }; result: { genome: Float64Array } };
+  /** Simulate one genome and score it. */
+  evaluate: { params: { genome: Float64Array }; result: EvaluationResult };
+  /** `randomGenome(seed)` then `evaluate` in one round trip. */
+  evaluateRandom: { params: { seed: number }; result: EvaluationResult };
+}
+
+export type CoreMethod = keyof CoreMethods;
+export type ParamsOf<M extends CoreMethod> = CoreMethods[M]['params'];
+export type ResultOf<M extends CoreMethod> = CoreMethods[M]['result'];
+
+/** Where a failure happened, so the page can say what failed in plain words. */
+export type FailureStage =
+  /** The worker script itself could not be loaded or crashed. */
+  | 'worker'
+  /** The .wasm file could not be fetched (network, 404). */
+  | 'wasm-fetch'
+  /** The .wasm file was fetched but could not be compiled or instantiated. */
+  | 'wasm-compile'
+  /** The core rejected the configuration. */
+  | 'config'
+  /** A request failed after the core was ready. */
+  | 'request'
+  /** The worker did not answer in time. */
+  | 'timeout';
+
+export interface FailureInfo {
+  stage: FailureStage;
+  message: string;
+}
+
+/** coordinator → worker: call `method` with `params`. */
+export type RequestMessage = {
+  [M in CoreMethod]: { type: 'request'; id: number; method: M; params: ParamsOf<M> };
+}[CoreMethod];
+
+/** worker → coordinator: the successful result of request `id`. */
+export type ResultMessage = {
+  [M in CoreMethod]: { type: 'result'; id: number; method: M; result: ResultOf<M> };
+}[CoreMethod];
+
+/** worker → coordinator: request `id` failed. */
+export interface FailureMessage {
+  type: 'failure';
+  id: number;
+  method: CoreMethod;
+  failure: FailureInfo;
+}
+
+/** worker → coordinator: the worker script is running (sent once, unprompted). */
+export interface HelloMessage {
+  type: 'hello';
+}
+
+/** Every message either side can send. */
+export type WorkerMessage = RequestMessage | ResultMessage | FailureMessage | HelloMessage;
+/** Messages a worker sends. */
+export type FromWorker = ResultMessage | FailureMessage | HelloMessage;
+
+export const CORE_METHODS: readonly CoreMethod[] = [
+  'init',
+  'figure',
+  'randomGenome',
+  'evaluate',
+  'evaluateRandom',
+];
+
+export function isCoreMethod(value: unknown): value is CoreMethod {
+  return typeof value === 'string' && (CORE_METHODS as readonly string[]).includes(value);
+}
+
+/** Builds a request message; the params type follows the method. */
+export function makeRequest<M extends CoreMethod>(
+  id: number,
+  method: M,
+  params: ParamsOf<M>,
+): RequestMessage {
+  return { type: 'request', id, method, params } as RequestMessage;
+}
+
+/** Builds a result message; the result type follows the method. */
+export function makeResult<M extends CoreMethod>(
+  id: number,
+  method: M,
+  result: ResultOf<M>,
+): ResultMessage {
+  return { type: 'result', id, method, result } as ResultMessage;
+}
+
+const isRecord = (v: unknown): v is Record<string, unknown> =>
+  typeof v === 'object' && v !== null;
+
+/**
+ * Checks the envelope of a message received from the other side (structured clone gives
+ * `unknown`). Payloads are typed by the method; the envelope is what routing relies on.
+ */
+export function isWorkerMessage(value: unknown): value is WorkerMessage {
+  if (!isRecord(value)) return false;
+  switch (value.type) {
+    case 'hello':
+      return true;
+    case 'request':
+      return Number.isSafeInteger(value.id) && isCoreMethod(value.method) && isRecord(value.params);
+    case 'result':
+      return Number.isSafeInteger(value.id) && isCoreMethod(value.method) && 'result' in value;
+    case 'failure':
+      return (
+        Number.isSafeInteger(value.id) &&
+        isCoreMethod(value.method) &&
+        isRecord(value.failure) &&
+        typeof value.failure.stage === 'string' &&
+        typeof value.failure.message === 'string'
+      );
+    default:
+      return false;
+  }
+}
+
+/**
+ * The buffers of every typed array found in `value` (one level into plain objects and
+ * arrays is enough for this protocol's payloads, but nesting is followed anyway), each
+ * buffer once. Pass them as the transfer list of `postMessage`.
+ */
+export function transferablesOf(value: unknown): ArrayBuffer[] {
+  const out = new Set<ArrayBuffer>();
+  const seen = new Set<unknown>();
+  const visit = (v: unknown): void => {
+    if (v === null || typeof v !== 'object' || seen.has(v)) return;
+    seen.add(v);
+    if (ArrayBuffer.isView(v)) {
+      if (v.buffer instanceof ArrayBuffer) out.add(v.buffer);
+      return;
+    }
+    if (v instanceof ArrayBuffer) {
+      out.add(v);
+      return;
+    }
+    for (const child of Array.isArray(v) ? v : Object.values(v)) visit(child);
+  };
+  visit(value);
+  return [...out];
+}
+
+/** Error thrown to callers when a request fails; keeps the stage for the UI. */
+export class WorkerFailure extends Error {
+  readonly stage: FailureStage;
+  readonly workerIndex: number | undefined;
+
+  constructor(failure: FailureInfo, workerIndex?: number) {
+    super(failure.message);
+    this.name = 'WorkerFailure';
+    this.stage = failure.stage;
+    this.workerIndex = workerIndex;
+  }
+}
