@@ -77,4 +77,23 @@ fn main() {
         }
         println!();
     }
+    // Evolved controllers exploit whatever the integrator does; a step that only looks
+    // converged on random controllers would show here as fitness lost at dt = 0.1 ms.
+    println!("## Evolved controllers (SPHC-1, 4,000 evaluations at each dt), re-evaluated at dt = 0.1 ms");
+    println!("| evolved at dt (ms) | seed | fitness at that dt | fitness at 0.1 ms | change |");
+    println!("|---|---|---|---|---|");
+    let reference = scenario("jump", 1e-4);
+    let spec = evomotion_core::search::presets::preset("SPHC-1").unwrap();
+    for ms in [1.0, 2.0, 5.0, 10.0] {
+        let s = scenario("jump", ms * 1e-3);
+        for seed in 0..3 {
+            let result = evomotion_core::search::run_preset(&spec, s.ops(), &mut |g| s.evaluate(g).fitness, 4000, seed).unwrap();
+            let at_ref = reference.evaluate(&result.best_genome).fitness;
+            println!(
+                "| {ms} | {seed} | {:.4} | {at_ref:.4} | {:+.1}% |",
+                result.best_fitness,
+                100.0 * (at_ref - result.best_fitness) / result.best_fitness
+            );
+        }
+    }
 }
