@@ -18,4 +18,4 @@ pub mod search;
 
 /// Version of the simulation results. Any change that alters a trajectory or a fitness
 /// value must bump it (and the golden hashes under `tests/golden/`).
-pub const PHYSICS_VERSION: u32 = 1;
+pub const PHYSICS_VERSION: u32 = 2;

@@ -44,9 +44,11 @@ pub struct Contact {
 }
 
 impl Contact {
-    /// A node at height `y` < 0.
-    pub fn new(node: usize, r: Vec2, s: Vec2, y: f64, slide: f64) -> Self {
-        Contact { node, r, s, y, slide, ..Default::default() }
+    /// A node at height `y` (m) with offset `r` from the centre of mass and shape
+    /// velocity `s`.
+    /// `previous_normal` (N) is the node's normal force in the last step, a warm start.
+    pub fn new(node: usize, r: Vec2, s: Vec2, y: f64, previous_normal: f64) -> Self {
+        Contact { node, r, s, y, normal: previous_normal, ..Default::default() }
     }
 }
 
@@ -80,8 +82,9 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
 /// Most fixed-point passes over the active set; one or two suffice almost always.
 const MAX_PASSES: usize = 6;
 /// Relative change of a sticking node's normal force that triggers another pass (its
-/// viscous friction coefficient is proportional to the normal force).
-const NORMAL_TOLERANCE: f64 = 1e-3;
+/// viscous friction coefficient is proportional to the normal force, taken from the
+/// last step or pass; a re-solve pays only when the force jumps, as at an impact).
+const NORMAL_TOLERANCE: f64 = 0.05;
 
 /// New body velocities u' = (vₓ, v_y, ω) after one step of `dt` with the contacts
 /// treated implicitly. `mass` kg and `inertia` kg·m² of the whole figure, `u0` the
@@ -105,7 +108,11 @@ pub fn solve_implicit(
     for ct in contacts.iter_mut() {
         let vy = u0[1] + u0[2] * ct.r.x + ct.s.y;
         let vx = u0[0] - u0[2] * ct.r.y + ct.s.x;
-        ct.normal = (-ground.k * (ct.y + dt * vy) - ground.c * vy).max(0.0);
+        // A node that pushed in the last step starts from that force (it rarely changes
+        // by much), otherwise from the explicit estimate at the predicted height.
+        if ct.normal <= 0.0 {
+            ct.normal = (-ground.k * (ct.y + dt * vy) - ground.c * vy).max(0.0);
+        }
         ct.active = true;
         ct.slide = if vx > ground.v_eps {
             1.0
@@ -123,33 +130,38 @@ pub fn solve_implicit(
             if !ct.active {
                 continue;
             }
-            // Rows: normal jn = (0, 1, rₓ), tangent jt = (1, 0, −r_y).
-            let jn = [0.0, 1.0, ct.r.x];
-            let jt = [1.0, 0.0, -ct.r.y];
+            // Rows: normal jn = (0, 1, rₓ), tangent jt = (1, 0, −r_y); the products
+            // below are w·jn jnᵀ, w·jt jtᵀ and w·jt jnᵀ written out without the zeros.
+            let (rx, ry) = (ct.r.x, ct.r.y);
             let f0 = -ground.k * ct.y - c_eff * ct.s.y; // F_n = f0 − c_eff jn·u'
-            for r in 0..3 {
-                b[r] += dt * f0 * jn[r];
-                for c in 0..3 {
-                    a[r][c] += dt * c_eff * jn[r] * jn[c];
-                }
-            }
+            let wn = dt * c_eff;
+            a[1][1] += wn;
+            a[1][2] += wn * rx;
+            a[2][1] += wn * rx;
+            a[2][2] += wn * rx * rx;
+            b[1] += dt * f0;
+            b[2] += dt * f0 * rx;
             if ct.slide == 0.0 {
-                let visc = ground.mu * ct.normal / ground.v_eps;
-                for r in 0..3 {
-                    b[r] -= dt * visc * ct.s.x * jt[r];
-                    for c in 0..3 {
-                        a[r][c] += dt * visc * jt[r] * jt[c];
-                    }
-                }
+                // Viscous: F_t = −visc (jt·u' + sₓ).
+                let wt = dt * ground.mu * ct.normal / ground.v_eps;
+                a[0][0] += wt;
+                a[0][2] -= wt * ry;
+                a[2][0] -= wt * ry;
+                a[2][2] += wt * ry * ry;
+                let ft = -wt * ct.s.x;
+                b[0] += ft;
+                b[2] -= ft * ry;
             } else {
-                // F_t = −σ μ (f0 − c_eff jn·u').
+                // Sliding: F_t = −σ μ (f0 − c_eff jn·u').
                 let sm = ct.slide * ground.mu;
-                for r in 0..3 {
-                    b[r] -= dt * sm * f0 * jt[r];
-                    for c in 0..3 {
-                        a[r][c] -= dt * sm * c_eff * jt[r] * jn[c];
-                    }
-                }
+                let ws = dt * sm * c_eff;
+                a[0][1] -= ws;
+                a[0][2] -= ws * rx;
+                a[2][1] += ws * ry;
+                a[2][2] += ws * ry * rx;
+                let ft = -dt * sm * f0;
+                b[0] += ft;
+                b[2] -= ft * ry;
             }
         }
         u = solve3(a, b);

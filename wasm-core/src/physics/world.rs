@@ -292,6 +292,7 @@ impl World {
             let r = self.q[i] - self.shape_com;
             let s = self.w[i] - self.shape_com_vel;
             let y = self.com.y + r.y;
+            let previous_normal = self.normal[i];
             self.normal[i] = 0.0;
             self.tangent[i] = 0.0;
             let v = Vec2::new(u0[0] - omega0 * r.y + s.x, u0[1] + omega0 * r.x + s.y);
@@ -305,7 +306,7 @@ impl World {
                 if y < -self.settings.max_depth {
                     return Err(Invalid::TooDeep);
                 }
-                self.contacts[count & MASK] = Contact::new(i, r, s, y, 0.0);
+                self.contacts[count & MASK] = Contact::new(i, r, s, y, previous_normal);
                 count += 1;
             }
         }
