@@ -52,14 +52,14 @@ describe('determinism goldens (same file as cargo test)', () => {
         const genome = instance.random_genome(c.seed);
         expect(fnv1aF64(genome)).toBe(c.genomeHash);
         const evaluation = instance.evaluate(genome);
-        expect(f64Bits(evaluation[0])).toBe(c.fitnessBits);
+        expect(f64Bits(evaluation[0] ?? NaN)).toBe(c.fitnessBits);
         expect(evaluation[0]).toBe(c.fitness);
         expect(fnv1aF64(instance.trace(genome))).toBe(c.traceHash);
         // The batch path gives the same bits as one-by-one evaluation.
         const batch = instance.evaluate_batch(Float64Array.from([...genome, ...genome]));
         const stride = instance.eval_stride();
-        expect(f64Bits(batch[0])).toBe(c.fitnessBits);
-        expect(f64Bits(batch[stride])).toBe(c.fitnessBits);
+        expect(f64Bits(batch[0] ?? NaN)).toBe(c.fitnessBits);
+        expect(f64Bits(batch[stride] ?? NaN)).toBe(c.fitnessBits);
       } finally {
         instance.free();
       }
