@@ -22,6 +22,10 @@ pub struct Controller {
     senses: usize,
     centre: Vec<f64>,   // rules × senses
     inv_half: Vec<f64>, // rules × senses, 1 / max(h, ε)
+    // Per rule, the sense indices from the narrowest box side to the widest: the early
+    // exit in `score_above` then usually comes after one or two comparisons. The score
+    // is a minimum, so the order never changes its value.
+    order: Vec<u8>, // rules × senses
     /// Target angle per rule and per rod (rules × rods; the reference rod's entry is 0).
     pub targets: Vec<f64>,
     /// Time constant per rule, s.
@@ -44,6 +48,7 @@ impl Controller {
             senses: s,
             centre: vec![0.0; RULES * s],
             inv_half: vec![0.0; RULES * s],
+            order: vec![0; RULES * s],
             targets: vec![0.0; RULES * layout.rods],
             tau: vec![0.0; RULES],
             rods: layout.rods,
@@ -60,6 +65,10 @@ impl Controller {
                 c.targets[rule * layout.rods + rod] = layout.target(genome, rule, j);
             }
             c.tau[rule] = layout.tau(genome, rule);
+            let row = rule * s;
+            let mut idx: Vec<u8> = (0..s as u8).collect();
+            idx.sort_by(|&a, &b| c.inv_half[row + b as usize].total_cmp(&c.inv_half[row + a as usize]));
+            c.order[row..row + s].copy_from_slice(&idx);
         }
         Ok(c)
     }
@@ -86,9 +95,11 @@ impl Controller {
         let base = i * self.senses;
         let centre = &self.centre[base..base + self.senses];
         let inv_half = &self.inv_half[base..base + self.senses];
+        let order = &self.order[base..base + self.senses];
         let mut s = f64::INFINITY;
-        for ((&x, &c), &ih) in sense.iter().zip(centre).zip(inv_half) {
-            let v = 1.0 - (x - c).abs() * ih;
+        for &k in order {
+            let k = k as usize;
+            let v = 1.0 - (sense[k] - centre[k]).abs() * inv_half[k];
             if v < s {
                 s = v;
                 if s < floor {
