@@ -248,3 +248,89 @@ impl SearchRun {
         self.run.scenario().layout.len()
     }
 }
+
+/// Some demes of one dga run, for a worker of a coordinator that puts demes on workers
+/// (see [`crate::experiment::demes`]). Flat layouts:
+/// - evaluations: `[globalIndex₀, fitness₀, globalIndex₁, fitness₁, …]` (−∞ = invalid);
+/// - migrants: rows of `3 + genome_len`: `[from, to, fitness, genes…]`.
+#[wasm_bindgen]
+pub struct DemeRun {
+    group: crate::experiment::demes::DemeGroup,
+}
+
+#[wasm_bindgen]
+impl DemeRun {
+    /// The demes `owned` (deme indices, ascending) of the dga RunSpec `run_json`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(run_json: &str, owned: &[u32]) -> Result<DemeRun, JsError> {
+        let spec: crate::experiment::RunSpec = serde_json::from_str(run_json).map_err(|e| JsError::new(&format!("run: {e}")))?;
+        let owned: Vec<usize> = owned.iter().map(|&d| d as usize).collect();
+        crate::experiment::demes::DemeGroup::new(&spec, &owned).map(|group| DemeRun { group }).map_err(|e| JsError::new(&e))
+    }
+
+    /// Number of demes of the run (all workers together).
+    pub fn demes(&self) -> usize {
+        self.group.params().demes
+    }
+
+    /// Genes per genome.
+    pub fn genome_len(&self) -> usize {
+        self.group.dim()
+    }
+
+    /// True when every owned deme has reached the budget.
+    pub fn done(&self) -> bool {
+        self.group.done()
+    }
+
+    /// Initial populations (first call) or one epoch of rounds; flat evaluations.
+    pub fn epoch(&mut self) -> Vec<f64> {
+        let evals = self.group.epoch();
+        let mut out = Vec::with_capacity(2 * evals.len());
+        for (i, f) in evals {
+            out.push(i as f64);
+            out.push(f);
+        }
+        out
+    }
+
+    /// The migrants emitted since the last call (flat rows, deme index order).
+    pub fn take_migrants(&mut self) -> Vec<f64> {
+        let mut out = Vec::new();
+        for m in self.group.take_migrants() {
+            out.push(m.from as f64);
+            out.push(m.to as f64);
+            out.push(m.fitness);
+            out.extend_from_slice(&m.genome);
+        }
+        out
+    }
+
+    /// Every deme's migrants of the epoch (flat rows, concatenated in deme index order);
+    /// this group keeps its own demes' share.
+    pub fn receive(&mut self, flat: &[f64]) -> Result<(), JsError> {
+        let stride = 3 + self.group.dim();
+        if flat.len() % stride != 0 {
+            return Err(JsError::new(&format!("migrants: {} values, not rows of {stride}", flat.len())));
+        }
+        let demes = self.group.params().demes;
+        let mut all = Vec::with_capacity(flat.len() / stride);
+        for row in flat.chunks_exact(stride) {
+            let (from, to) = (row[0] as usize, row[1] as usize);
+            if from >= demes || to >= demes {
+                return Err(JsError::new(&format!("migrants: deme {from} → {to} out of range")));
+            }
+            all.push(crate::search::dga::Migrant { from, to, fitness: row[2], genome: row[3..].to_vec() });
+        }
+        self.group.receive(all);
+        Ok(())
+    }
+
+    /// `[bestFitness, globalIndex (−1 if none valid), genes…]` of this group.
+    pub fn best(&self) -> Vec<f64> {
+        let (f, i, g) = self.group.best();
+        let mut out = vec![f, if i == usize::MAX { -1.0 } else { i as f64 }];
+        out.extend_from_slice(g);
+        out
+    }
+}

@@ -1,60 +1,112 @@
 /**
- * Entry point: wiring only. Starts the worker pool, asks the core for the default figure
- * and a test evaluation, and feeds the results to the view.
+ * Entry point: wiring only. Starts the coordinator's worker pool and the page's lens core,
+ * runs the self-test, and connects the state, the view and the session.
  */
 import './styles.css';
+import * as corePkg from '@core/evomotion_core.js';
 import { missingBrowserFeature } from './app/errors';
+import { parsePageParams } from './app/params';
 import { initialState, parseEvaluation, update, type Action, type AppState } from './app/state';
-import { exposeDebug } from './debug';
-import { createView } from './ui/view';
+import { exposeDebug, recordInputLatency } from './debug';
+import { createLens, type Lens } from './render/lens';
+import { wireIssue6, type Issue6 } from './editor/integration'; // issue 6: editor, gallery, share links, media
+import { trackWorkers } from './ui/engine';
+import { createSession } from './ui/session';
+import { installTestHooks } from './ui/test-hooks';
+import { createView, watchInputLatency } from './ui/view';
+import { loadCoreBrowser } from './wasm/browser';
+import { Coordinator } from './workers/coordinator';
 import { startCoreWebWorker } from './workers/endpoint';
 import { defaultPoolSize, PoolStartError, WorkerPool } from './workers/pool';
 import { WorkerFailure, type FailureInfo } from './workers/protocol';
+import { CoreLoadError } from './wasm/core';
 
 /** The genome every build shows: `random_genome(TEST_SEED)` on the default configuration. */
 const TEST_SEED = 1;
 
-const view = createView();
-let state: AppState = initialState;
-const dispatch = (action: Action): void => {
+const params = parsePageParams(location.search);
+let state: AppState = params.tab ? { ...initialState, tab: params.tab } : initialState;
+let coordinator: Coordinator | null = null;
+let lens: Lens | null = null;
+
+const session = createSession({
+  getState: () => state,
+  dispatch: (a) => dispatch(a),
+  search: () => coordinator,
+  lens: () => lens,
+});
+const view = createView({
+  dispatch: (a) => dispatch(a),
+  getState: () => state,
+  session,
+  lens: () => lens,
+});
+let issue6: Issue6 | null = null; // issue 6
+function dispatch(action: Action): void {
   state = update(state, action);
   view.render(state);
+  issue6?.render(state); // issue 6
   exposeDebug(state);
-};
+}
+watchInputLatency(document, recordInputLatency);
 
 function failureOf(error: unknown): FailureInfo {
   if (error instanceof PoolStartError) return error.failure;
   if (error instanceof WorkerFailure) return { stage: error.stage, message: error.message };
+  if (error instanceof CoreLoadError) return { stage: error.stage, message: error.message };
   return { stage: 'request', message: error instanceof Error ? error.message : String(error) };
 }
 
 async function boot(): Promise<void> {
   exposeDebug(state);
+  view.render(state);
   const missing = missingBrowserFeature(globalThis as { Worker?: unknown; WebAssembly?: unknown });
   if (missing) {
     dispatch({ type: 'failed', failure: missing });
     return;
   }
-  const size = defaultPoolSize(navigator.hardwareConcurrency);
+  const size = params.workers ?? defaultPoolSize(navigator.hardwareConcurrency);
   dispatch({ type: 'pool-starting', size });
-  const pool = await WorkerPool.start({
-    size,
-    createEndpoint: startCoreWebWorker,
-    onStatus: (workers) => dispatch({ type: 'workers', workers }),
+  const tracker = trackWorkers(size, startCoreWebWorker, (workers) => dispatch({ type: 'workers', workers }));
+  const c = new Coordinator(() => tracker.makeEndpoint(), size, {
+    onWorkerReplaced: (index, reason) => {
+      tracker.replacing(index);
+      dispatch({ type: 'worker-replaced', index, message: reason, at: Date.now() });
+    },
   });
-  const core = pool.statuses[0]?.info;
-  if (!core) throw new Error('worker 1 reported no core information');
-  dispatch({ type: 'core-ready', core });
-  const [figure, evaluation] = await Promise.all([
-    pool.call('figure', {}, { worker: 0 }),
-    pool.call('evaluateRandom', { seed: TEST_SEED }),
-  ]);
-  dispatch({ type: 'figure', figure });
-  dispatch({ type: 'evaluation', evaluation: parseEvaluation(TEST_SEED, evaluation.values) });
+  // Set now so a failed start can close it; runs wait for the catalogue (set when ready).
+  coordinator = c;
+  // The self-test (a worker evaluates random_genome(1): the value the golden files hold)
+  // runs on a worker of its own, stopped right after.
+  const selfTest = WorkerPool.start({ size: 1, createEndpoint: startCoreWebWorker }).then(async (pool) => {
+    try {
+      const [info, figure, evaluation] = await Promise.all([
+        Promise.resolve(pool.statuses[0]?.info),
+        pool.call('figure', {}),
+        pool.call('evaluateRandom', { seed: TEST_SEED }),
+      ]);
+      return { info, figure, evaluation };
+    } finally {
+      pool.terminate();
+    }
+  });
+  // loadCoreBrowser initialises the page's copy of the core module (corePkg) for the lens.
+  const [, , test] = await Promise.all([c.start(), loadCoreBrowser(), selfTest]);
+  lens = createLens(corePkg);
+  if (!test.info) throw new Error('the self-test worker reported no core information');
+  dispatch({ type: 'core-ready', core: test.info });
+  dispatch({ type: 'catalog', catalog: lens.catalog });
+  dispatch({ type: 'figure', figure: test.figure });
+  dispatch({ type: 'evaluation', evaluation: parseEvaluation(TEST_SEED, test.evaluation.values) });
   dispatch({ type: 'ready' });
+  // issue 6: Editor and Gallery tabs, share link, PNG/WebM export; opens a shared link if the URL has one.
+  issue6 = wireIssue6({ getState: () => state, dispatch, session, lens: () => lens, core: corePkg });
+
+  if (params.debug) installTestHooks({ tracker, session, getState: () => state, dispatch });
 }
 
 boot().catch((error: unknown) => {
   console.error('EvoMotion failed to start:', error);
+  coordinator?.close();
   dispatch({ type: 'failed', failure: failureOf(error) });
 });

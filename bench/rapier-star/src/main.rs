@@ -1,33 +1,37 @@
 //! Reference benchmark: Mr. Star-Man's default problem (jump, 5 s) simulated by rapier2d-f64
 //! with the EvoMotion BSR controller, to compare evaluations per second against the
-//! purpose-built kinematic-shape core (`npm run bench`, BENCHMARKS.md).
+//! purpose-built kinematic-shape core (`npm run bench`, BENCHMARKS.md). Not part of the
+//! product build: a separate crate with its own lock file.
 //!
 //! The model, as close to the core's as a general engine allows:
-//! - each rod a dynamic rigid body at its centre, mass m, inertia m·L²/12 (set explicitly on
-//!   the collider), collider a thin capsule along the rod (radius `RADIUS`); the figure is
-//!   lifted by `RADIUS` so the rod ends rest on the ground;
-//! - one revolute impulse joint per non-reference rod at the node it shares with its parent,
-//!   with the figure's joint limits;
-//! - servo: every step the joint's **velocity motor** gets the core's servo rate
-//!   θ̇ = clamp((θ⁰ − θ)/τ, ±ω_max), stopped at the limits (exactly `World::servo`), with a
-//!   strong acceleration-based motor factor (`MOTOR_FACTOR`) and no torque limit, so the
-//!   joints follow the commanded rate as the kinematic-shape model assumes;
-//! - ground: a fixed half-space y ≥ 0 with friction μ (both sides μ, average rule:
-//!   μ), no restitution; figure colliders do not collide with each other;
-//! - dt, duration, gravity, control interval from `PhysicsSettings::default()`; a fresh
-//!   rapier world and pipeline per evaluation (the fair per-evaluation cost);
-//! - every control tick the sense vector of SPEC §3 (joint angles, per-node normal ground
-//!   force from the contact graph — each contact point is assigned to the nearer end of
-//!   its rod —, COM height and vertical speed) goes to `Controller::select`;
-//! - fitness: the highest COM height (minus `RADIUS`, so standing is the same number as in
-//!   the core).
+//! - each rod a dynamic rigid body at its centre, mass m and inertia m·L²/12 set explicitly
+//!   on its collider, a thin capsule along the rod (radius `RADIUS`); the standing pose of
+//!   `Figure::initial_nodes`, lifted by `RADIUS` so the rod ends rest on the ground;
+//! - one revolute impulse joint per non-reference rod at the node it shares with its parent
+//!   (for Mr. Star-Man: head ↔ each limb at the hub), with the figure's joint limits;
+//! - servo: before every step each joint's **velocity motor** gets the rate the core's
+//!   servo (`World::servo`) would command from the joint's current angle — the active
+//!   rule's target approached with time constant τ (fraction `approach_fraction(dt, τ)` of
+//!   the way per step), capped at ω_max, stopped at the limits — with a strong
+//!   acceleration-based motor factor (`MOTOR_FACTOR`) and no torque limit;
+//! - ground: a fixed half-space y ≤ 0 with friction μ on both sides (so μ whatever the
+//!   combine rule), no restitution; the figure's colliders do not collide with each other;
+//! - dt, duration, gravity, control interval, ω_max and μ from the default `Config`; a
+//!   fresh rapier world and `PhysicsPipeline` per evaluation (the fair per-evaluation cost);
+//! - every control tick the sense vector of SPEC §3 — joint angles, per-node normal ground
+//!   force from the contact graph (each contact point's impulse / dt, given to the nearer
+//!   end of its rod), COM height and vertical speed, normalised as in the core — goes to
+//!   `Controller::select`;
+//! - fitness: the highest COM height (minus `RADIUS`, so standing scores as in the core).
 //!
-//! Usage: `rapier-star [--genomes N] [--min-seconds S] [--check]`. Prints one JSON line.
+//! Usage: `rapier-star [--genomes N] [--min-seconds S] [--substeps K] [--pgs-iterations P]`
+//! (rapier's solver defaults unless given). Prints one JSON line.
 
 use evomotion_core::controller::sense::{FORCE_SCALE, HEIGHT_SCALE, SPEED_HALF_RANGE};
 use evomotion_core::controller::{Controller, GenomeLayout};
 use evomotion_core::figure::{Figure, Topology};
 use evomotion_core::math::{clamp, wrap_angle};
+use evomotion_core::physics::world::approach_fraction;
 use evomotion_core::physics::PhysicsSettings;
 use evomotion_core::scenario::{Config, Scenario};
 use rapier2d_f64::prelude::*;
@@ -36,8 +40,22 @@ use std::time::Instant;
 /// Capsule radius of a rod, m (thin: 2 cm on 0.6 m rods).
 const RADIUS: f64 = 0.02;
 /// Velocity-motor factor (acceleration-based damping gain, 1/s): the motor's constraint
-/// compliance is 1/(dt·factor), 0.005 at dt = 2 ms, i.e. close to a hard velocity constraint.
+/// compliance is 1/(dt·factor), 0.002 at dt = 5 ms, i.e. close to a hard velocity
+/// constraint (raising it to 10⁷ changes nothing measurable: what limits the tracking is
+/// the solver's iteration count, see BENCHMARKS.md).
 const MOTOR_FACTOR: f64 = 1.0e5;
+/// The rapier2d-f64 version this crate is locked to (Cargo.lock).
+const RAPIER_VERSION: &str = "0.36.1";
+
+/// Solver settings that differ from rapier's `IntegrationParameters::default()` (None:
+/// rapier's default).
+#[derive(Clone, Copy, Default)]
+struct Solver {
+    /// `num_solver_iterations` (rapier's substeps per step; default 4).
+    substeps: Option<usize>,
+    /// `num_internal_pgs_iterations` (PGS iterations per substep; default 1).
+    pgs_iterations: Option<usize>,
+}
 
 /// Everything that stays the same between evaluations.
 struct Model {
@@ -48,12 +66,13 @@ struct Model {
     /// Standing node positions (lowest at y = 0).
     nodes0: Vec<[f64; 2]>,
     mass: f64,
+    solver: Solver,
     inv_force: f64,
     inv_height: f64,
 }
 
 impl Model {
-    fn new(config: &Config, scenario: &Scenario) -> Model {
+    fn new(config: &Config, scenario: &Scenario, solver: Solver) -> Model {
         let figure = config.figure.clone();
         let topo = scenario.topology.clone();
         let nodes0 = figure.initial_nodes(&topo).iter().map(|p| [p.x, p.y]).collect();
@@ -65,6 +84,7 @@ impl Model {
             inv_height: 1.0 / (HEIGHT_SCALE * figure.extent()),
             layout: scenario.layout.clone(),
             mass,
+            solver,
             figure,
             topo,
             nodes0,
@@ -77,8 +97,9 @@ impl Model {
 enum Servo {
     /// The SPEC's servo law: a velocity motor set every step to the commanded rate.
     Velocity,
-    /// No servo: every joint's motor holds its current angle (rate 0) — the standing check.
-    Hold,
+    /// The same servo law with every target at the initial pose and τ = 0.1 s, whatever
+    /// the controller says: the standing check.
+    Stand,
 }
 
 /// A rapier world holding one figure.
@@ -107,8 +128,13 @@ struct Sim {
 impl Sim {
     fn new(m: &Model) -> Sim {
         let s = &m.settings;
-        let mut params = IntegrationParameters::default();
-        params.dt = s.dt;
+        let d = IntegrationParameters::default();
+        let params = IntegrationParameters {
+            dt: s.dt,
+            num_solver_iterations: m.solver.substeps.unwrap_or(d.num_solver_iterations),
+            num_internal_pgs_iterations: m.solver.pgs_iterations.unwrap_or(d.num_internal_pgs_iterations),
+            ..d
+        };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut joints = ImpulseJointSet::new();
@@ -201,14 +227,12 @@ impl Sim {
         );
     }
 
-    fn angle(&self, r: usize) -> f64 {
-        self.bodies[self.rods[r].0].rotation().angle()
-    }
-
     /// Joint angle of rod `r` relative to its parent, unwrapped around the middle of its
     /// limits (rapier reports [−π, π]; a leg limit near ±π must not jump across).
     fn theta(&self, m: &Model, r: usize) -> f64 {
-        let raw = self.angle(r) - self.angle(m.topo.parent[r]);
+        let (rot, parent) =
+            (self.bodies[self.rods[r].0].rotation(), self.bodies[self.rods[m.topo.parent[r]].0].rotation());
+        let raw = (parent.inverse() * *rot).angle();
         let rod = &m.figure.rods[r];
         let mid = 0.5 * (rod.min + rod.max);
         mid + wrap_angle(raw - mid)
@@ -285,13 +309,16 @@ struct Outcome {
     /// Largest deviation of a joint angle from the angle the core's servo would reach
     /// (integrating the commanded rates from the achieved angle each step), rad.
     max_angle_err: f64,
-    /// Final COM height and ground force sum over the last tick (standing check).
+    /// Final and lowest COM height (m), and the total ground force averaged over the last
+    /// second (N): the standing check.
     final_height: f64,
     final_force: f64,
     min_height: f64,
 }
 
-fn evaluate(m: &Model, genome: &[f64], servo: Servo) -> Outcome {
+/// Simulate one genome. `diagnostics` adds the joint-tracking statistics (a few atan2 per
+/// step, kept out of the timed passes).
+fn evaluate(m: &Model, genome: &[f64], servo: Servo, diagnostics: bool) -> Outcome {
     let s = &m.settings;
     let mut controller = match Controller::new(&m.layout, genome) {
         Ok(c) => c,
@@ -309,18 +336,20 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo) -> Outcome {
     // Rule 0 is active at t = 0; the first selection happens after the first tick, as in
     // `Scenario::evaluate`.
     let (steps, per_tick) = (s.steps(), s.steps_per_tick());
+    let stand_targets: Vec<f64> = m.figure.rods.iter().map(|r| r.angle).collect();
+    let stand_approach = approach_fraction(s.dt, 0.1);
     let (dt, cap) = (s.dt, s.omega_max);
+    let last_second = ((1.0 / dt).round() as usize).clamp(1, steps.max(1));
     for step in 1..=steps {
-        let targets = controller.active_targets();
-        let approach = controller.active_approach();
+        let (targets, approach) = match servo {
+            Servo::Velocity => (controller.active_targets(), controller.active_approach()),
+            Servo::Stand => (&stand_targets[..], stand_approach),
+        };
         for &r in &m.topo.joints {
             let th = sim.theta(m, r);
             theta[r] = th;
             let rod = &m.figure.rods[r];
-            let rate = match servo {
-                Servo::Velocity => clamp((targets[r] - th) * approach / dt, -cap, cap),
-                Servo::Hold => 0.0,
-            };
+            let rate = clamp((targets[r] - th) * approach / dt, -cap, cap);
             let next = clamp(th + rate * dt, rod.min, rod.max);
             rates[r] = (next - th) / dt;
             if let Some(j) = sim.joint_of[r] {
@@ -330,7 +359,7 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo) -> Outcome {
             }
         }
         sim.step();
-        for &r in &m.topo.joints {
+        for &r in m.topo.joints.iter().filter(|_| diagnostics) {
             let th = sim.theta(m, r);
             let achieved = (th - theta[r]) / dt;
             let e = achieved - rates[r];
@@ -355,12 +384,9 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo) -> Outcome {
         if h < out.min_height {
             out.min_height = h;
         }
-        if std::env::var("RS_DEBUG").is_ok() && step % 20 == 0 {
-            let th: Vec<String> = m.topo.joints.iter().map(|&r| format!("{:.4}", sim.theta(m, r))).collect();
-            let (c, v) = sim.com(m);
-            let mut f = vec![0.0; n + 1];
-            sim.node_forces(m, &mut f);
-            eprintln!("t {:.2} theta [{}] cmd [{}] com ({:.4},{:.4}) v ({:.3},{:.3}) F {:?} rule {}", step as f64 * dt, th.join(","), m.topo.joints.iter().map(|&r| format!("{:.3}", rates[r])).collect::<Vec<_>>().join(","), c[0], c[1], v[0], v[1], f.iter().map(|x| (x * 10.0).round() / 10.0).collect::<Vec<_>>(), controller.active);
+        if diagnostics && step + last_second > steps {
+            sim.node_forces(m, &mut forces);
+            out.final_force += forces.iter().sum::<f64>() / last_second as f64;
         }
         if step % per_tick == 0 {
             sim.sense(m, &mut forces, &mut sense);
@@ -369,65 +395,60 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo) -> Outcome {
     }
     let (c, _) = sim.com(m);
     out.final_height = c[1] - RADIUS;
-    sim.node_forces(m, &mut forces);
-    out.final_force = forces.iter().sum();
     out
 }
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+/// CPU time this process has used, s, from /proc/self/stat (Linux; `USER_HZ` = 100), so that
+/// a run on a busy machine can still be judged by evaluations per CPU-second.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let genomes: u64 = arg(&args, "--genomes", 200);
     let min_seconds: f64 = arg(&args, "--min-seconds", 3.0);
+    let solver = Solver {
+        substeps: args.iter().any(|a| a == "--substeps").then(|| arg(&args, "--substeps", 4)),
+        pgs_iterations: args.iter().any(|a| a == "--pgs-iterations").then(|| arg(&args, "--pgs-iterations", 1)),
+    };
     let config = Config::default_problem();
-    let scenario = Scenario::new(config.clone()).expect("default problem is valid");
-    let model = Model::new(&config, &scenario);
+    let scenario = Scenario::new(config.clone()).expect("the default problem is valid");
+    let model = Model::new(&config, &scenario, solver);
     let weight = model.mass * model.settings.gravity;
+    let standing = Sim::new(&model).com(&model).0[1] - RADIUS;
 
-    // Sanity: standing still (motors hold the joints) for the whole duration.
-    let stand = evaluate(&model, &scenario.random_genome(0), Servo::Hold);
-    let standing_height = model.nodes0.len(); // placeholder to keep types simple
-    let _ = standing_height;
-    let (c0, _) = Sim::new(&model).com(&model);
+    // Sanity: the servo holding the initial pose keeps the figure standing on its weight.
+    let stand = evaluate(&model, &scenario.random_genome(0), Servo::Stand, true);
 
     let pool: Vec<Vec<f64>> = (0..genomes).map(|seed| scenario.random_genome(seed)).collect();
-    // Warm-up (page faults, caches), not timed.
-    for g in pool.iter().take(3) {
-        std::hint::black_box(evaluate(&model, g, Servo::Velocity));
-    }
-    let mut fitness_sum = 0.0;
-    let mut invalid = 0usize;
-    let (mut err2, mut cmd2, mut nrate, mut max_dev) = (0.0, 0.0, 0usize, 0.0f64);
-    let mut moved = 0usize;
+    // One untimed pass with diagnostics: fitness values and joint tracking.
+    let first: Vec<Outcome> = pool.iter().map(|g| evaluate(&model, g, Servo::Velocity, true)).collect();
+    let valid: Vec<f64> = first.iter().filter(|o| o.valid).map(|o| o.fitness).collect();
+    let mean = valid.iter().sum::<f64>() / valid.len().max(1) as f64;
+    let best = valid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let moved = valid.iter().filter(|&&f| f > standing + 0.01).count();
+    let nrate: usize = first.iter().map(|o| o.rate_n).sum();
+    let rms_err = (first.iter().map(|o| o.rate_err2).sum::<f64>() / nrate.max(1) as f64).sqrt();
+    let rms_cmd = (first.iter().map(|o| o.rate_cmd2).sum::<f64>() / nrate.max(1) as f64).sqrt();
+    let max_dev = first.iter().map(|o| o.max_angle_err).fold(0.0, f64::max);
+
     let mut evals = 0u64;
     let mut passes = 0u64;
+    let mut sink = 0.0;
+    let cpu0 = cpu_seconds();
     let t0 = Instant::now();
     loop {
-        for (i, g) in pool.iter().enumerate() {
-            let o = std::hint::black_box(evaluate(&model, g, Servo::Velocity));
+        for g in &pool {
+            sink += std::hint::black_box(evaluate(&model, std::hint::black_box(g), Servo::Velocity, false)).fitness;
             evals += 1;
-            if passes == 0 {
-                if o.valid {
-                    fitness_sum += o.fitness;
-                    if o.fitness > c0[1] - RADIUS + 0.01 {
-                        moved += 1;
-                    }
-                } else {
-                    invalid += 1;
-                }
-                err2 += o.rate_err2;
-                cmd2 += o.rate_cmd2;
-                nrate += o.rate_n;
-                max_dev = max_dev.max(o.max_angle_err);
-            }
-            let _ = i;
         }
         passes += 1;
         if t0.elapsed().as_secs_f64() >= min_seconds {
@@ -435,40 +456,53 @@ fn main() {
         }
     }
     let seconds = t0.elapsed().as_secs_f64();
-    let valid = genomes as usize - invalid;
-    let json = format!(
+    let cpu = match (cpu0, cpu_seconds()) {
+        (Some(a), Some(b)) if b > a => b - a,
+        _ => f64::NAN,
+    };
+    std::hint::black_box(sink);
+    let p = IntegrationParameters::default();
+    let (substeps, pgs) = (
+        solver.substeps.unwrap_or(p.num_solver_iterations),
+        solver.pgs_iterations.unwrap_or(p.num_internal_pgs_iterations),
+    );
+    println!(
         concat!(
             "{{\"engine\":\"rapier2d-f64 {ver}\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{eps:.2},",
+            "\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{epc:.2},",
             "\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{steps},\"dt\":{dt},\"duration\":{dur},",
-            "\"meanFitness\":{mean:.6},\"invalid\":{invalid},\"movedOver1cm\":{moved},",
-            "\"servo\":\"velocity motor, target = servo rate each step, acceleration-based factor {factor:e}, no torque limit\",",
+            "\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{invalid},\"risingOver1cm\":{moved},",
+            "\"solver\":{{\"substeps\":{substeps},\"pgsIterations\":{pgs},\"default\":{default}}},",
+            "\"servo\":\"velocity motor set every step to the core's servo rate; acceleration-based factor {factor:e}; no torque limit\",",
             "\"tracking\":{{\"rmsRateError\":{rms_err:.5},\"rmsCommandedRate\":{rms_cmd:.5},\"maxAngleErrorPerStep\":{max_dev:.3e}}},",
             "\"standing\":{{\"initialComHeight\":{h0:.5},\"finalComHeight\":{h1:.5},\"minComHeight\":{hmin:.5},\"groundForce\":{f:.3},\"weight\":{w:.3}}}}}"
         ),
-        ver = "0.36.1",
+        ver = RAPIER_VERSION,
         evals = evals,
         seconds = seconds,
         eps = evals as f64 / seconds,
+        cpu = cpu,
+        epc = evals as f64 / cpu,
         genomes = genomes,
         passes = passes,
         steps = model.settings.steps(),
         dt = model.settings.dt,
         dur = model.settings.duration,
-        mean = if valid > 0 { fitness_sum / valid as f64 } else { f64::NAN },
-        invalid = invalid,
+        mean = mean,
+        best = best,
+        invalid = first.len() - valid.len(),
         moved = moved,
+        substeps = substeps,
+        pgs = pgs,
+        default = solver.substeps.is_none() && solver.pgs_iterations.is_none(),
         factor = MOTOR_FACTOR,
-        rms_err = (err2 / nrate.max(1) as f64).sqrt(),
-        rms_cmd = (cmd2 / nrate.max(1) as f64).sqrt(),
+        rms_err = rms_err,
+        rms_cmd = rms_cmd,
         max_dev = max_dev,
-        h0 = c0[1] - RADIUS,
+        h0 = standing,
         h1 = stand.final_height,
         hmin = stand.min_height,
         f = stand.final_force,
         w = weight,
     );
-    if args.iter().any(|a| a == "--check") {
-        eprintln!("standing: COM {:.4} → {:.4} m (min {:.4}), ground force {:.2} N vs weight {:.2} N", c0[1] - RADIUS, stand.final_height, stand.min_height, stand.final_force, weight);
-    }
-    println!("{json}");
 }

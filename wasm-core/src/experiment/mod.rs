@@ -1,6 +1,8 @@
 //! Experiments: one search run on one configuration, steppable so that a worker can
 //! report progress between slices, or hand a batch's evaluations to other workers.
 
+pub mod demes;
+
 use crate::scenario::{Config, Scenario};
 use crate::search::driver::Driver;
 use crate::search::presets::{preset, preset_names, AlgorithmSpec};

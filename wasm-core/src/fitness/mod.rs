@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 /// One term of the catalogue with its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase", tag = "term", deny_unknown_fields)]
+#[serde(rename_all = "camelCase", rename_all_fields = "camelCase", tag = "term", deny_unknown_fields)]
 pub enum Term {
     /// Highest centre-of-mass height reached, m (the study's jump example).
     MaxHeight,
@@ -178,5 +178,21 @@ impl Fitness {
             })
             .collect::<Vec<_>>()
             .join(" + ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn term_json_is_camel_case_and_strict() {
+        let f: Fitness = serde_json::from_str(
+            r#"{"terms":[{"weight":1,"term":"rotation","direction":-1,"uprightOnly":true,"uprightTolerance":0.5}]}"#,
+        )
+        .unwrap();
+        assert_eq!(f.terms[0].term, Term::Rotation { direction: -1.0, upright_only: true, upright_tolerance: 0.5 });
+        assert!(serde_json::from_str::<Fitness>(r#"{"terms":[{"weight":1,"term":"rotation","upright_only":true}]}"#).is_err());
+        assert!(serde_json::from_str::<Fitness>(r#"{"terms":[{"weight":1,"term":"jump"}]}"#).is_err());
     }
 }

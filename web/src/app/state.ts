@@ -1,9 +1,30 @@
 /**
  * The application's one state object and its pure updates. The view renders a state;
- * main.ts feeds actions in. Later views (Evolve, Watch, Compare) extend this.
+ * main.ts feeds actions in. Each view's part lives in its own module (evolve.ts,
+ * watch.ts, compare.ts) with its own reducer; this file composes them.
  */
+import type { Catalog } from './catalog';
+import { initialCompare, updateCompare, type CompareAction, type CompareState } from './compare';
+import { initialEvolve, updateEvolve, type EvolveAction, type EvolveState } from './evolve';
+import { initialWatch, updateWatch, type WatchAction, type WatchState } from './watch';
 import type { CoreInfo, FailureInfo, FigureGeometry } from '../workers/protocol';
 import type { WorkerStatus } from '../workers/pool';
+
+export const TABS = ['evolve', 'watch', 'compare', 'editor', 'gallery'] as const;
+export type Tab = (typeof TABS)[number];
+
+export const isTab = (v: unknown): v is Tab => typeof v === 'string' && (TABS as readonly string[]).includes(v);
+
+/** Something the user should know that is not a failure (a worker replaced, a run refused). */
+export interface Notice {
+  id: number;
+  level: 'info' | 'warn' | 'error';
+  text: string;
+  at: number;
+}
+
+/** Notices kept (the oldest go first). */
+export const MAX_NOTICES = 6;
 
 export type Phase = 'starting' | 'ready' | 'failed';
 
@@ -23,6 +44,14 @@ export interface AppState {
   figure: FigureGeometry | null;
   evaluation: Evaluation | null;
   failure: FailureInfo | null;
+  tab: Tab;
+  catalog: Catalog | null;
+  evolve: EvolveState;
+  watch: WatchState;
+  compare: CompareState;
+  notices: Notice[];
+  /** Workers that crashed and were replaced since the page started. */
+  replacedWorkers: number;
 }
 
 export type Action =
@@ -32,7 +61,15 @@ export type Action =
   | { type: 'figure'; figure: FigureGeometry }
   | { type: 'evaluation'; evaluation: Evaluation }
   | { type: 'ready' }
-  | { type: 'failed'; failure: FailureInfo };
+  | { type: 'failed'; failure: FailureInfo }
+  | { type: 'tab'; tab: Tab }
+  | { type: 'catalog'; catalog: Catalog }
+  | { type: 'notice'; level: Notice['level']; text: string; at: number }
+  | { type: 'dismiss-notice'; id: number }
+  | { type: 'worker-replaced'; index: number; message: string; at: number }
+  | EvolveAction
+  | WatchAction
+  | CompareAction;
 
 export const initialState: AppState = {
   phase: 'starting',
@@ -42,6 +79,18 @@ export const initialState: AppState = {
   figure: null,
   evaluation: null,
   failure: null,
+  tab: 'evolve',
+  catalog: null,
+  evolve: initialEvolve,
+  watch: initialWatch,
+  compare: initialCompare,
+  notices: [],
+  replacedWorkers: 0,
+};
+
+const addNotice = (state: AppState, level: Notice['level'], text: string, at: number): AppState => {
+  const id = (state.notices[state.notices.length - 1]?.id ?? 0) + 1;
+  return { ...state, notices: [...state.notices, { id, level, text, at }].slice(-MAX_NOTICES) };
 };
 
 export function update(state: AppState, action: Action): AppState {
@@ -61,7 +110,31 @@ export function update(state: AppState, action: Action): AppState {
     case 'failed':
       // The first failure is the one worth explaining; later ones are consequences.
       return state.failure ? { ...state, phase: 'failed' } : { ...state, phase: 'failed', failure: action.failure };
+    case 'tab':
+      return state.tab === action.tab ? state : { ...state, tab: action.tab };
+    case 'catalog':
+      return { ...state, catalog: action.catalog };
+    case 'notice':
+      return addNotice(state, action.level, action.text, action.at);
+    case 'dismiss-notice':
+      return { ...state, notices: state.notices.filter((n) => n.id !== action.id) };
+    case 'worker-replaced':
+      return {
+        ...addNotice(
+          state,
+          'warn',
+          `Worker ${action.index + 1} stopped (${action.message}). It was replaced and its work is being redone; results are unaffected.`,
+          action.at,
+        ),
+        replacedWorkers: state.replacedWorkers + 1,
+      };
+    default:
+      break;
   }
+  if (action.type.startsWith('evolve-')) return { ...state, evolve: updateEvolve(state.evolve, action as EvolveAction) };
+  if (action.type.startsWith('watch-')) return { ...state, watch: updateWatch(state.watch, action as WatchAction) };
+  if (action.type.startsWith('compare-')) return { ...state, compare: updateCompare(state.compare, action as CompareAction) };
+  return state;
 }
 
 export const readyCount = (state: AppState): number => state.workers.filter((w) => w.state === 'ready').length;

@@ -74,3 +74,57 @@ export function fitCamera(content: Bounds, width: number, height: number, option
   const bottom = height - (height - usableH) / 2;
   return { scale, originX: width / 2 - cx * scale, originY: bottom + minY * scale };
 }
+
+/**
+ * A camera that follows a moving figure: a fixed zoom for the whole replay (so speed and
+ * height read true), the ground near the bottom edge, and the view's centre `centerX`
+ * (world metres) tracking the figure.
+ */
+export interface FollowOptions {
+  /** Metres of ground shown below y = 0. */
+  below?: number;
+  /** Fraction of the viewport kept free at the top and at the sides. */
+  margin?: number;
+  /** The view always spans at least this many metres across and up. */
+  minSpan?: number;
+}
+
+/**
+ * Zoom (pixels per metre) that fits the vertical range of a whole replay (`extent`, from
+ * the ground up to its highest node) and a window `spanX` metres wide.
+ */
+export function replayScale(extent: Bounds, width: number, height: number, options: FollowOptions = {}): number {
+  const below = options.below ?? 0.3;
+  const margin = options.margin ?? 0.1;
+  const minSpan = options.minSpan ?? 2;
+  const spanY = Math.max(Math.max(extent.maxY, 0) - Math.min(extent.minY, 0) + below, minSpan);
+  const spanX = Math.max(Math.min(extent.maxX - extent.minX, 6), minSpan);
+  const usableW = Math.max(width * (1 - 2 * margin), 1);
+  const usableH = Math.max(height * (1 - 2 * margin), 1);
+  return Math.min(usableW / spanX, usableH / spanY);
+}
+
+/** The camera with zoom `scale` centred on world x = `centerX`, ground `below` m above the bottom margin. */
+export function followCamera(
+  centerX: number,
+  scale: number,
+  width: number,
+  height: number,
+  options: FollowOptions = {},
+): Camera {
+  const below = options.below ?? 0.3;
+  const margin = options.margin ?? 0.1;
+  return { scale, originX: width / 2 - centerX * scale, originY: height * (1 - margin) - below * scale };
+}
+
+/**
+ * One step of the follow: move `current` towards `target` with a half-life of
+ * `halfLife` seconds (frame-rate independent); a jump of more than `snapAt` metres (a
+ * scrub, a new replay) snaps at once.
+ */
+export function followStep(current: number, target: number, dt: number, halfLife = 0.35, snapAt = 3): number {
+  if (!Number.isFinite(current) || Math.abs(target - current) > snapAt) return target;
+  if (dt <= 0) return current;
+  const keep = Math.pow(0.5, dt / Math.max(halfLife, 1e-6));
+  return target + (current - target) * keep;
+}

@@ -12,6 +12,12 @@ export type CoreModule = Pick<
   'Core' | 'physics_version' | 'presets_json' | 'default_config_json'
 >;
 
+/**
+ * The search bindings a worker needs for runs (`SearchRun`, `DemeRun`); optional on
+ * {@link CoreModule} so small stand-in cores in unit tests need not provide them.
+ */
+export type SearchModule = Pick<typeof Pkg, 'SearchRun' | 'DemeRun' | 'algorithm_presets_json'>;
+
 /** One core object (a figure + physics + fitness configuration). */
 export type CoreInstance = InstanceType<CoreModule['Core']>;
 

@@ -4,7 +4,7 @@
  *
  * Requests are handled strictly one after another, in arrival order.
  */
-import { CoreLoadError, errorMessage, type CoreInstance, type CoreModule } from '../wasm/core';
+import { CoreLoadError, errorMessage, type CoreInstance, type CoreModule, type SearchModule } from '../wasm/core';
 import {
   makeResult,
   transferablesOf,
@@ -14,7 +14,11 @@ import {
   type ParamsOf,
   type RequestMessage,
   type ResultOf,
+  type RunStatus,
 } from './protocol';
+
+type SearchRunInstance = InstanceType<SearchModule['SearchRun']>;
+type DemeRunInstance = InstanceType<SearchModule['DemeRun']>;
 
 /**
  * The figure's own `name` if it has one, else the name of the preset whose figure the
@@ -61,6 +65,39 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
   let core: CoreInstance | null = null;
   let queue: Promise<unknown> = Promise.resolve();
 
+  // Keyed state of the coordinator's runs (see protocol.ts: runOpen … demeClose).
+  const runs = new Map<string, SearchRunInstance>();
+  const cores = new Map<string, CoreInstance>();
+  const demeRuns = new Map<string, DemeRunInstance>();
+  /** Runs whose batch from `runBatch` is handed out and not yet reported. */
+  const pending = new Set<string>();
+
+  const requireSearch = (): CoreModule & SearchModule => {
+    const m = mod as (CoreModule & Partial<SearchModule>) | null;
+    if (!m) throw new StageError({ stage: 'request', message: 'the core is not loaded (send init first)' });
+    if (!m.SearchRun || !m.DemeRun) {
+      throw new StageError({ stage: 'request', message: 'this core has no search bindings (SearchRun, DemeRun)' });
+    }
+    return m as CoreModule & SearchModule;
+  };
+  const keyed = <T>(map: Map<string, T>, key: string, what: string): T => {
+    const v = map.get(key);
+    if (!v) throw new StageError({ stage: 'request', message: `no ${what} '${key}' on this worker` });
+    return v;
+  };
+  const statusOf = (run: SearchRunInstance, curveFrom: number): RunStatus => ({
+    evaluations: run.evaluations(),
+    budget: run.budget(),
+    invalid: run.invalid(),
+    bestFitness: run.best_fitness(),
+    done: run.done(),
+    curve: run.curve_from(curveFrom),
+  });
+  const replace = <T extends { free(): void }>(map: Map<string, T>, key: string, value: T): void => {
+    map.get(key)?.free();
+    map.set(key, value);
+  };
+
   const requireCore = (): CoreInstance => {
     if (!core) {
       throw new StageError({ stage: 'request', message: 'the core is not initialised (send init first)' });
@@ -105,6 +142,104 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
     evaluateRandom({ seed }) {
       const c = requireCore();
       return { values: c.evaluate(c.random_genome(seed)) };
+    },
+    runOpen({ key, specJson, replay }) {
+      const m = requireSearch();
+      const run = new m.SearchRun(specJson);
+      try {
+        if (replay && replay.length > 0) {
+          let at = 0;
+          const dim = run.genome_len();
+          while (at < replay.length) {
+            const rows = run.next_batch().length / dim;
+            if (rows === 0 || at + rows > replay.length) break;
+            run.report(replay.subarray(at, at + rows));
+            at += rows;
+          }
+          if (at !== replay.length) {
+            throw new Error(`replay: ${replay.length} values do not end at a batch boundary (stopped at ${at})`);
+          }
+        }
+      } catch (error) {
+        run.free();
+        throw error;
+      }
+      replace(runs, key, run);
+      pending.delete(key);
+      return { genomeLen: run.genome_len(), budget: run.budget(), evaluations: run.evaluations() };
+    },
+    runStep({ key, maxEvaluations, curveFrom }) {
+      const run = keyed(runs, key, 'run');
+      run.step(Math.max(1, Math.min(maxEvaluations, 0xffffffff)));
+      return statusOf(run, curveFrom);
+    },
+    runBatch({ key, fitness, curveFrom }) {
+      const run = keyed(runs, key, 'run');
+      if (fitness) {
+        // After a replay the batch these values belong to has not been handed out here
+        // yet: ask for it (the same rows, the run being deterministic) before reporting.
+        if (!pending.has(key)) run.next_batch();
+        run.report(fitness);
+        pending.delete(key);
+      }
+      let genes: Float64Array = new Float64Array(0);
+      if (!run.done()) {
+        genes = run.next_batch();
+        pending.add(key);
+      }
+      return { ...statusOf(run, curveFrom), genes };
+    },
+    runClose({ key }) {
+      const run = keyed(runs, key, 'run');
+      const out = {
+        evaluations: run.evaluations(),
+        invalid: run.invalid(),
+        bestFitness: run.best_fitness(),
+        bestGenome: run.best_genome(),
+      };
+      run.free();
+      runs.delete(key);
+      pending.delete(key);
+      return out;
+    },
+    coreOpen({ key, configJson }) {
+      if (!mod) throw new StageError({ stage: 'request', message: 'the core is not loaded (send init first)' });
+      const c = new mod.Core(configJson);
+      replace(cores, key, c);
+      return { genomeLen: c.genome_len() };
+    },
+    evaluateRows({ key, genes }) {
+      const c = keyed(cores, key, 'core');
+      const flat = c.evaluate_batch(genes);
+      const rows = genes.length / c.genome_len();
+      const stride = rows > 0 ? flat.length / rows : 0;
+      const fitness = new Float64Array(rows);
+      for (let r = 0; r < rows; r++) fitness[r] = flat[r * stride]!;
+      return { fitness };
+    },
+    coreClose({ key }) {
+      cores.get(key)?.free();
+      cores.delete(key);
+      return {};
+    },
+    demeOpen({ key, specJson, demes }) {
+      const m = requireSearch();
+      const group = new m.DemeRun(specJson, Uint32Array.from(demes));
+      replace(demeRuns, key, group);
+      return { demes: group.demes(), genomeLen: group.genome_len() };
+    },
+    demeEpoch({ key, inbound }) {
+      const group = keyed(demeRuns, key, 'deme group');
+      if (inbound.length > 0) group.receive(inbound);
+      const evals = group.epoch();
+      return { evals, migrants: group.take_migrants(), done: group.done() };
+    },
+    demeClose({ key }) {
+      const group = keyed(demeRuns, key, 'deme group');
+      const best = group.best();
+      group.free();
+      demeRuns.delete(key);
+      return { best };
     },
   };
 

@@ -42,6 +42,77 @@ export interface CoreMethods {
   evaluate: { params: { genome: Float64Array }; result: EvaluationResult };
   /** `randomGenome(seed)` then `evaluate` in one round trip. */
   evaluateRandom: { params: { seed: number }; result: EvaluationResult };
+
+  // --- Search runs (used by the coordinator, web/src/workers/coordinator.ts). A worker
+  // keeps any number of runs, cores and deme groups by `key`; each lives until closed.
+
+  /**
+   * Start a `SearchRun` from a RunSpec JSON. With `replay`, feed it these fitness values
+   * (every evaluation so far, in order) batch by batch first: the run is then exactly
+   * where the lost one was (the coordinator uses it to replace a crashed worker).
+   */
+  runOpen: { params: { key: string; specJson: string; replay?: Float64Array }; result: RunOpened };
+  /** Evaluate up to `maxEvaluations` more here (whole batches); curve values from `curveFrom` on. */
+  runStep: { params: { key: string; maxEvaluations: number; curveFrom: number }; result: RunStatus };
+  /**
+   * Sliced runs: report `fitness` of the pending batch (if given), then hand out the
+   * next batch (the pending one again if nothing was reported; empty when done).
+   */
+  runBatch: {
+    params: { key: string; fitness?: Float64Array; curveFrom: number };
+    result: RunStatus & { genes: Float64Array };
+  };
+  /** The run's best genome and final counts; frees the run. */
+  runClose: { params: { key: string }; result: RunFinal };
+  /** Build a core for a configuration, to evaluate rows of other workers' batches. */
+  coreOpen: { params: { key: string; configJson: string }; result: { genomeLen: number } };
+  /** Fitness of each row (genes laid end to end) under core `key`. */
+  evaluateRows: { params: { key: string; genes: Float64Array }; result: { fitness: Float64Array } };
+  /** Free core `key` (no error if unknown). */
+  coreClose: { params: { key: string }; result: Record<string, never> };
+  /** Some demes (`demes`, ascending) of a dga RunSpec, on this worker. */
+  demeOpen: { params: { key: string; specJson: string; demes: number[] }; result: { demes: number; genomeLen: number } };
+  /**
+   * Deliver `inbound` (every deme's migrants of the last epoch, deme index order; rows
+   * `[from, to, fitness, genes…]`), then run one epoch (the initial populations first).
+   */
+  demeEpoch: { params: { key: string; inbound: Float64Array }; result: DemeEpochResult };
+  /** The group's best `[fitness, globalIndex (−1: none), genes…]`; frees it. */
+  demeClose: { params: { key: string }; result: { best: Float64Array } };
+}
+
+/** A run just opened. */
+export interface RunOpened {
+  genomeLen: number;
+  budget: number;
+  evaluations: number;
+}
+
+/** Where a run stands, with the best-so-far values from the requested index on. */
+export interface RunStatus {
+  evaluations: number;
+  budget: number;
+  invalid: number;
+  bestFitness: number;
+  done: boolean;
+  /** Best-so-far after evaluations `curveFrom … evaluations − 1`. */
+  curve: Float64Array;
+}
+
+export interface RunFinal {
+  evaluations: number;
+  invalid: number;
+  bestFitness: number;
+  /** Empty while nothing valid was found. */
+  bestGenome: Float64Array;
+}
+
+export interface DemeEpochResult {
+  /** `[globalIndex, fitness]` pairs of this epoch's evaluations. */
+  evals: Float64Array;
+  /** Migrants this worker's demes emitted (rows `[from, to, fitness, genes…]`, deme order). */
+  migrants: Float64Array;
+  done: boolean;
 }
 
 export type CoreMethod = keyof CoreMethods;
@@ -102,6 +173,16 @@ export const CORE_METHODS: readonly CoreMethod[] = [
   'randomGenome',
   'evaluate',
   'evaluateRandom',
+  'runOpen',
+  'runStep',
+  'runBatch',
+  'runClose',
+  'coreOpen',
+  'evaluateRows',
+  'coreClose',
+  'demeOpen',
+  'demeEpoch',
+  'demeClose',
 ];
 
 export function isCoreMethod(value: unknown): value is CoreMethod {

@@ -1,0 +1,515 @@
+/**
+ * Headless experiments: `npm run experiment -- [options]` and `npm run experiment -- merge …`.
+ * The same WASM core and the same coordinator as the app, on Node worker_threads.
+ *
+ *   npm run experiment -- --config <file | share URL> --presets SPHC-1,SSGA-1 --runs 10 \
+ *       --evals 40000 --out results/x
+ *   npm run experiment -- --shard 2/8 --out results/x/shard-2      (one slice of the jobs)
+ *   npm run experiment -- merge results/x/shard-* --out results/x   (join the slices)
+ *
+ * Writes to --out: study.json, runs.csv (preset, run, seed, evaluations, best at every
+ * checkpoint), finals.csv (plus invalid counts), summary.json (statistics and pairwise
+ * Mann–Whitney U p-values), comparison.svg/.png, timing.json (wall times: the only file
+ * that depends on the machine). A shard writes study.json, runs.csv, finals.csv,
+ * timing.json and shard.json; merging all shards gives the files of an unsharded run,
+ * byte for byte (timing.json aside).
+ *
+ * Bad input (unknown preset, budget out of range, malformed config or URL, …) prints one
+ * line naming the problem and exits with code 2.
+ */
+import { availableParallelism } from 'node:os';
+import { existsSync, mkdirSync, readFileSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { parseArgs } from 'node:util';
+import cliProgress from 'cli-progress';
+import { Coordinator, type JobProgress } from '../web/src/workers/coordinator';
+import { startCoreNodeWorker } from '../web/src/workers/node-endpoint';
+import { loadCoreNode } from '../web/src/wasm/node';
+import type { CoreModule, SearchModule } from '../web/src/wasm/core';
+import {
+  allJobs,
+  comparisonSvg,
+  finalsCsv,
+  missingJobs,
+  parseRecords,
+  parseShard,
+  recordKey,
+  runSpec,
+  runsCsv,
+  shardJobs,
+  stableJson,
+  summarizeStudy,
+  STUDY_FORMAT,
+  type Job,
+  type RunRecord,
+  type Shard,
+  type Study,
+} from './study';
+import { checkpointCounts } from '../web/src/workers/coordinator';
+
+/** A problem with the user's input: one line, exit code 2. */
+export class UsageError extends Error {}
+
+const MAX_BUDGET = 100_000_000;
+
+/** The 19 presets of the study (RGT + Table 2) and CMA-ES: the default list. */
+export const DEFAULT_PRESETS = [
+  'RGT', 'GGA-1', 'GGA-2', 'SSGA-1', 'SSGA-2', 'DGA-1', 'DGA-2', 'DGA-3', 'DGA-4', 'EP1-1', 'EP1-2',
+  'EP2-1', 'EP2-2', 'SHC', 'SPHC-1', 'SPHC-2', 'SPHC-3', 'SPHC-4', 'SPHC-5', 'CMA-ES',
+];
+
+const HELP = `usage:
+  npm run experiment -- [--config FILE|URL | --figure ID --problem ID] [--presets A,B,…]
+                        [--runs N] [--evals N] [--seed-base N] [--checkpoint N]
+                        [--workers N] [--shard I/N] --out DIR
+  npm run experiment -- merge DIR… --out DIR
+
+  --config      JSON file: {figure, physics, fitness} or {config, …}; or a share link (#share=v1.…)
+  --figure      figure preset id (default star-man); --problem: problem preset id (default jump)
+  --presets     comma-separated algorithm presets (default: the 19 of the study and CMA-ES)
+  --runs        runs per preset (default 10)            --evals       evaluations per run (default 40000)
+  --seed-base   seed of run 0 (default 0)               --checkpoint  best-so-far every N evaluations (default 100)
+  --workers     worker threads (default: the CPU count) --shard       run shard I of N (1-based) of the jobs
+  --out         output directory                        --title       a label for the plot
+  --quiet       no progress output`;
+
+type CoreAll = CoreModule & SearchModule;
+
+function intOption(name: string, text: string | undefined, fallback: number, min: number, max: number): number {
+  if (text === undefined) return fallback;
+  if (!/^\s*\d+\s*$/.test(text)) throw new UsageError(`--${name} must be a whole number, got "${text}"`);
+  const v = Number(text);
+  if (v < min || v > max) throw new UsageError(`--${name} must be between ${min.toLocaleString('en-US')} and ${max.toLocaleString('en-US')}, got ${text}`);
+  return v;
+}
+
+/** Line and column (1-based) of a character position. */
+function lineCol(text: string, pos: number): string {
+  const before = text.slice(0, pos);
+  const line = before.split('\n').length;
+  const col = pos - before.lastIndexOf('\n');
+  return `line ${line}, column ${col}`;
+}
+
+function parseJsonFile(path: string): unknown {
+  let text: string;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch (error) {
+    const code = (error as NodeJS.ErrnoException).code;
+    throw new UsageError(`cannot read the config file ${path}: ${code === 'ENOENT' ? 'no such file' : (error as Error).message}`);
+  }
+  try {
+    return JSON.parse(text);
+  } catch (error) {
+    const msg = (error as Error).message;
+    const m = /position (\d+)/.exec(msg);
+    const where = m ? ` at ${lineCol(text, Number(m[1]))}` : text.trim() === '' ? ' (the file is empty)' : '';
+    throw new UsageError(`${path}: malformed JSON${where}: ${msg.replace(/ in JSON at position \d+.*$/, '')}`);
+  }
+}
+
+const isUrlLike = (s: string): boolean => /^[a-z][a-z0-9+.-]*:\/\//i.test(s) || s.includes('#share=') || /^v\d+\./.test(s);
+
+interface ConfigChoice {
+  config: unknown;
+  title: string;
+  budget?: number;
+}
+
+async function loadConfig(core: CoreAll, opts: { config?: string; figure?: string; problem?: string }): Promise<ConfigChoice> {
+  const presets = JSON.parse(core.presets_json()) as {
+    figures: { id: string; figure: { name?: string } }[];
+    problems: { id: string; name: string; fitness: unknown }[];
+    physics: unknown;
+  };
+  let choice: ConfigChoice;
+  if (opts.config !== undefined) {
+    if (opts.figure || opts.problem) throw new UsageError('use either --config or --figure/--problem, not both');
+    if (isUrlLike(opts.config)) {
+      let share: typeof import('../web/src/config/share');
+      try {
+        share = await import('../web/src/config/share');
+      } catch {
+        throw new UsageError('share links need web/src/config/share.ts, which this checkout does not have; pass a JSON file');
+      }
+      const decoded = share.decodeShareUrl(opts.config);
+      if (!decoded.ok) throw new UsageError(`the share link cannot be used: ${decoded.error}`);
+      const figName = (decoded.value.config.figure as { name?: string }).name;
+      choice = { config: decoded.value.config, title: decoded.value.title ?? figName ?? 'shared configuration', budget: decoded.value.budget };
+    } else {
+      const json = parseJsonFile(opts.config);
+      if (!json || typeof json !== 'object' || Array.isArray(json)) {
+        throw new UsageError(`${opts.config}: expected an object {figure, physics, fitness} or {config, …}`);
+      }
+      const obj = json as Record<string, unknown>;
+      const config = 'config' in obj ? obj.config : obj;
+      if (!config || typeof config !== 'object' || !('figure' in config) || !('fitness' in config)) {
+        throw new UsageError(`${opts.config}: the configuration needs "figure" and "fitness" (and optionally "physics")`);
+      }
+      const budget = typeof obj.budget === 'number' ? obj.budget : undefined;
+      const name = (config as { figure: { name?: string } }).figure?.name;
+      choice = { config, title: typeof obj.title === 'string' ? obj.title : name ?? opts.config, ...(budget ? { budget } : {}) };
+    }
+  } else {
+    const figId = opts.figure ?? 'star-man';
+    const probId = opts.problem ?? 'jump';
+    const fig = presets.figures.find((f) => f.id === figId);
+    if (!fig) throw new UsageError(`unknown figure "${figId}"; known figures: ${presets.figures.map((f) => f.id).join(', ')}`);
+    const prob = presets.problems.find((p) => p.id === probId);
+    if (!prob) throw new UsageError(`unknown problem "${probId}"; known problems: ${presets.problems.map((p) => p.id).join(', ')}`);
+    choice = { config: { figure: fig.figure, physics: presets.physics, fitness: prob.fitness }, title: `${fig.figure.name ?? figId} / ${prob.name}` };
+  }
+  try {
+    new core.Core(JSON.stringify(choice.config)).free();
+  } catch (error) {
+    throw new UsageError(`the configuration is not valid: ${(error as Error).message}`);
+  }
+  return choice;
+}
+
+function parsePresets(core: CoreAll, text: string | undefined): string[] {
+  const known = (JSON.parse(core.algorithm_presets_json()) as { name: string }[]).map((p) => p.name);
+  if (text === undefined) return DEFAULT_PRESETS.filter((p) => known.includes(p));
+  const names = text.split(',').map((s) => s.trim()).filter(Boolean);
+  if (names.length === 0) throw new UsageError('--presets is empty');
+  const out: string[] = [];
+  for (const n of names) {
+    const canonical = known.find((k) => k.toUpperCase() === n.toUpperCase());
+    if (!canonical) throw new UsageError(`unknown preset "${n}"; known presets: ${known.join(', ')}`);
+    if (out.includes(canonical)) throw new UsageError(`preset "${canonical}" is listed twice`);
+    out.push(canonical);
+  }
+  return out;
+}
+
+/** Writes a file atomically (a dying run never leaves half a file). */
+function writeAtomic(path: string, data: string | Uint8Array): void {
+  const tmp = `${path}.tmp-${process.pid}`;
+  writeFileSync(tmp, data);
+  renameSync(tmp, path);
+}
+
+async function renderPng(svg: string): Promise<Uint8Array | null> {
+  try {
+    const { Resvg } = await import('@resvg/resvg-js');
+    const r = new Resvg(svg, { font: { loadSystemFonts: true, defaultFontFamily: 'DejaVu Sans' }, fitTo: { mode: 'original' } });
+    return r.render().asPng();
+  } catch (error) {
+    console.error(`experiment: warning: comparison.png not written (${(error as Error).message})`);
+    return null;
+  }
+}
+
+export interface Timing {
+  wallSeconds: number;
+  workers: number[];
+  shards: number;
+  /** Sum of the job wall times per preset, s. */
+  presetSeconds: Record<string, number>;
+  jobs: { preset: string; run: number; seconds: number }[];
+}
+
+/** Writes the complete outputs of a study (also what merge writes). */
+export async function writeStudyOutputs(dir: string, study: Study, records: RunRecord[], timing: Timing | null, png = true): Promise<void> {
+  mkdirSync(dir, { recursive: true });
+  const summary = summarizeStudy(study, records);
+  writeAtomic(join(dir, 'study.json'), stableJson(study));
+  writeAtomic(join(dir, 'runs.csv'), runsCsv(study, records));
+  writeAtomic(join(dir, 'finals.csv'), finalsCsv(study, records));
+  writeAtomic(join(dir, 'summary.json'), stableJson(summary));
+  const svg = comparisonSvg(study, summary);
+  writeAtomic(join(dir, 'comparison.svg'), svg);
+  if (png) {
+    const bytes = await renderPng(svg);
+    if (bytes) writeAtomic(join(dir, 'comparison.png'), bytes);
+  }
+  if (timing) writeAtomic(join(dir, 'timing.json'), stableJson(timing));
+}
+
+function formatDuration(s: number): string {
+  if (!Number.isFinite(s)) return '?';
+  const h = Math.floor(s / 3600);
+  const m = Math.floor((s % 3600) / 60);
+  const sec = Math.floor(s % 60);
+  return h > 0 ? `${h}h${String(m).padStart(2, '0')}m` : m > 0 ? `${m}m${String(sec).padStart(2, '0')}s` : `${sec}s`;
+}
+
+async function runCommand(argv: string[]): Promise<number> {
+  const { values } = parseArgs({
+    args: argv,
+    options: {
+      config: { type: 'string' },
+      figure: { type: 'string' },
+      problem: { type: 'string' },
+      presets: { type: 'string' },
+      runs: { type: 'string' },
+      evals: { type: 'string' },
+      'seed-base': { type: 'string' },
+      checkpoint: { type: 'string' },
+      workers: { type: 'string' },
+      shard: { type: 'string' },
+      out: { type: 'string' },
+      title: { type: 'string' },
+      quiet: { type: 'boolean' },
+      help: { type: 'boolean', short: 'h' },
+    },
+    strict: true,
+    allowPositionals: false,
+  });
+  if (values.help) {
+    console.log(HELP);
+    return 0;
+  }
+  if (!values.out) throw new UsageError('--out DIR is required (where the results go)');
+  const core = loadCoreNode() as CoreAll;
+  const choice = await loadConfig(core, values);
+  const presets = parsePresets(core, values.presets);
+  const evals = intOption('evals', values.evals, choice.budget ?? 40_000, 1, MAX_BUDGET);
+  const runs = intOption('runs', values.runs, 10, 1, 10_000);
+  const seedBase = intOption('seed-base', values['seed-base'], 0, 0, 2 ** 52);
+  const checkpoint = intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
+  const workers = intOption('workers', values.workers, Math.max(1, availableParallelism()), 1, 256);
+  let shard: Shard | null = null;
+  if (values.shard !== undefined) {
+    shard = parseShard(values.shard);
+    if (!shard) throw new UsageError(`--shard must be I/N with 1 ≤ I ≤ N (e.g. 2/8), got "${values.shard}"`);
+  }
+  const study: Study = {
+    format: STUDY_FORMAT,
+    title: values.title ?? choice.title,
+    config: choice.config,
+    presets,
+    runs,
+    evals,
+    seedBase,
+    checkpoint,
+    physicsVersion: core.physics_version(),
+  };
+  const everything = allJobs(study);
+  const jobs: Job[] = shard ? shardJobs(everything, shard) : everything;
+  const out = resolve(values.out);
+  mkdirSync(out, { recursive: true });
+  const quiet = Boolean(values.quiet);
+
+  const log = (s: string): void => {
+    if (!quiet) console.error(s);
+  };
+  log(
+    `experiment: ${jobs.length} job${jobs.length === 1 ? '' : 's'}${shard ? ` (shard ${shard.index}/${shard.count} of ${everything.length})` : ''}: ` +
+      `${presets.length} preset${presets.length === 1 ? '' : 's'} × ${runs} run${runs === 1 ? '' : 's'} × ${evals.toLocaleString('en-US')} evaluations, ${workers} worker${workers === 1 ? '' : 's'} → ${out}`,
+  );
+  const started = performance.now();
+  const records: RunRecord[] = [];
+  const timingJobs: Timing['jobs'] = [];
+  if (jobs.length > 0) {
+    const coordinator = new Coordinator(() => startCoreNodeWorker(), Math.min(workers, jobs.length), {
+      onWorkerReplaced: (i, reason) => log(`experiment: worker ${i + 1} crashed (${reason}); replaced, its job runs again`),
+    });
+    const total = jobs.length * evals;
+    const done = new Map<string, number>();
+    let finished = 0;
+    const tty = process.stderr.isTTY && !quiet;
+    const bar = quiet
+      ? null
+      : new cliProgress.SingleBar(
+          {
+            format: 'experiment {bar} {percentage}% | {jobs} jobs | {rate} eval/s | ETA {etaText}',
+            barsize: 30,
+            stream: process.stderr,
+            noTTYOutput: !tty,
+            notTTYSchedule: 15_000,
+            hideCursor: tty,
+            etaBuffer: 50,
+          },
+          cliProgress.Presets.shades_classic,
+        );
+    const payload = (): Record<string, string> => {
+      const sum = [...done.values()].reduce((a, b) => a + b, 0);
+      const secs = (performance.now() - started) / 1000;
+      const rate = secs > 0 ? sum / secs : 0;
+      return { jobs: `${finished}/${jobs.length}`, rate: Math.round(rate).toLocaleString('en-US'), etaText: rate > 0 ? formatDuration((total - sum) / rate) : '?' };
+    };
+    bar?.start(total, 0, payload());
+    const onProgress = (p: JobProgress): void => {
+      done.set(p.id, p.evaluations);
+      bar?.update([...done.values()].reduce((a, b) => a + b, 0), payload());
+    };
+    const stop = (): void => {
+      bar?.stop();
+      coordinator.close();
+      console.error('experiment: interrupted; nothing written for the unfinished jobs (run the same command again)');
+      process.exit(130);
+    };
+    process.once('SIGINT', stop);
+    process.once('SIGTERM', stop);
+    try {
+      await coordinator.start();
+      await coordinator.runJobs(
+        jobs.map((j) => ({ id: `${j.preset}#${j.run}`, spec: runSpec(study, j), checkpointEvery: checkpoint })),
+        onProgress,
+        undefined,
+        (r, i) => {
+          const j = jobs[i]!;
+          finished++;
+          done.set(r.id, r.evaluations);
+          records.push({
+            preset: j.preset,
+            run: j.run,
+            seed: j.seed,
+            evaluations: r.evaluations,
+            invalid: r.invalid,
+            best: r.bestFitness,
+            checkpoints: Array.from(r.checkpoints ?? []),
+          });
+          timingJobs.push({ preset: j.preset, run: j.run, seconds: Math.round(r.elapsedMs) / 1000 });
+          bar?.update([...done.values()].reduce((a, b) => a + b, 0), payload());
+        },
+      );
+    } finally {
+      bar?.stop();
+      coordinator.close();
+      process.removeListener('SIGINT', stop);
+      process.removeListener('SIGTERM', stop);
+    }
+  }
+  const wallSeconds = Math.round((performance.now() - started) / 10) / 100;
+  const timing: Timing = {
+    wallSeconds,
+    workers: [Math.min(workers, Math.max(1, jobs.length))],
+    shards: 1,
+    presetSeconds: presetSeconds(presets, timingJobs),
+    jobs: sortTiming(presets, timingJobs),
+  };
+  if (shard && shard.count > 1) {
+    mkdirSync(out, { recursive: true });
+    writeAtomic(join(out, 'study.json'), stableJson(study));
+    writeAtomic(join(out, 'runs.csv'), runsCsv(study, records));
+    writeAtomic(join(out, 'finals.csv'), finalsCsv(study, records));
+    writeAtomic(join(out, 'timing.json'), stableJson(timing));
+    writeAtomic(join(out, 'shard.json'), stableJson({ index: shard.index, count: shard.count, jobs: jobs.map((j) => j.index) }));
+    log(`experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge <shard dirs…> --out DIR`);
+  } else {
+    await writeStudyOutputs(out, study, records, timing);
+    log(`experiment: done in ${formatDuration(wallSeconds)} (${wallSeconds} s); wrote ${out}/{runs.csv,finals.csv,summary.json,comparison.svg,comparison.png,timing.json}`);
+  }
+  return 0;
+}
+
+function presetSeconds(presets: string[], jobs: Timing['jobs']): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const p of presets) out[p] = Math.round(jobs.filter((j) => j.preset === p).reduce((s, j) => s + j.seconds, 0) * 100) / 100;
+  return out;
+}
+
+function sortTiming(presets: string[], jobs: Timing['jobs']): Timing['jobs'] {
+  return [...jobs].sort((a, b) => presets.indexOf(a.preset) - presets.indexOf(b.preset) || a.run - b.run);
+}
+
+/** Joins shard directories (or complete result directories) into one result. */
+export async function mergeDirs(dirs: string[], out: string, png = true): Promise<{ study: Study; records: RunRecord[] }> {
+  if (dirs.length === 0) throw new UsageError('merge: name the shard directories to merge');
+  let study: Study | null = null;
+  let studyText = '';
+  const records = new Map<string, RunRecord>();
+  const timings: Timing[] = [];
+  for (const dir of dirs) {
+    if (!existsSync(dir) || !statSync(dir).isDirectory()) throw new UsageError(`merge: ${dir} is not a directory`);
+    for (const f of ['study.json', 'runs.csv', 'finals.csv']) {
+      if (!existsSync(join(dir, f))) throw new UsageError(`merge: ${dir} has no ${f} (is it an experiment output?)`);
+    }
+    const text = readFileSync(join(dir, 'study.json'), 'utf8');
+    let s: Study;
+    try {
+      s = JSON.parse(text) as Study;
+    } catch (error) {
+      throw new UsageError(`merge: ${dir}/study.json: malformed JSON: ${(error as Error).message}`);
+    }
+    if (s.format !== STUDY_FORMAT) throw new UsageError(`merge: ${dir}/study.json has format ${s.format}, expected ${STUDY_FORMAT}`);
+    if (study === null) {
+      study = s;
+      studyText = text;
+    } else if (text !== studyText) {
+      throw new UsageError(`merge: ${dir} belongs to a different study (its study.json differs from ${dirs[0]}'s)`);
+    }
+    let rs: RunRecord[];
+    try {
+      rs = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
+    } catch (error) {
+      throw new UsageError(`merge: ${(error as Error).message}`);
+    }
+    for (const r of rs) {
+      const key = recordKey(r);
+      const prior = records.get(key);
+      if (prior && JSON.stringify(prior) !== JSON.stringify(r)) {
+        throw new UsageError(`merge: ${r.preset} run ${r.run} differs between two inputs (${dir} and an earlier one)`);
+      }
+      if (!study.presets.includes(r.preset) || r.run < 0 || r.run >= study.runs) {
+        throw new UsageError(`merge: ${dir} has ${r.preset} run ${r.run}, which is not a job of the study`);
+      }
+      const expected = checkpointCounts(r.evaluations, study.checkpoint).length;
+      if (r.checkpoints.length !== expected) throw new UsageError(`merge: ${dir}: ${r.preset} run ${r.run} has ${r.checkpoints.length} checkpoints, expected ${expected}`);
+      records.set(key, r);
+    }
+    if (existsSync(join(dir, 'timing.json'))) {
+      try {
+        timings.push(JSON.parse(readFileSync(join(dir, 'timing.json'), 'utf8')) as Timing);
+      } catch {
+        /* timing is informative only */
+      }
+    }
+  }
+  const all = [...records.values()];
+  const missing = missingJobs(study!, all);
+  if (missing.length > 0) {
+    const list = missing.slice(0, 5).map((j) => `${j.preset} run ${j.run}`).join(', ');
+    throw new UsageError(`merge: ${missing.length} job${missing.length === 1 ? ' is' : 's are'} missing (${list}${missing.length > 5 ? ', …' : ''}); re-run the shard that holds ${missing.length === 1 ? 'it' : 'them'}`);
+  }
+  const jobs = timings.flatMap((t) => t.jobs ?? []);
+  const timing: Timing = {
+    wallSeconds: Math.max(0, ...timings.map((t) => t.wallSeconds ?? 0)),
+    workers: timings.flatMap((t) => t.workers ?? []),
+    shards: timings.reduce((s, t) => s + (t.shards ?? 1), 0),
+    presetSeconds: presetSeconds(study!.presets, jobs),
+    jobs: sortTiming(study!.presets, jobs),
+  };
+  await writeStudyOutputs(out, study!, all, timing, png);
+  return { study: study!, records: all };
+}
+
+async function mergeCommand(argv: string[]): Promise<number> {
+  const { values, positionals } = parseArgs({
+    args: argv,
+    options: { out: { type: 'string' }, quiet: { type: 'boolean' }, 'no-png': { type: 'boolean' } },
+    strict: true,
+    allowPositionals: true,
+  });
+  if (!values.out) throw new UsageError('merge: --out DIR is required');
+  const { study, records } = await mergeDirs(positionals, resolve(values.out), !values['no-png']);
+  if (!values.quiet) console.error(`experiment: merged ${records.length} runs of ${study.presets.length} presets from ${positionals.length} director${positionals.length === 1 ? 'y' : 'ies'} → ${values.out}`);
+  return 0;
+}
+
+export async function main(argv: string[]): Promise<number> {
+  try {
+    if (argv[0] === 'merge') return await mergeCommand(argv.slice(1));
+    return await runCommand(argv);
+  } catch (error) {
+    if (error instanceof UsageError) {
+      console.error(`experiment: ${error.message}`);
+      return 2;
+    }
+    const code = (error as { code?: string }).code;
+    if (typeof code === 'string' && code.startsWith('ERR_PARSE_ARGS')) {
+      console.error(`experiment: ${(error as Error).message.split('\n')[0]} (see --help)`);
+      return 2;
+    }
+    console.error(`experiment: failed: ${error instanceof Error ? error.stack ?? error.message : String(error)}`);
+    return 1;
+  }
+}
+
+const isEntry = process.argv[1] && resolve(process.argv[1]).endsWith(join('cli', 'experiment.ts'));
+if (isEntry) {
+  void main(process.argv.slice(2)).then((code) => process.exit(code));
+}

@@ -1,0 +1,269 @@
+/**
+ * A study: one configuration, several algorithm presets, several runs of each. Pure
+ * logic shared by the experiment command and its merge: the job list, shards, the
+ * per-run records and the files written from them (runs.csv, finals.csv, study.json,
+ * summary.json, comparison.svg). Everything here is deterministic: equal records give
+ * byte-identical files, whichever shards they came from.
+ */
+import { mannWhitneyU, meanCI, summarize, type Summary } from '../web/src/stats/index';
+import { renderComparisonSvg, type ComparisonData } from '../web/src/report/comparison-svg';
+import { checkpointCounts, type RunSpecJson } from '../web/src/workers/coordinator';
+
+/** Format version of study.json and the CSV layouts. */
+export const STUDY_FORMAT = 1;
+
+export interface Study {
+  format: number;
+  /** A label for titles (e.g. "Mr. Star-Man / jump"). */
+  title: string;
+  config: unknown;
+  presets: string[];
+  runs: number;
+  evals: number;
+  seedBase: number;
+  checkpoint: number;
+  physicsVersion: number;
+}
+
+export interface Job {
+  /** Position in the full job list (preset-major). */
+  index: number;
+  preset: string;
+  run: number;
+  seed: number;
+}
+
+export interface RunRecord {
+  preset: string;
+  run: number;
+  seed: number;
+  evaluations: number;
+  invalid: number;
+  best: number;
+  /** Best-so-far at checkpointCounts(evaluations, study.checkpoint). */
+  checkpoints: number[];
+}
+
+export interface Shard {
+  /** 1-based. */
+  index: number;
+  count: number;
+}
+
+/** Every job of the study: preset by preset, runs 0 … runs−1, seeds seedBase + run. */
+export function allJobs(study: Pick<Study, 'presets' | 'runs' | 'seedBase'>): Job[] {
+  const out: Job[] = [];
+  study.presets.forEach((preset, p) => {
+    for (let run = 0; run < study.runs; run++) out.push({ index: p * study.runs + run, preset, run, seed: study.seedBase + run });
+  });
+  return out;
+}
+
+/** The jobs of shard i/n: every job whose index ≡ i − 1 (mod n). */
+export function shardJobs(jobs: Job[], shard: Shard): Job[] {
+  return jobs.filter((j) => j.index % shard.count === shard.index - 1);
+}
+
+/** Parses "i/n" (1 ≤ i ≤ n ≤ 100000); null if malformed. */
+export function parseShard(text: string): Shard | null {
+  const m = /^\s*(\d+)\s*\/\s*(\d+)\s*$/.exec(text);
+  if (!m) return null;
+  const index = Number(m[1]);
+  const count = Number(m[2]);
+  if (!(count >= 1 && count <= 100_000 && index >= 1 && index <= count)) return null;
+  return { index, count };
+}
+
+export function runSpec(study: Study, job: Job): RunSpecJson {
+  return { config: study.config, algorithm: { preset: job.preset }, budget: study.evals, seed: job.seed };
+}
+
+/** A number as the CSV writes it (shortest round-trip form; −∞ as "-Infinity"). */
+const num = (v: number): string => String(v);
+
+export function recordKey(r: { preset: string; run: number }): string {
+  return `${r.preset}#${r.run}`;
+}
+
+/** Records sorted in job order (preset order of the study, then run). */
+export function sortRecords(study: Study, records: RunRecord[]): RunRecord[] {
+  const p = new Map(study.presets.map((name, i) => [name, i]));
+  return [...records].sort((a, b) => (p.get(a.preset)! - p.get(b.preset)!) || a.run - b.run);
+}
+
+export function runsCsv(study: Study, records: RunRecord[]): string {
+  const lines = ['preset,run,seed,evaluations,best'];
+  for (const r of sortRecords(study, records)) {
+    const counts = checkpointCounts(r.evaluations, study.checkpoint);
+    counts.forEach((n, i) => lines.push(`${r.preset},${r.run},${r.seed},${n},${num(r.checkpoints[i]!)}`));
+  }
+  return lines.join('\n') + '\n';
+}
+
+export function finalsCsv(study: Study, records: RunRecord[]): string {
+  const lines = ['preset,run,seed,evaluations,best,invalid'];
+  for (const r of sortRecords(study, records)) lines.push(`${r.preset},${r.run},${r.seed},${r.evaluations},${num(r.best)},${r.invalid}`);
+  return lines.join('\n') + '\n';
+}
+
+/** Reads runs.csv + finals.csv back into records; throws with the line on bad input. */
+export function parseRecords(runsText: string, finalsText: string, where: string): RunRecord[] {
+  const rows = (text: string, file: string, header: string): string[][] => {
+    const lines = text.split('\n').filter((l) => l.length > 0);
+    if (lines[0] !== header) throw new Error(`${where}/${file}: the first line is not "${header}"`);
+    return lines.slice(1).map((l, i) => {
+      const cells = l.split(',');
+      if (cells.length !== header.split(',').length) throw new Error(`${where}/${file}:${i + 2}: expected ${header.split(',').length} fields`);
+      return cells;
+    });
+  };
+  const number = (s: string, file: string, line: number): number => {
+    const v = Number(s);
+    if (s.trim() === '' || Number.isNaN(v)) throw new Error(`${where}/${file}:${line}: "${s}" is not a number`);
+    return v;
+  };
+  const byKey = new Map<string, RunRecord>();
+  rows(finalsText, 'finals.csv', 'preset,run,seed,evaluations,best,invalid').forEach((c, i) => {
+    const line = i + 2;
+    const r: RunRecord = {
+      preset: c[0]!,
+      run: number(c[1]!, 'finals.csv', line),
+      seed: number(c[2]!, 'finals.csv', line),
+      evaluations: number(c[3]!, 'finals.csv', line),
+      best: number(c[4]!, 'finals.csv', line),
+      invalid: number(c[5]!, 'finals.csv', line),
+      checkpoints: [],
+    };
+    if (byKey.has(recordKey(r))) throw new Error(`${where}/finals.csv:${line}: ${r.preset} run ${r.run} appears twice`);
+    byKey.set(recordKey(r), r);
+  });
+  rows(runsText, 'runs.csv', 'preset,run,seed,evaluations,best').forEach((c, i) => {
+    const key = `${c[0]}#${number(c[1]!, 'runs.csv', i + 2)}`;
+    const r = byKey.get(key);
+    if (!r) throw new Error(`${where}/runs.csv:${i + 2}: ${c[0]} run ${c[1]} is not in finals.csv`);
+    r.checkpoints.push(number(c[4]!, 'runs.csv', i + 2));
+  });
+  return [...byKey.values()];
+}
+
+export interface PresetSummary {
+  preset: string;
+  runs: number;
+  final: Summary;
+  invalid: { total: number; perRun: number[] };
+  /** Mean best-so-far over the runs at each checkpoint, with its 95% CI. */
+  curve: { evaluations: number[]; mean: number[]; lo: number[]; hi: number[] };
+}
+
+export interface StudySummary {
+  format: number;
+  title: string;
+  presets: PresetSummary[];
+  /** Pairwise two-sided Mann–Whitney U tests of the final fitness. */
+  mannWhitney: {
+    method: string;
+    presets: string[];
+    /** p[i][j]: presets[i] vs presets[j] (symmetric, diagonal null). */
+    p: (number | null)[][];
+    /** u[i][j]: U statistic of presets[i]'s sample. */
+    u: (number | null)[][];
+  };
+  /** Presets by final mean, best first. */
+  ranking: string[];
+}
+
+/** Summary of complete records (every preset must have runs). */
+export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary {
+  const sorted = sortRecords(study, records);
+  const presets = study.presets.map((preset): PresetSummary => {
+    const rs = sorted.filter((r) => r.preset === preset);
+    const finals = rs.map((r) => r.best);
+    const counts = checkpointCounts(study.evals, study.checkpoint);
+    const mean: number[] = [];
+    const lo: number[] = [];
+    const hi: number[] = [];
+    counts.forEach((_, i) => {
+      const xs = rs.map((r) => r.checkpoints[i] ?? NaN);
+      const [a, b] = meanCI(xs, 0.95);
+      mean.push(xs.reduce((s, x) => s + x, 0) / xs.length);
+      lo.push(a);
+      hi.push(b);
+    });
+    return {
+      preset,
+      runs: rs.length,
+      final: summarize(finals),
+      invalid: { total: rs.reduce((s, r) => s + r.invalid, 0), perRun: rs.map((r) => r.invalid) },
+      curve: { evaluations: counts, mean, lo, hi },
+    };
+  });
+  const k = presets.length;
+  const finals = presets.map((p) => sorted.filter((r) => r.preset === p.preset).map((r) => r.best));
+  const p: (number | null)[][] = [];
+  const u: (number | null)[][] = [];
+  for (let i = 0; i < k; i++) {
+    p.push([]);
+    u.push([]);
+    for (let j = 0; j < k; j++) {
+      if (i === j) {
+        p[i]!.push(null);
+        u[i]!.push(null);
+      } else {
+        const t = mannWhitneyU(finals[i]!, finals[j]!);
+        p[i]!.push(t.p);
+        u[i]!.push(t.u);
+      }
+    }
+  }
+  const ranking = presets.map((x) => x).sort((a, b) => b.final.mean - a.final.mean || study.presets.indexOf(a.preset) - study.presets.indexOf(b.preset)).map((x) => x.preset);
+  return {
+    format: STUDY_FORMAT,
+    title: study.title,
+    presets,
+    mannWhitney: {
+      method: 'two-sided, normal approximation with tie and continuity correction (scipy mannwhitneyu method="asymptotic")',
+      presets: study.presets,
+      p,
+      u,
+    },
+    ranking,
+  };
+}
+
+/** JSON with non-finite numbers kept readable ("-Infinity" strings), 2-space indent. */
+export function stableJson(value: unknown): string {
+  return (
+    JSON.stringify(
+      value,
+      (_k, v: unknown) => (typeof v === 'number' && !Number.isFinite(v) ? (Number.isNaN(v) ? 'NaN' : v > 0 ? 'Infinity' : '-Infinity') : v),
+      2,
+    ) + '\n'
+  );
+}
+
+export function comparisonData(study: Study, summary: StudySummary): ComparisonData {
+  return {
+    title: `${study.title}: mean best-so-far of ${study.runs} run${study.runs === 1 ? '' : 's'} per preset`,
+    subtitle: `${study.evals.toLocaleString('en-US')} evaluations per run, seeds ${study.seedBase}–${study.seedBase + study.runs - 1}, checkpoints every ${study.checkpoint}, physics version ${study.physicsVersion}`,
+    series: summary.presets.map((p) => ({
+      preset: p.preset,
+      evaluations: p.curve.evaluations,
+      mean: p.curve.mean,
+      lo: p.curve.lo,
+      hi: p.curve.hi,
+      final: p.final,
+      invalid: p.invalid.total,
+    })),
+    pValues: summary.mannWhitney.p.map((row) => row.map((v) => (v === null ? NaN : v))),
+  };
+}
+
+export function comparisonSvg(study: Study, summary: StudySummary): string {
+  return renderComparisonSvg(comparisonData(study, summary));
+}
+
+/** Jobs of `study` with no record. */
+export function missingJobs(study: Study, records: RunRecord[]): Job[] {
+  const have = new Set(records.map(recordKey));
+  return allJobs(study).filter((j) => !have.has(recordKey(j)));
+}

@@ -1,0 +1,361 @@
+#!/usr/bin/env node
+// `npm run bench`: evaluations per second of the default problem (Mr. Star-Man jump,
+// default physics) in one run, for
+//   1. the native core        (wasm-core/examples/bench_native.rs, cargo --release),
+//   2. the WASM core in Node   (wasm-core/pkg, `Core.evaluate` and `Core.evaluate_batch`),
+//   3. rapier2d-f64            (bench/rapier-star, the same figure and controller in a
+//                               general engine; rapier's default solver, and one tuned
+//                               for joint tracking),
+// all on the same genomes (`random_genome(seed)`, seeds 0..N-1), each engine single-threaded.
+// Prints a table with the ratios and the targets of issue 3, and writes it to
+// bench/results/latest.json. Expects `npm run build:wasm` to have run (the npm script does).
+//
+//   node scripts/bench.mjs [--genomes N] [--min-seconds S] [--no-rapier] [--wait-idle MINUTES]
+//
+// --wait-idle waits (up to MINUTES) until less than a quarter of a core is busy before
+// measuring: other engineers build on this machine.
+//
+// Every engine evaluates the whole genome set again and again until S seconds (default 3)
+// have passed, after an untimed pass that gives the fitness values (and, for WASM, a second
+// of warm-up per call pattern). The CPU use of
+// the whole machine is sampled from /proc/stat during each measurement: one core is ours,
+// so "other load" is what else ran at normal priority, "niced load" what ran niced
+// (background jobs, which yield to the benchmark but share caches and memory bandwidth).
+
+import { execFileSync, spawnSync } from 'node:child_process';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+const CORE_DIR = path.join(ROOT, 'wasm-core');
+const RAPIER_DIR = path.join(ROOT, 'bench', 'rapier-star');
+const PKG_DIR = path.join(CORE_DIR, 'pkg');
+const RESULTS = path.join(ROOT, 'bench', 'results', 'latest.json');
+
+const TARGET_WASM_EVALS = 5000; // evaluations/s, one core, default settings
+const TARGET_RAPIER_RATIO = 50; // WASM ÷ rapier2d at the same settings
+const BATCH = 100; // genomes per evaluate_batch call
+const WARM_UP_SECONDS = 1; // untimed WASM calls before measuring
+
+function option(name, fallback) {
+  const i = process.argv.indexOf(name);
+  if (i < 0) return fallback;
+  const next = process.argv[i + 1];
+  if (next === undefined || next.startsWith('--')) return fallback;
+  const v = Number(next);
+  if (!Number.isFinite(v) || v <= 0) throw new Error(`${name} needs a positive number`);
+  return v;
+}
+const GENOMES = Math.round(option('--genomes', 200));
+const MIN_SECONDS = option('--min-seconds', 3);
+const WITH_RAPIER = !process.argv.includes('--no-rapier');
+const WAIT_IDLE_MINUTES = process.argv.includes('--wait-idle') ? option('--wait-idle', 10) : 0;
+
+const env = { ...process.env, PATH: `${os.homedir()}/.cargo/bin:${process.env.PATH ?? ''}` };
+const say = (msg) => console.error(`\x1b[1;36m[bench]\x1b[0m ${msg}`);
+
+// --- machine and load -------------------------------------------------------------------
+
+function cpuModel() {
+  try {
+    const out = execFileSync('lscpu', { encoding: 'utf8' });
+    const line = out.split('\n').find((l) => l.startsWith('Model name:'));
+    if (line) return line.slice('Model name:'.length).trim();
+  } catch {
+    /* fall through */
+  }
+  return os.cpus()[0]?.model ?? 'unknown';
+}
+
+/** Jiffies from /proc/stat: all, idle, and spent at a nice level above 0. */
+function cpuTimes() {
+  const line = readFileSync('/proc/stat', 'utf8').split('\n')[0];
+  const v = line.trim().split(/\s+/).slice(1).map(Number);
+  const idle = v[3] + (v[4] ?? 0);
+  const total = v.slice(0, 8).reduce((a, b) => a + b, 0);
+  return { idle, nice: v[1], total };
+}
+
+/** Cores kept busy between two samples: at normal priority, and niced (background jobs,
+ * which yield to this benchmark's processes). */
+function busyBetween(a, b) {
+  const total = Math.max(1, b.total - a.total);
+  const cores = os.cpus().length;
+  const nice = ((b.nice - a.nice) / total) * cores;
+  const busy = ((total - (b.idle - a.idle)) / total) * cores;
+  return { normal: busy - nice, nice };
+}
+
+/** Runs `fn` (which keeps one core busy) and reports what else ran meanwhile. */
+function sampled(fn) {
+  const a = cpuTimes();
+  const result = fn();
+  const busy = busyBetween(a, cpuTimes());
+  return { result, otherLoad: Math.max(0, busy.normal - 1), nicedLoad: busy.nice };
+}
+
+function version(cmd, args) {
+  try {
+    return execFileSync(cmd, args, { encoding: 'utf8', env }).trim();
+  } catch {
+    return 'unknown';
+  }
+}
+
+// --- builds (before any measurement) ----------------------------------------------------
+
+function cargo(args, cwd) {
+  const r = spawnSync('cargo', args, { cwd, env, stdio: ['ignore', 'inherit', 'inherit'] });
+  if (r.status !== 0) throw new Error(`cargo ${args.join(' ')} failed in ${cwd}`);
+}
+
+function targetDir(cwd) {
+  const meta = JSON.parse(
+    execFileSync('cargo', ['metadata', '--format-version', '1', '--no-deps', '--offline'], { cwd, env, encoding: 'utf8' }),
+  );
+  return meta.target_directory;
+}
+
+say('building the native bench (cargo --release)');
+cargo(['build', '--release', '--locked', '--example', 'bench_native'], CORE_DIR);
+const NATIVE_BIN = path.join(targetDir(CORE_DIR), 'release', 'examples', 'bench_native');
+let RAPIER_BIN = null;
+if (WITH_RAPIER) {
+  say('building the rapier2d bench (cargo --release; the first build takes a few minutes)');
+  // No --locked: the lock file also pins the core's dependencies, which may move on.
+  cargo(['build', '--release'], RAPIER_DIR);
+  RAPIER_BIN = path.join(targetDir(RAPIER_DIR), 'release', 'rapier-star');
+}
+
+// --- measurements -----------------------------------------------------------------------
+
+function runJson(bin, args) {
+  const out = execFileSync(bin, args, { env, encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] });
+  const line = out.trim().split('\n').pop();
+  return JSON.parse(line);
+}
+
+/** FNV-1a 64 over the little-endian bytes of f64 values (as `scenario::fnv1a_f64`). */
+function fnv1a(values) {
+  const bytes = new Uint8Array(Float64Array.from(values).buffer);
+  let h = 0xcbf29ce484222325n;
+  for (const b of bytes) {
+    h ^= BigInt(b);
+    h = (h * 0x100000001b3n) & 0xffffffffffffffffn;
+  }
+  return h.toString(16).padStart(16, '0');
+}
+
+async function wasmBench() {
+  const pkg = await import(pathToFileURL(path.join(PKG_DIR, 'evomotion_core.js')).href);
+  pkg.initSync({ module: readFileSync(path.join(PKG_DIR, 'evomotion_core_bg.wasm')) });
+  const core = new pkg.Core(pkg.default_config_json());
+  const config = JSON.parse(pkg.default_config_json());
+  const stride = core.eval_stride();
+  const dim = core.genome_len();
+  const genomes = [];
+  for (let seed = 0; seed < GENOMES; seed++) genomes.push(core.random_genome(seed));
+  const batches = [];
+  for (let i = 0; i < GENOMES; i += BATCH) {
+    const chunk = genomes.slice(i, i + BATCH);
+    const flat = new Float64Array(chunk.length * dim);
+    chunk.forEach((g, k) => flat.set(g, k * dim));
+    batches.push(flat);
+  }
+  // Untimed: the fitness values, then a second of each call pattern, so that V8 has
+  // tiered the module up from its baseline compiler (Liftoff) to TurboFan; wasm has no
+  // on-stack replacement, so a long call started in Liftoff code stays there.
+  const fits = genomes.map((g) => core.evaluate(g)[0]);
+  for (const warm of [() => genomes.forEach((g) => core.evaluate(g)), () => batches.forEach((b) => core.evaluate_batch(b))]) {
+    const t0 = process.hrtime.bigint();
+    do warm();
+    while (Number(process.hrtime.bigint() - t0) / 1e9 < WARM_UP_SECONDS);
+  }
+  const valid = fits.filter(Number.isFinite);
+  const mean = valid.reduce((a, b) => a + b, 0) / Math.max(1, valid.length);
+
+  const timed = (label, pass) =>
+    sampled(() => {
+      let evals = 0;
+      let passes = 0;
+      let sink = 0;
+      const cpu0 = process.cpuUsage();
+      const t0 = process.hrtime.bigint();
+      let seconds = 0;
+      do {
+        const r = pass();
+        sink += r.sink;
+        evals += r.evals;
+        passes++;
+        seconds = Number(process.hrtime.bigint() - t0) / 1e9;
+      } while (seconds < MIN_SECONDS);
+      const cpu = process.cpuUsage(cpu0);
+      const cpuSeconds = (cpu.user + cpu.system) / 1e6; // includes V8's helper threads
+      if (Number.isNaN(sink)) say(`${label}: NaN fitness`);
+      return { evaluations: evals, seconds, passes, evalsPerSec: evals / seconds, cpuSeconds, evalsPerCpuSec: evals / cpuSeconds };
+    });
+
+  say(`WASM in Node ${process.version}: Core.evaluate, one genome per call`);
+  const single = timed('evaluate', () => {
+    let sink = 0;
+    for (const g of genomes) sink += core.evaluate(g)[0];
+    return { sink, evals: genomes.length };
+  });
+  say(`WASM in Node: Core.evaluate_batch, ${BATCH} genomes per call`);
+  const batch = timed('evaluate_batch', () => {
+    let sink = 0;
+    let evals = 0;
+    for (const b of batches) {
+      const out = core.evaluate_batch(b);
+      sink += out[0];
+      evals += out.length / stride;
+    }
+    return { sink, evals };
+  });
+  const common = {
+    genomes: GENOMES,
+    stepsPerEval: Math.round(config.physics.duration / config.physics.dt),
+    dt: config.physics.dt,
+    duration: config.physics.duration,
+    meanFitness: mean,
+    invalid: fits.length - valid.length,
+    fitnessHash: fnv1a(fits),
+  };
+  return [
+    { engine: 'wasm (evaluate)', ...single.result, ...common, otherLoad: single.otherLoad, nicedLoad: single.nicedLoad },
+    { engine: `wasm (evaluate_batch ×${BATCH})`, ...batch.result, ...common, otherLoad: batch.otherLoad, nicedLoad: batch.nicedLoad },
+  ];
+}
+
+const sleep = (ms) => Atomics.wait(new Int32Array(new SharedArrayBuffer(4)), 0, 0, ms);
+
+/** Cores busy over `seconds`, niced jobs included (they yield the CPU to us, but they
+ * still slow the benchmark down through shared caches and memory). */
+function busyCores(seconds) {
+  const a = cpuTimes();
+  sleep(seconds * 1000);
+  const busy = busyBetween(a, cpuTimes());
+  return busy.normal + busy.nice;
+}
+
+if (WAIT_IDLE_MINUTES > 0) {
+  const deadline = Date.now() + WAIT_IDLE_MINUTES * 60_000;
+  for (;;) {
+    const busy = busyCores(3);
+    if (busy < 0.25) break;
+    if (Date.now() > deadline) {
+      say(`still ${busy.toFixed(2)} cores busy after ${WAIT_IDLE_MINUTES} min: measuring anyway`);
+      break;
+    }
+    say(`waiting for an idle machine (${busy.toFixed(2)} cores busy)`);
+    sleep(10_000);
+  }
+}
+
+const load0 = os.loadavg();
+say(`load average before measuring: ${load0.map((x) => x.toFixed(2)).join(' ')} (${os.cpus().length} cores)`);
+const args = ['--genomes', String(GENOMES), '--min-seconds', String(MIN_SECONDS)];
+
+say('native core');
+const nativeRun = sampled(() => runJson(NATIVE_BIN, args));
+const native = { ...nativeRun.result, engine: 'native', otherLoad: nativeRun.otherLoad, nicedLoad: nativeRun.nicedLoad };
+const [wasm, wasmBatch] = await wasmBench();
+const rapier = [];
+if (RAPIER_BIN) {
+  say('rapier2d-f64, default solver');
+  const a = sampled(() => runJson(RAPIER_BIN, args));
+  rapier.push({ ...a.result, label: 'rapier2d (default solver)', otherLoad: a.otherLoad, nicedLoad: a.nicedLoad });
+  say('rapier2d-f64, 4 PGS iterations per substep (joints track the servo better)');
+  const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
+  rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
+}
+const load1 = os.loadavg();
+
+// --- report -----------------------------------------------------------------------------
+
+const rows = [
+  { label: 'native core', ...native },
+  { label: 'WASM core, evaluate', ...wasm },
+  { label: `WASM core, evaluate_batch ×${BATCH}`, ...wasmBatch },
+  ...rapier,
+];
+const rapierDefault = rapier[0];
+const ratio = (a, b) => (a && b ? a.evalsPerSec / b.evalsPerSec : null);
+const ratios = {
+  wasmOverNative: ratio(wasm, native),
+  wasmBatchOverNative: ratio(wasmBatch, native),
+  wasmOverRapier: ratio(wasm, rapierDefault),
+  nativeOverRapier: ratio(native, rapierDefault),
+  wasmOverRapierTuned: ratio(wasm, rapier[1]),
+  nativeOverRapierTuned: ratio(native, rapier[1]),
+};
+const perCpu = (a, b) => (a && b ? a.evalsPerCpuSec / b.evalsPerCpuSec : null);
+const ratiosPerCpuSecond = {
+  wasmOverNative: perCpu(wasm, native),
+  wasmOverRapier: perCpu(wasm, rapierDefault),
+  nativeOverRapier: perCpu(native, rapierDefault),
+};
+const targets = {
+  wasmEvalsPerSec: { target: TARGET_WASM_EVALS, value: wasm.evalsPerSec, met: wasm.evalsPerSec >= TARGET_WASM_EVALS },
+  wasmOverRapier: ratios.wasmOverRapier === null
+    ? null
+    : { target: TARGET_RAPIER_RATIO, value: ratios.wasmOverRapier, met: ratios.wasmOverRapier >= TARGET_RAPIER_RATIO },
+};
+const sameFitness = native.fitnessHash === wasm.fitnessHash;
+
+const fmt = (x, d = 0) => (x === null || x === undefined || Number.isNaN(x) ? '—' : x.toLocaleString('en-US', { minimumFractionDigits: d, maximumFractionDigits: d }));
+const lines = [];
+lines.push('');
+lines.push(`Evaluation throughput, Mr. Star-Man jump, dt ${native.dt} s × ${native.duration} s = ${native.stepsPerEval} steps, ${GENOMES} genomes, single thread`);
+lines.push(`${cpuModel()}, ${os.cpus().length} cores; load average ${load0.map((x) => x.toFixed(2)).join(' ')} before, ${load1.map((x) => x.toFixed(2)).join(' ')} after`);
+lines.push('');
+lines.push('| engine | evaluations/s | µs/evaluation | evaluations per CPU-s | mean fitness (m) | other load (cores) | niced load (cores) |');
+lines.push('| --- | ---: | ---: | ---: | ---: | ---: | ---: |');
+for (const r of rows) {
+  lines.push(`| ${r.label} | ${fmt(r.evalsPerSec)} | ${fmt(1e6 / r.evalsPerSec, 1)} | ${fmt(r.evalsPerCpuSec)} | ${fmt(r.meanFitness, 4)} | ${fmt(r.otherLoad, 2)} | ${fmt(r.nicedLoad, 2)} |`);
+}
+lines.push('');
+lines.push(`WASM / native            ${fmt(ratios.wasmOverNative, 2)}×   (batch: ${fmt(ratios.wasmBatchOverNative, 2)}×)`);
+lines.push(`WASM / rapier2d          ${fmt(ratios.wasmOverRapier, 1)}×   (rapier with 4 PGS iterations: ${fmt(ratios.wasmOverRapierTuned, 1)}×)`);
+lines.push(`native / rapier2d        ${fmt(ratios.nativeOverRapier, 1)}×   (rapier with 4 PGS iterations: ${fmt(ratios.nativeOverRapierTuned, 1)}×)`);
+lines.push(`per CPU-second           WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`);
+lines.push(`native and WASM fitness  ${sameFitness ? 'bit-identical' : `DIFFER (${native.fitnessHash} vs ${wasm.fitnessHash})`}`);
+lines.push('');
+const verdict = (ok) => (ok ? 'MET' : 'NOT MET');
+lines.push(`target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasm.evalsPerSec)}/s)`);
+if (targets.wasmOverRapier) {
+  lines.push(`target: WASM ≥ ${TARGET_RAPIER_RATIO}× rapier2d             ${verdict(targets.wasmOverRapier.met)} (${fmt(ratios.wasmOverRapier, 1)}×)`);
+}
+if (rapier.length) {
+  const t = rapierDefault.tracking;
+  lines.push('');
+  lines.push(`rapier sanity: standing COM ${rapierDefault.standing.initialComHeight.toFixed(4)} → ${rapierDefault.standing.finalComHeight.toFixed(4)} m, ground force (last second) ${rapierDefault.standing.groundForce.toFixed(1)} N vs weight ${rapierDefault.standing.weight.toFixed(1)} N; joint rate error (rms) ${t.rmsRateError.toFixed(3)} of ${t.rmsCommandedRate.toFixed(3)} rad/s commanded (tuned: ${rapier[1].tracking.rmsRateError.toFixed(3)} of ${rapier[1].tracking.rmsCommandedRate.toFixed(3)})`);
+}
+const busy = rows.some((r) => r.otherLoad > 0.25);
+if (busy) lines.push('\nWARNING: other processes used more than a quarter of a core during a measurement; re-run when the machine is idle.');
+else if (rows.some((r) => r.nicedLoad > 0.25)) lines.push('\nNote: niced background jobs ran meanwhile (they yield the CPU, but share caches and memory).');
+console.log(lines.join('\n'));
+
+const result = {
+  date: new Date().toISOString(),
+  command: 'npm run bench',
+  machine: {
+    cpu: cpuModel(),
+    cores: os.cpus().length,
+    node: process.version,
+    rustc: version('rustc', ['--version']),
+  },
+  loadAverage: { before: load0, after: load1 },
+  settings: { genomes: GENOMES, minSeconds: MIN_SECONDS, dt: native.dt, duration: native.duration, stepsPerEval: native.stepsPerEval },
+  engines: rows,
+  ratios,
+  ratiosPerCpuSecond,
+  targets,
+  nativeWasmFitnessIdentical: sameFitness,
+  busyDuringMeasurement: busy,
+};
+mkdirSync(path.dirname(RESULTS), { recursive: true });
+writeFileSync(RESULTS, `${JSON.stringify(result, null, 2)}\n`);
+say(`wrote ${path.relative(ROOT, RESULTS)}`);

@@ -1,0 +1,132 @@
+/**
+ * The experiment CLI (cli/experiment.ts) end to end on the WASM build and worker_threads:
+ * bad input gives one line and exit code 2; a sharded study merged gives the files of
+ * the unsharded study byte for byte (whatever the worker counts); a shard re-run alone
+ * gives the same files again.
+ */
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
+import { main } from '../../cli/experiment';
+import { encodeShareUrl } from '../../web/src/config/share';
+import { loadCoreNode } from '../../web/src/wasm/node';
+
+const root = mkdtempSync(join(tmpdir(), 'evomotion-cli-'));
+let configFile = '';
+let shareUrl = '';
+
+beforeAll(() => {
+  const core = loadCoreNode();
+  const c = JSON.parse(core.default_config_json()) as { physics: { duration: number } };
+  c.physics.duration = 0.3;
+  configFile = join(root, 'config.json');
+  writeFileSync(configFile, JSON.stringify(c, null, 2));
+  const state = { v: 1, physicsVersion: core.physics_version(), config: c, algorithm: { preset: 'SHC' }, budget: 200, seed: 0 };
+  shareUrl = encodeShareUrl(state as unknown as Parameters<typeof encodeShareUrl>[0], 'https://example.org/app/');
+});
+afterAll(() => rmSync(root, { recursive: true, force: true }));
+
+/** Runs main() and returns its exit code and what it printed to stderr. */
+async function cli(args: string[]): Promise<{ code: number; err: string[] }> {
+  const err: string[] = [];
+  const spy = vi.spyOn(console, 'error').mockImplementation((...a: unknown[]) => void err.push(a.join(' ')));
+  try {
+    return { code: await main(args), err };
+  } finally {
+    spy.mockRestore();
+  }
+}
+
+describe('experiment CLI: bad input → one line, exit code 2', () => {
+  const out = (): string => join(root, 'bad');
+  it.each([
+    [['--presets', 'SPHC-1,FOO'], /^experiment: unknown preset "FOO"; known presets: RGT, GGA-1, .*CMA-ES$/],
+    [['--evals', '0'], /^experiment: --evals must be between 1 and 100,000,000, got 0$/],
+    [['--evals', '100000001'], /--evals must be between 1 and 100,000,000/],
+    [['--evals', '12k'], /--evals must be a whole number, got "12k"/],
+    [['--runs', '0'], /--runs must be between 1/],
+    [['--shard', '5/4'], /--shard must be I\/N with 1 ≤ I ≤ N/],
+    [['--config', '/nonexistent/x.json'], /cannot read the config file \/nonexistent\/x.json: no such file/],
+    [['--config', 'https://example.org/app/#share=v1.%%%'], /^experiment: the share link cannot be used: /],
+    [['--config', 'https://example.org/app/'], /^experiment: the share link cannot be used: .*no #share/],
+    [['--problem', 'fly'], /unknown problem "fly"; known problems: jump, /],
+    [['--bogus'], /Unknown option '--bogus'/],
+  ])('%j', async (args, message) => {
+    const r = await cli([...args, '--out', out()]);
+    expect(r.code).toBe(2);
+    expect(r.err).toHaveLength(1);
+    expect(r.err[0]).toMatch(message);
+  });
+
+  it('names the file and position of malformed JSON', async () => {
+    const f = join(root, 'broken.json');
+    writeFileSync(f, '{\n  "figure": {,\n}');
+    const r = await cli(['--config', f, '--out', out()]);
+    expect(r.code).toBe(2);
+    expect(r.err).toHaveLength(1);
+    expect(r.err[0]).toContain(`${f}: malformed JSON at line 2, column 14`);
+  });
+
+  it('refuses a configuration the core rejects', async () => {
+    const f = join(root, 'nofit.json');
+    writeFileSync(f, JSON.stringify({ figure: { rods: [] }, fitness: { terms: [] } }));
+    const r = await cli(['--config', f, '--out', out()]);
+    expect(r.code).toBe(2);
+    expect(r.err[0]).toMatch(/^experiment: the configuration is not valid: /);
+  });
+
+  it('merge names a missing shard', async () => {
+    const r = await cli(['merge', join(root, 'nothing-here'), '--out', out()]);
+    expect(r.code).toBe(2);
+    expect(r.err[0]).toMatch(/is not a directory/);
+  });
+});
+
+describe('experiment CLI: configuration sources', () => {
+  it('a share link gives the same study as the same configuration in a file', async () => {
+    const args = ['--presets', 'SHC', '--runs', '1', '--evals', '120', '--quiet'];
+    const fromUrl = join(root, 'from-url');
+    const fromFile = join(root, 'from-file');
+    expect((await cli(['--config', shareUrl, ...args, '--title', 't', '--out', fromUrl])).code).toBe(0);
+    expect((await cli(['--config', configFile, ...args, '--title', 't', '--out', fromFile])).code).toBe(0);
+    for (const f of ['runs.csv', 'finals.csv']) {
+      expect(readFileSync(join(fromUrl, f), 'utf8'), f).toBe(readFileSync(join(fromFile, f), 'utf8'));
+    }
+    // The same configuration (the link's decoder may order keys differently).
+    const study = (d: string): unknown => JSON.parse(readFileSync(join(d, 'study.json'), 'utf8'));
+    expect(study(fromUrl)).toEqual(study(fromFile));
+    // Without --evals the link's own budget is used.
+    const own = join(root, 'own-budget');
+    expect((await cli(['--config', shareUrl, '--presets', 'SHC', '--runs', '1', '--quiet', '--out', own])).code).toBe(0);
+    expect(readFileSync(join(own, 'finals.csv'), 'utf8')).toMatch(/^SHC,0,0,200,/m);
+  }, 60_000);
+});
+
+describe('experiment CLI: shards merge into the unsharded result', () => {
+  const base = (): string[] => ['--config', configFile, '--presets', 'SHC,GGA-1,DGA-1', '--runs', '2', '--evals', '300', '--checkpoint', '50', '--quiet'];
+  const files = ['study.json', 'runs.csv', 'finals.csv', 'summary.json', 'comparison.svg', 'comparison.png'];
+
+  it('byte for byte, and a re-run shard is identical', async () => {
+    const whole = join(root, 'whole');
+    expect((await cli([...base(), '--workers', '1', '--out', whole])).code).toBe(0);
+    const shards = [1, 2, 3].map((i) => join(root, `shard-${i}`));
+    for (const [i, d] of shards.entries()) {
+      expect((await cli([...base(), '--workers', String(i + 1), '--shard', `${i + 1}/3`, '--out', d])).code).toBe(0);
+    }
+    const shard2 = readFileSync(join(shards[1]!, 'runs.csv'));
+    // "The shard died": run it again alone; same bytes.
+    expect((await cli([...base(), '--workers', '2', '--shard', '2/3', '--out', shards[1]!])).code).toBe(0);
+    expect(readFileSync(join(shards[1]!, 'runs.csv')).equals(shard2)).toBe(true);
+    const merged = join(root, 'merged');
+    expect((await cli(['merge', ...shards, '--out', merged, '--quiet'])).code).toBe(0);
+    for (const f of files) expect(readFileSync(join(merged, f)).equals(readFileSync(join(whole, f))), f).toBe(true);
+    const csv = readFileSync(join(whole, 'runs.csv'), 'utf8').trim().split('\n');
+    expect(csv[0]).toBe('preset,run,seed,evaluations,best');
+    expect(csv).toHaveLength(1 + 3 * 2 * 6);
+    expect(csv[1]).toMatch(/^SHC,0,0,50,/);
+    const summary = JSON.parse(readFileSync(join(whole, 'summary.json'), 'utf8')) as { presets: { preset: string }[]; mannWhitney: { p: unknown[][] } };
+    expect(summary.presets.map((p) => p.preset)).toEqual(['SHC', 'GGA-1', 'DGA-1']);
+    expect(summary.mannWhitney.p).toHaveLength(3);
+  }, 120_000);
+});

@@ -1,0 +1,233 @@
+/**
+ * The coordinator on real Node worker_threads running the WASM build: the same curves,
+ * bit for bit, with 1, 2 and 4 workers, for whole runs (a comparison), sliced
+ * generations and dga demes on workers, all equal to one `SearchRun` stepped alone in
+ * this thread. Also: a crashed worker is replaced and its work redone with the same
+ * result; pause / resume / stop.
+ */
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { Worker } from 'node:worker_threads';
+import { loadCoreNode } from '../../web/src/wasm/node';
+import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
+import { Coordinator, defaultParallelism, type JobResult, type Parallelism, type RunSpecJson } from '../../web/src/workers/coordinator';
+import { NODE_WORKER_URL, nodeWorkerEndpoint, startCoreNodeWorker } from '../../web/src/workers/node-endpoint';
+import type { WorkerEndpoint } from '../../web/src/workers/endpoint';
+
+let core: CoreModule & SearchModule;
+let config: Record<string, unknown>;
+const coordinators = new Map<number, Coordinator>();
+
+beforeAll(async () => {
+  core = loadCoreNode() as CoreModule & SearchModule;
+  const c = JSON.parse(core.default_config_json()) as { physics: { duration: number } };
+  c.physics.duration = 0.5; // short motions keep the test fast; results are still exact
+  config = c as unknown as Record<string, unknown>;
+  for (const n of [1, 2, 4]) {
+    const co = new Coordinator(() => startCoreNodeWorker(), n);
+    await co.start();
+    coordinators.set(n, co);
+  }
+}, 60_000);
+
+afterAll(() => {
+  for (const c of coordinators.values()) c.close();
+});
+
+const spec = (preset: string, budget: number, seed: number): RunSpecJson => ({ config, algorithm: { preset }, budget, seed });
+
+interface Reference {
+  curve: Float64Array;
+  bestFitness: number;
+  bestGenome: Float64Array;
+  invalid: number;
+}
+
+function reference(s: RunSpecJson): Reference {
+  const run = new core.SearchRun(JSON.stringify(s));
+  try {
+    run.step(0xffffffff);
+    return { curve: run.curve_from(0), bestFitness: run.best_fitness(), bestGenome: run.best_genome(), invalid: run.invalid() };
+  } finally {
+    run.free();
+  }
+}
+
+/** Bit-for-bit comparison (Object.is tells −0 from 0). */
+function expectSame(r: JobResult, ref: Reference, label: string): void {
+  expect(r.stopped, label).toBe(false);
+  expect(r.evaluations, label).toBe(ref.curve.length);
+  expect(r.curve.length, label).toBe(ref.curve.length);
+  const firstDiff = r.curve.findIndex((v, i) => !Object.is(v, ref.curve[i]));
+  expect(firstDiff, `${label}: first differing evaluation`).toBe(-1);
+  expect(Object.is(r.bestFitness, ref.bestFitness), label).toBe(true);
+  expect(Array.from(r.bestGenome), label).toEqual(Array.from(ref.bestGenome));
+  expect(r.invalid, label).toBe(ref.invalid);
+}
+
+describe('coordinator on worker_threads: independent of the number of workers', () => {
+  it('picks the parallelism from the algorithm', () => {
+    expect(defaultParallelism(spec('DGA-3', 1, 0))).toBe('demes');
+    expect(defaultParallelism(spec('GGA-1', 1, 0))).toBe('sliced');
+    expect(defaultParallelism(spec('EP1-2', 1, 0))).toBe('sliced');
+    expect(defaultParallelism(spec('SSGA-1', 1, 0))).toBe('whole');
+    expect(defaultParallelism({ ...spec('x', 1, 0), algorithm: { algorithm: 'ep2', population: 5 } })).toBe('whole');
+  });
+
+  it('a comparison (whole runs) gives the same curves with 1, 2 and 4 workers', async () => {
+    const jobs = (['SSGA-1', 'EP2-1', 'SHC', 'SPHC-1', 'DGA-1', 'CMA-ES'] as const).flatMap((p, i) =>
+      [0, 1].map((seed) => ({ id: `${p}#${seed}`, spec: spec(p, 300 + 37 * i, seed), checkpointEvery: 100 })),
+    );
+    const refs = jobs.map((j) => reference(j.spec));
+    for (const [n, c] of coordinators) {
+      const progress = new Set<string>();
+      const t0 = performance.now();
+      const results = await c.runJobs(jobs, (p) => progress.add(p.id));
+      const wall = performance.now() - t0;
+      // Each job's time counts from getting its worker, not from being queued.
+      expect(results.reduce((s, r) => s + r.elapsedMs, 0)).toBeLessThanOrEqual(n * wall + 1);
+      expect(results.map((r) => r.id)).toEqual(jobs.map((j) => j.id));
+      results.forEach((r, i) => {
+        expectSame(r, refs[i]!, `${r.id} on ${n} workers`);
+        const at: number[] = [];
+        for (let k = 100; k <= r.curve.length; k += 100) at.push(k);
+        if (r.curve.length % 100) at.push(r.curve.length);
+        expect(Array.from(r.checkpoints!)).toEqual(at.map((k) => r.curve[k - 1]));
+      });
+      expect(progress.size).toBe(jobs.length);
+    }
+  }, 120_000);
+
+  it.each([
+    ['GGA-1', 'sliced', 530],
+    ['EP1-1', 'sliced', 410],
+    ['SPHC-1', 'sliced', 333],
+    ['CMA-ES', 'sliced', 200],
+    ['DGA-1', 'demes', 901],
+    ['DGA-2', 'demes', 455],
+    ['SSGA-1', 'whole', 300],
+  ] as [string, Parallelism, number][])('%s %s: same curve with 1, 2 and 4 workers', async (preset, mode, budget) => {
+    const s = spec(preset, budget, 3);
+    const ref = reference(s);
+    for (const [n, c] of coordinators) {
+      const handle = c.runSearch({ id: `${preset}-${n}`, spec: s }, mode);
+      const live = new Float64Array(budget);
+      let next = 0;
+      handle.onCurve((start, values) => {
+        expect(start).toBe(next); // contiguous, never repeated
+        live.set(values, start);
+        next = start + values.length;
+      });
+      const r = await handle.result;
+      expectSame(r, ref, `${preset} ${mode} on ${n} workers`);
+      expect(next).toBe(budget);
+      expect(Array.from(live)).toEqual(Array.from(ref.curve));
+    }
+  }, 120_000);
+});
+
+/** Starts worker threads and kills the `victim`-th one (0-based) after `afterRequests` requests of `method`. */
+function crashingFactory(victim: number, method: string, afterRequests: number): { make: () => WorkerEndpoint; crashed: () => boolean } {
+  let made = 0;
+  let crashed = false;
+  return {
+    crashed: () => crashed,
+    make: () => {
+      const index = made++;
+      const worker = new Worker(NODE_WORKER_URL);
+      const ep = nodeWorkerEndpoint(worker);
+      if (index !== victim) return ep;
+      let seen = 0;
+      return {
+        ...ep,
+        post(message, transfer) {
+          ep.post(message, transfer);
+          if (message.method === method && ++seen === afterRequests) {
+            crashed = true;
+            void worker.terminate(); // the thread dies mid-job: 'exit' reports the crash
+          }
+        },
+      };
+    },
+  };
+}
+
+describe('a crashed worker is replaced and its work redone', () => {
+  it.each([
+    ['SSGA-1', 'whole', 'runStep', 0, 2],
+    ['GGA-1', 'sliced', 'runBatch', 0, 3], // the holder
+    ['GGA-1', 'sliced', 'evaluateRows', 1, 3], // a slice
+    ['DGA-1', 'demes', 'demeEpoch', 1, 3],
+  ] as [string, Parallelism, string, number, number][])('%s %s: %s on worker %i crashes → same result', async (preset, mode, method, victim, after) => {
+    const s = spec(preset, 520, 5);
+    const ref = reference(s);
+    const f = crashingFactory(victim, method, after);
+    const replaced: number[] = [];
+    const c = new Coordinator(f.make, 2, { onWorkerReplaced: (i) => replaced.push(i) });
+    try {
+      await c.start();
+      const h = c.runSearch({ id: 'crash', spec: s }, mode);
+      let next = 0;
+      h.onCurve((start, values) => {
+        expect(start).toBe(next);
+        next = start + values.length;
+      });
+      const r = await h.result;
+      expect(f.crashed()).toBe(true);
+      expect(replaced).toEqual([victim]);
+      expectSame(r, ref, `${preset} ${mode} after a crash`);
+      expect(next).toBe(520);
+    } finally {
+      c.close();
+    }
+  }, 60_000);
+
+  it('a comparison job whose worker dies is re-run with the same result', async () => {
+    const jobs = ['SHC', 'EP2-1', 'SSGA-1'].map((p, i) => ({ id: p, spec: spec(p, 400, i) }));
+    const f = crashingFactory(1, 'runStep', 2);
+    const c = new Coordinator(f.make, 2);
+    try {
+      await c.start();
+      const rs = await c.runJobs(jobs);
+      expect(f.crashed()).toBe(true);
+      rs.forEach((r, i) => expectSame(r, reference(jobs[i]!.spec), r.id));
+    } finally {
+      c.close();
+    }
+  }, 60_000);
+});
+
+describe('pause, resume, stop', () => {
+  it('stop keeps what was found: a prefix of the full curve', async () => {
+    const c = coordinators.get(2)!;
+    const s = spec('SSGA-1', 20_000, 1);
+    const h = c.runSearch({ id: 'stop', spec: s });
+    let seen = 0;
+    h.onProgress((p) => {
+      seen = p.evaluations;
+    });
+    h.pause();
+    await new Promise((r) => setTimeout(r, 150));
+    expect(seen).toBeLessThan(2000); // paused: at most the first step ran
+    h.resume();
+    await new Promise((r) => setTimeout(r, 300));
+    h.stop();
+    const r = await h.result;
+    expect(r.stopped).toBe(true);
+    expect(r.evaluations).toBeGreaterThan(0);
+    expect(r.evaluations).toBeLessThan(20_000);
+    const run = new core.SearchRun(JSON.stringify({ ...s, budget: r.evaluations }));
+    run.step(0xffffffff);
+    expect(Array.from(r.curve)).toEqual(Array.from(run.curve_from(0)));
+    run.free();
+  }, 60_000);
+
+  it('an aborted comparison resolves every job as stopped', async () => {
+    const c = coordinators.get(2)!;
+    const ac = new AbortController();
+    const jobs = [0, 1, 2, 3].map((seed) => ({ id: `a${seed}`, spec: spec('SHC', 50_000, seed) }));
+    setTimeout(() => ac.abort(), 200);
+    const rs = await c.runJobs(jobs, undefined, ac.signal);
+    expect(rs.every((r) => r.stopped)).toBe(true);
+    expect(rs[3]!.evaluations).toBe(0); // never started
+  }, 60_000);
+});

@@ -1,0 +1,69 @@
+//! Native evaluation throughput of the default problem (Mr. Star-Man jump, default
+//! physics), single thread: `cargo run --release --example bench_native -- [--genomes N]
+//! [--min-seconds S]`. The genomes are `Scenario::random_genome(seed)` for seeds 0..N,
+//! made before the clock starts; the whole set is evaluated again and again until at least
+//! S seconds have passed. Prints one JSON line (read by `scripts/bench.mjs`) with the
+//! wall-clock rate and, for a busy machine, the rate per CPU-second of this process.
+
+use evomotion_core::scenario::{fnv1a_f64, Config, Scenario};
+use std::time::Instant;
+
+fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+/// CPU time this process has used, s, from /proc/self/stat (Linux; `USER_HZ` = 100), so that
+/// a run on a busy machine can still be judged by evaluations per CPU-second.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let genomes: u64 = arg(&args, "--genomes", 200);
+    let min_seconds: f64 = arg(&args, "--min-seconds", 3.0);
+    let scenario = Scenario::new(Config::default_problem()).expect("the default problem is valid");
+    let pool: Vec<Vec<f64>> = (0..genomes).map(|seed| scenario.random_genome(seed)).collect();
+
+    // One untimed pass: warms caches and gives the per-genome fitness values.
+    let fits: Vec<f64> = pool.iter().map(|g| scenario.evaluate(g).fitness).collect();
+    let valid: Vec<f64> = fits.iter().copied().filter(|f| f.is_finite()).collect();
+    let mean = valid.iter().sum::<f64>() / valid.len().max(1) as f64;
+    let best = valid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+
+    let mut evals = 0u64;
+    let mut passes = 0u64;
+    let mut sink = 0.0;
+    let cpu0 = cpu_seconds();
+    let t0 = Instant::now();
+    loop {
+        for g in &pool {
+            sink += std::hint::black_box(scenario.evaluate(std::hint::black_box(g))).fitness;
+            evals += 1;
+        }
+        passes += 1;
+        if t0.elapsed().as_secs_f64() >= min_seconds {
+            break;
+        }
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let cpu = match (cpu0, cpu_seconds()) {
+        (Some(a), Some(b)) if b > a => b - a,
+        _ => f64::NAN,
+    };
+    std::hint::black_box(sink);
+    let p = &scenario.config.physics;
+    println!(
+        "{{\"engine\":\"native\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{:.2},\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{:.2},\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{},\"dt\":{},\"duration\":{},\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{},\"fitnessHash\":\"{:016x}\"}}",
+        evals as f64 / seconds,
+        evals as f64 / cpu,
+        p.steps(),
+        p.dt,
+        p.duration,
+        fits.len() - valid.len(),
+        fnv1a_f64(&fits),
+    );
+}

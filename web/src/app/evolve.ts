@@ -1,0 +1,175 @@
+/**
+ * The Evolve view's state: the chosen run and the run in progress (progress, live
+ * best-so-far curve, best controller so far). Pure updates.
+ */
+import type { RunChoice, RunSpecJson } from './catalog';
+import { appendCurve, emptyCurve, type LiveCurve } from './curve';
+import type { JobProgress, JobResult, Parallelism } from './jobs';
+
+export type RunStatus = 'running' | 'paused' | 'stopping' | 'done' | 'stopped' | 'failed';
+
+export interface EvolveForm extends RunChoice {
+  /** How the run uses the workers; 'auto' lets the coordinator choose by algorithm. */
+  parallelism: Parallelism | 'auto';
+}
+
+export interface BestSoFar {
+  genome: Float64Array;
+  fitness: number;
+  /** Evaluations done when it was found (or reported). */
+  evaluations: number;
+}
+
+export interface EvolveRun {
+  id: string;
+  spec: RunSpecJson;
+  choice: RunChoice;
+  parallelism: Parallelism | 'auto';
+  status: RunStatus;
+  evaluations: number;
+  budget: number;
+  bestFitness: number;
+  invalid: number;
+  evalsPerSecond: number;
+  curve: LiveCurve;
+  best: BestSoFar | null;
+  error: string | null;
+  /** Wall-clock start and end (ms, `Date.now()`), for the elapsed time. */
+  startedAt: number;
+  endedAt: number | null;
+  /** Time spent paused (ms), and when the current pause began (null while not paused). */
+  pausedMs: number;
+  pausedAt: number | null;
+}
+
+export interface EvolveState {
+  form: EvolveForm;
+  run: EvolveRun | null;
+  /** Runs started in this page (run ids are `run-<n>`). */
+  started: number;
+}
+
+export const DEFAULT_FORM: EvolveForm = {
+  figure: 'star-man',
+  problem: 'jump',
+  algorithm: 'SPHC-1',
+  seed: 0,
+  budget: 40_000,
+  parallelism: 'auto',
+};
+
+export const initialEvolve: EvolveState = { form: DEFAULT_FORM, run: null, started: 0 };
+
+export type EvolveAction =
+  | { type: 'evolve-form'; patch: Partial<EvolveForm> }
+  | { type: 'evolve-started'; id: string; spec: RunSpecJson; at: number }
+  | { type: 'evolve-progress'; progress: JobProgress }
+  | { type: 'evolve-curve'; id: string; start: number; values: ArrayLike<number> }
+  | { type: 'evolve-best'; id: string; best: BestSoFar }
+  | { type: 'evolve-paused'; id: string; at: number }
+  | { type: 'evolve-resumed'; id: string; at: number }
+  | { type: 'evolve-stopping'; id: string }
+  | { type: 'evolve-finished'; result: JobResult; at: number }
+  | { type: 'evolve-failed'; id: string; message: string; at: number };
+
+export const isActive = (run: EvolveRun | null): boolean =>
+  run !== null && (run.status === 'running' || run.status === 'paused' || run.status === 'stopping');
+
+const withRun = (state: EvolveState, id: string, f: (run: EvolveRun) => EvolveRun): EvolveState =>
+  state.run && state.run.id === id ? { ...state, run: f(state.run) } : state;
+
+export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveState {
+  switch (action.type) {
+    case 'evolve-form':
+      return { ...state, form: { ...state.form, ...action.patch } };
+    case 'evolve-started': {
+      const { spec } = action;
+      const run: EvolveRun = {
+        id: action.id,
+        spec,
+        choice: { ...state.form, seed: spec.seed, budget: spec.budget },
+        parallelism: state.form.parallelism,
+        status: 'running',
+        evaluations: 0,
+        budget: spec.budget,
+        bestFitness: -Infinity,
+        invalid: 0,
+        evalsPerSecond: 0,
+        curve: emptyCurve(spec.budget),
+        best: null,
+        error: null,
+        startedAt: action.at,
+        endedAt: null,
+        pausedMs: 0,
+        pausedAt: null,
+      };
+      return { ...state, run, started: state.started + 1 };
+    }
+    case 'evolve-progress': {
+      const p = action.progress;
+      return withRun(state, p.id, (run) =>
+        run.status === 'done' || run.status === 'stopped' || run.status === 'failed'
+          ? run
+          : {
+              ...run,
+              evaluations: Math.max(run.evaluations, p.evaluations),
+              budget: p.budget,
+              bestFitness: Math.max(run.bestFitness, p.bestFitness),
+              invalid: p.invalid,
+              evalsPerSecond: p.evalsPerSecond,
+            },
+      );
+    }
+    case 'evolve-curve':
+      return withRun(state, action.id, (run) => ({ ...run, curve: appendCurve(run.curve, action.start, action.values) }));
+    case 'evolve-best':
+      return withRun(state, action.id, (run) =>
+        run.best && run.best.fitness >= action.best.fitness ? run : { ...run, best: action.best },
+      );
+    case 'evolve-paused':
+      return withRun(state, action.id, (run) => (run.status === 'running' ? { ...run, status: 'paused', pausedAt: action.at } : run));
+    case 'evolve-resumed':
+      return withRun(state, action.id, (run) =>
+        run.status === 'paused' ? { ...run, status: 'running', ...unpause(run, action.at) } : run,
+      );
+    case 'evolve-stopping':
+      return withRun(state, action.id, (run) => (isActive(run) ? { ...run, status: 'stopping' } : run));
+    case 'evolve-finished': {
+      const r = action.result;
+      return withRun(state, r.id, (run) => {
+        const valid = r.bestGenome.length > 0 && Number.isFinite(r.bestFitness);
+        return {
+          ...run,
+          status: r.stopped ? 'stopped' : 'done',
+          evaluations: r.evaluations,
+          bestFitness: r.bestFitness,
+          invalid: r.invalid,
+          curve: appendCurve(run.curve, 0, r.curve),
+          best: valid ? { genome: r.bestGenome, fitness: r.bestFitness, evaluations: r.evaluations } : run.best,
+          endedAt: action.at,
+          ...unpause(run, action.at),
+        };
+      });
+    }
+    case 'evolve-failed':
+      return withRun(state, action.id, (run) => ({ ...run, status: 'failed', error: action.message, endedAt: action.at, ...unpause(run, action.at) }));
+  }
+}
+
+const unpause = (run: EvolveRun, at: number): Pick<EvolveRun, 'pausedMs' | 'pausedAt'> => ({
+  pausedMs: run.pausedMs + (run.pausedAt === null ? 0 : Math.max(0, at - run.pausedAt)),
+  pausedAt: null,
+});
+
+/** Seconds the run has been going (to its end, once it ended), pauses excluded. */
+export function elapsedSeconds(run: EvolveRun, now: number): number {
+  const end = run.endedAt ?? now;
+  const paused = run.pausedMs + (run.pausedAt === null ? 0 : Math.max(0, end - run.pausedAt));
+  return Math.max(0, (end - run.startedAt - paused) / 1000);
+}
+
+/** Evaluations per second while running (pauses excluded); 0 before the first second's worth. */
+export function activeRate(run: EvolveRun, now: number): number {
+  const s = elapsedSeconds(run, now);
+  return s > 0.05 ? run.evaluations / s : 0;
+}

@@ -1,0 +1,166 @@
+/**
+ * The numbers of the Compare view, derived from the finished runs: mean best-so-far
+ * curves with 95% confidence bands, final-fitness distributions (for the box plot and the
+ * summary table) and pairwise Mann–Whitney U tests. Pure.
+ *
+ * The statistics themselves (mean, sd, median, confidence interval, Mann–Whitney U) are
+ * engineer A's web/src/stats/, shared with the CLI's reports; {@link StatsLib} is the
+ * part used here, passed in so these functions stay testable with any implementation.
+ */
+import type { CompareRun, CompareState } from './compare';
+import { sampleGrid } from './curve';
+import { mannWhitneyU, mean, meanCI, median, quantile, sd } from '../stats';
+
+export interface StatsLib {
+  mean(xs: readonly number[]): number;
+  sd(xs: readonly number[]): number;
+  median(xs: readonly number[]): number;
+  /** 95% confidence interval of the mean. */
+  ci95(xs: readonly number[]): [number, number];
+  /** Quantile q ∈ [0, 1], linear interpolation between order statistics (type 7). */
+  quantile(xs: readonly number[], q: number): number;
+  /** Two-sided p-value of the Mann–Whitney U test of a against b. */
+  mannWhitneyP(a: readonly number[], b: readonly number[]): number;
+}
+
+/** engineer A's statistics (web/src/stats/), shared with the CLI's reports. */
+export const STATS: StatsLib = {
+  mean,
+  sd,
+  median,
+  quantile,
+  ci95: (xs) => meanCI(xs, 0.95),
+  mannWhitneyP: (a, b) => mannWhitneyU(a, b).p,
+};
+
+export interface PresetSummary {
+  preset: string;
+  runs: number;
+  /** Final fitness of each run (seed order); invalid runs (−∞) excluded from the numbers. */
+  finals: number[];
+  invalidRuns: number;
+  invalidEvaluations: number;
+  mean: number;
+  sd: number;
+  median: number;
+  ci: [number, number];
+  min: number;
+  q1: number;
+  q3: number;
+  max: number;
+}
+
+/** Finished runs grouped by preset, in the order of `presets`. */
+export function runsByPreset(state: Pick<CompareState, 'results' | 'presets'>): Map<string, CompareRun[]> {
+  const out = new Map<string, CompareRun[]>(state.presets.map((p) => [p, []]));
+  for (const r of Object.values(state.results)) out.get(r.preset)?.push(r);
+  for (const runs of out.values()) runs.sort((a, b) => a.seed - b.seed);
+  return out;
+}
+
+export function summarizePresets(groups: Map<string, CompareRun[]>, stats: StatsLib): PresetSummary[] {
+  const out: PresetSummary[] = [];
+  for (const [preset, runs] of groups) {
+    if (runs.length === 0) continue;
+    const finals = runs.map((r) => r.bestFitness).filter(Number.isFinite);
+    const n = finals.length;
+    out.push({
+      preset,
+      runs: runs.length,
+      finals,
+      invalidRuns: runs.length - n,
+      invalidEvaluations: runs.reduce((s, r) => s + r.invalid, 0),
+      mean: n ? stats.mean(finals) : NaN,
+      sd: n > 1 ? stats.sd(finals) : NaN,
+      median: n ? stats.median(finals) : NaN,
+      ci: n > 1 ? stats.ci95(finals) : [NaN, NaN],
+      min: n ? Math.min(...finals) : NaN,
+      q1: n ? stats.quantile(finals, 0.25) : NaN,
+      q3: n ? stats.quantile(finals, 0.75) : NaN,
+      max: n ? Math.max(...finals) : NaN,
+    });
+  }
+  return out;
+}
+
+/** Best first: by mean final fitness, then by name. */
+export const rankSummaries = (s: PresetSummary[]): PresetSummary[] =>
+  [...s].sort((a, b) => (b.mean === a.mean ? a.preset.localeCompare(b.preset) : (b.mean || -Infinity) - (a.mean || -Infinity)));
+
+export interface MeanCurve {
+  preset: string;
+  /** Mean, lower and upper 95% bound at each x of the grid (null where no run is valid yet). */
+  mean: (number | null)[];
+  lo: (number | null)[];
+  hi: (number | null)[];
+}
+
+export interface MeanCurves {
+  /** Evaluation counts (1-based). */
+  x: number[];
+  curves: MeanCurve[];
+}
+
+/**
+ * Mean best-so-far over the runs of each preset at the sample grid, with a 95%
+ * confidence band. At each x, runs still at −∞ (nothing valid found yet) are left out;
+ * a point with no valid run is null (a gap in the chart). A run shorter than x (stopped
+ * early) counts with its last value.
+ */
+export function meanCurves(groups: Map<string, CompareRun[]>, budget: number, stats: StatsLib, points = 400): MeanCurves {
+  const x = sampleGrid(budget, points);
+  const curves: MeanCurve[] = [];
+  for (const [preset, runs] of groups) {
+    if (runs.length === 0) continue;
+    const mean: (number | null)[] = [];
+    const lo: (number | null)[] = [];
+    const hi: (number | null)[] = [];
+    for (const n of x) {
+      const vals: number[] = [];
+      for (const r of runs) {
+        if (r.curve.length === 0) continue;
+        const v = r.curve[Math.min(n, r.curve.length) - 1]!;
+        if (Number.isFinite(v)) vals.push(v);
+      }
+      if (vals.length === 0) {
+        mean.push(null);
+        lo.push(null);
+        hi.push(null);
+        continue;
+      }
+      const m = stats.mean(vals);
+      mean.push(m);
+      if (vals.length > 1) {
+        const [a, b] = stats.ci95(vals);
+        lo.push(a);
+        hi.push(b);
+      } else {
+        lo.push(m);
+        hi.push(m);
+      }
+    }
+    curves.push({ preset, mean, lo, hi });
+  }
+  return { x, curves };
+}
+
+export interface PairTest {
+  a: string;
+  b: string;
+  p: number;
+  /** +1 when a's median is higher, −1 when lower, 0 when equal. */
+  direction: number;
+}
+
+/** Mann–Whitney U between every pair of presets (a ≠ b), on valid final fitness. */
+export function pairwiseTests(summaries: PresetSummary[], stats: StatsLib): PairTest[] {
+  const out: PairTest[] = [];
+  for (const a of summaries) {
+    for (const b of summaries) {
+      if (a === b) continue;
+      const p = a.finals.length > 0 && b.finals.length > 0 ? stats.mannWhitneyP(a.finals, b.finals) : NaN;
+      out.push({ a: a.preset, b: b.preset, p, direction: Math.sign(a.median - b.median) || 0 });
+    }
+  }
+  return out;
+}

@@ -1,0 +1,333 @@
+/**
+ * The shareable configuration as a versioned schema (valibot): everything a run depends
+ * on — figure, physics settings, fitness, algorithm and its parameters, budget, seed —
+ * plus the physics version it was made with and, optionally, an evolved genome.
+ *
+ * Every value that comes from outside (a link, localStorage, a gallery file) passes
+ * through {@link parseSharedState} before the app touches it. The bounds here are the
+ * app's own caps (≤ 16 rods, finite numbers, masses > 0, short names…); the WASM core's
+ * own validation (`new Core`, `new SearchRun`) still has the last word, see
+ * `checkWithCore` in ./core-check.ts.
+ *
+ * Field names follow the core's JSON exactly (camelCase throughout).
+ *
+ * Runtime-agnostic: no DOM, usable from the page, workers and the Node CLI.
+ */
+import * as v from 'valibot';
+
+/** Version of the shared-state schema (the `v` field and the `v1.` link prefix). */
+export const SCHEMA_VERSION = 1 as const;
+
+/** Caps applied to everything decoded. */
+export const LIMITS = {
+  /** Rods per figure (the core's MAX_RODS). */
+  maxRods: 16,
+  /** Characters in a figure name or a title. */
+  maxNameLength: 80,
+  /** Characters in a whole link. */
+  maxUrlLength: 32_768,
+  /** Bytes of JSON after decompression (a compression bomb stops here). */
+  maxJsonBytes: 262_144,
+  /** Fitness terms (the core's MAX_TERMS). */
+  maxTerms: 32,
+  /** Genes in a shared genome (16 rods × 10 rules need 840). */
+  maxGenes: 4096,
+  /** Evaluations per run (the core's MAX_BUDGET). */
+  maxBudget: 100_000_000,
+  /** Largest population, deme count × population, or grid cells an algorithm may ask for. */
+  maxPopulation: 10_000,
+  /** Largest seed: seeds are whole numbers that JSON carries exactly. */
+  maxSeed: Number.MAX_SAFE_INTEGER,
+  /** Largest physics version a link may name. */
+  maxPhysicsVersion: 1_000_000,
+} as const;
+
+const fmt = (x: unknown): string => (typeof x === 'number' ? String(x) : typeof x === 'string' ? JSON.stringify(x.slice(0, 40)) : typeof x);
+
+const notANumber = (what: string) => (i: v.BaseIssue<unknown>) =>
+  `${what} must be ${typeof i.input === 'number' ? 'a finite number' : 'a number'} (got ${fmt(i.input)})`;
+
+/** A finite number in [lo, hi]; the message names the range and the value given. */
+const finiteIn = (lo: number, hi: number, what: string) =>
+  v.pipe(
+    v.number(notANumber(what)),
+    v.finite((i) => `${what} must be a finite number (got ${fmt(i.input)})`),
+    v.minValue(lo, (i) => `${what} must be at least ${lo} (got ${fmt(i.input)})`),
+    v.maxValue(hi, (i) => `${what} must be at most ${hi} (got ${fmt(i.input)})`),
+  );
+
+/** A finite number in (lo, hi]. */
+const positiveUpTo = (hi: number, what: string) =>
+  v.pipe(
+    v.number(notANumber(what)),
+    v.finite((i) => `${what} must be a finite number (got ${fmt(i.input)})`),
+    v.gtValue(0, (i) => `${what} must be greater than 0 (got ${fmt(i.input)})`),
+    v.maxValue(hi, (i) => `${what} must be at most ${hi} (got ${fmt(i.input)})`),
+  );
+
+const intIn = (lo: number, hi: number, what: string) =>
+  v.pipe(
+    v.number(notANumber(what)),
+    v.integer((i) => `${what} must be a whole number (got ${fmt(i.input)})`),
+    v.minValue(lo, (i) => `${what} must be at least ${lo} (got ${fmt(i.input)})`),
+    v.maxValue(hi, (i) => `${what} must be at most ${hi} (got ${fmt(i.input)})`),
+  );
+
+/**
+ * Plain text of at most {@link LIMITS.maxNameLength} characters, with no markup
+ * characters and no control characters. (Names are also always rendered as text, never
+ * as markup; refusing `<` and `>` makes a hostile link visible as such.)
+ */
+// eslint-disable-next-line no-control-regex
+const CONTROL = /[\u0000-\u001f\u007f-\u009f\u2028\u2029\u202a-\u202e\u2066-\u2069]/;
+export const nameSchema = (what: string) =>
+  v.pipe(
+    v.string((i) => `${what} must be text (got ${fmt(i.input)})`),
+    v.maxLength(LIMITS.maxNameLength, (i) => `${what} is ${(i.input as string).length} characters long; at most ${LIMITS.maxNameLength} are allowed`),
+    v.check((s) => !/[<>]/.test(s), `${what} contains markup characters (< or >); names must be plain text`),
+    v.check((s) => !CONTROL.test(s), `${what} contains control characters; names must be plain text`),
+  );
+
+const ANGLE = 100; // the core refuses |angle| > 100 rad
+const nodeIndex = intIn(0, LIMITS.maxRods, 'a node index');
+
+export const RodSchema = v.strictObject(
+  {
+    a: nodeIndex,
+    b: nodeIndex,
+    length: positiveUpTo(100, 'a rod length (m)'),
+    mass: positiveUpTo(1000, 'a rod mass (kg)'),
+    angle: finiteIn(-ANGLE, ANGLE, 'a rod angle (rad)'),
+    min: v.optional(finiteIn(-ANGLE, ANGLE, 'a joint limit (rad)')),
+    max: v.optional(finiteIn(-ANGLE, ANGLE, 'a joint limit (rad)')),
+  },
+  objectMessage('a rod'),
+);
+
+export const FigureSchema = v.strictObject(
+  {
+    name: nameSchema('the figure name'),
+    rods: v.pipe(
+      v.array(RodSchema, 'the rods must be a list'),
+      v.minLength(1, 'the figure has no rods; it needs at least one'),
+      v.maxLength(LIMITS.maxRods, (i) => `the figure has ${(i.input as unknown[]).length} rods; at most ${LIMITS.maxRods} are allowed`),
+    ),
+    reference: intIn(0, LIMITS.maxRods - 1, 'the reference rod'),
+    noTouch: v.optional(
+      v.pipe(
+        v.array(nodeIndex, 'noTouch must be a list of node indices'),
+        v.maxLength(LIMITS.maxRods + 1, 'noTouch lists more nodes than a figure has'),
+      ),
+    ),
+  },
+  objectMessage('the figure'),
+);
+
+const weight = finiteIn(-1e6, 1e6, 'a fitness weight');
+const direction = v.picklist([1, -1], (i) => `a direction must be 1 or -1 (got ${fmt(i.input)})`);
+
+export const TERM_KINDS = ['maxHeight', 'distance', 'clearance', 'airtime', 'leap', 'rotation', 'meanSpeed', 'effort', 'noTouch'] as const;
+
+/** One weighted term of the fitness catalogue (SPEC §4), as the core spells it. */
+export const TermSchema = v.variant(
+  'term',
+  [
+    v.strictObject({ term: v.literal('maxHeight'), weight }),
+    v.strictObject({ term: v.literal('distance'), weight, direction: v.optional(direction) }),
+    v.strictObject({ term: v.literal('clearance'), weight }),
+    v.strictObject({ term: v.literal('airtime'), weight }),
+    v.strictObject({ term: v.literal('leap'), weight }),
+    v.strictObject({
+      term: v.literal('rotation'),
+      weight,
+      direction: v.optional(direction),
+      uprightOnly: v.optional(v.boolean('uprightOnly must be true or false')),
+      uprightTolerance: v.optional(finiteIn(0, Math.PI, 'the upright tolerance (rad)')),
+    }),
+    v.strictObject({ term: v.literal('meanSpeed'), weight }),
+    v.strictObject({ term: v.literal('effort'), weight }),
+    v.strictObject({ term: v.literal('noTouch'), weight }),
+  ],
+  (i) =>
+    typeof i.input === 'object' && i.input !== null
+      ? `unknown fitness term ${fmt((i.input as { term?: unknown }).term)}`
+      : `unknown fitness term ${fmt(i.input)}; known: ${TERM_KINDS.join(', ')}`,
+);
+
+export const FitnessSchema = v.strictObject(
+  {
+    terms: v.pipe(
+      v.array(TermSchema, 'the fitness terms must be a list'),
+      v.minLength(1, 'the fitness has no terms; it needs at least one'),
+      v.maxLength(LIMITS.maxTerms, (i) => `the fitness has ${(i.input as unknown[]).length} terms; at most ${LIMITS.maxTerms} are allowed`),
+    ),
+  },
+  objectMessage('the fitness'),
+);
+
+/** Physics settings; absent fields take the core's defaults. Ranges mirror the core's. */
+export const PhysicsSchema = v.strictObject(
+  {
+    model: v.optional(v.picklist(['kinematicShape'], 'physics.model must be "kinematicShape"')),
+    contact: v.optional(v.picklist(['implicit', 'explicit'], 'physics.contact must be "implicit" or "explicit"')),
+    dt: v.optional(finiteIn(1e-5, 0.02, 'physics.dt (s)')),
+    duration: v.optional(finiteIn(0.01, 120, 'physics.duration (s)')),
+    controlInterval: v.optional(finiteIn(1e-5, 1, 'physics.controlInterval (s)')),
+    gravity: v.optional(finiteIn(0, 100, 'physics.gravity (m/s²)')),
+    omegaMax: v.optional(finiteIn(0.01, 100, 'physics.omegaMax (rad/s)')),
+    groundStiffness: v.optional(finiteIn(1, 1e7, 'physics.groundStiffness (N/m)')),
+    groundDamping: v.optional(finiteIn(0, 1e5, 'physics.groundDamping (N·s/m)')),
+    friction: v.optional(finiteIn(0, 10, 'physics.friction')),
+    frictionVelocity: v.optional(finiteIn(1e-4, 10, 'physics.frictionVelocity (m/s)')),
+    maxDepth: v.optional(finiteIn(1e-4, 10, 'physics.maxDepth (m)')),
+    maxSpeed: v.optional(finiteIn(0.1, 1e4, 'physics.maxSpeed (m/s)')),
+  },
+  objectMessage('the physics settings'),
+);
+
+export const ConfigSchema = v.strictObject(
+  {
+    figure: FigureSchema,
+    physics: v.optional(PhysicsSchema, {}),
+    fitness: FitnessSchema,
+  },
+  objectMessage('the configuration'),
+);
+
+export const ALGORITHM_IDS = ['rgt', 'gga', 'ssga', 'dga', 'ep1', 'ep2', 'shc', 'sphc', 'pga', 'cmaes'] as const;
+
+const rate = (what: string) => v.optional(finiteIn(0, 1, what));
+const count = (what: string, hi: number) => v.optional(intIn(1, hi, what));
+
+/** Explicit algorithm parameters (the core's AlgorithmSpec). */
+export const AlgorithmSpecSchema = v.pipe(
+  v.strictObject(
+    {
+      algorithm: v.picklist(ALGORITHM_IDS, (i) => `unknown algorithm ${fmt(i.input)}; known: ${ALGORITHM_IDS.join(', ')}`),
+      population: count('population', LIMITS.maxPopulation),
+      mutationRate: rate('mutationRate'),
+      crossoverRate: rate('crossoverRate'),
+      demes: count('demes', 256),
+      migrationRate: rate('migrationRate'),
+      migrationInterval: count('migrationInterval', 1_000_000),
+      reseedInterval: count('reseedInterval', 10_000_000),
+      selectionPressure: v.optional(finiteIn(1, 2, 'selectionPressure')),
+      gridWidth: count('gridWidth', 1000),
+      gridHeight: count('gridHeight', 1000),
+      sigma0: v.optional(positiveUpTo(10, 'sigma0')),
+    },
+    objectMessage('the algorithm'),
+  ),
+  v.check(
+    (s) => (s.demes ?? 1) * (s.population ?? 1) <= LIMITS.maxPopulation,
+    `demes × population must be at most ${LIMITS.maxPopulation}`,
+  ),
+  v.check(
+    (s) => (s.gridWidth ?? 20) * (s.gridHeight ?? 20) <= LIMITS.maxPopulation,
+    `gridWidth × gridHeight must be at most ${LIMITS.maxPopulation}`,
+  ),
+);
+
+/** A named preset of the study (checked against the core's list by the core). */
+export const AlgorithmPresetSchema = v.strictObject(
+  {
+    preset: v.pipe(
+      v.string('the algorithm preset must be a name'),
+      v.maxLength(32, 'the algorithm preset name is too long'),
+      v.regex(/^[A-Za-z0-9-]+$/, (i) => `unknown algorithm preset ${fmt(i.input)}`),
+    ),
+  },
+  'an algorithm preset takes only a name',
+);
+
+export const AlgorithmSchema = v.union([AlgorithmPresetSchema, AlgorithmSpecSchema], (i) => {
+  // Report the more specific of the two failures.
+  const input = i.input as Record<string, unknown> | null;
+  if (input && typeof input === 'object' && 'preset' in input) return 'the algorithm preset must be a plain name like "SPHC-1"';
+  const issue = i.issues?.find((x) => x.kind !== 'schema' || x.type !== 'strict_object') ?? i.issues?.[i.issues.length - 1];
+  return issue?.message ?? 'the algorithm must be {preset} or {algorithm, …parameters}';
+});
+
+/** What a genome looks like once decoded. */
+export const GenomeSchema = v.pipe(
+  v.array(finiteIn(-1e6, 1e6, 'a gene'), 'the genome must be a list of numbers'),
+  v.minLength(1, 'the genome is empty'),
+  v.maxLength(LIMITS.maxGenes, (i) => `the genome has ${(i.input as unknown[]).length} genes; at most ${LIMITS.maxGenes} are allowed`),
+);
+
+/** The shared state, version {@link SCHEMA_VERSION}. */
+export const SharedStateSchema = v.strictObject(
+  {
+    v: v.literal(SCHEMA_VERSION, (i) => `schema version ${fmt(i.input)} is not ${SCHEMA_VERSION}`),
+    physicsVersion: intIn(0, LIMITS.maxPhysicsVersion, 'the physics version'),
+    title: v.optional(nameSchema('the title')),
+    config: ConfigSchema,
+    algorithm: AlgorithmSchema,
+    budget: intIn(1, LIMITS.maxBudget, 'the budget (evaluations)'),
+    seed: intIn(0, LIMITS.maxSeed, 'the seed'),
+    genome: v.optional(GenomeSchema),
+    /** Fitness of `genome` when it was shared (null: the evaluation was invalid). */
+    fitness: v.optional(v.nullable(finiteIn(-1e12, 1e12, 'the recorded fitness'))),
+  },
+  objectMessage('the shared state'),
+);
+
+export type Rod = v.InferOutput<typeof RodSchema>;
+export type Figure = v.InferOutput<typeof FigureSchema>;
+export type FitnessTerm = v.InferOutput<typeof TermSchema>;
+export type TermKind = FitnessTerm['term'];
+export type Fitness = v.InferOutput<typeof FitnessSchema>;
+export type PhysicsSettings = v.InferOutput<typeof PhysicsSchema>;
+export type Config = v.InferOutput<typeof ConfigSchema>;
+export type AlgorithmSpec = v.InferOutput<typeof AlgorithmSpecSchema>;
+export type AlgorithmChoice = v.InferOutput<typeof AlgorithmSchema>;
+export type SharedState = v.InferOutput<typeof SharedStateSchema>;
+
+export type Parsed<T> = { ok: true; value: T } | { ok: false; error: string };
+
+/** "figure.rods[3].mass" style path of a valibot issue. */
+export function issuePath(issue: v.BaseIssue<unknown>): string {
+  let out = '';
+  for (const item of issue.path ?? []) {
+    const key = (item as { key?: unknown }).key;
+    if (typeof key === 'number') out += `[${key}]`;
+    else if (typeof key === 'string') out += out ? `.${key}` : key;
+  }
+  return out;
+}
+
+/** One sentence from valibot's issues: the first issue, with where it is. */
+export function describeIssues(issues: readonly v.BaseIssue<unknown>[]): string {
+  const first = issues[0];
+  if (!first) return 'the data does not match the expected form';
+  // "config." adds nothing for a reader: "figure.rods[3].mass" says where.
+  const where = issuePath(first).replace(/^config\./, '');
+  const more = issues.length > 1 ? ` (and ${issues.length - 1} more problem${issues.length > 2 ? 's' : ''})` : '';
+  return `${where ? `${where}: ` : ''}${first.message}${more}`;
+}
+
+/** Validate anything against a schema; never throws. */
+export function parseWith<S extends v.GenericSchema>(schema: S, input: unknown): Parsed<v.InferOutput<S>> {
+  try {
+    const result = v.safeParse(schema, input, { abortPipeEarly: true });
+    return result.success ? { ok: true, value: result.output } : { ok: false, error: describeIssues(result.issues) };
+  } catch (error) {
+    return { ok: false, error: `the data could not be checked (${error instanceof Error ? error.message : String(error)})` };
+  }
+}
+
+export const parseSharedState = (input: unknown): Parsed<SharedState> => parseWith(SharedStateSchema, input);
+export const parseFigure = (input: unknown): Parsed<Figure> => parseWith(FigureSchema, input);
+export const parseFitness = (input: unknown): Parsed<Fitness> => parseWith(FitnessSchema, input);
+export const parseConfig = (input: unknown): Parsed<Config> => parseWith(ConfigSchema, input);
+
+/** Messages of a strict object: not an object, a missing field, or an unknown field. */
+function objectMessage(what: string) {
+  return (issue: v.BaseIssue<unknown>): string => {
+    if (issue.kind === 'schema' && issue.type === 'strict_object' && issue.expected === 'never') {
+      return `${what} has an unknown field ${fmt(issue.input)}`;
+    }
+    if (issue.input === undefined && issue.expected?.startsWith('"')) return `${what} lacks the field ${issue.expected}`;
+    return `${what} must be an object (got ${issue.input === null ? 'null' : Array.isArray(issue.input) ? 'a list' : fmt(issue.input)})`;
+  };
+}

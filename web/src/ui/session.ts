@@ -1,0 +1,223 @@
+/**
+ * What the views' buttons set in motion: searches in the worker pool (through the
+ * coordinator) and replays (through the page's lens core). Every outcome comes back to
+ * the state as an action; nothing here renders.
+ */
+import { configFor, MAX_UI_BUDGET, runSpecFor, type ConfigJson } from '../app/catalog';
+import { compareJobs } from '../app/compare';
+import { count } from '../app/format';
+import type { BestSoFar } from '../app/evolve';
+import type { JobResult, RunHandle, SearchService } from '../app/jobs';
+import type { Action, AppState } from '../app/state';
+import type { WatchSource } from '../app/watch';
+import type { Lens } from '../render/lens';
+
+export interface Session {
+  startEvolve(): void;
+  pauseEvolve(): void;
+  resumeEvolve(): void;
+  stopEvolve(): void;
+  /** Replays the current run's best controller in Watch (and switches to it). */
+  watchBest(): void;
+  /** Replays random_genome(seed) of the Evolve form's configuration. */
+  watchRandom(seed?: number): void;
+  /** Replays any genome on any configuration (tests, the gallery). */
+  watch(source: WatchSource, autoplay?: boolean): void;
+  startCompare(): void;
+  stopCompare(): void;
+}
+
+/** An optional extension of a run handle: the best genome whenever it improves. */
+interface BestAware {
+  onBest?(cb: (best: BestSoFar) => void): void;
+}
+
+export function createSession(
+  deps: {
+    getState: () => AppState;
+    dispatch: (a: Action) => void;
+    search: () => SearchService | null;
+    lens: () => Lens | null;
+    now?: () => number;
+  },
+): Session {
+  const { getState, dispatch } = deps;
+  const now = deps.now ?? (() => Date.now());
+  let handle: RunHandle | null = null;
+  let compareAbort: AbortController | null = null;
+
+  const notice = (level: 'info' | 'warn' | 'error', text: string): void => dispatch({ type: 'notice', level, text, at: now() });
+
+  const noTouchOf = (config: ConfigJson): number[] =>
+    Array.isArray(config.figure.noTouch) ? (config.figure.noTouch as number[]) : [];
+
+  const load = (source: WatchSource, autoplay?: boolean): void => {
+    const lens = deps.lens();
+    if (!lens) return;
+    let trace = null;
+    let error: string | null = null;
+    let fitnessText = '';
+    try {
+      fitnessText = lens.facts(source.config).fitnessText;
+      trace = lens.trace(source.config, source.genome);
+      if (!trace.valid) error = lens.invalidReason(trace.reasonCode);
+    } catch (e) {
+      error = e instanceof Error ? e.message : String(e);
+    }
+    dispatch({ type: 'watch-load', source, trace, error, fitnessText, autoplay });
+  };
+
+  const sourceOfBest = (best: BestSoFar, final: boolean): WatchSource | null => {
+    const run = getState().evolve.run;
+    if (!run) return null;
+    const { choice } = run;
+    const when = final && best.evaluations >= run.budget ? `after all ${count(run.budget)} evaluations` : `best after ${count(best.evaluations)} of ${count(run.budget)} evaluations`;
+    return {
+      origin: run.id,
+      label: `${choice.algorithm}, seed ${choice.seed} · ${when}`,
+      genome: best.genome,
+      config: run.spec.config,
+      fitness: best.fitness,
+      noTouch: noTouchOf(run.spec.config),
+      evaluations: best.evaluations,
+    };
+  };
+
+  const finishEvolve = (id: string, r: JobResult): void => {
+    dispatch({ type: 'evolve-finished', result: r, at: now() });
+    const run = getState().evolve.run;
+    if (run?.id === id && run.best) {
+      const src = sourceOfBest(run.best, true);
+      const w = getState().watch;
+      // Follow the run in Watch unless the user is replaying something else.
+      if (src && (!w.source || w.source.origin === id || w.source.origin.startsWith('run-'))) load(src, true);
+    }
+    if (r.stopped) notice('info', `Run stopped after ${count(r.evaluations)} evaluations; its best controller is kept.`);
+  };
+
+  return {
+    startEvolve() {
+      const state = getState();
+      const search = deps.search();
+      if (!search || !state.catalog) return;
+      const f = state.evolve.form;
+      if (!(f.budget >= 1 && f.budget <= MAX_UI_BUDGET) || !Number.isSafeInteger(f.seed) || f.seed < 0) return;
+      handle?.stop();
+      const id = `run-${state.evolve.started + 1}`;
+      let spec;
+      try {
+        spec = runSpecFor(state.catalog, f);
+      } catch (e) {
+        notice('error', e instanceof Error ? e.message : String(e));
+        return;
+      }
+      dispatch({ type: 'evolve-started', id, spec, at: now() });
+      // 'auto', or islands for a non-island algorithm: the coordinator's choice by algorithm.
+      const mode = f.parallelism === 'auto' || (f.parallelism === 'demes' && !f.algorithm.startsWith('DGA')) ? undefined : f.parallelism;
+      const h = search.runSearch({ id, spec }, mode);
+      handle = h;
+      h.onProgress((progress) => dispatch({ type: 'evolve-progress', progress }));
+      h.onCurve((start, values) => dispatch({ type: 'evolve-curve', id, start, values }));
+      (h as RunHandle & BestAware).onBest?.((best) => {
+        dispatch({ type: 'evolve-best', id, best });
+        const src = sourceOfBest(best, false);
+        const w = getState().watch;
+        if (src && (!w.source || w.source.origin === id)) load(src, w.source ? undefined : true);
+      });
+      h.result.then(
+        (r) => {
+          if (handle === h) handle = null;
+          finishEvolve(id, r);
+        },
+        (e: unknown) => {
+          if (handle === h) handle = null;
+          dispatch({ type: 'evolve-failed', id, message: e instanceof Error ? e.message : String(e), at: now() });
+        },
+      );
+    },
+    pauseEvolve() {
+      const run = getState().evolve.run;
+      if (!handle || run?.status !== 'running') return;
+      handle.pause();
+      dispatch({ type: 'evolve-paused', id: run.id, at: now() });
+    },
+    resumeEvolve() {
+      const run = getState().evolve.run;
+      if (!handle || run?.status !== 'paused') return;
+      handle.resume();
+      dispatch({ type: 'evolve-resumed', id: run.id, at: now() });
+    },
+    stopEvolve() {
+      const run = getState().evolve.run;
+      if (!handle || !run) return;
+      handle.stop();
+      dispatch({ type: 'evolve-stopping', id: run.id });
+    },
+    watchBest() {
+      const run = getState().evolve.run;
+      if (run?.best) {
+        const src = sourceOfBest(run.best, run.status === 'done');
+        if (src) load(src, true);
+      }
+      dispatch({ type: 'tab', tab: 'watch' });
+    },
+    watchRandom(seed) {
+      const state = getState();
+      const lens = deps.lens();
+      if (!lens || !state.catalog) return;
+      const f = state.evolve.form;
+      const s = seed ?? Math.floor(Math.random() * 1_000_000);
+      const config = configFor(state.catalog, f.figure, f.problem);
+      const genome = lens.randomGenome(config, s);
+      const figure = state.catalog.figures.find((x) => x.id === f.figure)?.name ?? f.figure;
+      let fitness = -Infinity;
+      try {
+        fitness = lens.trace(config, genome).fitness;
+      } catch {
+        /* shown by load() */
+      }
+      load({ origin: `random-${s}`, label: `${figure} · random controller, seed ${s}`, genome, config, fitness, noTouch: noTouchOf(config) }, true);
+    },
+    watch(source, autoplay = true) {
+      load(source, autoplay);
+    },
+    startCompare() {
+      const state = getState();
+      const search = deps.search();
+      if (!search || !state.catalog || state.compare.status === 'running' || state.compare.status === 'stopping') return;
+      let planned;
+      try {
+        planned = compareJobs(state.catalog, state.compare.form);
+      } catch (e) {
+        notice('error', e instanceof Error ? e.message : String(e));
+        return;
+      }
+      if (planned.length === 0) return;
+      compareAbort = new AbortController();
+      const abort = compareAbort;
+      dispatch({ type: 'compare-started', jobs: planned.map((p) => p.info), at: now() });
+      search.runJobs(
+        planned.map((p) => p.job),
+        (progress) => dispatch({ type: 'compare-progress', progress }),
+        abort.signal,
+        // Per-job results as they end (the coordinator's onResult extension), so the
+        // charts can fill in while the comparison runs.
+        (result: JobResult) => dispatch({ type: 'compare-result', result }),
+      ).then(
+        (results) => {
+          if (compareAbort === abort) compareAbort = null;
+          dispatch({ type: 'compare-results', results, at: now() });
+        },
+        (e: unknown) => {
+          if (compareAbort === abort) compareAbort = null;
+          dispatch({ type: 'compare-failed', message: e instanceof Error ? e.message : String(e), at: now() });
+        },
+      );
+    },
+    stopCompare() {
+      if (!compareAbort) return;
+      compareAbort.abort();
+      dispatch({ type: 'compare-stopping' });
+    },
+  };
+}
