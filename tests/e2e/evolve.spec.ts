@@ -156,3 +156,32 @@ test('a run stopped halfway keeps what it found, and Watch shows it', async ({ p
   await expect(page.locator('#watch-sub')).toContainText(`of ${(200_000).toLocaleString('en-US')} evaluations`);
   await page.screenshot({ path: `${ARTIFACTS}/watch-stopped-run.png`, fullPage: true });
 });
+
+test('Watch shows the best controller so far while a run is going (onBest)', async ({ page }) => {
+  test.setTimeout(60_000);
+  const errors = collectErrors(page);
+  await openApp(page);
+  await startRun(page, { algorithm: 'SPHC-1', budget: 40_000, seed: 2 });
+  await expect.poll(async () => (await debug(page)).evolve!.evaluations, { timeout: 20_000 }).toBeGreaterThan(1000);
+  await page.click('#evolve-pause');
+  await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'paused');
+  await page.waitForTimeout(400); // let the step in flight land
+  // Before the end, Watch already replays the run's best so far, and it scores the run's best fitness.
+  const watch = page.locator('#watch');
+  await expect(watch).toHaveAttribute('data-state', 'valid');
+  const d = await debug(page);
+  expect(d.evolve!.evaluations).toBeLessThan(40_000);
+  expect(d.watch.origin).toBe(d.evolve!.id);
+  const fitness = Number(await watch.getAttribute('data-fitness'));
+  expect(Number.isFinite(fitness)).toBe(true);
+  expect(fitness).toBe(d.evolve!.bestFitness);
+  await expect(page.locator('#figure-title')).toContainText('best so far');
+  // The same controller as an uninterrupted run's best after as many evaluations.
+  expect(d.evolve!.bestGenome).toEqual(nodeRun('SPHC-1', d.evolve!.evaluations, 2).genome);
+  await page.click('#evolve-watch');
+  await expect(page.locator('#view-watch')).toBeVisible();
+  await expect(page.locator('#watch-sub')).toContainText(`of ${(40_000).toLocaleString('en-US')} evaluations`);
+  await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'paused');
+  await page.screenshot({ path: `${ARTIFACTS}/watch-live-best.png`, fullPage: true });
+  expect(errors).toEqual([]);
+});

@@ -3,13 +3,13 @@
  * bit for bit, with 1, 2 and 4 workers, for whole runs (a comparison), sliced
  * generations and dga demes on workers, all equal to one `SearchRun` stepped alone in
  * this thread. Also: a crashed worker is replaced and its work redone with the same
- * result; pause / resume / stop.
+ * result; pause / resume / stop; the best controller so far (onBest).
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { Worker } from 'node:worker_threads';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
-import { Coordinator, defaultParallelism, type JobResult, type Parallelism, type RunSpecJson } from '../../web/src/workers/coordinator';
+import { Coordinator, defaultParallelism, type BestReport, type JobResult, type RunHandle, type Parallelism, type RunSpecJson } from '../../web/src/workers/coordinator';
 import { NODE_WORKER_URL, nodeWorkerEndpoint, startCoreNodeWorker } from '../../web/src/workers/node-endpoint';
 import type { WorkerEndpoint } from '../../web/src/workers/endpoint';
 
@@ -62,6 +62,31 @@ function expectSame(r: JobResult, ref: Reference, label: string): void {
   expect(Object.is(r.bestFitness, ref.bestFitness), label).toBe(true);
   expect(Array.from(r.bestGenome), label).toEqual(Array.from(ref.bestGenome));
   expect(r.invalid, label).toBe(ref.invalid);
+}
+
+/** Every best `h` reports. */
+function collectBests(h: RunHandle): BestReport[] {
+  const bests: BestReport[] = [];
+  h.onBest((b) => bests.push(b));
+  return bests;
+}
+
+/**
+ * The bests heard: at least one, strictly better each time, each where the curve first
+ * reaches its fitness; the last one is the result's best, genome bit for bit.
+ */
+function expectBests(bests: BestReport[], r: JobResult, label: string): void {
+  expect(bests.length, label).toBeGreaterThan(0);
+  bests.forEach((b, i) => {
+    expect(Number.isFinite(b.fitness), label).toBe(true);
+    if (i > 0) expect(b.fitness, label).toBeGreaterThan(bests[i - 1]!.fitness);
+    expect(Object.is(r.curve[b.evaluations - 1], b.fitness), `${label}: best ${i} found after ${b.evaluations}`).toBe(true);
+    if (b.evaluations > 1) expect(r.curve[b.evaluations - 2]!, label).toBeLessThan(b.fitness);
+  });
+  const last = bests[bests.length - 1]!;
+  expect(Object.is(last.fitness, r.bestFitness), label).toBe(true);
+  expect(last.genome).toBeInstanceOf(Float64Array);
+  expect(Array.from(last.genome), label).toEqual(Array.from(r.bestGenome));
 }
 
 describe('coordinator on worker_threads: independent of the number of workers', () => {
@@ -166,6 +191,7 @@ describe('a crashed worker is replaced and its work redone', () => {
     try {
       await c.start();
       const h = c.runSearch({ id: 'crash', spec: s }, mode);
+      const bests = collectBests(h);
       let next = 0;
       h.onCurve((start, values) => {
         expect(start).toBe(next);
@@ -176,6 +202,7 @@ describe('a crashed worker is replaced and its work redone', () => {
       expect(replaced).toEqual([victim]);
       expectSame(r, ref, `${preset} ${mode} after a crash`);
       expect(next).toBe(520);
+      expectBests(bests, r, `${preset} ${mode} bests after a crash`); // nothing heard twice
     } finally {
       c.close();
     }
@@ -193,6 +220,58 @@ describe('a crashed worker is replaced and its work redone', () => {
     } finally {
       c.close();
     }
+  }, 60_000);
+});
+
+describe('onBest: the best controller so far', () => {
+  let fast: Coordinator;
+  beforeAll(async () => {
+    // Callbacks every step (not every ~100 ms): many bests during short runs.
+    fast = new Coordinator(() => startCoreNodeWorker(), 3, { stepMs: 1 });
+    await fast.start();
+  }, 60_000);
+  afterAll(() => fast.close());
+
+  it.each([
+    ['SSGA-1', 'whole', 700],
+    ['SHC', 'whole', 500],
+    ['GGA-1', 'sliced', 530],
+    ['CMA-ES', 'sliced', 400],
+    ['DGA-1', 'demes', 901],
+  ] as [string, Parallelism, number][])('%s %s: strictly better bests, the last one the result’s, on any pool', async (preset, mode, budget) => {
+    const s = spec(preset, budget, 3);
+    const ref = reference(s);
+    const check = new core.Core(JSON.stringify(config));
+    try {
+      const heard: number[][] = [];
+      for (const [label, c] of [...[...coordinators].map(([n, c]) => [`${n} workers`, c] as const), ['3 fast workers', fast] as const]) {
+        const h = c.runSearch({ id: `best-${preset}`, spec: s }, mode);
+        const bests = collectBests(h);
+        let curveAt = 0;
+        h.onCurve((start, values) => (curveAt = start + values.length));
+        h.onBest((b) => expect(b.evaluations, 'a best is heard with (or after) its curve value').toBeLessThanOrEqual(curveAt));
+        const r = await h.result;
+        expectSame(r, ref, `${preset} ${mode} on ${label}`);
+        expectBests(bests, r, `${preset} ${mode} on ${label}`);
+        // Each best genome scores its fitness.
+        for (const b of bests) expect(Object.is(check.evaluate(b.genome)[0], b.fitness)).toBe(true);
+        heard.push(bests.map((b) => b.evaluations));
+      }
+      // Callbacks every step: several bests heard (seed 3 improves over several batches).
+      expect(heard[heard.length - 1]!.length).toBeGreaterThan(1);
+    } finally {
+      check.free();
+    }
+  }, 120_000);
+
+  it('a stopped run’s last best is its result’s best', async () => {
+    const h = coordinators.get(2)!.runSearch({ id: 'best-stop', spec: spec('GGA-1', 40_000, 4) }, 'sliced');
+    const bests = collectBests(h);
+    await new Promise((r) => setTimeout(r, 300));
+    h.stop();
+    const r = await h.result;
+    expect(r.stopped).toBe(true);
+    expectBests(bests, r, 'stopped GGA-1');
   }, 60_000);
 });
 

@@ -27,11 +27,6 @@ export interface Session {
   stopCompare(): void;
 }
 
-/** An optional extension of a run handle: the best genome whenever it improves. */
-interface BestAware {
-  onBest?(cb: (best: BestSoFar) => void): void;
-}
-
 export function createSession(
   deps: {
     getState: () => AppState;
@@ -118,7 +113,7 @@ export function createSession(
       handle = h;
       h.onProgress((progress) => dispatch({ type: 'evolve-progress', progress }));
       h.onCurve((start, values) => dispatch({ type: 'evolve-curve', id, start, values }));
-      (h as RunHandle & BestAware).onBest?.((best) => {
+      h.onBest((best) => {
         dispatch({ type: 'evolve-best', id, best });
         const src = sourceOfBest(best, false);
         const w = getState().watch;

@@ -12,6 +12,7 @@
  * const h = c.runSearch({ id: 'a', spec: { config, algorithm: { preset: 'GGA-1' }, budget: 40000, seed: 0 } });
  * h.onProgress((p) => …);                            // ~every 100 ms
  * h.onCurve((start, values) => …);                   // best-so-far for evaluations start … start+values.length−1
+ * h.onBest(({ genome, fitness, evaluations }) => …); // the best controller, whenever it improves
  * h.pause(); h.resume(); h.stop();                   // stop keeps what was found
  * const r = await h.result;                          // JobResult
  * // A comparison: whole runs spread over the workers, results in job order.
@@ -46,7 +47,10 @@
  *   again, a deme run restarts. After `maxRetries` crashes of one job it fails.
  * - Messages: a whole run steps ~`stepMs` (100 ms) of evaluations per round trip, a
  *   sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
- *   Progress and curve callbacks fire at most every ~`stepMs` (and at the end).
+ *   Progress, curve and best callbacks fire at most every ~`stepMs` (and at the end). A
+ *   worker sends the best genome only with a step reply after the best improved.
+ * - `onBest` hears strictly better bests only (the last one is the result's best, genome
+ *   bit for bit); `evaluations` is the count after which that best was first found.
  * - `runJobs(…, signal)`: aborting stops the running jobs (they keep what they found)
  *   and skips the rest; every job still resolves, with `stopped: true`.
  */
@@ -97,6 +101,14 @@ export interface JobResult {
 
 export type Parallelism = 'whole' | 'sliced' | 'demes';
 
+/** A run's best controller so far. */
+export interface BestReport {
+  genome: Float64Array;
+  fitness: number;
+  /** Evaluations after which it was first found. */
+  evaluations: number;
+}
+
 export interface RunHandle {
   pause(): void;
   resume(): void;
@@ -106,6 +118,8 @@ export interface RunHandle {
   onProgress(cb: (p: JobProgress) => void): void;
   /** Incremental best-so-far for live charts: values for evaluations start, start+1, … */
   onCurve(cb: (start: number, values: Float64Array) => void): void;
+  /** The best genome whenever the best fitness improves (and at the end, if not yet heard). */
+  onBest(cb: (best: BestReport) => void): void;
 }
 
 export interface CoordinatorOptions {
@@ -186,6 +200,10 @@ class Sink {
   private lastProgress = 0;
   readonly curveCbs: ((start: number, values: Float64Array) => void)[] = [];
   readonly progressCbs: ((p: JobProgress) => void)[] = [];
+  readonly bestCbs: ((best: BestReport) => void)[] = [];
+  /** The best so far, and whether listeners have heard it. */
+  private best: BestReport | null = null;
+  private bestHeard = true;
   /** When the job got its worker(s) (not when it was queued). */
   private started = now();
 
@@ -210,7 +228,24 @@ class Sink {
     if (end > this.known) this.known = end;
   }
 
-  /** Passes new curve values and progress to the listeners (throttled unless `force`). */
+  /**
+   * The best so far, found after `evaluations` (by default: where the known curve first
+   * reaches `fitness`, looking back from `upTo`); kept when strictly better (or as good and
+   * found earlier), passed on at the next flush. Values redone after a crash repeat.
+   */
+  improve(fitness: number, genome: Float64Array, upTo: number, evaluations?: number): void {
+    if (!(fitness > -Infinity) || genome.length === 0) return;
+    if (evaluations === undefined) {
+      evaluations = Math.min(upTo, this.known);
+      while (evaluations > 1 && this.curve[evaluations - 2] === fitness) evaluations--;
+    }
+    const b = this.best;
+    if (b && !(fitness > b.fitness || (fitness === b.fitness && evaluations < b.evaluations))) return;
+    this.best = { genome, fitness, evaluations };
+    this.bestHeard = false;
+  }
+
+  /** Passes new curve values, the best and progress to the listeners (throttled unless `force`). */
   flush(progress: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'>, force = false): void {
     const t = now();
     if (!force && t - this.lastFlush < this.intervalMs) return;
@@ -220,6 +255,10 @@ class Sink {
       const start = this.emitted;
       this.emitted = this.known;
       for (const cb of this.curveCbs) cb(start, values);
+    }
+    if (!this.bestHeard && this.best) {
+      this.bestHeard = true;
+      for (const cb of this.bestCbs) cb(this.best);
     }
     if (force || t - this.lastProgress >= this.intervalMs) {
       this.lastProgress = t;
@@ -346,6 +385,7 @@ export class Coordinator {
       result,
       onProgress: (cb) => void sink.progressCbs.push(cb),
       onCurve: (cb) => void sink.curveCbs.push(cb),
+      onBest: (cb) => void sink.bestCbs.push(cb),
     };
   }
 
@@ -515,6 +555,7 @@ export class Coordinator {
             const done = status.evaluations - evaluations;
             sink.accept(evaluations, status.curve);
             evaluations = status.evaluations;
+            if (status.bestGenome) sink.improve(status.bestFitness, status.bestGenome, evaluations);
             const ms = now() - t0;
             // Aim at ~stepMs per step; grow at most 2× a step (smooth early progress).
             if (done > 0) chunk = Math.max(1, Math.min(2 * chunk, 1_000_000, Math.round((done * this.stepMs) / Math.max(ms, 1))));
@@ -585,6 +626,7 @@ export class Coordinator {
           log.set(fitness, logged);
           sink.accept(logged, next.curve);
           logged = next.evaluations;
+          if (next.bestGenome) sink.improve(next.bestFitness, next.bestGenome, logged);
           status = next;
           genes = next.genes.length > 0 ? next.genes : null;
           fitness = null;
@@ -637,7 +679,7 @@ export class Coordinator {
       slots = slots.slice(0, k);
       const stride = 3 + probe.genomeLen;
 
-      let best = { fitness: -Infinity, index: -1, genome: new Float64Array(0) };
+      let best: GroupBest = { fitness: -Infinity, index: -1, genome: new Float64Array(0) };
       let known = 0;
       let invalid = 0;
       let done = false;
@@ -649,6 +691,7 @@ export class Coordinator {
         const curve = new Float64Array(budget);
         let prefix = 0;
         let running = -Infinity;
+        let live: GroupBest = { fitness: -Infinity, index: -1, genome: new Float64Array(0) };
         invalid = 0;
         done = false;
         try {
@@ -678,6 +721,8 @@ export class Coordinator {
               prefix++;
             }
             sink.accept(start, curve.subarray(start, prefix));
+            for (const r of epoch) if (r.best) live = betterBest(live, r.best);
+            if (live.index >= 0 && live.index < prefix) sink.improve(live.fitness, live.genome, prefix, live.index + 1);
             inbound = joinMigrants(epoch.map((r) => r.migrants), stride);
             done = epoch.every((r) => r.done);
             known = prefix;
@@ -689,14 +734,8 @@ export class Coordinator {
         }
         const bests = await Promise.all(slots.map((s) => this.call(s, 'demeClose', { key })));
         best = { fitness: -Infinity, index: -1, genome: new Float64Array(0) };
-        for (const { best: b } of bests) {
-          const f = b[0]!;
-          const index = b[1]!;
-          if (index < 0) continue;
-          if (best.index < 0 || f > best.fitness || (f === best.fitness && index < best.index)) {
-            best = { fitness: f, index, genome: b.slice(2) };
-          }
-        }
+        for (const { best: b } of bests) best = betterBest(best, b);
+        if (best.index >= 0) sink.improve(best.fitness, best.genome, known, best.index + 1);
         return best;
       });
       sink.flush({ evaluations: known, bestFitness: result.fitness, invalid }, true);
@@ -709,6 +748,22 @@ export class Coordinator {
 
 function progressOf(s: RunStatus): Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'> {
   return { evaluations: s.evaluations, bestFitness: s.bestFitness, invalid: s.invalid };
+}
+
+/** A deme run's best: its global evaluation index (−1: none yet) and genes. */
+interface GroupBest {
+  fitness: number;
+  index: number;
+  genome: Float64Array;
+}
+
+/** The better of `best` and a group's `[fitness, globalIndex (−1: none), genes…]`: higher fitness, then lower index. */
+function betterBest(best: GroupBest, b: Float64Array): GroupBest {
+  const f = b[0]!;
+  const index = b[1]!;
+  if (index < 0) return best;
+  if (best.index < 0 || f > best.fitness || (f === best.fitness && index < best.index)) return { fitness: f, index, genome: b.slice(2) };
+  return best;
 }
 
 function range(n: number): number[] {

@@ -71,6 +71,9 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
   const demeRuns = new Map<string, DemeRunInstance>();
   /** Runs whose batch from `runBatch` is handed out and not yet reported. */
   const pending = new Set<string>();
+  /** Best fitness of each run (`[fitness, index]` of each deme group) last reported. */
+  const reported = new Map<string, number>();
+  const reportedDemes = new Map<string, [number, number]>();
 
   const requireSearch = (): CoreModule & SearchModule => {
     const m = mod as (CoreModule & Partial<SearchModule>) | null;
@@ -85,14 +88,22 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
     if (!v) throw new StageError({ stage: 'request', message: `no ${what} '${key}' on this worker` });
     return v;
   };
-  const statusOf = (run: SearchRunInstance, curveFrom: number): RunStatus => ({
-    evaluations: run.evaluations(),
-    budget: run.budget(),
-    invalid: run.invalid(),
-    bestFitness: run.best_fitness(),
-    done: run.done(),
-    curve: run.curve_from(curveFrom),
-  });
+  const statusOf = (key: string, run: SearchRunInstance, curveFrom: number): RunStatus => {
+    const status: RunStatus = {
+      evaluations: run.evaluations(),
+      budget: run.budget(),
+      invalid: run.invalid(),
+      bestFitness: run.best_fitness(),
+      done: run.done(),
+      curve: run.curve_from(curveFrom),
+    };
+    // The genome only when the best improved since the last status (no chatter).
+    if (status.bestFitness > (reported.get(key) ?? -Infinity)) {
+      reported.set(key, status.bestFitness);
+      status.bestGenome = run.best_genome();
+    }
+    return status;
+  };
   const replace = <T extends { free(): void }>(map: Map<string, T>, key: string, value: T): void => {
     map.get(key)?.free();
     map.set(key, value);
@@ -166,12 +177,13 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       }
       replace(runs, key, run);
       pending.delete(key);
+      reported.delete(key);
       return { genomeLen: run.genome_len(), budget: run.budget(), evaluations: run.evaluations() };
     },
     runStep({ key, maxEvaluations, curveFrom }) {
       const run = keyed(runs, key, 'run');
       run.step(Math.max(1, Math.min(maxEvaluations, 0xffffffff)));
-      return statusOf(run, curveFrom);
+      return statusOf(key, run, curveFrom);
     },
     runBatch({ key, fitness, curveFrom }) {
       const run = keyed(runs, key, 'run');
@@ -187,7 +199,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
         genes = run.next_batch();
         pending.add(key);
       }
-      return { ...statusOf(run, curveFrom), genes };
+      return { ...statusOf(key, run, curveFrom), genes };
     },
     runClose({ key }) {
       const run = keyed(runs, key, 'run');
@@ -200,6 +212,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       run.free();
       runs.delete(key);
       pending.delete(key);
+      reported.delete(key);
       return out;
     },
     coreOpen({ key, configJson }) {
@@ -226,19 +239,29 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       const m = requireSearch();
       const group = new m.DemeRun(specJson, Uint32Array.from(demes));
       replace(demeRuns, key, group);
+      reportedDemes.delete(key);
       return { demes: group.demes(), genomeLen: group.genome_len() };
     },
     demeEpoch({ key, inbound }) {
       const group = keyed(demeRuns, key, 'deme group');
       if (inbound.length > 0) group.receive(inbound);
       const evals = group.epoch();
-      return { evals, migrants: group.take_migrants(), done: group.done() };
+      const out: ResultOf<'demeEpoch'> = { evals, migrants: group.take_migrants(), done: group.done() };
+      // The group's best only when it changed since its last epoch.
+      const best = group.best();
+      const [f, index] = reportedDemes.get(key) ?? [-Infinity, -1];
+      if (best[1]! >= 0 && (best[0] !== f || best[1] !== index)) {
+        reportedDemes.set(key, [best[0]!, best[1]!]);
+        out.best = best;
+      }
+      return out;
     },
     demeClose({ key }) {
       const group = keyed(demeRuns, key, 'deme group');
       const best = group.best();
       group.free();
       demeRuns.delete(key);
+      reportedDemes.delete(key);
       return { best };
     },
   };

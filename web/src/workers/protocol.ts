@@ -97,6 +97,8 @@ export interface RunStatus {
   done: boolean;
   /** Best-so-far after evaluations `curveFrom … evaluations − 1`. */
   curve: Float64Array;
+  /** The best genome, only when the best fitness improved since this run's last status. */
+  bestGenome?: Float64Array;
 }
 
 export interface RunFinal {
@@ -113,6 +115,8 @@ export interface DemeEpochResult {
   /** Migrants this worker's demes emitted (rows `[from, to, fitness, genes…]`, deme order). */
   migrants: Float64Array;
   done: boolean;
+  /** The group's best `[fitness, globalIndex, genes…]`, only when it changed since its last epoch. */
+  best?: Float64Array;
 }
 
 export type CoreMethod = keyof CoreMethods;
