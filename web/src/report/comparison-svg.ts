@@ -9,14 +9,10 @@
  * input, so equal inputs give byte-identical files.
  */
 
-export interface SeriesSummary {
-  n: number;
-  mean: number;
-  sd: number;
-  median: number;
-  min: number;
-  max: number;
-}
+import type { Summary } from '../stats/index';
+
+/** A preset's final-fitness statistics as the figure shows them. */
+export type SeriesSummary = Omit<Summary, 'ci95'>;
 
 export interface ComparisonSeries {
   preset: string;

@@ -23,7 +23,7 @@ import { createCompareChart, MAX_BANDS, type CompareChart } from '../plot/compar
 import { comparisonCsv } from '../plot/csv';
 import { boxPlotSvg, comparisonFigureSvg } from '../plot/svg';
 import { renderComparisonSvg } from '../report/comparison-svg';
-import { byId, download, fillSelect, h, setAttr, setText, svgToPng } from './dom';
+import { byId, checkWholeField, download, fillSelect, h, setAttr, setText, svgToPng } from './dom';
 import type { Session } from './session';
 import type { Part } from './shell';
 
@@ -97,15 +97,8 @@ export function createCompareView(deps: {
     });
   });
   const numeric = (input: HTMLInputElement, key: 'runs' | 'budget', lo: number, hi: number, what: string): void => {
-    const v = parseWhole(input.value, lo, hi);
-    if (v === null) {
-      errors.set(key, `${what} must be a whole number from ${fmt.count(lo)} to ${fmt.count(hi)}.`);
-      input.setAttribute('aria-invalid', 'true');
-    } else {
-      errors.delete(key);
-      input.removeAttribute('aria-invalid');
-      patch({ [key]: v });
-    }
+    const v = checkWholeField(input, errors, key, lo, hi, what);
+    if (v !== null) patch({ [key]: v });
     formError.hidden = errors.size === 0;
     setText(formError, [...errors.values()].join(' '));
   };

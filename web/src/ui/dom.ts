@@ -1,5 +1,8 @@
 /** Small DOM helpers for the views: look-ups that fail loudly, and writes that skip no-ops. */
 
+import { parseWhole } from '../app/catalog';
+import * as fmt from '../app/format';
+
 export function byId<T extends HTMLElement = HTMLElement>(id: string, root: Document | HTMLElement = document): T {
   const el = root instanceof Document ? root.getElementById(id) : root.querySelector<T>(`#${CSS.escape(id)}`);
   if (!el) throw new Error(`index.html has no #${id}`);
@@ -97,4 +100,27 @@ export async function svgToPng(svg: string, scale = 2): Promise<Blob> {
   } finally {
     URL.revokeObjectURL(url);
   }
+}
+
+/**
+ * Checks a whole-number form field against [lo, hi]: marks the input invalid or valid,
+ * keeps its message in `errors` under `key`, and returns the value (null when invalid).
+ */
+export function checkWholeField(
+  input: HTMLInputElement,
+  errors: Map<string, string>,
+  key: string,
+  lo: number,
+  hi: number,
+  what: string,
+): number | null {
+  const v = parseWhole(input.value, lo, hi);
+  if (v === null) {
+    errors.set(key, `${what} must be a whole number from ${fmt.count(lo)} to ${fmt.count(hi)}.`);
+    input.setAttribute('aria-invalid', 'true');
+  } else {
+    errors.delete(key);
+    input.removeAttribute('aria-invalid');
+  }
+  return v;
 }

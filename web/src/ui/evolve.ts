@@ -14,7 +14,7 @@ import { boundsOf, fitCamera, replayScale, followCamera, type Camera } from '../
 import { drawBackdrop, drawCom, drawFigure, drawGroundMarks, drawTrail, fitCanvas } from '../render/figure';
 import type { Lens } from '../render/lens';
 import { comTrail, contactsOf, poseAt, traceExtent, type Trace } from '../render/trace';
-import { byId, fillSelect, setAttr, setText } from './dom';
+import { byId, checkWholeField, fillSelect, setAttr, setText } from './dom';
 import type { Session } from './session';
 import type { Part } from './shell';
 
@@ -51,15 +51,8 @@ export function createEvolveView(deps: {
   algorithm.addEventListener('change', () => patch({ algorithm: algorithm.value }));
   parallelism.addEventListener('change', () => patch({ parallelism: parallelism.value as Parallelism | 'auto' }));
   const numeric = (input: HTMLInputElement, key: 'seed' | 'budget', lo: number, hi: number, what: string): void => {
-    const v = parseWhole(input.value, lo, hi);
-    if (v === null) {
-      errors.set(key, `${what} must be a whole number from ${fmt.count(lo)} to ${fmt.count(hi)}.`);
-      input.setAttribute('aria-invalid', 'true');
-    } else {
-      errors.delete(key);
-      input.removeAttribute('aria-invalid');
-      patch({ [key]: v });
-    }
+    const v = checkWholeField(input, errors, key, lo, hi, what);
+    if (v !== null) patch({ [key]: v });
     showErrors();
   };
   seed.addEventListener('input', () => numeric(seed, 'seed', 0, 2 ** 32 - 1, 'The seed'));
