@@ -124,9 +124,6 @@ impl Scenario {
         let topology = config.figure.validate().map_err(ConfigError::Figure)?;
         config.physics.validate().map_err(ConfigError::Physics)?;
         config.fitness.validate().map_err(ConfigError::Fitness)?;
-        for &k in &config.figure.no_touch {
-            debug_assert!(k < config.figure.node_count());
-        }
         let layout = GenomeLayout::new(&config.figure, &topology);
         let world0 = World::new(&config.figure, &topology, &config.physics);
         let senses = Senses::new(&topology.joints, config.figure.extent(), world0.mass * config.physics.gravity);

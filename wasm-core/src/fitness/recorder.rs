@@ -48,7 +48,7 @@ impl Recorder {
 
     /// Record one step that moved the centre of mass from `prev_x` (m). `lowest` is the
     /// height of the lowest node (m), `airborne` true when no node touched the ground.
-    #[inline(never)]
+    #[inline]
     pub fn record(&mut self, world: &World, prev_x: f64, lowest: f64, airborne: bool, no_touch: &[usize]) {
         let dt = world.settings.dt;
         let dx = world.com.x - prev_x;
