@@ -398,18 +398,9 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo, diagnostics: bool) -> Outco
     out
 }
 
-fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).and_then(|v| v.parse().ok()).unwrap_or(default)
-}
-
-/// CPU time this process has used, s, from /proc/self/stat (Linux; `USER_HZ` = 100), so that
-/// a run on a busy machine can still be judged by evaluations per CPU-second.
-fn cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
-    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
-}
+#[path = "../../shared/cli.rs"]
+mod cli;
+use cli::{arg, cpu_seconds};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

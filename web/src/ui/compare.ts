@@ -7,7 +7,7 @@
 import { DEFAULT_COMPARE_PRESETS, MAX_UI_BUDGET, parseWhole, type Catalog } from '../app/catalog';
 import { compareTotals, type CompareForm, type CompareState } from '../app/compare';
 import * as fmt from '../app/format';
-import type { Action, AppState } from '../app/state';
+import type { AppState } from '../app/state';
 import {
   meanCurves,
   pairwiseTests,
@@ -24,8 +24,8 @@ import { comparisonCsv } from '../plot/csv';
 import { boxPlotSvg, comparisonFigureSvg } from '../plot/svg';
 import { renderComparisonSvg } from '../report/comparison-svg';
 import { byId, checkWholeField, download, fillSelect, h, setAttr, setText, svgToPng } from './dom';
-import type { Session } from './session';
 import type { Part } from './shell';
+import type { ViewDeps } from './view';
 
 /** Derived once per set of results (the charts, tables and exports share it). */
 interface Derived {
@@ -57,11 +57,7 @@ const TOP = 5;
 /** Largest comparison the form accepts (jobs × budget), to keep a typo from starting days of work. */
 export const MAX_COMPARE_EVALUATIONS = 50_000_000;
 
-export function createCompareView(deps: {
-  dispatch: (a: Action) => void;
-  session: Session;
-  getState: () => AppState;
-}): Part {
+export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 'getState'>): Part {
   const { dispatch, session } = deps;
   const form = byId<HTMLFormElement>('compare-form');
   const presetsBox = byId('compare-presets');

@@ -8,22 +8,15 @@ import { curveValues } from '../app/curve';
 import { activeRate, elapsedSeconds, isActive, type EvolveForm, type RunStatus } from '../app/evolve';
 import * as fmt from '../app/format';
 import type { Parallelism } from '../app/jobs';
-import type { Action, AppState } from '../app/state';
 import { createLiveChart, type LiveChart } from '../plot/live';
 import { boundsOf, fitCamera, replayScale, followCamera, type Camera } from '../render/camera';
 import { drawBackdrop, drawCom, drawFigure, drawGroundMarks, drawTrail, fitCanvas } from '../render/figure';
-import type { Lens } from '../render/lens';
 import { comTrail, contactsOf, poseAt, traceExtent, type Trace } from '../render/trace';
 import { byId, checkWholeField, fillSelect, setAttr, setText } from './dom';
-import type { Session } from './session';
 import type { Part } from './shell';
+import type { ViewDeps } from './view';
 
-export function createEvolveView(deps: {
-  dispatch: (a: Action) => void;
-  session: Session;
-  lens: () => Lens | null;
-  getState: () => AppState;
-}): Part {
+export function createEvolveView(deps: ViewDeps): Part {
   const { dispatch, session } = deps;
   const form = byId<HTMLFormElement>('evolve-form');
   const figure = byId<HTMLSelectElement>('evolve-figure');

@@ -6,25 +6,20 @@
  */
 import { BOX_RANGE, inBox, rulesOf, sensesUsed, shortSenseName, type RuleView } from '../app/controller';
 import * as fmt from '../app/format';
-import type { Action, AppState } from '../app/state';
+import type { AppState } from '../app/state';
 import { snapSpeed } from '../app/watch';
 import { fitCamera, followCamera, followStep, replayScale, type Camera } from '../render/camera';
 import { drawBackdrop, drawCom, drawFigure, drawGroundMarks, drawTrail, fitCanvas } from '../render/figure';
-import type { GenomeLayout, Lens } from '../render/lens';
+import type { GenomeLayout } from '../render/lens';
 import { comTrail, contactsOf, poseAt, traceExtent, type Pose, type Trace } from '../render/trace';
 import { byId, h, setAttr, setText } from './dom';
-import type { Session } from './session';
 import type { Part } from './shell';
+import type { ViewDeps } from './view';
 
 /** Position of a box coordinate (BOX_RANGE) as a percentage of a gauge's width. */
 const pct = (v: number): number => ((v - BOX_RANGE[0]) / (BOX_RANGE[1] - BOX_RANGE[0])) * 100;
 
-export function createWatchView(deps: {
-  dispatch: (a: Action) => void;
-  session: Session;
-  lens: () => Lens | null;
-  getState: () => AppState;
-}): Part {
+export function createWatchView(deps: ViewDeps): Part {
   const { dispatch, session } = deps;
   const root = byId('watch');
   const canvas = byId<HTMLCanvasElement>('watch-canvas');
