@@ -39,8 +39,8 @@ pub struct Contact {
     /// Friction force found, N.
     pub tangent: f64,
     active: bool,
-    /// 0: viscous (sticking), ±1: sliding in that direction.
-    pub slide: f64,
+    // 0: viscous (sticking), ±1: sliding in that direction.
+    slide: f64,
 }
 
 impl Contact {
