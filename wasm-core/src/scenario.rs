@@ -176,7 +176,8 @@ impl Scenario {
         let per_tick = self.config.physics.steps_per_tick();
         let need_lowest = fitness.terms.iter().any(|t| matches!(t.term, crate::fitness::Term::Clearance));
         let mut invalid = None;
-        for step in 1..=steps {
+        let mut until_tick = per_tick;
+        for _ in 0..steps {
             world.servo(controller.active_targets(), controller.active_approach());
             let prev_x = world.com.x;
             if let Err(reason) = world.step() {
@@ -191,7 +192,9 @@ impl Scenario {
             };
             let airborne = !world.touching();
             rec.record(&world, prev_x, lowest, airborne, no_touch);
-            if step % per_tick == 0 {
+            until_tick -= 1;
+            if until_tick == 0 {
+                until_tick = per_tick;
                 self.senses.measure(&world, &mut sense);
                 controller.select(&sense);
                 on_tick(&world, &controller, &sense);

@@ -16,16 +16,22 @@ pub const RULES: usize = 10;
 /// Half-widths below this count as this (a flat box is no division by zero).
 pub const MIN_HALF_WIDTH: f64 = 1e-6;
 
+/// One side pair of a rule's box, ready for scoring: S inside ⇔ |S_k − centre| · inv_half ≤ 1.
+#[derive(Clone, Copy, Debug, Default)]
+struct Side {
+    centre: f64,
+    inv_half: f64, // 1 / max(h, ε)
+    sense: usize,  // k
+}
+
 /// A controller decoded from a genome, ready to run.
 #[derive(Clone, Debug)]
 pub struct Controller {
     senses: usize,
-    centre: Vec<f64>,   // rules × senses
-    inv_half: Vec<f64>, // rules × senses, 1 / max(h, ε)
-    // Per rule, the sense indices from the narrowest box side to the widest: the early
-    // exit in `score_above` then usually comes after one or two comparisons. The score
-    // is a minimum, so the order never changes its value.
-    order: Vec<u8>, // rules × senses
+    // Per rule, its box sides from the narrowest to the widest (rules × senses): the early
+    // exit in `score_above` then usually comes after one or two comparisons. The score is
+    // a minimum, so the order never changes its value.
+    sides: Vec<Side>,
     /// Target angle per rule and per rod (rules × rods; the reference rod's entry is 0).
     pub targets: Vec<f64>,
     /// Time constant per rule, s.
@@ -46,9 +52,7 @@ impl Controller {
         let s = layout.senses;
         let mut c = Controller {
             senses: s,
-            centre: vec![0.0; RULES * s],
-            inv_half: vec![0.0; RULES * s],
-            order: vec![0; RULES * s],
+            sides: vec![Side::default(); RULES * s],
             targets: vec![0.0; RULES * layout.rods],
             tau: vec![0.0; RULES],
             rods: layout.rods,
@@ -56,67 +60,45 @@ impl Controller {
             active: 0,
         };
         for rule in 0..RULES {
-            for k in 0..s {
+            let row = &mut c.sides[rule * s..(rule + 1) * s];
+            for (k, side) in row.iter_mut().enumerate() {
                 let (lo, hi) = layout.box_bounds(genome, rule, k);
-                c.centre[rule * s + k] = 0.5 * (lo + hi);
-                c.inv_half[rule * s + k] = 1.0 / (0.5 * (hi - lo)).max(MIN_HALF_WIDTH);
+                *side = Side { centre: 0.5 * (lo + hi), inv_half: 1.0 / (0.5 * (hi - lo)).max(MIN_HALF_WIDTH), sense: k };
             }
+            row.sort_by(|a, b| b.inv_half.total_cmp(&a.inv_half));
             for (j, &rod) in layout.joint_rods.iter().enumerate() {
                 c.targets[rule * layout.rods + rod] = layout.target(genome, rule, j);
             }
             c.tau[rule] = layout.tau(genome, rule);
-            let row = rule * s;
-            let mut idx: Vec<u8> = (0..s as u8).collect();
-            idx.sort_by(|&a, &b| c.inv_half[row + b as usize].total_cmp(&c.inv_half[row + a as usize]));
-            c.order[row..row + s].copy_from_slice(&idx);
         }
         Ok(c)
     }
 
     /// Score of rule `i` for sense vector `sense`: min over k of 1 − |S_k − c_k| / h_k.
     /// The sense vector lies inside the rule's box exactly when the score is ≥ 0.
-    #[inline]
     pub fn score(&self, i: usize, sense: &[f64]) -> f64 {
-        let base = i * self.senses;
-        let mut s = f64::INFINITY;
-        for k in 0..self.senses {
-            let v = 1.0 - (sense[k] - self.centre[base + k]).abs() * self.inv_half[base + k];
-            if v < s {
-                s = v;
-            }
-        }
-        s
-    }
-
-    /// Score of rule `i`, or any value below `floor` as soon as it is certain to end
-    /// below `floor` (the minimum can only fall).
-    #[inline]
-    fn score_above(&self, i: usize, sense: &[f64], floor: f64) -> f64 {
-        let base = i * self.senses;
-        let centre = &self.centre[base..base + self.senses];
-        let inv_half = &self.inv_half[base..base + self.senses];
-        let order = &self.order[base..base + self.senses];
-        let mut s = f64::INFINITY;
-        for &k in order {
-            let k = k as usize;
-            let v = 1.0 - (sense[k] - centre[k]).abs() * inv_half[k];
-            if v < s {
-                s = v;
-                if s < floor {
-                    return s;
-                }
-            }
-        }
-        s
+        let sides = &self.sides[i * self.senses..(i + 1) * self.senses];
+        sides.iter().map(|side| 1.0 - (sense[side.sense] - side.centre).abs() * side.inv_half).fold(f64::INFINITY, f64::min)
     }
 
     /// One control tick: the highest-scoring rule with score ≥ 0 becomes active (lowest
     /// index on ties); if no rule scores ≥ 0 the active rule stays. Returns it.
     pub fn select(&mut self, sense: &[f64]) -> usize {
+        let sense = &sense[..self.senses];
         let mut best = 0.0; // a rule must score at least 0 (S inside its box)
         let mut best_rule = None;
-        for i in 0..RULES {
-            let s = self.score_above(i, sense, best);
+        for (i, sides) in self.sides.chunks_exact(self.senses).enumerate() {
+            // The score, cut short once it is certain to end below `best`.
+            let mut s = f64::INFINITY;
+            for side in sides {
+                let v = 1.0 - (sense[side.sense] - side.centre).abs() * side.inv_half;
+                if v < s {
+                    s = v;
+                    if s < best {
+                        break;
+                    }
+                }
+            }
             // Strictly greater keeps the lowest index on ties; the first rule at exactly 0
             // still counts as inside.
             if s > best || (best_rule.is_none() && s >= 0.0) {

@@ -34,16 +34,20 @@ impl Senses {
 
     /// Write S(t) into `out` (length 2n + 2).
     pub fn measure(&self, world: &World, out: &mut [f64]) {
-        let mut k = 0;
-        for &r in &self.joint_rods {
-            out[k] = (wrap_angle(world.theta()[r]) + core::f64::consts::PI) * INV_TAU;
-            k += 1;
+        let (angles, rest) = out.split_at_mut(self.joint_rods.len());
+        let theta = world.theta();
+        for (o, &r) in angles.iter_mut().zip(&self.joint_rods) {
+            let a = theta[r];
+            // Inside (−3, 3) the wrap is the identity, exactly; skip its floor.
+            let a = if a.abs() < 3.0 { a } else { wrap_angle(a) };
+            *o = (a + core::f64::consts::PI) * INV_TAU;
         }
-        for &f in world.normal() {
-            out[k] = (f * self.inv_force).min(1.0);
-            k += 1;
+        let normal = world.normal();
+        let (forces, rest) = rest.split_at_mut(normal.len());
+        for (o, &f) in forces.iter_mut().zip(normal) {
+            *o = (f * self.inv_force).min(1.0);
         }
-        out[k] = clamp(world.com.y * self.inv_height, 0.0, 1.0);
-        out[k + 1] = clamp((world.vel.y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);
+        rest[0] = clamp(world.com.y * self.inv_height, 0.0, 1.0);
+        rest[1] = clamp((world.vel.y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);
     }
 }

@@ -63,14 +63,13 @@ impl Recorder {
             self.leap += dx.abs();
         }
         self.path_x += dx.abs();
-        let mut e = 0.0;
-        for r in world.rates() {
-            e += r.abs();
-        }
-        self.effort += e * dt;
-        for &k in no_touch {
-            if world.normal()[k] > 0.0 {
-                self.no_touch_time += dt;
+        self.effort += world.rate_sum() * dt;
+        if !no_touch.is_empty() {
+            let normal = world.normal();
+            for &k in no_touch {
+                if normal[k] > 0.0 {
+                    self.no_touch_time += dt;
+                }
             }
         }
         self.final_x = world.com.x;

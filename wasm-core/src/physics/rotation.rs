@@ -25,7 +25,7 @@ const C10: f64 = 1.0 / 90.0;
 const C12: f64 = 1.0 / 132.0;
 
 /// sin and cos of a small angle.
-#[inline]
+#[inline(always)]
 pub fn small_sin_cos(d: f64) -> (f64, f64) {
     let a = d.abs();
     if a < SHORT_LIMIT {
@@ -48,7 +48,7 @@ pub fn small_sin_cos(d: f64) -> (f64, f64) {
 
 /// Rotate the unit vector `dir` by `delta` radians and pull it back to unit length
 /// (one Newton step, no square root), so rounding never accumulates into its length.
-#[inline]
+#[inline(always)]
 pub fn rotate(dir: Vec2, delta: f64) -> Vec2 {
     if delta == 0.0 {
         return dir;

@@ -30,10 +30,12 @@ pub struct World {
     // --- constant body data ---
     rods: usize,
     order: [u8; SLOTS],  // rods in tree order, reference first
+    joints: [u8; SLOTS], // the rods other than the reference, in index order
     parent: [u8; SLOTS], // per rod
     base: [u8; SLOTS],   // per rod: node shared with the parent
     tip: [u8; SLOTS],    // per rod: the other node
     length: [f64; SLOTS],
+    half_length: [f64; SLOTS],
     rod_mass: [f64; SLOTS],
     rod_inertia: [f64; SLOTS], // about the rod centre, m L² / 12
     rod_inertia_sum: f64,
@@ -85,10 +87,12 @@ impl World {
             settings: settings.clone(),
             rods: n,
             order: [0; SLOTS],
+            joints: [0; SLOTS],
             parent: [0; SLOTS],
             base: [0; SLOTS],
             tip: [0; SLOTS],
             length: [0.0; SLOTS],
+            half_length: [0.0; SLOTS],
             rod_mass: [0.0; SLOTS],
             rod_inertia: [0.0; SLOTS],
             rod_inertia_sum: 0.0,
@@ -121,11 +125,19 @@ impl World {
         for (k, &r) in topo.order.iter().enumerate() {
             w.order[k] = r as u8;
         }
+        let mut j = 0;
+        for r in 0..n {
+            if r != reference {
+                w.joints[j & MASK] = r as u8;
+                j += 1;
+            }
+        }
         for (i, rod) in figure.rods.iter().enumerate() {
             w.parent[i] = topo.parent[i] as u8;
             w.base[i] = topo.base[i] as u8;
             w.tip[i] = topo.tip[i] as u8;
             w.length[i] = rod.length;
+            w.half_length[i] = 0.5 * rod.length;
             w.rod_mass[i] = rod.mass;
             w.rod_inertia[i] = rod.mass * rod.length * rod.length / 12.0;
             w.limits[i] = (rod.min, rod.max);
@@ -169,6 +181,16 @@ impl World {
         &self.rates[..self.rods]
     }
 
+    /// Σ |θ̇| over the rods in rod order, rad/s (the reference rod adds nothing).
+    #[inline]
+    pub fn rate_sum(&self) -> f64 {
+        let mut e = 0.0;
+        for r in 0..self.rods {
+            e += self.rates[r & MASK].abs();
+        }
+        e
+    }
+
     /// Normal ground force on each node over the last step, N.
     pub fn normal(&self) -> &[f64] {
         &self.normal[..self.rods + 1]
@@ -202,10 +224,10 @@ impl World {
         let dt = self.settings.dt;
         let inv_dt = 1.0 / dt;
         let cap = self.settings.omega_max;
-        for (r, &target) in targets.iter().enumerate().take(self.rods) {
-            if r == self.reference {
-                continue;
-            }
+        let targets = &targets[..self.rods];
+        for j in 0..self.rods - 1 {
+            let r = self.joints[j & MASK] as usize;
+            let target = targets[r];
             let r = r & MASK;
             let theta = self.theta[r];
             let rate = clamp((target - theta) * approach * inv_dt, -cap, cap);
@@ -238,22 +260,24 @@ impl World {
         self.q[b0] = Vec2::ZERO;
         self.w[b0] = Vec2::ZERO;
         // Tree walk: positions and shape velocities of the nodes, mass-weighted sums of
-        // the rod centres (m·c, m·ċ, m·c×ċ, m·|c|²) for the parallel-axis terms.
+        // the rod centres (m·c, m·ċ, m·c×ċ, m·|c|²) for the parallel-axis terms. The
+        // reference rod comes first in the order and does not turn against itself.
         let (mut mc, mut mcv) = (Vec2::ZERO, Vec2::ZERO);
         let (mut m_cross, mut m_sq, mut spin) = (0.0, 0.0, 0.0);
         for k in 0..self.rods {
             let r = self.order[k & MASK] as usize & MASK;
-            if r != r0 {
+            if k > 0 {
                 let p = self.parent[r] as usize & MASK;
                 let (u, c) = (self.abs_dir[p], self.rel_dir[r]);
                 self.abs_dir[r] = Vec2::new(u.x * c.x - u.y * c.y, u.x * c.y + u.y * c.x);
                 self.beta_dot[r] = self.beta_dot[p] + self.rates[r];
             }
             let u = self.abs_dir[r];
+            let beta_dot = self.beta_dot[r];
             let (b, t) = (self.base[r] as usize & MASK, self.tip[r] as usize & MASK);
             let (qb, wb) = (self.q[b], self.w[b]);
-            let half = u * (0.5 * self.length[r]);
-            let half_v = half.perp() * self.beta_dot[r];
+            let half = u * self.half_length[r];
+            let half_v = half.perp() * beta_dot;
             self.q[t] = qb + half + half;
             self.w[t] = wb + half_v + half_v;
             let (c, cv) = (qb + half, wb + half_v);
@@ -262,7 +286,7 @@ impl World {
             mcv += cv * m;
             m_cross += m * c.cross(cv);
             m_sq += m * c.length_squared();
-            spin += self.rod_inertia[r] * self.beta_dot[r];
+            spin += self.rod_inertia[r] * beta_dot;
         }
         let inv_m = 1.0 / self.mass;
         let c = mc * inv_m;
@@ -350,8 +374,8 @@ impl World {
         let turn = u[2] * dt;
         self.phi += turn;
         self.ref_dir = rotate(self.ref_dir, turn);
-        for r in 0..self.rods {
-            let r = r & MASK;
+        for j in 0..self.rods - 1 {
+            let r = self.joints[j & MASK] as usize & MASK;
             let d = self.rates[r] * dt;
             if d != 0.0 {
                 let (lo, hi) = self.limits[r];
