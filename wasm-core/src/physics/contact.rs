@@ -94,6 +94,7 @@ const NORMAL_TOLERANCE: f64 = 0.05;
 /// friction F_t = −σ μ F_n is linear in u' and enters the system exactly; sticking
 /// (viscous) friction F_t = −μ F_n ẋ' / v_ε uses F_n from the previous pass, and passes
 /// repeat until the modes and those normal forces settle.
+#[inline(always)]
 pub fn solve_implicit(
     contacts: &mut [Contact],
     ground: &Ground,

@@ -252,6 +252,7 @@ impl World {
     /// Shape kinematics at the current angles and rates: node positions and shape
     /// velocities in the reference frame, centre of mass, inertia and the angular
     /// momentum of the shape change.
+    #[inline(always)]
     fn kinematics(&mut self) {
         let r0 = self.reference & MASK;
         self.abs_dir[r0] = self.ref_dir;
@@ -301,6 +302,7 @@ impl World {
     /// Advance one step of `settings.dt` with the joint rates set by [`servo`](Self::servo),
     /// [`hold`](Self::hold) or [`set_rates`](Self::set_rates). Returns the reason if the
     /// state became invalid.
+    #[inline(always)]
     pub fn step(&mut self) -> Result<(), Invalid> {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
