@@ -53,29 +53,43 @@ impl Contact {
 }
 
 /// Solve a 3×3 system by Gaussian elimination with partial pivoting (sliding friction
-/// makes the matrix non-symmetric).
-fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
-    for col in 0..3 {
-        let mut piv = col;
-        for row in col + 1..3 {
-            if a[row][col].abs() > a[piv][col].abs() {
-                piv = row;
-            }
-        }
-        a.swap(col, piv);
-        b.swap(col, piv);
-        let inv = 1.0 / a[col][col];
-        for row in col + 1..3 {
-            let f = a[row][col] * inv;
-            for k in col..3 {
-                a[row][k] -= f * a[col][k];
-            }
-            b[row] -= f * b[col];
-        }
+/// makes the matrix non-symmetric). Written out for three rows, so every entry stays in a
+/// local: with indexing by a loop variable the matrix lives in memory, which costs
+/// WebAssembly dearly.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    use core::mem::swap;
+    let [mut r0, mut r1, mut r2] = a;
+    let [mut b0, mut b1, mut b2] = b;
+    // Column 0: the first row with the strictly largest magnitude is the pivot.
+    let (mut pivot, mut largest) = (0, r0[0].abs());
+    if r1[0].abs() > largest {
+        (pivot, largest) = (1, r1[0].abs());
     }
-    let x2 = b[2] / a[2][2];
-    let x1 = (b[1] - a[1][2] * x2) / a[1][1];
-    let x0 = (b[0] - a[0][1] * x1 - a[0][2] * x2) / a[0][0];
+    if r2[0].abs() > largest {
+        pivot = 2;
+    }
+    if pivot == 1 {
+        swap(&mut r0, &mut r1);
+        swap(&mut b0, &mut b1);
+    } else if pivot == 2 {
+        swap(&mut r0, &mut r2);
+        swap(&mut b0, &mut b2);
+    }
+    let inv = 1.0 / r0[0];
+    let f = r1[0] * inv;
+    (r1[1], r1[2], b1) = (r1[1] - f * r0[1], r1[2] - f * r0[2], b1 - f * b0);
+    let f = r2[0] * inv;
+    (r2[1], r2[2], b2) = (r2[1] - f * r0[1], r2[2] - f * r0[2], b2 - f * b0);
+    // Column 1.
+    if r2[1].abs() > r1[1].abs() {
+        swap(&mut r1, &mut r2);
+        swap(&mut b1, &mut b2);
+    }
+    let f = r2[1] * (1.0 / r1[1]);
+    (r2[2], b2) = (r2[2] - f * r1[2], b2 - f * b1);
+    let x2 = b2 / r2[2];
+    let x1 = (b1 - r1[2] * x2) / r1[1];
+    let x0 = (b0 - r0[1] * x1 - r0[2] * x2) / r0[0];
     [x0, x1, x2]
 }
 
@@ -231,6 +245,49 @@ mod tests {
         for i in 0..3 {
             assert!((y[i] - x[i]).abs() < 1e-12);
         }
+    }
+
+    /// The textbook loop form of the same elimination, which `solve3` writes out.
+    fn solve3_by_loops(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
+        for col in 0..3 {
+            let mut piv = col;
+            for row in col + 1..3 {
+                if a[row][col].abs() > a[piv][col].abs() {
+                    piv = row;
+                }
+            }
+            a.swap(col, piv);
+            b.swap(col, piv);
+            let inv = 1.0 / a[col][col];
+            for row in col + 1..3 {
+                let f = a[row][col] * inv;
+                for k in col..3 {
+                    a[row][k] -= f * a[col][k];
+                }
+                b[row] -= f * b[col];
+            }
+        }
+        let x2 = b[2] / a[2][2];
+        let x1 = (b[1] - a[1][2] * x2) / a[1][1];
+        let x0 = (b[0] - a[0][1] * x1 - a[0][2] * x2) / a[0][0];
+        [x0, x1, x2]
+    }
+
+    #[test]
+    fn written_out_elimination_is_bit_identical_to_the_loops() {
+        // Random matrices, many of which need row swaps in one or both columns.
+        let mut rng = crate::rng::Rng::new(7);
+        let mut swaps = 0;
+        for _ in 0..20_000 {
+            let a: [[f64; 3]; 3] = core::array::from_fn(|_| core::array::from_fn(|_| rng.range(-2.0, 2.0)));
+            let b: [f64; 3] = core::array::from_fn(|_| rng.range(-5.0, 5.0));
+            if a[1][0].abs() > a[0][0].abs() || a[2][0].abs() > a[0][0].abs() {
+                swaps += 1;
+            }
+            let (x, y) = (solve3(a, b), solve3_by_loops(a, b));
+            assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits), "{a:?} {b:?}");
+        }
+        assert!(swaps > 5_000);
     }
 
     #[test]
