@@ -29,7 +29,7 @@ struct Side {
 pub struct Controller {
     senses: usize,
     // Per rule, its box sides from the narrowest to the widest (rules × senses): the early
-    // exit in `score_above` then usually comes after one or two comparisons. The score is
+    // exit in `select` then usually comes after one or two comparisons. The score is
     // a minimum, so the order never changes its value.
     sides: Vec<Side>,
     /// Target angle per rule and per rod (rules × rods; the reference rod's entry is 0).

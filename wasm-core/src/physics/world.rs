@@ -122,6 +122,7 @@ impl World {
             contacts: [Contact::default(); SLOTS],
             contact_count: 0,
         };
+        debug_assert_eq!(topo.order[0], reference, "the kinematics walks the tree from the reference rod");
         for (k, &r) in topo.order.iter().enumerate() {
             w.order[k] = r as u8;
         }
