@@ -88,6 +88,11 @@ impl Controller {
         let mut best = 0.0; // a rule must score at least 0 (S inside its box)
         let mut best_rule = None;
         for (i, sides) in self.sides.chunks_exact(self.senses).enumerate() {
+            // Most boxes miss S on their narrowest side: that side alone rejects the rule.
+            let first = &sides[0];
+            if 1.0 - (sense[first.sense] - first.centre).abs() * first.inv_half < best {
+                continue;
+            }
             // The score, cut short once it is certain to end below `best`.
             let mut s = f64::INFINITY;
             for side in sides {
