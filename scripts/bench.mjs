@@ -10,10 +10,16 @@
 // Prints a table with the ratios and the targets of issue 3, and writes it to
 // bench/results/latest.json. Expects `npm run build:wasm` to have run (the npm script does).
 //
-//   node scripts/bench.mjs [--genomes N] [--min-seconds S] [--no-rapier] [--wait-idle MINUTES]
+//   node scripts/bench.mjs [--genomes N] [--min-seconds S] [--rounds R] [--no-rapier] [--wait-idle MINUTES]
 //
 // --wait-idle waits (up to MINUTES) until less than a quarter of a core is busy before
 // measuring: other engineers build on this machine.
+//
+// The host's speed drifts by tens of per cent within minutes (a shared VM), and the engines
+// are measured one after another, so one pass can catch rapier in a slow spell and the
+// WASM core in a fast one. The whole sequence therefore runs R times (default 3): every
+// rate reported is the median over the rounds, and every ratio the median of the ratios
+// measured within each round; the per-round values are printed alongside.
 //
 // Every engine evaluates the whole genome set again and again until S seconds (default 3)
 // have passed, after an untimed pass that gives the fitness values (and, for WASM, a second
@@ -50,6 +56,7 @@ function option(name, fallback) {
 }
 const GENOMES = Math.round(option('--genomes', 200));
 const MIN_SECONDS = option('--min-seconds', 3);
+const ROUNDS = Math.round(option('--rounds', 3));
 const WITH_RAPIER = !process.argv.includes('--no-rapier');
 const WAIT_IDLE_MINUTES = process.argv.includes('--wait-idle') ? option('--wait-idle', 10) : 0;
 
@@ -258,19 +265,51 @@ const load0 = os.loadavg();
 say(`load average before measuring: ${load0.map((x) => x.toFixed(2)).join(' ')} (${os.cpus().length} cores)`);
 const args = ['--genomes', String(GENOMES), '--min-seconds', String(MIN_SECONDS)];
 
-say('native core');
-const nativeRun = sampled(() => runJson(NATIVE_BIN, args));
-const native = { ...nativeRun.result, engine: 'native', otherLoad: nativeRun.otherLoad, nicedLoad: nativeRun.nicedLoad };
-const [wasm, wasmBatch] = await wasmBench();
-const rapier = [];
-if (RAPIER_BIN) {
-  say('rapier2d-f64, default solver');
-  const a = sampled(() => runJson(RAPIER_BIN, args));
-  rapier.push({ ...a.result, label: 'rapier2d (default solver)', otherLoad: a.otherLoad, nicedLoad: a.nicedLoad });
-  say('rapier2d-f64, 4 PGS iterations per substep (joints track the servo better)');
-  const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
-  rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
+/** One round: every engine once, in the same order. */
+async function round() {
+  say('native core');
+  const nativeRun = sampled(() => runJson(NATIVE_BIN, args));
+  const native = { ...nativeRun.result, engine: 'native', otherLoad: nativeRun.otherLoad, nicedLoad: nativeRun.nicedLoad };
+  const [wasm, wasmBatch] = await wasmBench();
+  const rapier = [];
+  if (RAPIER_BIN) {
+    say('rapier2d-f64, default solver');
+    const a = sampled(() => runJson(RAPIER_BIN, args));
+    rapier.push({ ...a.result, label: 'rapier2d (default solver)', otherLoad: a.otherLoad, nicedLoad: a.nicedLoad });
+    say('rapier2d-f64, 4 PGS iterations per substep (joints track the servo better)');
+    const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
+    rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
+  }
+  return { native, wasm, wasmBatch, rapier };
 }
+
+const rounds = [];
+for (let k = 0; k < ROUNDS; k++) {
+  say(`round ${k + 1} of ${ROUNDS}`);
+  rounds.push(await round());
+}
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+};
+/** One engine across the rounds: median rates, the worst load seen, the first round's
+ * fitness and sanity figures (identical in every round). */
+function acrossRounds(pick) {
+  const list = rounds.map(pick);
+  return {
+    ...list[0],
+    evalsPerSec: median(list.map((r) => r.evalsPerSec)),
+    evalsPerCpuSec: median(list.map((r) => r.evalsPerCpuSec)),
+    perRound: list.map((r) => r.evalsPerSec),
+    otherLoad: Math.max(...list.map((r) => r.otherLoad)),
+    nicedLoad: Math.max(...list.map((r) => r.nicedLoad)),
+  };
+}
+const native = acrossRounds((r) => r.native);
+const wasm = acrossRounds((r) => r.wasm);
+const wasmBatch = acrossRounds((r) => r.wasmBatch);
+const rapier = rounds[0].rapier.map((_, i) => acrossRounds((r) => r.rapier[i]));
 const load1 = os.loadavg();
 
 // --- report -----------------------------------------------------------------------------
@@ -282,28 +321,42 @@ const rows = [
   ...rapier,
 ];
 const rapierDefault = rapier[0];
-const ratio = (a, b) => (a && b ? a.evalsPerSec / b.evalsPerSec : null);
-const ratios = {
-  wasmOverNative: ratio(wasm, native),
-  wasmBatchOverNative: ratio(wasmBatch, native),
-  wasmOverRapier: ratio(wasm, rapierDefault),
-  nativeOverRapier: ratio(native, rapierDefault),
-  wasmOverRapierTuned: ratio(wasm, rapier[1]),
-  nativeOverRapierTuned: ratio(native, rapier[1]),
+/** Per-round ratios of engine a to engine b (`key` = evalsPerSec or evalsPerCpuSec) and
+ * their median. */
+function ratioAcross(a, b, key = 'evalsPerSec') {
+  const values = rounds.map((r) => (a(r) && b(r) ? a(r)[key] / b(r)[key] : null));
+  return values.includes(null) ? null : { median: median(values), perRound: values };
+}
+const R = {
+  native: (r) => r.native,
+  wasm: (r) => r.wasm,
+  wasmBatch: (r) => r.wasmBatch,
+  rapier: (r) => r.rapier[0],
+  rapierTuned: (r) => r.rapier[1],
 };
-const perCpu = (a, b) => (a && b ? a.evalsPerCpuSec / b.evalsPerCpuSec : null);
-const ratiosPerCpuSecond = {
-  wasmOverNative: perCpu(wasm, native),
-  wasmOverRapier: perCpu(wasm, rapierDefault),
-  nativeOverRapier: perCpu(native, rapierDefault),
+const ratioDetail = {
+  wasmOverNative: ratioAcross(R.wasm, R.native),
+  wasmBatchOverNative: ratioAcross(R.wasmBatch, R.native),
+  wasmOverRapier: ratioAcross(R.wasm, R.rapier),
+  nativeOverRapier: ratioAcross(R.native, R.rapier),
+  wasmOverRapierTuned: ratioAcross(R.wasm, R.rapierTuned),
+  nativeOverRapierTuned: ratioAcross(R.native, R.rapierTuned),
 };
+const ratios = Object.fromEntries(Object.entries(ratioDetail).map(([k, v]) => [k, v ? v.median : null]));
+const ratiosPerCpuSecond = Object.fromEntries(
+  Object.entries({
+    wasmOverNative: ratioAcross(R.wasm, R.native, 'evalsPerCpuSec'),
+    wasmOverRapier: ratioAcross(R.wasm, R.rapier, 'evalsPerCpuSec'),
+    nativeOverRapier: ratioAcross(R.native, R.rapier, 'evalsPerCpuSec'),
+  }).map(([k, v]) => [k, v ? v.median : null]),
+);
 const targets = {
   wasmEvalsPerSec: { target: TARGET_WASM_EVALS, value: wasm.evalsPerSec, met: wasm.evalsPerSec >= TARGET_WASM_EVALS },
   wasmOverRapier: ratios.wasmOverRapier === null
     ? null
     : { target: TARGET_RAPIER_RATIO, value: ratios.wasmOverRapier, met: ratios.wasmOverRapier >= TARGET_RAPIER_RATIO },
 };
-const sameFitness = native.fitnessHash === wasm.fitnessHash;
+const sameFitness = rounds.every((r) => r.native.fitnessHash === r.wasm.fitnessHash);
 
 const fmt = (x, d = 0) => (x === null || x === undefined || Number.isNaN(x) ? '—' : x.toLocaleString('en-US', { minimumFractionDigits: d, maximumFractionDigits: d }));
 const lines = [];
@@ -311,15 +364,18 @@ lines.push('');
 lines.push(`Evaluation throughput, Mr. Star-Man jump, dt ${native.dt} s × ${native.duration} s = ${native.stepsPerEval} steps, ${GENOMES} genomes, single thread`);
 lines.push(`${cpuModel()}, ${os.cpus().length} cores; load average ${load0.map((x) => x.toFixed(2)).join(' ')} before, ${load1.map((x) => x.toFixed(2)).join(' ')} after`);
 lines.push('');
-lines.push('| engine | evaluations/s | µs/evaluation | evaluations per CPU-s | mean fitness (m) | other load (cores) | niced load (cores) |');
-lines.push('| --- | ---: | ---: | ---: | ---: | ---: | ---: |');
+lines.push(`Medians over ${ROUNDS} rounds (each round measures every engine once, in the order below).`);
+lines.push('');
+lines.push('| engine | evaluations/s | per round | µs/evaluation | evaluations per CPU-s | mean fitness (m) | other load (cores) | niced load (cores) |');
+lines.push('| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
 for (const r of rows) {
-  lines.push(`| ${r.label} | ${fmt(r.evalsPerSec)} | ${fmt(1e6 / r.evalsPerSec, 1)} | ${fmt(r.evalsPerCpuSec)} | ${fmt(r.meanFitness, 4)} | ${fmt(r.otherLoad, 2)} | ${fmt(r.nicedLoad, 2)} |`);
+  lines.push(`| ${r.label} | ${fmt(r.evalsPerSec)} | ${r.perRound.map((x) => fmt(x)).join(' / ')} | ${fmt(1e6 / r.evalsPerSec, 1)} | ${fmt(r.evalsPerCpuSec)} | ${fmt(r.meanFitness, 4)} | ${fmt(r.otherLoad, 2)} | ${fmt(r.nicedLoad, 2)} |`);
 }
 lines.push('');
-lines.push(`WASM / native            ${fmt(ratios.wasmOverNative, 2)}×   (batch: ${fmt(ratios.wasmBatchOverNative, 2)}×)`);
-lines.push(`WASM / rapier2d          ${fmt(ratios.wasmOverRapier, 1)}×   (rapier with 4 PGS iterations: ${fmt(ratios.wasmOverRapierTuned, 1)}×)`);
-lines.push(`native / rapier2d        ${fmt(ratios.nativeOverRapier, 1)}×   (rapier with 4 PGS iterations: ${fmt(ratios.nativeOverRapierTuned, 1)}×)`);
+const rounded = (d, digits) => (d ? `${fmt(d.median, digits)}× (rounds: ${d.perRound.map((x) => fmt(x, digits)).join(', ')})` : '—');
+lines.push(`WASM / native            ${rounded(ratioDetail.wasmOverNative, 2)}; batch: ${rounded(ratioDetail.wasmBatchOverNative, 2)}`);
+lines.push(`WASM / rapier2d          ${rounded(ratioDetail.wasmOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.wasmOverRapierTuned, 1)}`);
+lines.push(`native / rapier2d        ${rounded(ratioDetail.nativeOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.nativeOverRapierTuned, 1)}`);
 lines.push(`per CPU-second           WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`);
 lines.push(`native and WASM fitness  ${sameFitness ? 'bit-identical' : `DIFFER (${native.fitnessHash} vs ${wasm.fitnessHash})`}`);
 lines.push('');
@@ -348,9 +404,10 @@ const result = {
     rustc: version('rustc', ['--version']),
   },
   loadAverage: { before: load0, after: load1 },
-  settings: { genomes: GENOMES, minSeconds: MIN_SECONDS, dt: native.dt, duration: native.duration, stepsPerEval: native.stepsPerEval },
+  settings: { genomes: GENOMES, minSeconds: MIN_SECONDS, rounds: ROUNDS, dt: native.dt, duration: native.duration, stepsPerEval: native.stepsPerEval },
   engines: rows,
   ratios,
+  ratiosPerRound: Object.fromEntries(Object.entries(ratioDetail).map(([k, v]) => [k, v ? v.perRound : null])),
   ratiosPerCpuSecond,
   targets,
   nativeWasmFitnessIdentical: sameFitness,
