@@ -4,7 +4,7 @@
 use crate::controller::sense::Senses;
 use crate::controller::{Controller, GenomeLayout, GenomeOps};
 use crate::figure::{Figure, FigureError, Topology};
-use crate::fitness::{Fitness, Recorder};
+use crate::fitness::{Fitness, Recorder, Term};
 use crate::physics::{Invalid, PhysicsSettings, World};
 use crate::rng::Rng;
 use crate::search::Operators;
@@ -168,13 +168,17 @@ impl Scenario {
         controller.prepare(self.config.physics.dt);
         let mut world = self.world0.clone();
         let mut rec = Recorder::new(&world);
-        let no_touch = &self.config.figure.no_touch;
+        // What only some terms need is gathered only for them.
+        let uses = |term: fn(&Term) -> bool| fitness.terms.iter().any(|t| term(&t.term));
+        let no_touch: &[usize] = if uses(|t| matches!(t, Term::NoTouch)) { &self.config.figure.no_touch } else { &[] };
+        let need_effort = uses(|t| matches!(t, Term::Effort));
+        let need_airborne = uses(|t| matches!(t, Term::Airtime | Term::Leap));
+        let need_lowest = uses(|t| matches!(t, Term::Clearance));
         let mut sense = vec![0.0; self.layout.senses];
         self.senses.measure(&world, &mut sense);
         on_tick(&world, &controller, &sense);
         let steps = self.config.physics.steps();
         let per_tick = self.config.physics.steps_per_tick();
-        let need_lowest = fitness.terms.iter().any(|t| matches!(t.term, crate::fitness::Term::Clearance));
         let mut invalid = None;
         let mut until_tick = per_tick;
         for _ in 0..steps {
@@ -190,8 +194,9 @@ impl Scenario {
             } else {
                 0.0
             };
-            let airborne = !world.touching();
-            rec.record(&world, prev_x, lowest, airborne, no_touch);
+            let airborne = need_airborne && !world.touching();
+            let rate_sum = if need_effort { world.rate_sum() } else { 0.0 };
+            rec.record(&world, prev_x, lowest, airborne, rate_sum, no_touch);
             until_tick -= 1;
             if until_tick == 0 {
                 until_tick = per_tick;

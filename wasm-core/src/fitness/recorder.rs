@@ -47,9 +47,11 @@ impl Recorder {
     }
 
     /// Record one step that moved the centre of mass from `prev_x` (m). `lowest` is the
-    /// height of the lowest node (m), `airborne` true when no node touched the ground.
+    /// height of the lowest node (m), `airborne` true when no node touched the ground,
+    /// `rate_sum` = Σ |θ̇| over the joints (rad/s). A caller whose fitness lacks the terms
+    /// that need them may pass 0, false and an empty `no_touch`.
     #[inline]
-    pub fn record(&mut self, world: &World, prev_x: f64, lowest: f64, airborne: bool, no_touch: &[usize]) {
+    pub fn record(&mut self, world: &World, prev_x: f64, lowest: f64, airborne: bool, rate_sum: f64, no_touch: &[usize]) {
         let dt = world.settings.dt;
         let dx = world.com.x - prev_x;
         if world.com.y > self.max_height {
@@ -63,7 +65,7 @@ impl Recorder {
             self.leap += dx.abs();
         }
         self.path_x += dx.abs();
-        self.effort += world.rate_sum() * dt;
+        self.effort += rate_sum * dt;
         if !no_touch.is_empty() {
             let normal = world.normal();
             for &k in no_touch {
