@@ -221,6 +221,7 @@ impl World {
     /// `approach` = 1 − e^(−dt/τ) of its distance to the target (see
     /// [`approach_fraction`]); the rate is then capped at ω_max and stopped at the joint
     /// limits. `targets` per rod (reference entry ignored).
+    #[inline(always)]
     pub fn servo(&mut self, targets: &[f64], approach: f64) {
         let dt = self.settings.dt;
         let inv_dt = 1.0 / dt;
