@@ -3,7 +3,7 @@
 use crate::physics::World;
 
 /// Running statistics of one simulated motion. The evaluation loop skips what no term of
-/// its fitness reads (effort, no-touch time, airborne time), so those fields stay 0 there.
+/// its fitness reads (effort, no-touch time, airtime and leap), so those fields stay 0 there.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Recorder {
     /// Highest centre-of-mass height, m.
