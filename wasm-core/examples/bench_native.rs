@@ -6,11 +6,10 @@
 //! wall-clock rate and, for a busy machine, the rate per CPU-second of this process.
 
 use evomotion_core::scenario::{fnv1a_f64, Config, Scenario};
-use std::time::Instant;
 
 #[path = "../../bench/shared/cli.rs"]
 mod cli;
-use cli::{arg, cpu_seconds};
+use cli::{arg, timed_passes, Timing};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -25,27 +24,7 @@ fn main() {
     let mean = valid.iter().sum::<f64>() / valid.len().max(1) as f64;
     let best = valid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
 
-    let mut evals = 0u64;
-    let mut passes = 0u64;
-    let mut sink = 0.0;
-    let cpu0 = cpu_seconds();
-    let t0 = Instant::now();
-    loop {
-        for g in &pool {
-            sink += std::hint::black_box(scenario.evaluate(std::hint::black_box(g))).fitness;
-            evals += 1;
-        }
-        passes += 1;
-        if t0.elapsed().as_secs_f64() >= min_seconds {
-            break;
-        }
-    }
-    let seconds = t0.elapsed().as_secs_f64();
-    let cpu = match (cpu0, cpu_seconds()) {
-        (Some(a), Some(b)) if b > a => b - a,
-        _ => f64::NAN,
-    };
-    std::hint::black_box(sink);
+    let Timing { evals, passes, seconds, cpu } = timed_passes(&pool, min_seconds, |g| std::hint::black_box(scenario.evaluate(g)).fitness);
     let p = &scenario.config.physics;
     println!(
         "{{\"engine\":\"native\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{:.2},\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{:.2},\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{},\"dt\":{},\"duration\":{},\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{},\"fitnessHash\":\"{:016x}\"}}",

@@ -35,7 +35,6 @@ use evomotion_core::physics::world::approach_fraction;
 use evomotion_core::physics::PhysicsSettings;
 use evomotion_core::scenario::{Config, Scenario};
 use rapier2d_f64::prelude::*;
-use std::time::Instant;
 
 /// Capsule radius of a rod, m (thin: 2 cm on 0.6 m rods).
 const RADIUS: f64 = 0.02;
@@ -400,7 +399,7 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo, diagnostics: bool) -> Outco
 
 #[path = "../../shared/cli.rs"]
 mod cli;
-use cli::{arg, cpu_seconds};
+use cli::{arg, timed_passes, Timing};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -431,27 +430,8 @@ fn main() {
     let rms_cmd = (first.iter().map(|o| o.rate_cmd2).sum::<f64>() / nrate.max(1) as f64).sqrt();
     let max_dev = first.iter().map(|o| o.max_angle_err).fold(0.0, f64::max);
 
-    let mut evals = 0u64;
-    let mut passes = 0u64;
-    let mut sink = 0.0;
-    let cpu0 = cpu_seconds();
-    let t0 = Instant::now();
-    loop {
-        for g in &pool {
-            sink += std::hint::black_box(evaluate(&model, std::hint::black_box(g), Servo::Velocity, false)).fitness;
-            evals += 1;
-        }
-        passes += 1;
-        if t0.elapsed().as_secs_f64() >= min_seconds {
-            break;
-        }
-    }
-    let seconds = t0.elapsed().as_secs_f64();
-    let cpu = match (cpu0, cpu_seconds()) {
-        (Some(a), Some(b)) if b > a => b - a,
-        _ => f64::NAN,
-    };
-    std::hint::black_box(sink);
+    let Timing { evals, passes, seconds, cpu } =
+        timed_passes(&pool, min_seconds, |g| std::hint::black_box(evaluate(&model, g, Servo::Velocity, false)).fitness);
     let p = IntegrationParameters::default();
     let (substeps, pgs) = (
         solver.substeps.unwrap_or(p.num_solver_iterations),
