@@ -24,6 +24,14 @@ struct Side {
     sense: usize,  // k
 }
 
+impl Side {
+    /// 1 − |S_k − c_k| / h_k: at least 0 exactly when S lies between this side pair.
+    #[inline]
+    fn score(&self, sense: &[f64]) -> f64 {
+        1.0 - (sense[self.sense] - self.centre).abs() * self.inv_half
+    }
+}
+
 /// A controller decoded from a genome, ready to run.
 #[derive(Clone, Debug)]
 pub struct Controller {
@@ -78,7 +86,7 @@ impl Controller {
     /// The sense vector lies inside the rule's box exactly when the score is ≥ 0.
     pub fn score(&self, i: usize, sense: &[f64]) -> f64 {
         let sides = &self.sides[i * self.senses..(i + 1) * self.senses];
-        sides.iter().map(|side| 1.0 - (sense[side.sense] - side.centre).abs() * side.inv_half).fold(f64::INFINITY, f64::min)
+        sides.iter().map(|side| side.score(sense)).fold(f64::INFINITY, f64::min)
     }
 
     /// One control tick: the highest-scoring rule with score ≥ 0 becomes active (lowest
@@ -89,14 +97,13 @@ impl Controller {
         let mut best_rule = None;
         for (i, sides) in self.sides.chunks_exact(self.senses).enumerate() {
             // Most boxes miss S on their narrowest side: that side alone rejects the rule.
-            let first = &sides[0];
-            if 1.0 - (sense[first.sense] - first.centre).abs() * first.inv_half < best {
+            if sides[0].score(sense) < best {
                 continue;
             }
             // The score, cut short once it is certain to end below `best`.
             let mut s = f64::INFINITY;
             for side in sides {
-                let v = 1.0 - (sense[side.sense] - side.centre).abs() * side.inv_half;
+                let v = side.score(sense);
                 if v < s {
                     s = v;
                     if s < best {
