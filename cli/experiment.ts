@@ -8,7 +8,7 @@
  *   npm run experiment -- merge results/x/shard-* --out results/x   (join the slices)
  *
  * Writes to --out: study.json, runs.csv (preset, run, seed, evaluations, best at every
- * checkpoint), finals.csv (plus invalid counts), summary.json (statistics and pairwise
+ * checkpoint), finals.csv (plus invalid counts and the best genome's exact bits), summary.json (statistics and pairwise
  * Mann–Whitney U p-values), comparison.svg/.png, timing.json (wall times: the only file
  * that depends on the machine). A shard writes study.json, runs.csv, finals.csv,
  * timing.json and shard.json; merging all shards gives the files of an unsharded run,
@@ -46,6 +46,7 @@ import {
   type Study,
 } from './study';
 import { checkpointCounts } from '../web/src/workers/coordinator';
+import { encodeGenome } from '../web/src/config/base64url';
 
 /** A problem with the user's input: one line, exit code 2. */
 export class UsageError extends Error {}
@@ -360,6 +361,7 @@ async function runCommand(argv: string[]): Promise<number> {
             evaluations: r.evaluations,
             invalid: r.invalid,
             best: r.bestFitness,
+            genome: encodeGenome(r.bestGenome),
             checkpoints: Array.from(r.checkpoints ?? []),
           });
           timingJobs.push({ preset: j.preset, run: j.run, seconds: Math.round(r.elapsedMs) / 1000 });

@@ -10,7 +10,7 @@ import { renderComparisonSvg, type ComparisonData } from '../web/src/report/comp
 import { checkpointCounts, type RunSpecJson } from '../web/src/workers/coordinator';
 
 /** Format version of study.json and the CSV layouts. */
-export const STUDY_FORMAT = 1;
+export const STUDY_FORMAT = 2;
 
 export interface Study {
   format: number;
@@ -40,6 +40,9 @@ export interface RunRecord {
   evaluations: number;
   invalid: number;
   best: number;
+  /** The best genome's exact bits (base64url of its little-endian doubles; '' if none), so
+   * any run's best motion can be replayed, shared and audited later. */
+  genome: string;
   /** Best-so-far at checkpointCounts(evaluations, study.checkpoint). */
   checkpoints: number[];
 }
@@ -100,9 +103,11 @@ export function runsCsv(study: Study, records: RunRecord[]): string {
   return lines.join('\n') + '\n';
 }
 
+const FINALS_HEADER = 'preset,run,seed,evaluations,best,invalid,genome';
+
 export function finalsCsv(study: Study, records: RunRecord[]): string {
-  const lines = ['preset,run,seed,evaluations,best,invalid'];
-  for (const r of sortRecords(study, records)) lines.push(`${r.preset},${r.run},${r.seed},${r.evaluations},${num(r.best)},${r.invalid}`);
+  const lines = [FINALS_HEADER];
+  for (const r of sortRecords(study, records)) lines.push(`${r.preset},${r.run},${r.seed},${r.evaluations},${num(r.best)},${r.invalid},${r.genome}`);
   return lines.join('\n') + '\n';
 }
 
@@ -123,7 +128,7 @@ export function parseRecords(runsText: string, finalsText: string, where: string
     return v;
   };
   const byKey = new Map<string, RunRecord>();
-  rows(finalsText, 'finals.csv', 'preset,run,seed,evaluations,best,invalid').forEach((c, i) => {
+  rows(finalsText, 'finals.csv', FINALS_HEADER).forEach((c, i) => {
     const line = i + 2;
     const r: RunRecord = {
       preset: c[0]!,
@@ -132,8 +137,10 @@ export function parseRecords(runsText: string, finalsText: string, where: string
       evaluations: number(c[3]!, 'finals.csv', line),
       best: number(c[4]!, 'finals.csv', line),
       invalid: number(c[5]!, 'finals.csv', line),
+      genome: c[6]!,
       checkpoints: [],
     };
+    if (!/^[A-Za-z0-9_-]*$/.test(r.genome)) throw new Error(`${where}/finals.csv:${line}: the genome is not base64url`);
     if (byKey.has(recordKey(r))) throw new Error(`${where}/finals.csv:${line}: ${r.preset} run ${r.run} appears twice`);
     byKey.set(recordKey(r), r);
   });

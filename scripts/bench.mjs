@@ -7,7 +7,7 @@
 //                               general engine; rapier's default solver, and one tuned
 //                               for joint tracking),
 // all on the same genomes (`random_genome(seed)`, seeds 0..N-1), each engine single-threaded.
-// Prints a table with the ratios and the targets of issue 3, and writes it to
+// Prints a table with the ratios and the speed targets, and writes it to
 // bench/results/latest.json. Expects `npm run build:wasm` to have run (the npm script does).
 //
 //   node scripts/bench.mjs [--genomes N] [--min-seconds S] [--rounds R] [--no-rapier] [--wait-idle MINUTES]

@@ -5,6 +5,7 @@
  */
 import { mkdirSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
+import { SCHEMA_VERSION } from '../../web/src/config/schema';
 
 const ARTIFACTS = 'test-artifacts';
 mkdirSync(ARTIFACTS, { recursive: true });
@@ -86,7 +87,7 @@ test('build a figure by mouse, evolve it, share the link, and the fresh page get
   await expect(page.getByTestId('share-note')).toHaveText('Link copied to the clipboard.');
   const link = await page.evaluate(() => navigator.clipboard.readText());
   expect(link).toBe(await page.getByTestId('share-url').inputValue());
-  expect(link).toMatch(/#share=v1\.[A-Za-z0-9_-]+$/);
+  expect(link).toMatch(new RegExp(`#share=v${SCHEMA_VERSION}\\.[A-Za-z0-9_-]+$`));
   const shared = await page.evaluate(() => (window as unknown as { __evomotionShare: { state(): { genome: number[]; fitness: number } } }).__evomotionShare.state());
   expect(shared.genome).toHaveLength(240);
   const bestText = await page.locator('#evolve-best').textContent();
@@ -170,7 +171,7 @@ test('live validation points at the offending rod; undo and redo', async ({ page
   await page.locator('[data-field=length]').press('Enter');
   await page.locator('[data-field=mass]').fill('-2');
   await page.locator('[data-field=mass]').press('Enter');
-  await expect(page.getByTestId('figure-verdict')).toContainText('A mass is more than 0');
+  await expect(page.getByTestId('figure-verdict')).toContainText('A mass is 0.01–1000 kg');
   await page.locator('[data-field=mass]').fill('2.5');
   await page.locator('[data-field=mass]').press('Enter');
   const fig = await page.evaluate(() => (window as unknown as { __evomotionShare: { editor: { getFigure(): { rods: { length: number; mass: number }[] } } } }).__evomotionShare.editor.getFigure());
@@ -191,12 +192,12 @@ test('bad links give a clear message, keep the last state, and never run their c
   const hostileName = '<img src=x onerror="window.__pwned=1">';
   const cases: { url: string; message: RegExp }[] = [
     { url: link.slice(0, link.length - 25), message: /damaged|incomplete/ },
-    { url: `./#share=v1.${'A'.repeat(40_000)}`, message: /too long/ },
+    { url: `./#share=v${SCHEMA_VERSION}.${'A'.repeat(40_000)}`, message: /too long/ },
     { url: './#share=v7.abc', message: /newer EvoMotion/ },
-    { url: './#share=v1.<script>alert(1)</script>', message: /damaged/ },
+    { url: `./#share=v${SCHEMA_VERSION}.<script>alert(1)</script>`, message: /damaged/ },
   ];
   // A well-formed link whose figure name is markup, built in the page with the app's own encoder rules.
-  const hostile = await page.evaluate(async (name) => {
+  const hostile = await page.evaluate(async ({ name, version }) => {
     const state = (window as unknown as { __evomotionShare: { state(g: boolean): { config: { figure: { name: string } } } } }).__evomotionShare.state(false);
     state.config.figure.name = name;
     const json = new TextEncoder().encode(JSON.stringify(state));
@@ -204,8 +205,8 @@ test('bad links give a clear message, keep the last state, and never run their c
     const out = new Uint8Array(await new Response(new Blob([json]).stream().pipeThrough(cs)).arrayBuffer());
     let bin = '';
     out.forEach((b) => (bin += String.fromCharCode(b)));
-    return `./#share=v1.${btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '')}`;
-  }, hostileName);
+    return `./#share=v${version}.${btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '')}`;
+  }, { name: hostileName, version: SCHEMA_VERSION });
   cases.push({ url: hostile, message: /figure name contains markup/ });
 
   for (const c of cases) {

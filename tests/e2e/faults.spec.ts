@@ -43,8 +43,9 @@ test('a physics-invalid controller is shown as invalid, not as a crash', async (
   await openApp(page, '?debug=1');
   const core = nodeCore();
   const genome = Array.from(new core.Core(core.default_config_json()).random_genome(3));
-  // A speed guard of 1 m/s: the simulation breaks it and ends as invalid.
-  await hooks(page).watch(genome, 'a controller that breaks the speed guard', { maxSpeed: 1 });
+  // A speed guard of 1% of the figure's characteristic speed (0.17 m/s): the simulation
+  // breaks it and ends as invalid.
+  await hooks(page).watch(genome, 'a controller that breaks the speed guard', { speedGuard: 0.01 });
   const watch = page.locator('#watch');
   await expect(watch).toHaveAttribute('data-state', 'invalid');
   await expect(page.locator('#watch-validity')).toHaveText(/invalid: a node moved faster than the speed limit/);

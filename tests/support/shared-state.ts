@@ -16,23 +16,23 @@ export const STAR_MAN = {
 
 export const PHYSICS = {
   model: 'kinematicShape',
-  contact: 'implicit',
+  alphaMax: 150,
+  contactCompliance: 1e-9,
+  contactSweeps: 64,
+  contactTolerance: 1e-6,
   controlInterval: 0.01,
-  dt: 0.005,
+  depthGuard: 0.05,
+  dt: 0.0025,
   duration: 5,
   friction: 1,
-  frictionVelocity: 0.05,
   gravity: 9.81,
-  groundDamping: 450,
-  groundStiffness: 20000,
-  maxDepth: 0.1,
-  maxSpeed: 50,
   omegaMax: 10,
+  speedGuard: 4,
 } as const;
 
 export function sampleState(overrides: Partial<SharedState> = {}): SharedState {
   return {
-    v: 1,
+    v: 2,
     physicsVersion: 1,
     config: {
       figure: structuredClone(STAR_MAN),

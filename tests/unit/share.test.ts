@@ -2,7 +2,7 @@
 import { deflateSync, strToU8 } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { decodeBase64Url, encodeBase64Url, encodeGenome, decodeGenome } from '../../web/src/config/base64url';
-import { LIMITS, parseSharedState } from '../../web/src/config/schema';
+import { LIMITS, parseSharedState, SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeShareUrl, encodeSharePayload, encodeShareUrl, hasSharePayload, ShareEncodeError } from '../../web/src/config/share';
 import { physicsVersionNotice, migrate } from '../../web/src/config/versioning';
 import { awkwardGenome, sampleState } from '../support/shared-state';
@@ -10,7 +10,7 @@ import { awkwardGenome, sampleState } from '../support/shared-state';
 const BASE = 'https://example.org/evomotion/';
 
 /** A link whose JSON is exactly `json` (bypassing the encoder's own checks). */
-const linkOf = (json: unknown, version = 1): string =>
+const linkOf = (json: unknown, version: number = SCHEMA_VERSION): string =>
   `${BASE}#share=v${version}.${encodeBase64Url(deflateSync(strToU8(typeof json === 'string' ? json : JSON.stringify(json))))}`;
 
 const wire = (overrides: Record<string, unknown> = {}): Record<string, unknown> => ({ ...sampleState(), ...overrides });
@@ -45,7 +45,7 @@ describe('share links', () => {
   it('round-trips the whole state, genome bit for bit', () => {
     const state = sampleState({ genome: awkwardGenome(), fitness: 1.2345678901234567, title: 'Star jump, run 7' });
     const url = encodeShareUrl(state, `${BASE}?lang=en#old-fragment`);
-    expect(url.startsWith(`${BASE}?lang=en#share=v1.`)).toBe(true);
+    expect(url.startsWith(`${BASE}?lang=en#share=v${SCHEMA_VERSION}.`)).toBe(true);
     expect(url.length).toBeLessThan(8000);
     const back = decodeShareUrl(url);
     expect(back.ok).toBe(true);
@@ -81,16 +81,17 @@ describe('share links', () => {
   it('explains damaged, truncated and oversized links', () => {
     const url = encodeShareUrl(sampleState({ genome: awkwardGenome() }), BASE);
     expectError(url.slice(0, url.length - 40), /damaged or incomplete|damaged/);
-    expectError(url.slice(0, url.indexOf('v1.') + 10), /damaged/);
-    expectError(url.replace('v1.', 'v1.!!'), /not base64url/);
-    expectError(`${BASE}#share=v1.${'A'.repeat(LIMITS.maxUrlLength)}`, /too long/);
+    const prefix = `v${SCHEMA_VERSION}.`;
+    expectError(url.slice(0, url.indexOf(prefix) + 10), /damaged/);
+    expectError(url.replace(prefix, `${prefix}!!`), /not base64url/);
+    expectError(`${BASE}#share=${prefix}${'A'.repeat(LIMITS.maxUrlLength)}`, /too long/);
     // A compression bomb: 10 MB of spaces in a few kB.
-    const bomb = `${BASE}#share=v1.${encodeBase64Url(deflateSync(new Uint8Array(10_000_000).fill(32)))}`;
+    const bomb = `${BASE}#share=${prefix}${encodeBase64Url(deflateSync(new Uint8Array(10_000_000).fill(32)))}`;
     expect(bomb.length).toBeLessThan(LIMITS.maxUrlLength);
     expectError(bomb, /too large/);
-    expectError(linkOf('{"v":1,'), /damaged/);
+    expectError(linkOf(`{"v":${SCHEMA_VERSION},`), /damaged/);
     expectError(linkOf('[1,2,3]'), /no configuration object/);
-    expectError(`${BASE}#share=v1.${encodeBase64Url(deflateSync(Uint8Array.from([0x7b, 0xff, 0xfe, 0x7d])))}`, /damaged/);
+    expectError(`${BASE}#share=${prefix}${encodeBase64Url(deflateSync(Uint8Array.from([0x7b, 0xff, 0xfe, 0x7d])))}`, /damaged/);
   });
 
   it('rejects hostile content with a message that names the field', () => {
@@ -99,7 +100,7 @@ describe('share links', () => {
     expectError(linkOf(fig({ name: 'x'.repeat(500) })), /500 characters/);
     expectError(linkOf(fig({ name: 'evil\u202eevil' })), /control characters/);
     const rods = sampleState().config.figure.rods;
-    expectError(linkOf(fig({ rods: [{ ...rods[0], mass: -1 }, ...rods.slice(1)] })), /rods\[0\]\.mass: a rod mass \(kg\) must be greater than 0 \(got -1\)/);
+    expectError(linkOf(fig({ rods: [{ ...rods[0], mass: -1 }, ...rods.slice(1)] })), /rods\[0\]\.mass: a rod mass \(kg\) must be at least 0.01 \(got -1\)/);
     expectError(linkOf(fig({ rods: [{ ...rods[0], length: 1e308 }] })), /at most 100/);
     expectError(linkOf(fig({ rods: Array.from({ length: 3000 }, () => rods[0]) })), /3000 rods; at most 16/);
     expectError(linkOf(fig({ rods: [{ ...rods[0], angle: 'NaN' }] })), /angle.*must be a number/);
@@ -116,7 +117,7 @@ describe('share links', () => {
     expectError(linkOf(wire({ genome: [1, 2, 3] })), /genome is not in the link format/);
     expectError(linkOf(wire({ genome: 'AAAA' })), /controller is damaged/);
     expectError(linkOf(wire({ genome: encodeGenome([1, Number.NaN]) })), /gene must be a finite number/);
-    expectError(linkOf(wire({ v: 2 })), /content says 2/);
+    expectError(linkOf(wire({ v: 1 })), /content says 1/);
     expectError(linkOf(wire({ physics: 1 })), /unknown field "physics"/);
     expectError(linkOf({ ...wire(), config: { ...sampleState().config, physics: { dt: 5 } } }), /physics\.dt/);
     expectError(
@@ -136,5 +137,13 @@ describe('share links', () => {
     const parsed = parseSharedState(sampleState());
     expect(parsed.ok).toBe(true);
     expect(migrate(1, { v: 1 }).ok).toBe(true);
+  });
+
+  it('opens a format-1 link made for the penalty ground, dropping only the ground constants', () => {
+    const { alphaMax: _a, contactCompliance: _c, contactSweeps: _s, contactTolerance: _t, depthGuard: _d, speedGuard: _g, ...kept } = sampleState().config.physics as Record<string, unknown>;
+    const old = { ...kept, contact: 'implicit', groundStiffness: 20000, groundDamping: 450, frictionVelocity: 0.05, maxDepth: 0.1, maxSpeed: 50, dt: 0.005 };
+    const r = decodeShareUrl(linkOf({ ...wire({ v: 1 }), config: { ...sampleState().config, physics: old } }, 1));
+    expect(r.ok).toBe(true);
+    if (r.ok) expect(r.value.config.physics).toEqual({ ...kept, dt: 0.005 });
   });
 });

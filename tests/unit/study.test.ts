@@ -7,12 +7,13 @@ import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
-import { allJobs, finalsCsv, parseRecords, parseShard, runsCsv, shardJobs, summarizeStudy, type RunRecord, type Study } from '../../cli/study';
+import { allJobs, finalsCsv, parseRecords, parseShard, runsCsv, shardJobs, summarizeStudy, STUDY_FORMAT, type RunRecord, type Study } from '../../cli/study';
+import { encodeGenome } from '../../web/src/config/base64url';
 import { mergeDirs, UsageError, writeStudyOutputs } from '../../cli/experiment';
 import { checkpointCounts } from '../../web/src/workers/coordinator';
 
 const study: Study = {
-  format: 1,
+  format: STUDY_FORMAT,
   title: 'test',
   config: { figure: {}, fitness: {} },
   presets: ['RGT', 'SSGA-1', 'SPHC-1'],
@@ -29,7 +30,8 @@ function record(preset: string, run: number): RunRecord {
   const counts = checkpointCounts(study.evals, study.checkpoint);
   const base = 0.5 + 0.1 * p + 0.01 * run;
   const checkpoints = counts.map((_, i) => (run === 3 && p === 0 && i === 0 ? -Infinity : base + 0.001 * i * (p + 1)));
-  return { preset, run, seed: study.seedBase + run, evaluations: study.evals, invalid: run, best: checkpoints[checkpoints.length - 1]!, checkpoints };
+  const genome = encodeGenome([base, -0, 1e-300, run]);
+  return { preset, run, seed: study.seedBase + run, evaluations: study.evals, invalid: run, best: checkpoints[checkpoints.length - 1]!, genome, checkpoints };
 }
 
 const dirs: string[] = [];

@@ -10,19 +10,21 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { main } from '../../cli/experiment';
 import { encodeShareUrl } from '../../web/src/config/share';
+import { SCHEMA_VERSION } from '../../web/src/config/schema';
+import { decodeGenome } from '../../web/src/config/base64url';
 import { loadCoreNode } from '../../web/src/wasm/node';
 
 const root = mkdtempSync(join(tmpdir(), 'evomotion-cli-'));
+const core = loadCoreNode();
 let configFile = '';
 let shareUrl = '';
 
 beforeAll(() => {
-  const core = loadCoreNode();
   const c = JSON.parse(core.default_config_json()) as { physics: { duration: number } };
   c.physics.duration = 0.3;
   configFile = join(root, 'config.json');
   writeFileSync(configFile, JSON.stringify(c, null, 2));
-  const state = { v: 1, physicsVersion: core.physics_version(), config: c, algorithm: { preset: 'SHC' }, budget: 200, seed: 0 };
+  const state = { v: SCHEMA_VERSION, physicsVersion: core.physics_version(), config: c, algorithm: { preset: 'SHC' }, budget: 200, seed: 0 };
   shareUrl = encodeShareUrl(state as unknown as Parameters<typeof encodeShareUrl>[0], 'https://example.org/app/');
 });
 afterAll(() => rmSync(root, { recursive: true, force: true }));
@@ -125,6 +127,12 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
     expect(csv[0]).toBe('preset,run,seed,evaluations,best');
     expect(csv).toHaveLength(1 + 3 * 2 * 6);
     expect(csv[1]).toMatch(/^SHC,0,0,50,/);
+    // Every run's best genome is stored exactly: it replays its recorded fitness bit for bit.
+    const finals = readFileSync(join(whole, 'finals.csv'), 'utf8').trim().split('\n').slice(1).map((l) => l.split(','));
+    const replay = new core.Core(JSON.stringify(JSON.parse(readFileSync(configFile, 'utf8'))));
+    for (const [, , , , best, , genome] of finals) {
+      expect(replay.evaluate(decodeGenome(genome!, 10_000))[0]).toBe(Number(best));
+    }
     const summary = JSON.parse(readFileSync(join(whole, 'summary.json'), 'utf8')) as { presets: { preset: string }[]; mannWhitney: { p: unknown[][] } };
     expect(summary.presets.map((p) => p.preset)).toEqual(['SHC', 'GGA-1', 'DGA-1']);
     expect(summary.mannWhitney.p).toHaveLength(3);

@@ -1,99 +1,116 @@
-//! Time-step convergence study (issue 3): for each dt, the mean fitness of a fixed set of
-//! random controllers and the trajectories of a few fixed ones, against dt = 0.1 ms.
+//! Time-step convergence on evolved controllers: for each candidate step, evolve
+//! controllers for jump and walk with several algorithms, then audit each best one
+//! (re-simulated at dt/10 and with the contact parameters scaled by ¼ and 4; push-off
+//! force, landing impulse, take-off speed against the kinematic bound).
 //!
-//! Run: `cargo run --release --example convergence [-- controllers]` (default 200).
+//! Run: `cargo run --release --example convergence [-- budget [steps in ms, comma-separated]
+//! [fixture.json]]` (defaults: 4000 evaluations; 5, 2.5 and 1 ms). With a fixture path, the
+//! controllers evolved at the default step are written there (tests/golden/evolved.json,
+//! which tests/evolved.rs audits).
 
-use evomotion_core::figure::presets;
+use evomotion_core::audit::{audit, Audit};
 use evomotion_core::fitness::problems;
 use evomotion_core::physics::PhysicsSettings;
 use evomotion_core::scenario::{Config, Scenario};
+use evomotion_core::search::{presets, run_preset};
 
-const STEPS_MS: [f64; 9] = [0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 2.5, 5.0, 10.0];
+const PRESETS: [&str; 5] = ["SPHC-1", "EP2-1", "SHC", "SSGA-1", "GGA-1"];
+const SEEDS: [u64; 3] = [0, 1, 2];
 
-fn scenario(problem: &str, dt: f64) -> Scenario {
+fn config(problem: &str, dt: f64) -> Config {
     let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
-    Scenario::new(Config { figure: presets::star_man(), physics: PhysicsSettings { dt, ..Default::default() }, fitness }).unwrap()
+    Config { figure: evomotion_core::figure::presets::star_man(), physics: PhysicsSettings { dt, ..Default::default() }, fitness }
 }
 
-/// A controller whose every box is "don't care", so rule 1 stays active all along:
-/// a smooth motion (no rule switching to amplify tiny differences) toward `targets`
-/// (degrees, per joint) with time constant `tau` (s).
-fn scripted(s: &Scenario, targets_deg: [f64; 4], tau: f64) -> Vec<f64> {
-    let l = &s.layout;
-    let mut g = vec![0.0; l.len()];
-    for rule in 0..l.rules {
-        for k in 0..l.senses {
-            g[l.lo(rule, k)] = -0.1;
-            g[l.hi(rule, k)] = 1.1;
-        }
-        for j in 0..l.joints {
-            g[l.target_offset(rule, j)] = targets_deg[j].to_radians();
-        }
-        g[l.tau_offset(rule)] = tau;
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
     }
-    g
 }
 
 fn main() {
-    let count: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(200);
-    for problem in ["jump"] {
-        println!("## Mr. Star-Man {problem}: {count} random controllers (seeds 0..{count})");
-        let reference = scenario(problem, STEPS_MS[0] * 1e-3);
-        let genomes: Vec<Vec<f64>> = (0..count).map(|s| reference.random_genome(s)).collect();
-        let standing = reference.initial_world().com.y;
-        // Fixed controllers for trajectories: three scripted, smooth motions (a two-leg
-        // kick, a lopsided push that tips and slides, a slow swing).
-        let fixed = [
-            scripted(&reference, [170.0, -170.0, 175.0, -175.0], 0.1),
-            scripted(&reference, [20.0, -100.0, 100.0, -170.0], 0.3),
-            scripted(&reference, [170.0, -10.0, 120.0, -120.0], 1.0),
-        ];
-        let ref_traces: Vec<_> = fixed.iter().map(|g| reference.trace(g).1).collect();
-        let mut converged = None;
-        println!("| dt (ms) | mean fitness | rel. to 0.1 ms | invalid | mean gain over standing (m) | max COM deviation of 3 scripted controllers (m) | evals/s |");
-        println!("|---|---|---|---|---|---|---|");
-        for &ms in &STEPS_MS {
-            let s = scenario(problem, ms * 1e-3);
-            let t = std::time::Instant::now();
-            let fits: Vec<f64> = genomes.iter().map(|g| s.evaluate(g).fitness).collect();
-            let rate = genomes.len() as f64 / t.elapsed().as_secs_f64();
-            let valid: Vec<f64> = fits.iter().copied().filter(|f| f.is_finite()).collect();
-            let mean = valid.iter().sum::<f64>() / valid.len() as f64;
-            let conv = *converged.get_or_insert(mean);
-            let gain = mean - standing;
-            let mut dev: f64 = 0.0;
-            for (k, g) in fixed.iter().enumerate() {
-                let frames = s.trace(g).1;
-                for (a, b) in frames.iter().zip(&ref_traces[k]) {
-                    dev = dev.max(((a.com[0] - b.com[0]).powi(2) + (a.com[1] - b.com[1]).powi(2)).sqrt());
-                }
-            }
+    let args: Vec<String> = std::env::args().collect();
+    let budget: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(4000);
+    let steps: Vec<f64> = args.get(2).map(|s| s.split(',').filter_map(|x| x.parse().ok()).collect()).unwrap_or(vec![5.0, 2.5, 1.0]);
+    for ms in steps {
+        let dt = ms * 1e-3;
+        println!("## dt = {ms} ms: best controllers after {budget} evaluations, audited at dt/10");
+        println!("| problem | preset | seed | fitness | at dt/10 | change | contact spread | push-off (BW, 20 ms) | landing (BW·s) | flights | take-off / bound (m/s) |");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        let jobs: Vec<(&str, &str, u64)> =
+            ["jump", "walk"].iter().flat_map(|p| PRESETS.iter().flat_map(move |a| SEEDS.iter().map(move |s| (*p, *a, *s)))).collect();
+        let results: Vec<(usize, Audit, Vec<f64>)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..2)
+                .map(|t| {
+                    let jobs = &jobs;
+                    scope.spawn(move || {
+                        let mut out = vec![];
+                        for (k, &(problem, preset, seed)) in jobs.iter().enumerate().filter(|(k, _)| k % 2 == t) {
+                            let c = config(problem, dt);
+                            let s = Scenario::new(c.clone()).unwrap();
+                            let spec = presets::preset(preset).unwrap();
+                            let r = run_preset(&spec, s.ops(), &mut |g| s.evaluate(g).fitness, budget, seed).unwrap();
+                            out.push((k, audit(&c, &r.best_genome, 10).unwrap(), r.best_genome));
+                        }
+                        out
+                    })
+                })
+                .collect();
+            let mut all: Vec<(usize, Audit, Vec<f64>)> = handles.into_iter().flat_map(|h| h.join().unwrap()).collect();
+            all.sort_by_key(|r| r.0);
+            all
+        });
+        let (mut fine, mut spread) = (vec![], vec![]);
+        for (k, a, _) in &results {
+            let (problem, preset, seed) = jobs[*k];
+            let f = a.variant("dt/10").unwrap();
+            let st = &a.stats;
             println!(
-                "| {ms} | {mean:.5} | {:+.3}% | {} | {} | {dev:.4} | {rate:.0} |",
-                100.0 * (mean - conv) / conv.abs(),
-                fits.len() - valid.len(),
-                format!("{gain:.5}")
+                "| {problem} | {preset} | {seed} | {:.4} | {:.4} | {:.2}% | {:.2}% | {:.1} | {:.3} | {} | {:.2} / {:.2} |",
+                st.fitness,
+                f.fitness,
+                100.0 * f.change,
+                100.0 * a.contact_spread(),
+                st.push_force,
+                st.landing_impulse,
+                st.flights,
+                st.takeoff_speed,
+                st.takeoff_bound
             );
+            fine.push(f.change);
+            spread.push(a.contact_spread());
         }
+        let n = fine.len() as f64;
+        let under3 = fine.iter().filter(|&&c| c < 0.03).count() as f64 / n;
+        let under5 = spread.iter().filter(|&&c| c < 0.05).count() as f64 / n;
         println!();
-    }
-    // Evolved controllers exploit whatever the integrator does; a step that only looks
-    // converged on random controllers would show here as fitness lost at dt = 0.1 ms.
-    println!("## Evolved controllers (SPHC-1, 4,000 evaluations at each dt), re-evaluated at dt = 0.1 ms");
-    println!("| evolved at dt (ms) | seed | fitness at that dt | fitness at 0.1 ms | change |");
-    println!("|---|---|---|---|---|");
-    let reference = scenario("jump", 1e-4);
-    let spec = evomotion_core::search::presets::preset("SPHC-1").unwrap();
-    for ms in [1.0, 2.0, 5.0, 10.0] {
-        let s = scenario("jump", ms * 1e-3);
-        for seed in 0..3 {
-            let result = evomotion_core::search::run_preset(&spec, s.ops(), &mut |g| s.evaluate(g).fitness, 4000, seed).unwrap();
-            let at_ref = reference.evaluate(&result.best_genome).fitness;
-            println!(
-                "| {ms} | {seed} | {:.4} | {at_ref:.4} | {:+.1}% |",
-                result.best_fitness,
-                100.0 * (at_ref - result.best_fitness) / result.best_fitness
-            );
+        println!(
+            "dt = {ms} ms: dt/10 median change {:.2}%, {:.0}% under 3%; contact spread median {:.2}%, {:.0}% under 5%",
+            100.0 * median(&mut fine),
+            100.0 * under3,
+            100.0 * median(&mut spread),
+            100.0 * under5
+        );
+        println!();
+        if let Some(path) = args.get(3).filter(|_| dt == PhysicsSettings::default().dt) {
+            let controllers: Vec<_> = results
+                .iter()
+                .map(|(k, a, g)| {
+                    let (problem, preset, seed) = jobs[*k];
+                    serde_json::json!({ "problem": problem, "preset": preset, "seed": seed, "fitness": a.stats.fitness, "genome": g })
+                })
+                .collect();
+            let fixture = serde_json::json!({
+                "about": "Best controllers evolved on the default physics by examples/convergence.rs; tests/evolved.rs audits them.",
+                "physicsVersion": evomotion_core::PHYSICS_VERSION,
+                "budget": budget,
+                "controllers": controllers,
+            });
+            std::fs::write(path, serde_json::to_string_pretty(&fixture).unwrap() + "\n").unwrap();
+            println!("wrote {path}");
         }
     }
 }

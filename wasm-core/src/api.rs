@@ -165,6 +165,18 @@ impl Core {
         self.check_len(genome.len())?;
         Ok(self.scenario.trace_flat(genome))
     }
+
+    /// Audit one genome's motion (see [`crate::audit`]): re-simulated at dt/`refine` and
+    /// with the contact parameters scaled by ¼ and 4, with push-off forces, landing
+    /// impulses, flights and take-off speeds. JSON `{stats, variants}`.
+    pub fn audit(&self, genome: &[f64], refine: u32) -> Result<String, JsError> {
+        self.check_len(genome.len())?;
+        if !(1..=1000).contains(&refine) {
+            return Err(JsError::new(&format!("refine is {refine}; it must lie in 1–1000")));
+        }
+        let audit = crate::audit::audit(&self.scenario.config, genome, refine).map_err(|e| JsError::new(&e.to_string()))?;
+        serde_json::to_string(&audit).map_err(|e| JsError::new(&e.to_string()))
+    }
 }
 
 /// Names of the algorithm presets (Table 2 of the study, then PGA and CMA-ES), as JSON.

@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod api;
+pub mod audit;
 pub mod controller;
 pub mod experiment;
 pub mod figure;
@@ -18,4 +19,4 @@ pub mod search;
 
 /// Version of the simulation results. Any change that alters a trajectory or a fitness
 /// value must bump it (and the golden hashes under `tests/golden/`).
-pub const PHYSICS_VERSION: u32 = 2;
+pub const PHYSICS_VERSION: u32 = 3;

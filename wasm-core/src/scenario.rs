@@ -154,8 +154,13 @@ impl Scenario {
     }
 
     /// Simulate `genome`; `on_tick` sees the world and controller at t = 0 and after every
-    /// control tick.
-    fn simulate(&self, genome: &[f64], mut on_tick: impl FnMut(&World, &Controller, &[f64])) -> Evaluation {
+    /// control tick, `on_step` the world after every step.
+    fn simulate(
+        &self,
+        genome: &[f64],
+        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
+        mut on_step: impl FnMut(&World),
+    ) -> Evaluation {
         let fitness = &self.config.fitness;
         let mut values = Vec::with_capacity(fitness.terms.len());
         let mut controller = match Controller::new(&self.layout, genome) {
@@ -176,6 +181,7 @@ impl Scenario {
         let need_lowest = uses(|t| matches!(t, Term::Clearance));
         let mut sense = vec![0.0; self.layout.senses];
         self.senses.measure(&world, &mut sense);
+        world.open_force_window();
         on_tick(&world, &controller, &sense);
         let steps = self.config.physics.steps();
         let per_tick = self.config.physics.steps_per_tick();
@@ -197,10 +203,12 @@ impl Scenario {
             let airborne = need_airborne && !world.touching();
             let rate_sum = if need_effort { world.rate_sum() } else { 0.0 };
             rec.record(&world, prev_x, lowest, airborne, rate_sum, no_touch);
+            on_step(&world);
             until_tick -= 1;
             if until_tick == 0 {
                 until_tick = per_tick;
                 self.senses.measure(&world, &mut sense);
+                world.open_force_window();
                 controller.select(&sense);
                 on_tick(&world, &controller, &sense);
             }
@@ -216,7 +224,12 @@ impl Scenario {
     /// Evaluate `genome` (its length must equal `layout.len()`; otherwise it is invalid
     /// with [`Invalid::BadGenome`]).
     pub fn evaluate(&self, genome: &[f64]) -> Evaluation {
-        self.simulate(genome, |_, _, _| {})
+        self.simulate(genome, |_, _, _| {}, |_| {})
+    }
+
+    /// Evaluate and show `on_step` the world after every physics step (for audits).
+    pub fn evaluate_observed(&self, genome: &[f64], on_step: impl FnMut(&World)) -> Evaluation {
+        self.simulate(genome, |_, _, _| {}, on_step)
     }
 
     /// Evaluate and return replay frames at t = 0 and every control tick.
@@ -235,7 +248,7 @@ impl Scenario {
                 }).collect(),
                 sense: sense.to_vec(),
             });
-        });
+        }, |_| {});
         (eval, frames)
     }
 

@@ -63,6 +63,7 @@ fn random_physics(rng: &mut Rng) -> PhysicsSettings {
         gravity: rng.range(0.0, 30.0),
         friction: rng.range(0.0, 2.0),
         omega_max: rng.range(1.0, 40.0),
+        alpha_max: rng.range(1.0, 1e4),
         ..Default::default()
     }
 }

@@ -12,7 +12,8 @@
 //! - servo: before every step each joint's **velocity motor** gets the rate the core's
 //!   servo (`World::servo`) would command from the joint's current angle — the active
 //!   rule's target approached with time constant τ (fraction `approach_fraction(dt, τ)` of
-//!   the way per step), capped at ω_max, stopped at the limits — with a strong
+//!   the way per step), capped at ω_max, its change bounded by α_max·dt, stopped at the
+//!   limits (the core also brakes before them) — with a strong
 //!   acceleration-based motor factor (`MOTOR_FACTOR`) and no torque limit;
 //! - ground: a fixed half-space y ≤ 0 with friction μ on both sides (so μ whatever the
 //!   combine rule), no restitution; the figure's colliders do not collide with each other;
@@ -348,7 +349,9 @@ fn evaluate(m: &Model, genome: &[f64], servo: Servo, diagnostics: bool) -> Outco
             let th = sim.theta(m, r);
             theta[r] = th;
             let rod = &m.figure.rods[r];
+            // The core's servo: exact approach, ω_max cap, rate change within α_max·dt.
             let rate = clamp((targets[r] - th) * approach / dt, -cap, cap);
+            let rate = clamp(rate, rates[r] - s.alpha_max * dt, rates[r] + s.alpha_max * dt);
             let next = clamp(th + rate * dt, rod.min, rod.max);
             rates[r] = (next - th) / dt;
             if let Some(j) = sim.joint_of[r] {

@@ -32,7 +32,8 @@ impl Senses {
         }
     }
 
-    /// Write S(t) into `out` (length 2n + 2).
+    /// Write S(t) into `out` (length 2n + 2). Contact forces are the averages over the
+    /// world's force window (the last control interval).
     pub fn measure(&self, world: &World, out: &mut [f64]) {
         let (angles, rest) = out.split_at_mut(self.joint_rods.len());
         let theta = world.theta();
@@ -42,10 +43,9 @@ impl Senses {
             let a = if a.abs() < 3.0 { a } else { wrap_angle(a) };
             *o = (a + core::f64::consts::PI) * INV_TAU;
         }
-        let normal = world.normal();
-        let (forces, rest) = rest.split_at_mut(normal.len());
-        for (o, &f) in forces.iter_mut().zip(normal) {
-            *o = (f * self.inv_force).min(1.0);
+        let (forces, rest) = rest.split_at_mut(world.node_count());
+        for (i, o) in forces.iter_mut().enumerate() {
+            *o = (world.window_force(i) * self.inv_force).min(1.0);
         }
         rest[0] = clamp(world.com.y * self.inv_height, 0.0, 1.0);
         rest[1] = clamp((world.vel.y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);

@@ -14,6 +14,14 @@ use serde::{Deserialize, Serialize};
 /// Most rods a figure may have (the controller's genome grows with the rod count).
 pub const MAX_RODS: usize = 16;
 
+/// Accepted rod lengths, m. Below a centimetre a figure's motions are faster than the
+/// default step resolves; above 100 m, slower than any simulated duration shows. Every
+/// figure in this range stands still validly with its joints held (tests/physics.rs).
+pub const ROD_LENGTH: (f64, f64) = (0.01, 100.0);
+/// Accepted rod masses, kg: a 10⁵ ratio between the lightest and heaviest rod keeps the
+/// figure's inertia well conditioned for the contact solve.
+pub const ROD_MASS: (f64, f64) = (0.01, 1000.0);
+
 /// One rigid rod: a uniform bar between two nodes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
@@ -148,15 +156,27 @@ impl Figure {
             if r.a == r.b {
                 errors.push(err("selfLoop", Some(i), Some(r.a), format!("Rod {i} joins node {} to itself.", r.a)));
             }
+            let (lo, hi) = ROD_LENGTH;
             if !r.length.is_finite() || r.length <= 0.0 {
                 errors.push(err("length", Some(i), None, format!("Rod {i} has length {}; it must be a positive number of metres.", r.length)));
-            } else if r.length > 100.0 {
-                errors.push(err("length", Some(i), None, format!("Rod {i} is {} m long; the limit is 100 m.", r.length)));
+            } else if r.length < lo || r.length > hi {
+                errors.push(err(
+                    "length",
+                    Some(i),
+                    None,
+                    format!("Rod {i} is {} m long; rods are {lo}–{hi} m (the physics step is made for that range).", r.length),
+                ));
             }
+            let (lo, hi) = ROD_MASS;
             if !r.mass.is_finite() || r.mass <= 0.0 {
                 errors.push(err("mass", Some(i), None, format!("Rod {i} has mass {}; it must be a positive number of kilograms.", r.mass)));
-            } else if r.mass > 1000.0 {
-                errors.push(err("mass", Some(i), None, format!("Rod {i} weighs {} kg; the limit is 1000 kg.", r.mass)));
+            } else if r.mass < lo || r.mass > hi {
+                errors.push(err(
+                    "mass",
+                    Some(i),
+                    None,
+                    format!("Rod {i} weighs {} kg; rods weigh {lo}–{hi} kg (wider mass ratios make the contact solve ill-conditioned).", r.mass),
+                ));
             }
             if !r.angle.is_finite() || r.angle.abs() > 100.0 {
                 errors.push(err("angle", Some(i), None, format!("Rod {i} has initial angle {}; it must be a finite angle in radians.", r.angle)));

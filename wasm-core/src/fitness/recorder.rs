@@ -68,7 +68,7 @@ impl Recorder {
         self.path_x += dx.abs();
         self.effort += rate_sum * dt;
         if !no_touch.is_empty() {
-            let normal = world.normal();
+            let normal = world.normal_impulse();
             for &k in no_touch {
                 if normal[k] > 0.0 {
                     self.no_touch_time += dt;

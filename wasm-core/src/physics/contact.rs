@@ -1,29 +1,31 @@
-//! Penalty ground contact (ground is the line y = 0) and its linearly implicit solve.
+//! Rigid ground contact (the ground is the line y = 0): a velocity-level solve with
+//! restitution 0 and Coulomb friction, on the body's three velocities (docs/physics.md).
 //!
 //! The body has three free velocities u = (vₓ, v_y, ω), ω the reference rod's angular
 //! velocity; a node at r from the centre of mass with shape velocity s moves at
-//! v = (vₓ − ω r_y + sₓ, v_y + ω rₓ + s_y). Normal force F_n = −k y − c ẏ (only pushes),
-//! friction F_t = −μ F_n clamp(ẋ / v_ε, −1, 1). Backward Euler on the spring
-//! (y' = y + dt ẏ') and on the viscous part of friction gives a 3×3 symmetric positive
-//! system in the new velocities; the active set (which nodes push, which slide) is
-//! settled by a few fixed-point passes.
+//! v = (vₓ − ω r_y + sₓ, v_y + ω rₓ + s_y). Per step each contact gets a normal impulse
+//! λₙ ≥ 0 and a friction impulse |λₜ| ≤ μ λₙ such that, at the new velocities,
+//! - a node above the ground (height y ≥ 0) ends the step no lower than the ground,
+//!   v_y ≥ −y/dt (speculative contact: it lands exactly, never bounces), and a node in
+//!   the ground stops sinking, v_y ≥ 0;
+//! - λₙ > 0 only where that bound is met with equality (complementarity);
+//! - a node whose friction is inside the cone does not slide, one on its edge slides
+//!   against the friction (maximal dissipation).
+//!
+//! The impulses are found in two stages. An active-set solve guesses each contact's mode
+//! (apart, sticking, sliding either way; the last step's modes first), solves the rows of
+//! that guess exactly in the body's three velocities ([`solve_modes`]), and corrects the
+//! guess until it is consistent. Projected Gauss–Seidel ([`solve`]) then starts from those
+//! impulses and sweeps until no impulse changes by more than a tolerance (capped in sweeps:
+//! nothing loops forever); it only polishes what the active set left, and alone would
+//! converge slowly where rows are nearly parallel (two feet close together). Every impulse only removes approach or sliding
+//! velocity, so the contact never adds energy. Penetration left by the curvature of a step
+//! is removed by a separate displacement (split impulse) that moves the body but adds no
+//! velocity.
 
-use crate::math::Vec2;
+use crate::math::{clamp, Vec2};
 
-/// Ground parameters for one step.
-#[derive(Clone, Copy, Debug)]
-pub struct Ground {
-    /// Stiffness k, N/m.
-    pub k: f64,
-    /// Damping c, N·s/m.
-    pub c: f64,
-    /// Friction coefficient μ.
-    pub mu: f64,
-    /// Friction regularisation speed v_ε, m/s.
-    pub v_eps: f64,
-}
-
-/// One node below or about to reach the ground.
+/// One node on, in, or about to reach the ground.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Contact {
     /// Node index.
@@ -34,22 +36,56 @@ pub struct Contact {
     pub s: Vec2,
     /// Height of the node at the start of the step (negative: penetration), m.
     pub y: f64,
-    /// Normal force found, N (≥ 0 for an active contact).
+    /// Normal impulse over the step, N·s (≥ 0).
     pub normal: f64,
-    /// Friction force found, N.
+    /// Friction impulse over the step, N·s (|tangent| ≤ μ·normal).
     pub tangent: f64,
-    active: bool,
-    // 0: viscous (sticking), ±1: sliding in that direction.
-    slide: f64,
+    // Effective masses of the normal and tangent rows, kg.
+    mass_n: f64,
+    mass_t: f64,
+    // Active-set mode: APART, STICK, or SLIDE_POS / SLIDE_NEG (sliding toward ±x).
+    mode: u8,
 }
 
+const APART: u8 = 0;
+const STICK: u8 = 1;
+const SLIDE_POS: u8 = 2;
+const SLIDE_NEG: u8 = 3;
+
+/// Most corrections of the active-set guess per step; one or two suffice almost always.
+const MAX_PASSES: u32 = 24;
+/// Passes in which every contact that asks for another mode gets it at once.
+const ALL_AT_ONCE_PASSES: u32 = 4;
+
 impl Contact {
-    /// A node at height `y` (m) with offset `r` from the centre of mass and shape
-    /// velocity `s`.
-    /// `previous_normal` (N) is the node's normal force in the last step, a warm start.
-    pub fn new(node: usize, r: Vec2, s: Vec2, y: f64, previous_normal: f64) -> Self {
-        Contact { node, r, s, y, normal: previous_normal, ..Default::default() }
+    /// A node at height `y` (m) with offset `r` from the centre of mass and shape velocity
+    /// `s`; `normal` and `tangent` (N·s) are the warm start, the node's impulses of the last
+    /// step.
+    #[inline(always)]
+    pub fn new(node: usize, r: Vec2, s: Vec2, y: f64, normal: f64, tangent: f64) -> Self {
+        Contact { node, r, s, y, normal, tangent, mass_n: 0.0, mass_t: 0.0, mode: APART }
     }
+}
+
+/// The body's mass properties and the solver's settings for one step.
+#[derive(Clone, Copy, Debug)]
+pub struct Body {
+    /// 1 / total mass, 1/kg.
+    pub inv_mass: f64,
+    /// 1 / inertia about the centre of mass, 1/(kg·m²).
+    pub inv_inertia: f64,
+    /// Friction coefficient μ.
+    pub mu: f64,
+    /// Step, s.
+    pub dt: f64,
+    /// Largest impulse change (N·s) in a sweep at which the solve stops.
+    pub tolerance: f64,
+    /// Most sweeps per solve.
+    pub sweeps: u32,
+    /// Compliance ε of the active-set rows, velocity per impulse (1/kg): so small that it
+    /// only makes redundant rows (more contacts than the body has velocities) solvable,
+    /// with the least-norm split of the impulses among them.
+    pub compliance: f64,
 }
 
 /// Solve a 3×3 system by Gaussian elimination with partial pivoting (sliding friction
@@ -93,143 +129,234 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
     [x0, x1, x2]
 }
 
-/// Most fixed-point passes over the active set; one or two suffice almost always.
-const MAX_PASSES: usize = 6;
-/// Relative change of a sticking node's normal force that triggers another pass (its
-/// viscous friction coefficient is proportional to the normal force, taken from the
-/// last step or pass; a re-solve pays only when the force jumps, as at an impact).
-const NORMAL_TOLERANCE: f64 = 0.05;
-
-/// New body velocities u' = (vₓ, v_y, ω) after one step of `dt` with the contacts
-/// treated implicitly. `mass` kg and `inertia` kg·m² of the whole figure, `u0` the
-/// velocities before the step, `gravity` m/s². Fills each contact's forces.
+/// The active-set stage: new body velocities from the free velocities `u`, and the
+/// contacts' impulses, exact for the modes it settles on. Returns the velocities and
+/// whether the modes settled (false: they still changed after the last pass).
 ///
-/// Normal force (backward Euler on the spring): F_n = −k y − (c + k dt) ẏ'. Sliding
-/// friction F_t = −σ μ F_n is linear in u' and enters the system exactly; sticking
-/// (viscous) friction F_t = −μ F_n ẋ' / v_ε uses F_n from the previous pass, and passes
-/// repeat until the modes and those normal forces settle.
+/// For a guess of modes, every sticking contact contributes a normal and a tangent row,
+/// every sliding one a normal row whose impulse carries friction μλₙ against the slide.
+/// A row j asks aⱼ·u' = fⱼ of the velocities u' = u + M⁻¹ Σ dⱼ λⱼ (aⱼ the row, dⱼ its
+/// impulse direction). With the compliance ε the m×m system (A M⁻¹ Dᵀ + ε I) λ = r is
+/// solved through the Woodbury identity in the 3×3 space of the body:
+/// Δu = (ε I + Σ M⁻¹dⱼ aⱼᵀ)⁻¹ Σ M⁻¹dⱼ rⱼ and λⱼ = (rⱼ − aⱼ·Δu)/ε.
 #[inline(always)]
-pub fn solve_implicit(
-    contacts: &mut [Contact],
-    ground: &Ground,
-    mass: f64,
-    inertia: f64,
-    u0: [f64; 3],
-    gravity: f64,
-    dt: f64,
-) -> [f64; 3] {
-    let c_eff = ground.c + ground.k * dt;
-    // Explicit estimates seed the normal forces and the friction modes.
+pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64; 3], bool) {
+    let eps = body.compliance;
+    let inv_eps = 1.0 / eps;
+    let (im, ii, mu) = (body.inv_mass, body.inv_inertia, body.mu);
+    let inv_dt = 1.0 / body.dt;
+    // Velocity slack before a mode changes: what the impulse tolerance moves the body by.
+    let slack = body.tolerance * im;
+    // The first guess: a contact that pushed in the last step keeps its mode (sliding if
+    // its friction was on the cone's edge), one that the free motion takes into the
+    // ground starts sticking.
     for ct in contacts.iter_mut() {
-        let vy = u0[1] + u0[2] * ct.r.x + ct.s.y;
-        let vx = u0[0] - u0[2] * ct.r.y + ct.s.x;
-        // A node that pushed in the last step starts from that force (it rarely changes
-        // by much), otherwise from the explicit estimate at the predicted height.
-        if ct.normal <= 0.0 {
-            ct.normal = (-ground.k * (ct.y + dt * vy) - ground.c * vy).max(0.0);
-        }
-        ct.active = true;
-        ct.slide = if vx > ground.v_eps {
-            1.0
-        } else if vx < -ground.v_eps {
-            -1.0
+        ct.mode = if ct.normal > 0.0 {
+            let edge = mu * ct.normal * (1.0 - 1e-9);
+            if ct.tangent >= edge {
+                SLIDE_NEG
+            } else if ct.tangent <= -edge {
+                SLIDE_POS
+            } else {
+                STICK
+            }
+        } else if u[1] + u[2] * ct.r.x + ct.s.y < -ct.y.max(0.0) * inv_dt {
+            STICK
         } else {
-            0.0
+            APART
         };
     }
-    let mut u = u0;
-    for _ in 0..MAX_PASSES {
-        let mut a = [[mass, 0.0, 0.0], [0.0, mass, 0.0], [0.0, 0.0, inertia]];
-        let mut b = [mass * u0[0], mass * (u0[1] - gravity * dt), inertia * u0[2]];
+    let mut out = u;
+    for pass in 0..MAX_PASSES {
+        let mut g = [[eps, 0.0, 0.0], [0.0, eps, 0.0], [0.0, 0.0, eps]];
+        let mut z = [0.0; 3];
         for ct in contacts.iter() {
-            if !ct.active {
+            if ct.mode == APART {
                 continue;
             }
-            // Rows: normal jn = (0, 1, rₓ), tangent jt = (1, 0, −r_y); the products
-            // below are w·jn jnᵀ, w·jt jtᵀ and w·jt jnᵀ written out without the zeros.
             let (rx, ry) = (ct.r.x, ct.r.y);
-            let f0 = -ground.k * ct.y - c_eff * ct.s.y; // F_n = f0 − c_eff jn·u'
-            let wn = dt * c_eff;
-            a[1][1] += wn;
-            a[1][2] += wn * rx;
-            a[2][1] += wn * rx;
-            a[2][2] += wn * rx * rx;
-            b[1] += dt * f0;
-            b[2] += dt * f0 * rx;
-            if ct.slide == 0.0 {
-                // Viscous: F_t = −visc (jt·u' + sₓ).
-                let wt = dt * ground.mu * ct.normal / ground.v_eps;
-                a[0][0] += wt;
-                a[0][2] -= wt * ry;
-                a[2][0] -= wt * ry;
-                a[2][2] += wt * ry * ry;
-                let ft = -wt * ct.s.x;
-                b[0] += ft;
-                b[2] -= ft * ry;
-            } else {
-                // Sliding: F_t = −σ μ (f0 − c_eff jn·u').
-                let sm = ct.slide * ground.mu;
-                let ws = dt * sm * c_eff;
-                a[0][1] -= ws;
-                a[0][2] -= ws * rx;
-                a[2][1] += ws * ry;
-                a[2][2] += ws * ry * rx;
-                let ft = -dt * sm * f0;
-                b[0] += ft;
-                b[2] -= ft * ry;
+            // Normal row a = (0, 1, rₓ); its impulse direction d = a − σμ(1, 0, −r_y).
+            let rn = -ct.y.max(0.0) * inv_dt - ct.s.y - (u[1] + u[2] * rx);
+            let sm = match ct.mode {
+                SLIDE_POS => mu,
+                SLIDE_NEG => -mu,
+                _ => 0.0,
+            };
+            let v = [-sm * im, im, (rx + sm * ry) * ii]; // M⁻¹ d
+            for (row, vp) in g.iter_mut().zip(v) {
+                row[1] += vp;
+                row[2] += vp * rx;
+            }
+            for (zp, vp) in z.iter_mut().zip(v) {
+                *zp += vp * rn;
+            }
+            if ct.mode == STICK {
+                // Tangent row a = d = (1, 0, −r_y).
+                let rt = -ct.s.x - (u[0] - u[2] * ry);
+                let v = [im, 0.0, -ry * ii];
+                for (row, vp) in g.iter_mut().zip(v) {
+                    row[0] += vp;
+                    row[2] -= vp * ry;
+                }
+                for (zp, vp) in z.iter_mut().zip(v) {
+                    *zp += vp * rt;
+                }
             }
         }
-        u = solve3(a, b);
-        // Forces at the new velocities; settle the modes.
-        let mut changed = false;
-        for ct in contacts.iter_mut() {
-            if !ct.active {
-                continue;
-            }
-            let vy = u[1] + u[2] * ct.r.x + ct.s.y;
-            let vx = u[0] - u[2] * ct.r.y + ct.s.x;
-            let normal = -ground.k * ct.y - c_eff * vy;
-            if normal < 0.0 {
-                // The ground would pull: this node is leaving.
-                ct.active = false;
+        let du = solve3(g, z);
+        out = [u[0] + du[0], u[1] + du[1], u[2] + du[2]];
+        // Each contact's impulses under the guess, and the change of mode it asks for with
+        // how strongly (in N·s).
+        let mut proposals = [(APART, 0.0f64); 32];
+        let mut wanted = 0;
+        for (k, ct) in contacts.iter_mut().enumerate() {
+            let (rx, ry) = (ct.r.x, ct.r.y);
+            let floor = -ct.y.max(0.0) * inv_dt;
+            let vn = out[1] + out[2] * rx + ct.s.y;
+            let vt = out[0] - out[2] * ry + ct.s.x;
+            let proposal = &mut proposals[k & 31];
+            *proposal = (ct.mode, 0.0);
+            if ct.mode == APART {
                 ct.normal = 0.0;
                 ct.tangent = 0.0;
-                changed = true;
-                continue;
-            }
-            if ct.slide == 0.0 {
-                ct.tangent = -ground.mu * ct.normal / ground.v_eps * vx;
-                if vx.abs() > ground.v_eps {
-                    ct.slide = if vx > 0.0 { 1.0 } else { -1.0 };
-                    changed = true;
-                } else if (normal - ct.normal).abs() > NORMAL_TOLERANCE * normal.max(1e-9) {
-                    changed = true;
+                if vn < floor - slack {
+                    // It lands sliding if it moves along the ground, else it sticks.
+                    let mode = if vt > slack {
+                        SLIDE_POS
+                    } else if vt < -slack {
+                        SLIDE_NEG
+                    } else {
+                        STICK
+                    };
+                    *proposal = (mode, (floor - vn) / im);
                 }
             } else {
-                ct.tangent = -ct.slide * ground.mu * normal;
-                if ct.slide * vx < ground.v_eps {
-                    // Slowed below v_ε (or reversed): friction is viscous again.
-                    ct.slide = 0.0;
-                    changed = true;
+                let rn = floor - ct.s.y - (u[1] + u[2] * rx);
+                ct.normal = (rn - (du[1] + du[2] * rx)) * inv_eps;
+                if ct.normal < 0.0 {
+                    *proposal = (APART, -ct.normal);
+                    ct.normal = 0.0;
+                    ct.tangent = 0.0;
+                } else if ct.mode == STICK {
+                    let rt = -ct.s.x - (u[0] - u[2] * ry);
+                    ct.tangent = (rt - (du[0] - du[2] * ry)) * inv_eps;
+                    if ct.tangent.abs() > mu * ct.normal {
+                        // Friction would leave the cone: the node slides against it.
+                        *proposal = (if ct.tangent > 0.0 { SLIDE_NEG } else { SLIDE_POS }, ct.tangent.abs() - mu * ct.normal);
+                    }
+                } else {
+                    let sigma = if ct.mode == SLIDE_POS { 1.0 } else { -1.0 };
+                    ct.tangent = -sigma * mu * ct.normal;
+                    if sigma * vt < -slack {
+                        // The slide would reverse: friction holds the node instead.
+                        *proposal = (STICK, -sigma * vt / im);
+                    }
                 }
             }
-            ct.normal = normal;
+            if proposal.0 != ct.mode {
+                wanted += 1;
+            }
         }
-        if !changed {
+        if wanted == 0 {
+            return (out, true);
+        }
+        // First every contact changes at once; if that has not settled after a few passes
+        // (modes can chase each other), only the most violated one changes per pass.
+        let one_at_a_time = pass >= ALL_AT_ONCE_PASSES;
+        let mut strongest = 0;
+        for k in 0..contacts.len() {
+            if proposals[k & 31].0 != contacts[k].mode && proposals[k & 31].1 > proposals[strongest & 31].1 {
+                strongest = k;
+            }
+        }
+        for (k, ct) in contacts.iter_mut().enumerate() {
+            let (mode, _) = proposals[k & 31];
+            if mode != ct.mode && (!one_at_a_time || k == strongest) {
+                ct.mode = mode;
+            }
+        }
+    }
+    (out, false)
+}
+
+/// Apply the impulses (λₙ, λₜ) at offset r to the velocities u.
+#[inline(always)]
+fn apply(u: &mut [f64; 3], body: &Body, r: Vec2, dn: f64, dt_: f64) {
+    u[0] += dt_ * body.inv_mass;
+    u[1] += dn * body.inv_mass;
+    u[2] += (dn * r.x - dt_ * r.y) * body.inv_inertia;
+}
+
+/// Solve the contact impulses and return the new body velocities. `u` is the velocity
+/// after gravity (the free motion); `contacts` carry warm-start impulses, which are
+/// replaced by the solution. Returns the velocities and the number of sweeps used.
+#[inline(always)]
+pub fn solve(contacts: &mut [Contact], body: &Body, mut u: [f64; 3]) -> ([f64; 3], u32) {
+    for ct in contacts.iter_mut() {
+        let (rx, ry) = (ct.r.x, ct.r.y);
+        ct.mass_n = 1.0 / (body.inv_mass + rx * rx * body.inv_inertia);
+        ct.mass_t = 1.0 / (body.inv_mass + ry * ry * body.inv_inertia);
+        // A warm start never exceeds the cone.
+        ct.tangent = clamp(ct.tangent, -body.mu * ct.normal, body.mu * ct.normal);
+        apply(&mut u, body, ct.r, ct.normal, ct.tangent);
+    }
+    let inv_dt = 1.0 / body.dt;
+    let mut sweep = 0;
+    while sweep < body.sweeps {
+        sweep += 1;
+        let mut largest: f64 = 0.0;
+        for ct in contacts.iter_mut() {
+            let (rx, ry) = (ct.r.x, ct.r.y);
+            // Normal row: v_y ≥ −max(y, 0)/dt.
+            let floor = -ct.y.max(0.0) * inv_dt;
+            let vn = u[1] + u[2] * rx + ct.s.y;
+            let next = (ct.normal - (vn - floor) * ct.mass_n).max(0.0);
+            let dn = next - ct.normal;
+            ct.normal = next;
+            // Tangent row: stop the slip within the cone μ λₙ.
+            let vt = u[0] - u[2] * ry + ct.s.x;
+            let bound = body.mu * next;
+            let next_t = clamp(ct.tangent - vt * ct.mass_t, -bound, bound);
+            let dt_ = next_t - ct.tangent;
+            ct.tangent = next_t;
+            apply(&mut u, body, ct.r, dn, dt_);
+            largest = largest.max(dn.abs()).max(dt_.abs());
+        }
+        if largest <= body.tolerance {
             break;
         }
     }
-    u
+    (u, sweep)
 }
 
-/// Explicit penalty forces at the current velocities (semi-implicit Euler).
-pub fn explicit_forces(contacts: &mut [Contact], ground: &Ground, u0: [f64; 3]) {
-    for ct in contacts.iter_mut() {
-        let vy = u0[1] + u0[2] * ct.r.x + ct.s.y;
-        let vx = u0[0] - u0[2] * ct.r.y + ct.s.x;
-        ct.normal = (-ground.k * ct.y - ground.c * vy).max(0.0);
-        ct.tangent = -ground.mu * ct.normal * crate::math::clamp(vx / ground.v_eps, -1.0, 1.0);
+/// The displacement (per unit time, m/s and rad/s) that lifts penetrating nodes back to
+/// the ground without pushing others into it: normal impulses only, rows
+/// J·w ≥ −y/dt for nodes with y < 0 and J·w ≥ 0 for the rest. It moves the positions of
+/// one step and is then discarded, so it adds no velocity (split impulse).
+#[inline(always)]
+pub fn separate(contacts: &mut [Contact], body: &Body) -> [f64; 3] {
+    let mut w = [0.0; 3];
+    let inv_dt = 1.0 / body.dt;
+    let mut pushes = [0.0f64; 32];
+    let mut sweep = 0;
+    while sweep < body.sweeps {
+        sweep += 1;
+        let mut largest: f64 = 0.0;
+        for (k, ct) in contacts.iter().enumerate() {
+            let floor = (-ct.y).max(0.0) * inv_dt;
+            let vn = w[1] + w[2] * ct.r.x;
+            let p = &mut pushes[k & 31];
+            let next = (*p - (vn - floor) * ct.mass_n).max(0.0);
+            let dn = next - *p;
+            *p = next;
+            apply(&mut w, body, ct.r, dn, 0.0);
+            largest = largest.max(dn.abs());
+        }
+        if largest <= body.tolerance {
+            break;
+        }
     }
+    w
 }
 
 #[cfg(test)]
@@ -246,7 +373,6 @@ mod tests {
             assert!((y[i] - x[i]).abs() < 1e-12);
         }
     }
-
     /// The textbook loop form of the same elimination, which `solve3` writes out.
     fn solve3_by_loops(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
         for col in 0..3 {
@@ -290,13 +416,59 @@ mod tests {
         assert!(swaps > 5_000);
     }
 
+
+    fn body(mu: f64) -> Body {
+        Body { inv_mass: 1.0, inv_inertia: 1.0, mu, dt: 0.005, tolerance: 1e-12, sweeps: 200, compliance: 1e-9 }
+    }
+
     #[test]
-    fn resting_point_mass_feels_its_weight() {
-        // A 1 kg point resting at the static depth y = −m g / k gets F_n = m g.
-        let g = Ground { k: 2e4, c: 450.0, mu: 1.0, v_eps: 0.05 };
-        let mut cts = [Contact::new(0, Vec2::ZERO, Vec2::ZERO, -9.81 / 2e4, 0.0)];
-        let u = solve_implicit(&mut cts, &g, 1.0, 1.0, [0.0; 3], 9.81, 0.002);
-        assert!(u[1].abs() < 1e-12, "{u:?}");
-        assert!((cts[0].normal - 9.81).abs() < 1e-9);
+    fn a_falling_point_lands_without_bounce() {
+        // A point 1 mm above ground falling at 2 m/s lands within the step: it ends the
+        // step exactly on the ground, moving down at y/dt, and is stopped in the next one.
+        let b = body(1.0);
+        let mut cts = [Contact::new(0, Vec2::ZERO, Vec2::ZERO, 0.001, 0.0, 0.0)];
+        let (u, _) = solve(&mut cts, &b, [0.0, -2.0, 0.0]);
+        assert!((u[1] + 0.001 / 0.005).abs() < 1e-12, "{u:?}");
+        let mut cts = [Contact::new(0, Vec2::ZERO, Vec2::ZERO, 0.0, 0.0, 0.0)];
+        let (u, _) = solve(&mut cts, &b, [0.0, -0.2, 0.0]);
+        assert!(u[1].abs() < 1e-12 && cts[0].normal > 0.0, "{u:?}");
+    }
+
+    #[test]
+    fn friction_stops_slip_inside_the_cone_and_slides_on_its_edge() {
+        let b = body(0.5);
+        // Pressed down by 1 m/s with 0.3 m/s of slip: the cone allows 0.5 m/s, slip stops.
+        let mut cts = [Contact::new(0, Vec2::ZERO, Vec2::ZERO, 0.0, 0.0, 0.0)];
+        let (u, _) = solve(&mut cts, &b, [0.3, -1.0, 0.0]);
+        assert!(u[0].abs() < 1e-12 && u[1].abs() < 1e-12, "{u:?}");
+        // 0.8 m/s of slip: friction takes 0.5 m/s, the point still slides at 0.3.
+        let mut cts = [Contact::new(0, Vec2::ZERO, Vec2::ZERO, 0.0, 0.0, 0.0)];
+        let (u, _) = solve(&mut cts, &b, [0.8, -1.0, 0.0]);
+        assert!((u[0] - 0.3).abs() < 1e-12 && (cts[0].tangent + 0.5 * cts[0].normal).abs() < 1e-12, "{u:?}");
+    }
+
+    #[test]
+    fn a_rising_node_gets_no_impulse() {
+        let b = body(1.0);
+        let mut cts = [Contact::new(0, Vec2::new(0.3, 0.0), Vec2::ZERO, 0.0, 4.0, 1.0)];
+        let (u, _) = solve(&mut cts, &b, [0.0, 1.0, 0.0]);
+        assert_eq!(cts[0].normal, 0.0);
+        assert_eq!(cts[0].tangent, 0.0);
+        assert_eq!(u, [0.0, 1.0, 0.0], "the warm start is taken back entirely");
+    }
+
+    #[test]
+    fn separation_lifts_only_what_is_in_the_ground() {
+        let b = body(1.0);
+        // Two nodes, one 1 mm deep: the body turns and lifts it out, the other stays put.
+        let mut cts = [
+            Contact::new(0, Vec2::new(-0.5, 0.0), Vec2::ZERO, -0.001, 0.0, 0.0),
+            Contact::new(1, Vec2::new(0.5, 0.0), Vec2::ZERO, 0.0, 0.0, 0.0),
+        ];
+        let _ = solve(&mut cts, &b, [0.0; 3]);
+        let w = separate(&mut cts, &b);
+        let lift = |r: Vec2| (w[1] + w[2] * r.x) * b.dt;
+        assert!((lift(cts[0].r) - 0.001).abs() < 1e-9, "{w:?}");
+        assert!(lift(cts[1].r) > -1e-12);
     }
 }

@@ -1,16 +1,16 @@
-//! Physics: the kinematic-shape, dynamic-body model of SPEC §2.
+//! Physics: the kinematic-shape, dynamic-body model (docs/physics.md).
 //!
-//! Joint angles follow the controller (servoed, rate-limited, clamped to their limits);
-//! the figure as a whole obeys Newton–Euler under gravity and penalty ground forces. In
-//! flight, linear momentum (minus gravity's impulse) and angular momentum about the
-//! centre of mass are conserved exactly, whatever the joints do.
+//! Joint angles follow the controller (servoed, rate- and acceleration-bounded, clamped to
+//! their limits); the figure as a whole obeys Newton–Euler under gravity and rigid ground
+//! contact with Coulomb friction. In flight, linear momentum (minus gravity's impulse) and
+//! angular momentum about the centre of mass are conserved exactly, whatever the joints do.
 
 pub mod contact;
 pub mod rotation;
 pub mod settings;
 pub mod world;
 
-pub use settings::{ContactSolver, PhysicsModel, PhysicsSettings};
+pub use settings::{PhysicsModel, PhysicsSettings};
 pub use world::World;
 
 /// Why an evaluation was ended as invalid.
@@ -19,9 +19,9 @@ pub use world::World;
 pub enum Invalid {
     /// A position, velocity or momentum became NaN or infinite.
     NonFinite = 1,
-    /// A node sank deeper below the ground than `max_depth`.
+    /// A node sank deeper below the ground than the depth guard.
     TooDeep = 2,
-    /// A node moved faster than `max_speed`.
+    /// A node moved faster than the speed guard.
     TooFast = 3,
     /// The genome had non-finite genes.
     BadGenome = 4,

@@ -1,4 +1,5 @@
-//! Physics settings: every [default] of SPEC §2 as a named, documented parameter.
+//! Physics settings: every [default] of the model (docs/physics.md) as a named, documented
+//! parameter.
 
 use serde::{Deserialize, Serialize};
 
@@ -10,29 +11,14 @@ pub enum PhysicsModel {
     KinematicShape,
 }
 
-/// How ground contact forces enter the integrator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum ContactSolver {
-    /// Contact spring, damper and friction treated linearly implicitly (a 3×3 solve per
-    /// step): stable at steps far larger than the explicit limit.
-    Implicit,
-    /// Forces from the current state, semi-implicit Euler. Needs dt ≲ 0.5 ms.
-    Explicit,
-}
-
 /// Physics parameters. Units are SI.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct PhysicsSettings {
     /// Model choice.
     pub model: PhysicsModel,
-    /// Contact treatment.
-    pub contact: ContactSolver,
-    /// Time step in seconds. Default 5 ms, picked by the convergence study in
-    /// BENCHMARKS.md: the largest step whose mean fitness over 200 random controllers
-    /// stays within 1% of the dt = 0.1 ms value and whose scripted trajectories stay
-    /// within 1 cm of it.
+    /// Time step in seconds. Usually 1/400 (2.5 ms), chosen by the convergence study on
+    /// evolved controllers in docs/physics.md. It should divide `control_interval`.
     pub dt: f64,
     /// Simulated duration in seconds. Usually 5.
     pub duration: f64,
@@ -40,38 +26,51 @@ pub struct PhysicsSettings {
     pub control_interval: f64,
     /// Gravitational acceleration, m/s². Usually 9.81.
     pub gravity: f64,
-    /// Joint speed cap, rad/s. Usually 10.
+    /// Joint speed cap ω_max, rad/s. Usually 10.
     pub omega_max: f64,
-    /// Ground penalty stiffness k, N/m. Usually 2·10⁴.
-    pub ground_stiffness: f64,
-    /// Ground penalty damping c, N·s/m. Usually 450.
-    pub ground_damping: f64,
+    /// Joint acceleration bound α_max, rad/s²: a joint's rate changes by at most
+    /// α_max·dt per step, and joints brake at this rate before their limits. Usually 150:
+    /// ω_max is reached in 67 ms, and a 0.6 m limb accelerating at α_max loads the ground
+    /// with about L·α_max/g ≈ 9 body weights on top of the L·ω_max²/g ≈ 6 of a limb turning
+    /// at full speed, so a push-off stays under 20 body weights.
+    pub alpha_max: f64,
     /// Coulomb friction coefficient μ. Usually 1.0.
     pub friction: f64,
-    /// Friction regularisation speed v_ε, m/s: below it friction is viscous. Usually 0.05.
-    pub friction_velocity: f64,
-    /// Guard: a node deeper than this below ground (m) makes the evaluation invalid.
-    pub max_depth: f64,
-    /// Guard: a node faster than this (m/s) makes the evaluation invalid.
-    pub max_speed: f64,
+    /// Contact solver tolerance: the solve stops once no contact impulse changes by more
+    /// than this fraction of the figure's weight impulse M·g·dt in a sweep. Usually 1e-6.
+    pub contact_tolerance: f64,
+    /// Contact solver cap on sweeps of its projected Gauss–Seidel stage per step. Usually
+    /// 64; that stage only runs when the active-set stage's modes did not settle.
+    pub contact_sweeps: u32,
+    /// Compliance of the active-set stage's rows, in units of 1/M (velocity per impulse).
+    /// Usually 1e-9: only there to make redundant contacts solvable (the least-norm split).
+    pub contact_compliance: f64,
+    /// Guard: a node deeper below ground than this fraction of the figure's extent makes
+    /// the evaluation invalid. Usually 0.05 (rigid contact keeps nodes within about a
+    /// millimetre of the ground, so only a failed solve gets there).
+    pub depth_guard: f64,
+    /// Guard: a node faster than this many times the figure's characteristic speed
+    /// ω_max·extent + √(2·g·extent) makes the evaluation invalid. Usually 4 (Mr. Star-Man:
+    /// 4 × 16.9 ≈ 68 m/s).
+    pub speed_guard: f64,
 }
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
         PhysicsSettings {
             model: PhysicsModel::KinematicShape,
-            contact: ContactSolver::Implicit,
-            dt: 0.005,
+            dt: 0.0025,
             duration: 5.0,
             control_interval: 0.01,
             gravity: 9.81,
             omega_max: 10.0,
-            ground_stiffness: 2.0e4,
-            ground_damping: 450.0,
+            alpha_max: 150.0,
             friction: 1.0,
-            friction_velocity: 0.05,
-            max_depth: 0.1,
-            max_speed: 50.0,
+            contact_tolerance: 1e-6,
+            contact_sweeps: 64,
+            contact_compliance: 1e-9,
+            depth_guard: 0.05,
+            speed_guard: 4.0,
         }
     }
 }
@@ -101,12 +100,13 @@ impl PhysicsSettings {
         check("controlInterval", self.control_interval, self.dt, 1.0)?;
         check("gravity", self.gravity, 0.0, 100.0)?;
         check("omegaMax", self.omega_max, 0.01, 100.0)?;
-        check("groundStiffness", self.ground_stiffness, 1.0, 1e7)?;
-        check("groundDamping", self.ground_damping, 0.0, 1e5)?;
+        check("alphaMax", self.alpha_max, 0.1, 1e5)?;
         check("friction", self.friction, 0.0, 10.0)?;
-        check("frictionVelocity", self.friction_velocity, 1e-4, 10.0)?;
-        check("maxDepth", self.max_depth, 1e-4, 10.0)?;
-        check("maxSpeed", self.max_speed, 0.1, 1e4)?;
+        check("contactTolerance", self.contact_tolerance, 1e-12, 0.1)?;
+        check("contactSweeps", self.contact_sweeps as f64, 1.0, 1000.0)?;
+        check("contactCompliance", self.contact_compliance, 1e-12, 1e-3)?;
+        check("depthGuard", self.depth_guard, 1e-4, 10.0)?;
+        check("speedGuard", self.speed_guard, 1e-3, 1e3)?;
         if self.steps() > 10_000_000 {
             return Err(format!("physics: {} steps per evaluation is too many; raise dt or shorten the duration", self.steps()));
         }

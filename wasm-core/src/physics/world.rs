@@ -4,9 +4,9 @@
 //! `& MASK`, so the hot loops carry no bounds checks (figures have at most 16 rods and
 //! 17 nodes) and a world is cloned with one copy, no allocation.
 
-use super::contact::{self, Contact, Ground};
+use super::contact::{self, Body, Contact};
 use super::rotation::rotate;
-use super::{ContactSolver, Invalid, PhysicsSettings};
+use super::{Invalid, PhysicsSettings};
 use crate::figure::{Figure, Topology, MAX_RODS};
 use crate::math::{clamp, Vec2};
 
@@ -43,6 +43,9 @@ pub struct World {
     pub mass: f64,
     reference: usize,
     limits: [(f64, f64); SLOTS],
+    extent: f64,
+    depth_limit: f64, // m below ground
+    speed_limit: f64, // m/s
     // --- state ---
     /// Simulated time, s.
     pub time: f64,
@@ -58,21 +61,28 @@ pub struct World {
     /// Angular momentum about the centre of mass, kg·m²/s (counter-clockwise positive).
     pub ang_mom: f64,
     rates: [f64; SLOTS],
+    normal_impulse: [f64; SLOTS],  // per node, N·s, last step (the warm start)
+    tangent_impulse: [f64; SLOTS], // per node, N·s, last step
+    window_impulse: [f64; SLOTS],  // per node, N·s, summed since the force window opened
+    window_time: f64,              // s since the force window opened
+    /// Contact solver sweeps in the last step (0 in flight).
+    pub sweeps: u32,
     // --- derived each step ---
     abs_dir: [Vec2; SLOTS],
     beta_dot: [f64; SLOTS],
     q: [Vec2; SLOTS], // node positions relative to the reference rod's base node
     w: [Vec2; SLOTS], // node velocities from shape change alone (reference rod not turning)
+    acc: [Vec2; SLOTS], // node accelerations from shape change at constant joint rates
     shape_com: Vec2,
     shape_com_vel: Vec2,
     /// Inertia about the centre of mass at the current shape, kg·m².
     pub inertia: f64,
     /// Angular momentum of the shape change alone, kg·m²/s.
     pub shape_mom: f64,
+    inertia_rate: f64,   // dI/dt at constant joint rates, kg·m²/s
+    shape_mom_rate: f64, // dh/dt at constant joint rates, kg·m²/s²
     /// Angular velocity of the reference rod over the last step, rad/s.
     pub omega: f64,
-    normal: [f64; SLOTS],
-    tangent: [f64; SLOTS],
     contacts: [Contact; SLOTS],
     contact_count: usize,
 }
@@ -99,6 +109,9 @@ impl World {
             mass: 0.0,
             reference,
             limits: [(0.0, 0.0); SLOTS],
+            extent: 0.0,
+            depth_limit: 0.0,
+            speed_limit: 0.0,
             time: 0.0,
             theta: [0.0; SLOTS],
             rel_dir: [Vec2::new(1.0, 0.0); SLOTS],
@@ -108,17 +121,23 @@ impl World {
             vel: Vec2::ZERO,
             ang_mom: 0.0,
             rates: [0.0; SLOTS],
+            normal_impulse: [0.0; SLOTS],
+            tangent_impulse: [0.0; SLOTS],
+            window_impulse: [0.0; SLOTS],
+            window_time: 0.0,
+            sweeps: 0,
             abs_dir: [Vec2::ZERO; SLOTS],
             beta_dot: [0.0; SLOTS],
             q: [Vec2::ZERO; SLOTS],
             w: [Vec2::ZERO; SLOTS],
+            acc: [Vec2::ZERO; SLOTS],
             shape_com: Vec2::ZERO,
             shape_com_vel: Vec2::ZERO,
             inertia: 0.0,
             shape_mom: 0.0,
+            inertia_rate: 0.0,
+            shape_mom_rate: 0.0,
             omega: 0.0,
-            normal: [0.0; SLOTS],
-            tangent: [0.0; SLOTS],
             contacts: [Contact::default(); SLOTS],
             contact_count: 0,
         };
@@ -148,6 +167,12 @@ impl World {
             }
         }
         w.mass = w.rod_mass[..n].iter().sum();
+        // Guards scale with the figure: depth with its size, speed with how fast its far
+        // end moves at ω_max plus the speed of a fall through its own height.
+        w.extent = figure.extent();
+        w.depth_limit = settings.depth_guard * w.extent;
+        let g = settings.gravity.max(9.81);
+        w.speed_limit = settings.speed_guard * (settings.omega_max * w.extent + libm::sqrt(2.0 * g * w.extent));
         w.rod_inertia_sum = w.rod_inertia[..n].iter().sum();
         // Place the centre of mass where the standing pose puts it.
         let nodes = figure.initial_nodes(topo);
@@ -192,14 +217,43 @@ impl World {
         e
     }
 
-    /// Normal ground force on each node over the last step, N.
-    pub fn normal(&self) -> &[f64] {
-        &self.normal[..self.rods + 1]
+    /// Normal ground impulse on each node over the last step, N·s (force × dt).
+    pub fn normal_impulse(&self) -> &[f64] {
+        &self.normal_impulse[..self.rods + 1]
     }
 
-    /// Friction force on each node over the last step, N.
-    pub fn tangent(&self) -> &[f64] {
-        &self.tangent[..self.rods + 1]
+    /// Friction impulse on each node over the last step, N·s.
+    pub fn tangent_impulse(&self) -> &[f64] {
+        &self.tangent_impulse[..self.rods + 1]
+    }
+
+    /// Summed normal ground force on the figure over the last step, N.
+    pub fn ground_force(&self) -> f64 {
+        self.normal_impulse[..self.rods + 1].iter().sum::<f64>() / self.settings.dt
+    }
+
+    /// Normal ground force on node `i` averaged since [`open_force_window`](Self::open_force_window),
+    /// N: what the contact sense reads. An average over the control interval, not the force
+    /// of one step, so that a landing impulse reads the same at any step.
+    #[inline]
+    pub fn window_force(&self, i: usize) -> f64 {
+        if self.window_time > 0.0 {
+            self.window_impulse[i & MASK] / self.window_time
+        } else {
+            0.0
+        }
+    }
+
+    /// Start a new averaging window for [`window_force`](Self::window_force).
+    #[inline]
+    pub fn open_force_window(&mut self) {
+        self.window_impulse = [0.0; SLOTS];
+        self.window_time = 0.0;
+    }
+
+    /// The figure's extent (longest path through the tree), m.
+    pub fn extent(&self) -> f64 {
+        self.extent
     }
 
     /// World position of node `i`, m (valid after construction, [`step`](Self::step)
@@ -219,21 +273,39 @@ impl World {
     /// Joint rates the servo applies this step. The servo law θ̇ = (θ⁰ − θ)/τ is
     /// integrated exactly over the step: the joint covers the fraction
     /// `approach` = 1 − e^(−dt/τ) of its distance to the target (see
-    /// [`approach_fraction`]); the rate is then capped at ω_max and stopped at the joint
-    /// limits. `targets` per rod (reference entry ignored).
+    /// [`approach_fraction`]). That rate is then capped at ω_max, kept within α_max·dt of
+    /// the last step's rate, slowed so that braking at α_max stops the joint at its limits,
+    /// and finally stopped at the limits. `targets` per rod (reference entry ignored).
     #[inline(always)]
     pub fn servo(&mut self, targets: &[f64], approach: f64) {
         let dt = self.settings.dt;
         let inv_dt = 1.0 / dt;
         let cap = self.settings.omega_max;
+        let alpha = self.settings.alpha_max;
+        let change = alpha * dt;
         let targets = &targets[..self.rods];
         for j in 0..self.rods - 1 {
             let r = self.joints[j & MASK] as usize;
             let target = targets[r];
             let r = r & MASK;
             let theta = self.theta[r];
+            let last = self.rates[r];
             let rate = clamp((target - theta) * approach * inv_dt, -cap, cap);
+            let mut rate = clamp(rate, last - change, last + change);
             let (lo, hi) = self.limits[r];
+            // Stepping down by α_max·dt per step from rate v covers v (v + α_max·dt) / 2α_max
+            // before it stops; no faster than the rate for which that is the distance left.
+            if rate > 0.0 {
+                let room = hi - theta;
+                if rate * (rate + change) > 2.0 * alpha * room {
+                    rate = 0.5 * (libm::sqrt(change * change + 8.0 * alpha * room.max(0.0)) - change);
+                }
+            } else if rate < 0.0 {
+                let room = theta - lo;
+                if rate * (rate - change) > 2.0 * alpha * room {
+                    rate = -0.5 * (libm::sqrt(change * change + 8.0 * alpha * room.max(0.0)) - change);
+                }
+            }
             let next = clamp(theta + rate * dt, lo, hi);
             self.rates[r] = (next - theta) * inv_dt;
         }
@@ -251,9 +323,10 @@ impl World {
         }
     }
 
-    /// Shape kinematics at the current angles and rates: node positions and shape
-    /// velocities in the reference frame, centre of mass, inertia and the angular
-    /// momentum of the shape change.
+    /// Shape kinematics at the current angles and rates: node positions, shape
+    /// velocities and accelerations (at constant rates) in the reference frame, centre of
+    /// mass, inertia and the angular momentum of the shape change, with the time
+    /// derivatives of inertia and shape momentum that the second-order flight rotation uses.
     #[inline(always)]
     fn kinematics(&mut self) {
         let r0 = self.reference & MASK;
@@ -262,11 +335,13 @@ impl World {
         let b0 = self.base[r0] as usize & MASK;
         self.q[b0] = Vec2::ZERO;
         self.w[b0] = Vec2::ZERO;
-        // Tree walk: positions and shape velocities of the nodes, mass-weighted sums of
-        // the rod centres (m·c, m·ċ, m·c×ċ, m·|c|²) for the parallel-axis terms. The
-        // reference rod comes first in the order and does not turn against itself.
-        let (mut mc, mut mcv) = (Vec2::ZERO, Vec2::ZERO);
-        let (mut m_cross, mut m_sq, mut spin) = (0.0, 0.0, 0.0);
+        self.acc[b0] = Vec2::ZERO;
+        // Tree walk: positions, shape velocities and accelerations of the nodes, and
+        // mass-weighted sums over the rod centres (m·c, m·ċ, m·c̈, m·c×ċ, m·c×c̈, m·c·ċ,
+        // m·|c|²) for the parallel-axis terms. The reference rod comes first in the order and
+        // does not turn against itself.
+        let (mut mc, mut mcv, mut mca) = (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO);
+        let (mut m_cross, mut m_cross_a, mut m_dot, mut m_sq, mut spin) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for k in 0..self.rods {
             let r = self.order[k & MASK] as usize & MASK;
             if k > 0 {
@@ -278,104 +353,142 @@ impl World {
             let u = self.abs_dir[r];
             let beta_dot = self.beta_dot[r];
             let (b, t) = (self.base[r] as usize & MASK, self.tip[r] as usize & MASK);
-            let (qb, wb) = (self.q[b], self.w[b]);
+            let (qb, wb, ab) = (self.q[b], self.w[b], self.acc[b]);
             let half = u * self.half_length[r];
             let half_v = half.perp() * beta_dot;
+            let half_a = half * (-beta_dot * beta_dot);
             self.q[t] = qb + half + half;
             self.w[t] = wb + half_v + half_v;
-            let (c, cv) = (qb + half, wb + half_v);
+            self.acc[t] = ab + half_a + half_a;
+            let (c, cv, ca) = (qb + half, wb + half_v, ab + half_a);
             let m = self.rod_mass[r];
             mc += c * m;
             mcv += cv * m;
+            mca += ca * m;
             m_cross += m * c.cross(cv);
+            m_cross_a += m * c.cross(ca);
+            m_dot += m * c.dot(cv);
             m_sq += m * c.length_squared();
             spin += self.rod_inertia[r] * beta_dot;
         }
         let inv_m = 1.0 / self.mass;
         let c = mc * inv_m;
         let cv = mcv * inv_m;
+        let ca = mca * inv_m;
         self.shape_com = c;
         self.shape_com_vel = cv;
-        // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross term.
+        // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross and dot terms.
         self.inertia = self.rod_inertia_sum + m_sq - self.mass * c.length_squared();
         self.shape_mom = spin + m_cross - self.mass * c.cross(cv);
+        self.inertia_rate = 2.0 * (m_dot - self.mass * c.dot(cv));
+        self.shape_mom_rate = m_cross_a - self.mass * c.cross(ca);
     }
 
     /// Advance one step of `settings.dt` with the joint rates set by [`servo`](Self::servo),
     /// [`hold`](Self::hold) or [`set_rates`](Self::set_rates). Returns the reason if the
     /// state became invalid.
+    ///
+    /// Order: shape kinematics at the step's start; guards; the rigid contact solve for
+    /// the nodes on, in or about to reach the ground ([`contact::solve_modes`], then
+    /// [`contact::solve`] if the modes did not settle); positions move with the new
+    /// velocities (semi-implicit Euler), plus the split-impulse displacement of any
+    /// penetration; in flight the reference rod turns by ω·dt + ½·ω̇·dt², second order in
+    /// the shape change.
     #[inline(always)]
     pub fn step(&mut self) -> Result<(), Invalid> {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
+        self.sweeps = 0;
         self.kinematics();
         let omega0 = (self.ang_mom - self.shape_mom) / self.inertia;
-        let u0 = [self.vel.x, self.vel.y, omega0];
-        // Nodes at or about to reach the ground, and the speed guard on the velocities
-        // entering the step.
-        let cap2 = self.settings.max_speed * self.settings.max_speed;
+        let free = [self.vel.x, self.vel.y - g * dt, omega0];
+        // Guards on the state entering the step, and the nodes that gravity alone would
+        // take into the ground (or that are in it): the first contact candidates.
+        let cap2 = self.speed_limit * self.speed_limit;
         let mut count = 0;
+        let mut in_ground = false;
+        let mut listed: u32 = 0; // bit i: node i is a contact
         for i in 0..=self.rods {
             let i = i & MASK;
             let r = self.q[i] - self.shape_com;
             let s = self.w[i] - self.shape_com_vel;
             let y = self.com.y + r.y;
-            let previous_normal = self.normal[i];
-            self.normal[i] = 0.0;
-            self.tangent[i] = 0.0;
-            let v = Vec2::new(u0[0] - omega0 * r.y + s.x, u0[1] + omega0 * r.x + s.y);
+            let v = Vec2::new(self.vel.x - omega0 * r.y + s.x, self.vel.y + omega0 * r.x + s.y);
             if v.length_squared() > cap2 {
                 return Err(Invalid::TooFast);
             }
-            // A node that will be below ground by the end of the step is a candidate too:
-            // backward Euler on the spring engages it in the step it lands, so no spring
-            // energy appears out of nothing at touchdown.
-            if y + dt * v.y < 0.0 || y < 0.0 {
-                if y < -self.settings.max_depth {
+            if y <= 0.0 || y + dt * (free[1] + omega0 * r.x + s.y) < 0.0 {
+                if y < -self.depth_limit {
                     return Err(Invalid::TooDeep);
                 }
-                self.contacts[count & MASK] = Contact::new(i, r, s, y, previous_normal);
+                in_ground |= y < 0.0;
+                self.contacts[count & MASK] = Contact::new(i, r, s, y, self.normal_impulse[i], self.tangent_impulse[i]);
+                listed |= 1 << i;
                 count += 1;
             }
         }
-        self.contact_count = count;
-        let u = if count == 0 {
-            [u0[0], u0[1] - g * dt, u0[2]]
-        } else {
-            let ground = Ground {
-                k: self.settings.ground_stiffness,
-                c: self.settings.ground_damping,
-                mu: self.settings.friction,
-                v_eps: self.settings.friction_velocity,
-            };
-            let contacts = &mut self.contacts[..count];
-            match self.settings.contact {
-                ContactSolver::Implicit => contact::solve_implicit(contacts, &ground, self.mass, self.inertia, u0, g, dt),
-                ContactSolver::Explicit => {
-                    contact::explicit_forces(contacts, &ground, u0);
-                    let (mut f, mut torque) = (Vec2::new(0.0, -self.mass * g), 0.0);
-                    for ct in contacts.iter() {
-                        let force = Vec2::new(ct.tangent, ct.normal);
-                        f += force;
-                        torque += ct.r.cross(force);
+        let mut u = free;
+        let mut shift = [0.0; 3];
+        self.normal_impulse = [0.0; SLOTS];
+        self.tangent_impulse = [0.0; SLOTS];
+        if count > 0 {
+            let body = self.contact_body();
+            loop {
+                let contacts = &mut self.contacts[..count];
+                let (solved, settled) = contact::solve_modes(contacts, &body, free);
+                u = solved;
+                if !settled {
+                    // The modes kept changing: projected Gauss–Seidel finishes from there.
+                    let (solved, sweeps) = contact::solve(contacts, &body, free);
+                    u = solved;
+                    self.sweeps += sweeps;
+                }
+                // A node the contact impulses swing into the ground joins, and the solve
+                // repeats from the impulses found (each node joins at most once).
+                let before = count;
+                for i in 0..=self.rods {
+                    let i = i & MASK;
+                    if listed & (1 << i) != 0 {
+                        continue;
                     }
-                    [u0[0] + dt * f.x / self.mass, u0[1] + dt * f.y / self.mass, u0[2] + dt * torque / self.inertia]
+                    let r = self.q[i] - self.shape_com;
+                    let s = self.w[i] - self.shape_com_vel;
+                    let y = self.com.y + r.y;
+                    if y + dt * (u[1] + u[2] * r.x + s.y) < 0.0 {
+                        self.contacts[count & MASK] = Contact::new(i, r, s, y, 0.0, 0.0);
+                        listed |= 1 << i;
+                        count += 1;
+                    }
+                }
+                if count == before {
+                    break;
                 }
             }
-        };
-        for ct in &self.contacts[..count] {
-            self.normal[ct.node & MASK] = ct.normal;
-            self.tangent[ct.node & MASK] = ct.tangent;
+            if in_ground {
+                shift = contact::separate(&mut self.contacts[..count], &body);
+            }
+            for ct in &self.contacts[..count] {
+                let i = ct.node & MASK;
+                self.normal_impulse[i] = ct.normal;
+                self.tangent_impulse[i] = ct.tangent;
+                self.window_impulse[i] += ct.normal;
+            }
         }
+        self.contact_count = count;
+        self.window_time += dt;
         // Semi-implicit update: the new velocities move the positions.
         self.vel = Vec2::new(u[0], u[1]);
         self.omega = u[2];
-        if count > 0 {
+        let turn = if count > 0 {
             // In flight L is untouched, so it is conserved exactly, not up to rounding.
             self.ang_mom = self.inertia * u[2] + self.shape_mom;
-        }
-        self.com += self.vel * dt;
-        let turn = u[2] * dt;
+            (u[2] + shift[2]) * dt
+        } else {
+            // ω = (L − h)/I changes with the shape within the step: its Taylor term.
+            let omega_rate = -(self.shape_mom_rate + u[2] * self.inertia_rate) / self.inertia;
+            (u[2] + 0.5 * omega_rate * dt) * dt
+        };
+        self.com += Vec2::new(u[0] + shift[0], u[1] + shift[1]) * dt;
         self.phi += turn;
         self.ref_dir = rotate(self.ref_dir, turn);
         for j in 0..self.rods - 1 {
@@ -394,6 +507,62 @@ impl World {
         Ok(())
     }
 
+    /// The fastest upward speed of the centre of mass (m/s) that the joints alone can give
+    /// the figure in its current pose while the `stance` nodes keep still vertically:
+    /// every joint at ±ω_max and, standing on one node, the whole figure also turning about
+    /// it at up to ω_max. Two stance nodes fix the figure's turning; with more, every pair
+    /// gives a bound and the least is taken. Infinite without a stance.
+    pub fn takeoff_bound(&self, stance: &[usize]) -> f64 {
+        let mut w = self.clone();
+        let joints: Vec<usize> = (0..self.rods - 1).map(|j| self.joints[j] as usize).collect();
+        // Vertical shape velocity of each stance node per unit rate of each joint.
+        let mut column = vec![vec![0.0; stance.len()]; joints.len()];
+        for (k, &r) in joints.iter().enumerate() {
+            w.rates = [0.0; SLOTS];
+            w.rates[r] = 1.0;
+            w.kinematics();
+            for (m, &p) in stance.iter().enumerate() {
+                column[k][m] = (w.w[p & MASK] - w.shape_com_vel).y;
+            }
+        }
+        let rx: Vec<f64> = stance.iter().map(|&p| (w.q[p & MASK] - w.shape_com).x).collect();
+        let cap = self.settings.omega_max;
+        let one = |a: usize| cap * (rx[a].abs() + column.iter().map(|c| c[a].abs()).sum::<f64>());
+        let mut best = f64::INFINITY;
+        for a in 0..stance.len() {
+            for b in a + 1..stance.len() {
+                let span = rx[b] - rx[a];
+                if span.abs() < 1e-9 * self.extent {
+                    continue;
+                }
+                // v_y = −ω rₓ − s_y at both nodes: ω = −(s_b − s_a)/span, v_y = rₓ,ₐ (s_b − s_a)/span − s_a.
+                let sum: f64 = column.iter().map(|c| (rx[a] * (c[b] - c[a]) / span - c[a]).abs()).sum();
+                best = best.min(cap * sum);
+            }
+        }
+        if best.is_infinite() {
+            for a in 0..stance.len() {
+                best = best.min(one(a));
+            }
+        }
+        best
+    }
+
+    /// The body's mass properties and the solver settings for this step's contact solve.
+    #[inline(always)]
+    fn contact_body(&self) -> Body {
+        let dt = self.settings.dt;
+        Body {
+            inv_mass: 1.0 / self.mass,
+            inv_inertia: 1.0 / self.inertia,
+            mu: self.settings.friction,
+            dt,
+            tolerance: self.settings.contact_tolerance * self.mass * self.settings.gravity.max(9.81) * dt,
+            sweeps: self.settings.contact_sweeps,
+            compliance: self.settings.contact_compliance / self.mass,
+        }
+    }
+
     /// Move the whole figure by `offset` (m), keeping its velocities. For tests and tools.
     pub fn translate(&mut self, offset: Vec2) {
         self.com += offset;
@@ -406,7 +575,7 @@ impl World {
         self.ang_mom = ang_mom;
     }
 
-    /// True if any node touched the ground in the last step.
+    /// True if any node pushed on the ground in the last step.
     pub fn touching(&self) -> bool {
         self.contacts[..self.contact_count].iter().any(|c| c.normal > 0.0)
     }
@@ -417,8 +586,8 @@ impl World {
         self.kinematics();
     }
 
-    /// Total mechanical energy, J: kinetic (translation, rotation, shape), gravitational
-    /// and the energy stored in the ground springs. Call after [`refresh`](Self::refresh).
+    /// Total mechanical energy, J: kinetic (translation, rotation, shape) and
+    /// gravitational; rigid contact stores none. Call after [`refresh`](Self::refresh).
     pub fn energy(&self) -> f64 {
         let mut ke = 0.5 * self.mass * self.vel.length_squared();
         let omega = (self.ang_mom - self.shape_mom) / self.inertia;
@@ -429,13 +598,6 @@ impl World {
             let spin = omega + self.beta_dot[r];
             ke += 0.5 * self.rod_mass[r] * vc.length_squared() + 0.5 * self.rod_inertia[r] * spin * spin;
         }
-        let mut pe = self.mass * self.settings.gravity * self.com.y;
-        for i in 0..self.node_count() {
-            let y = self.node(i).y;
-            if y < 0.0 {
-                pe += 0.5 * self.settings.ground_stiffness * y * y;
-            }
-        }
-        ke + pe
+        ke + self.mass * self.settings.gravity * self.com.y
     }
 }

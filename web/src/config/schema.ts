@@ -16,7 +16,7 @@
 import * as v from 'valibot';
 
 /** Version of the shared-state schema (the `v` field and the `v1.` link prefix). */
-export const SCHEMA_VERSION = 1 as const;
+export const SCHEMA_VERSION = 2 as const;
 
 /** Caps applied to everything decoded. */
 export const LIMITS = {
@@ -95,8 +95,8 @@ export const RodSchema = v.strictObject(
   {
     a: nodeIndex,
     b: nodeIndex,
-    length: positiveUpTo(100, 'a rod length (m)'),
-    mass: positiveUpTo(1000, 'a rod mass (kg)'),
+    length: finiteIn(0.01, 100, 'a rod length (m)'),
+    mass: finiteIn(0.01, 1000, 'a rod mass (kg)'),
     angle: finiteIn(-ANGLE, ANGLE, 'a rod angle (rad)'),
     min: v.optional(finiteIn(-ANGLE, ANGLE, 'a joint limit (rad)')),
     max: v.optional(finiteIn(-ANGLE, ANGLE, 'a joint limit (rad)')),
@@ -169,18 +169,18 @@ export const FitnessSchema = v.strictObject(
 export const PhysicsSchema = v.strictObject(
   {
     model: v.optional(v.picklist(['kinematicShape'], 'physics.model must be "kinematicShape"')),
-    contact: v.optional(v.picklist(['implicit', 'explicit'], 'physics.contact must be "implicit" or "explicit"')),
     dt: v.optional(finiteIn(1e-5, 0.02, 'physics.dt (s)')),
     duration: v.optional(finiteIn(0.01, 120, 'physics.duration (s)')),
     controlInterval: v.optional(finiteIn(1e-5, 1, 'physics.controlInterval (s)')),
     gravity: v.optional(finiteIn(0, 100, 'physics.gravity (m/s²)')),
     omegaMax: v.optional(finiteIn(0.01, 100, 'physics.omegaMax (rad/s)')),
-    groundStiffness: v.optional(finiteIn(1, 1e7, 'physics.groundStiffness (N/m)')),
-    groundDamping: v.optional(finiteIn(0, 1e5, 'physics.groundDamping (N·s/m)')),
+    alphaMax: v.optional(finiteIn(0.1, 1e5, 'physics.alphaMax (rad/s²)')),
     friction: v.optional(finiteIn(0, 10, 'physics.friction')),
-    frictionVelocity: v.optional(finiteIn(1e-4, 10, 'physics.frictionVelocity (m/s)')),
-    maxDepth: v.optional(finiteIn(1e-4, 10, 'physics.maxDepth (m)')),
-    maxSpeed: v.optional(finiteIn(0.1, 1e4, 'physics.maxSpeed (m/s)')),
+    contactTolerance: v.optional(finiteIn(1e-12, 0.1, 'physics.contactTolerance')),
+    contactSweeps: v.optional(intIn(1, 1000, 'physics.contactSweeps')),
+    contactCompliance: v.optional(finiteIn(1e-12, 1e-3, 'physics.contactCompliance')),
+    depthGuard: v.optional(finiteIn(1e-4, 10, 'physics.depthGuard (figure extents)')),
+    speedGuard: v.optional(finiteIn(1e-3, 1e3, 'physics.speedGuard (characteristic speeds)')),
   },
   objectMessage('the physics settings'),
 );

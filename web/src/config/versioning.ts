@@ -15,12 +15,26 @@ import { SCHEMA_VERSION } from './schema';
 export type Migrated = { ok: true; value: unknown } | { ok: false; error: string };
 
 /**
- * Migrations from version k to k + 1, indexed by k. There is one schema version so far;
- * when the schema changes, bump SCHEMA_VERSION and add the step from the previous one
- * here (it gets the old JSON, untrusted, and returns the new shape, still untrusted: the
- * schema checks the result).
+ * Migrations from version k to k + 1, indexed by k. When the schema changes, bump
+ * SCHEMA_VERSION and add the step from the previous one here (it gets the old JSON,
+ * untrusted, and returns the new shape, still untrusted: the schema checks the result).
  */
-const MIGRATIONS: Record<number, (old: Record<string, unknown>) => Record<string, unknown>> = {};
+const MIGRATIONS: Record<number, (old: Record<string, unknown>) => Record<string, unknown>> = {
+  // Format 2 (physics version 3): the penalty ground's constants and the absolute guards
+  // are gone (rigid contact has no stiffness; guards now scale with the figure). Their
+  // values describe a ground that no longer exists, so they are dropped; every other
+  // physics field keeps its meaning.
+  1: (old) => {
+    const config = old.config;
+    if (typeof config !== 'object' || config === null || Array.isArray(config)) return old;
+    const physics = (config as Record<string, unknown>).physics;
+    if (typeof physics !== 'object' || physics === null || Array.isArray(physics)) return old;
+    const kept = Object.fromEntries(Object.entries(physics).filter(([k]) => !PENALTY_GROUND_FIELDS.includes(k)));
+    return { ...old, config: { ...config, physics: kept } };
+  },
+};
+
+const PENALTY_GROUND_FIELDS = ['contact', 'groundStiffness', 'groundDamping', 'frictionVelocity', 'maxDepth', 'maxSpeed'];
 
 /** Brings decoded JSON of schema version `version` to the current version. */
 export function migrate(version: number, json: unknown): Migrated {

@@ -453,7 +453,7 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
           commit(placeStanding(setLength(cur(), i, v)));
         }, { min: String(MIN_ROD_LENGTH), max: '100', step: '0.05', 'data-field': 'length' }),
         field('Mass (kg)', short(r.mass, 4), (v) => {
-          if (!(v > 0) || v > 1000) return void showFieldError('A mass is more than 0 and at most 1000 kg.');
+          if (!(v >= 0.01) || v > 1000) return void showFieldError('A mass is 0.01–1000 kg.');
           commit(setRod(cur(), i, { mass: v }));
         }, { min: '0.01', max: '1000', step: '0.1', 'data-field': 'mass' }),
         h('p', { class: 'em-muted em-small', text: isRef

@@ -1,0 +1,175 @@
+/**
+ * Audit of a study's best motions: `npm run audit -- results/DIR [--refine N] [--quiet]`.
+ *
+ * Re-simulates every run's best controller (the exact genome that finals.csv stores) on
+ * the WASM core: at dt/N (default 4) and with each contact parameter scaled by ¼ and 4,
+ * and records what the physics did (push-off ground force averaged over 20 ms in body
+ * weights, the largest landing impulse, flights, take-off speed against the figure's
+ * kinematic bound). Writes DIR/audit.csv and DIR/audit.json and prints a per-preset
+ * table for REPORT.md. Bad input prints one line and exits with code 2.
+ */
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { parseArgs } from 'node:util';
+import { decodeGenome } from '../web/src/config/base64url';
+import { loadCoreNode } from '../web/src/wasm/node';
+import { parseRecords, sortRecords, stableJson, STUDY_FORMAT, type RunRecord, type Study } from './study';
+
+/** One motion's audit as the core reports it (`Core.audit`). */
+export interface CoreAudit {
+  stats: {
+    fitness: number | null;
+    invalid: string | null;
+    pushForce: number;
+    landingImpulse: number;
+    flights: number;
+    takeoffSpeed: number;
+    takeoffBound: number;
+    takeoffRatio: number;
+    unsettledSteps: number;
+  };
+  variants: { name: string; fitness: number | null; change: number | null }[];
+}
+
+export interface AuditRow {
+  preset: string;
+  run: number;
+  seed: number;
+  /** The study's recorded best; `replayed` is the audit's own evaluation of the genome. */
+  best: number;
+  replayed: number;
+  audit: CoreAudit;
+}
+
+class UsageError extends Error {}
+
+/** |f′ − f| / |f| of a variant (∞ for a variant that turned invalid). */
+const changeOf = (v: CoreAudit['variants'][number]): number => v.change ?? Number.POSITIVE_INFINITY;
+
+/** Audits every run of the study in `dir`. */
+export function auditStudy(dir: string, refine: number, progress?: (done: number, total: number) => void): { study: Study; rows: AuditRow[] } {
+  for (const f of ['study.json', 'runs.csv', 'finals.csv']) {
+    if (!existsSync(join(dir, f))) throw new UsageError(`${dir} has no ${f} (is it an experiment output?)`);
+  }
+  const study = JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as Study;
+  if (study.format !== STUDY_FORMAT) {
+    throw new UsageError(`${dir}/study.json has format ${study.format}; audits need format ${STUDY_FORMAT} (studies that store every best genome)`);
+  }
+  const core = loadCoreNode();
+  if (study.physicsVersion !== core.physics_version()) {
+    throw new UsageError(`${dir} was made with physics version ${study.physicsVersion}; this core runs version ${core.physics_version()}, so its motions would not replay`);
+  }
+  let records: RunRecord[];
+  try {
+    records = sortRecords(study, parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir));
+  } catch (error) {
+    throw new UsageError((error as Error).message);
+  }
+  const scenario = new core.Core(JSON.stringify(study.config));
+  const rows: AuditRow[] = [];
+  records.forEach((r, i) => {
+    const genome = decodeGenome(r.genome, 100_000);
+    const audit = JSON.parse(scenario.audit(genome, refine)) as CoreAudit;
+    rows.push({ preset: r.preset, run: r.run, seed: r.seed, best: r.best, replayed: audit.stats.fitness ?? Number.NEGATIVE_INFINITY, audit });
+    progress?.(i + 1, records.length);
+  });
+  scenario.free();
+  return { study, rows };
+}
+
+const fmt = (x: number, digits: number): string => (Number.isFinite(x) ? x.toFixed(digits) : x > 0 ? '∞' : '−∞');
+const pct = (x: number): string => (Number.isFinite(x) ? `${(100 * x).toFixed(2)}%` : '∞');
+
+function median(xs: number[]): number {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length === 0 ? NaN : s.length % 2 === 1 ? s[(s.length - 1) / 2]! : (s[s.length / 2 - 1]! + s[s.length / 2]!) / 2;
+}
+
+export function auditCsv(rows: AuditRow[]): string {
+  const variants = rows[0]?.audit.variants.map((v) => v.name) ?? [];
+  const header = ['preset', 'run', 'seed', 'best', 'replayed', ...variants.map((v) => `fitness ${v}`), 'pushForceBW', 'landingImpulseBWs', 'flights', 'takeoffSpeed', 'takeoffBound', 'takeoffRatio', 'unsettledSteps'];
+  const lines = [header.join(',')];
+  for (const r of rows) {
+    const s = r.audit.stats;
+    lines.push(
+      [r.preset, r.run, r.seed, r.best, r.replayed, ...r.audit.variants.map((v) => v.fitness ?? '-Infinity'), s.pushForce, s.landingImpulse, s.flights, s.takeoffSpeed, s.takeoffBound, s.takeoffRatio, s.unsettledSteps].join(','),
+    );
+  }
+  return lines.join('\n') + '\n';
+}
+
+/** The per-preset Markdown table (medians and extremes over the runs) and an overall line. */
+export function auditTable(study: Study, rows: AuditRow[], refine: number): string {
+  const fine = `dt/${refine}`;
+  const out = [
+    `| preset | runs | median change at ${fine} | worst | median contact spread | worst | peak push-off (BW, 20 ms) | peak landing (BW·s) | flights (median) | take-off / bound (worst) |`,
+    '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|',
+  ];
+  const spread = (r: AuditRow): number => Math.max(0, ...r.audit.variants.filter((v) => v.name.startsWith('contact')).map(changeOf));
+  const fineChange = (r: AuditRow): number => changeOf(r.audit.variants.find((v) => v.name === fine)!);
+  for (const preset of study.presets) {
+    const rs = rows.filter((r) => r.preset === preset);
+    if (rs.length === 0) continue;
+    const f = rs.map(fineChange);
+    const c = rs.map(spread);
+    out.push(
+      `| ${preset} | ${rs.length} | ${pct(median(f))} | ${pct(Math.max(...f))} | ${pct(median(c))} | ${pct(Math.max(...c))} | ` +
+        `${fmt(Math.max(...rs.map((r) => r.audit.stats.pushForce)), 1)} | ${fmt(Math.max(...rs.map((r) => r.audit.stats.landingImpulse)), 3)} | ` +
+        `${median(rs.map((r) => r.audit.stats.flights))} | ${fmt(Math.max(...rs.map((r) => r.audit.stats.takeoffRatio)), 2)} |`,
+    );
+  }
+  const f = rows.map(fineChange);
+  const c = rows.map(spread);
+  const share = (xs: number[], limit: number): string => `${Math.round((100 * xs.filter((x) => x < limit).length) / xs.length)}%`;
+  out.push('');
+  out.push(
+    `All ${rows.length} runs: at ${fine} the median change is ${pct(median(f))} (${share(f, 0.03)} under 3%); with the contact parameters ×¼ and ×4 ` +
+      `the median spread is ${pct(median(c))} (${share(c, 0.05)} under 5%); peak push-off ${fmt(Math.max(...rows.map((r) => r.audit.stats.pushForce)), 1)} body weights; ` +
+      `take-off speed at most ${fmt(Math.max(...rows.map((r) => r.audit.stats.takeoffRatio)), 2)} × the kinematic bound.`,
+  );
+  return out.join('\n') + '\n';
+}
+
+export async function main(argv: string[]): Promise<number> {
+  try {
+    const { values, positionals } = parseArgs({
+      args: argv,
+      options: { refine: { type: 'string' }, quiet: { type: 'boolean' } },
+      strict: true,
+      allowPositionals: true,
+    });
+    if (positionals.length !== 1) throw new UsageError('name one study directory, e.g. npm run audit -- results/star-man-jump');
+    const refine = values.refine === undefined ? 4 : Number(values.refine);
+    if (!Number.isInteger(refine) || refine < 1 || refine > 1000) throw new UsageError(`--refine must be a whole number from 1 to 1000, got "${values.refine}"`);
+    const dir = resolve(positionals[0]!);
+    const quiet = Boolean(values.quiet);
+    const { study, rows } = auditStudy(dir, refine, quiet ? undefined : (done, total) => process.stderr.write(`\raudit: ${done}/${total} runs`));
+    if (!quiet) process.stderr.write('\n');
+    const mismatched = rows.filter((r) => !Object.is(r.best, r.replayed));
+    if (mismatched.length > 0) {
+      throw new UsageError(`${mismatched.length} stored genome${mismatched.length === 1 ? '' : 's'} no longer replay their recorded fitness (first: ${mismatched[0]!.preset} run ${mismatched[0]!.run})`);
+    }
+    writeFileSync(join(dir, 'audit.csv'), auditCsv(rows));
+    writeFileSync(join(dir, 'audit.json'), stableJson({ refine, physicsVersion: study.physicsVersion, runs: rows }));
+    process.stdout.write(auditTable(study, rows, refine));
+    if (!quiet) console.error(`audit: wrote ${dir}/audit.csv and audit.json`);
+    return 0;
+  } catch (error) {
+    if (error instanceof UsageError) {
+      console.error(`audit: ${error.message}`);
+      return 2;
+    }
+    const code = (error as { code?: string }).code;
+    if (typeof code === 'string' && code.startsWith('ERR_PARSE_ARGS')) {
+      console.error(`audit: ${(error as Error).message.split('\n')[0]}`);
+      return 2;
+    }
+    console.error(`audit: failed: ${error instanceof Error ? (error.stack ?? error.message) : String(error)}`);
+    return 1;
+  }
+}
+
+const isEntry = process.argv[1] && resolve(process.argv[1]).endsWith(join('cli', 'audit.ts'));
+if (isEntry) {
+  void main(process.argv.slice(2)).then((code) => process.exit(code));
+}
