@@ -14,6 +14,7 @@ import { parseArgs } from 'node:util';
 import { decodeGenome } from '../web/src/config/base64url';
 import { loadCoreNode } from '../web/src/wasm/node';
 import { parseRecords, sortRecords, stableJson, STUDY_FORMAT, type RunRecord, type Study } from './study';
+import { runCommand, UsageError } from './usage';
 
 /** One motion's audit as the core reports it (`Core.audit`). */
 export interface CoreAudit {
@@ -41,7 +42,6 @@ export interface AuditRow {
   audit: CoreAudit;
 }
 
-class UsageError extends Error {}
 
 /** |f′ − f| / |f| of a variant (∞ for a variant that turned invalid). */
 const changeOf = (v: CoreAudit['variants'][number]): number => v.change ?? Number.POSITIVE_INFINITY;
@@ -131,7 +131,7 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
 }
 
 export async function main(argv: string[]): Promise<number> {
-  try {
+  return runCommand('audit', async () => {
     const { values, positionals } = parseArgs({
       args: argv,
       options: { refine: { type: 'string' }, quiet: { type: 'boolean' } },
@@ -154,19 +154,7 @@ export async function main(argv: string[]): Promise<number> {
     process.stdout.write(auditTable(study, rows, refine));
     if (!quiet) console.error(`audit: wrote ${dir}/audit.csv and audit.json`);
     return 0;
-  } catch (error) {
-    if (error instanceof UsageError) {
-      console.error(`audit: ${error.message}`);
-      return 2;
-    }
-    const code = (error as { code?: string }).code;
-    if (typeof code === 'string' && code.startsWith('ERR_PARSE_ARGS')) {
-      console.error(`audit: ${(error as Error).message.split('\n')[0]}`);
-      return 2;
-    }
-    console.error(`audit: failed: ${error instanceof Error ? (error.stack ?? error.message) : String(error)}`);
-    return 1;
-  }
+  });
 }
 
 const isEntry = process.argv[1] && resolve(process.argv[1]).endsWith(join('cli', 'audit.ts'));

@@ -47,9 +47,9 @@ import {
 } from './study';
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
+import { runCommand as run, UsageError } from './usage';
 
-/** A problem with the user's input: one line, exit code 2. */
-export class UsageError extends Error {}
+export { UsageError };
 
 const MAX_BUDGET = 100_000_000;
 
@@ -493,22 +493,7 @@ async function mergeCommand(argv: string[]): Promise<number> {
 }
 
 export async function main(argv: string[]): Promise<number> {
-  try {
-    if (argv[0] === 'merge') return await mergeCommand(argv.slice(1));
-    return await runCommand(argv);
-  } catch (error) {
-    if (error instanceof UsageError) {
-      console.error(`experiment: ${error.message}`);
-      return 2;
-    }
-    const code = (error as { code?: string }).code;
-    if (typeof code === 'string' && code.startsWith('ERR_PARSE_ARGS')) {
-      console.error(`experiment: ${(error as Error).message.split('\n')[0]} (see --help)`);
-      return 2;
-    }
-    console.error(`experiment: failed: ${error instanceof Error ? error.stack ?? error.message : String(error)}`);
-    return 1;
-  }
+  return run('experiment', () => (argv[0] === 'merge' ? mergeCommand(argv.slice(1)) : runCommand(argv)), ' (see --help)');
 }
 
 const isEntry = process.argv[1] && resolve(process.argv[1]).endsWith(join('cli', 'experiment.ts'));

@@ -9,6 +9,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { main } from '../../cli/experiment';
+import { main as audit } from '../../cli/audit';
 import { encodeShareUrl } from '../../web/src/config/share';
 import { SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeGenome } from '../../web/src/config/base64url';
@@ -136,5 +137,36 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
     const summary = JSON.parse(readFileSync(join(whole, 'summary.json'), 'utf8')) as { presets: { preset: string }[]; mannWhitney: { p: unknown[][] } };
     expect(summary.presets.map((p) => p.preset)).toEqual(['SHC', 'GGA-1', 'DGA-1']);
     expect(summary.mannWhitney.p).toHaveLength(3);
+  }, 120_000);
+});
+
+describe('audit CLI', () => {
+  it('re-simulates every best controller of a study and reports its physics', async () => {
+    const dir = join(root, 'audited');
+    expect((await cli(['--config', configFile, '--presets', 'SHC,SPHC-1', '--runs', '2', '--evals', '150', '--quiet', '--out', dir])).code).toBe(0);
+    const err: string[] = [];
+    const out: string[] = [];
+    const spyErr = vi.spyOn(console, 'error').mockImplementation((...a: unknown[]) => void err.push(a.join(' ')));
+    const spyOut = vi.spyOn(process.stdout, 'write').mockImplementation((chunk: string | Uint8Array) => (out.push(String(chunk)), true));
+    try {
+      expect(await audit([dir, '--quiet', '--refine', '2'])).toBe(0);
+      // Bad input: one line, exit code 2.
+      expect(await audit([join(root, 'no-such-study')])).toBe(2);
+      expect(await audit([dir, '--refine', 'x'])).toBe(2);
+    } finally {
+      spyErr.mockRestore();
+      spyOut.mockRestore();
+    }
+    expect(err[0]).toMatch(/^audit: .*no-such-study has no study.json/);
+    expect(err[1]).toMatch(/^audit: --refine must be a whole number/);
+    const csv = readFileSync(join(dir, 'audit.csv'), 'utf8').trim().split('\n');
+    expect(csv[0]).toMatch(/^preset,run,seed,best,replayed,fitness dt\/2,fitness contactTolerance×¼,/);
+    expect(csv).toHaveLength(1 + 4);
+    for (const line of csv.slice(1)) {
+      const cells = line.split(',');
+      expect(cells[3]).toBe(cells[4]); // the stored genome replays its recorded best exactly
+    }
+    expect(out.join('')).toMatch(/\| SHC \| 2 \|/);
+    expect(out.join('')).toMatch(/All 4 runs: at dt\/2 the median change is/);
   }, 120_000);
 });

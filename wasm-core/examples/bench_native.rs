@@ -1,6 +1,7 @@
 //! Native evaluation throughput of the default problem (Mr. Star-Man jump, default
 //! physics), single thread: `cargo run --release --example bench_native -- [--genomes N]
-//! [--min-seconds S]`. The genomes are `Scenario::random_genome(seed)` for seeds 0..N,
+//! [--min-seconds S] [--dt SECONDS]` (`--dt` replaces the default step, to compare the cost
+//! of a step across physics versions at equal step counts). The genomes are `Scenario::random_genome(seed)` for seeds 0..N,
 //! made before the clock starts; the whole set is evaluated again and again until at least
 //! S seconds have passed. Prints one JSON line (read by `scripts/bench.mjs`) with the
 //! wall-clock rate and, for a busy machine, the rate per CPU-second of this process.
@@ -15,7 +16,9 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let genomes: u64 = arg(&args, "--genomes", 200);
     let min_seconds: f64 = arg(&args, "--min-seconds", 3.0);
-    let scenario = Scenario::new(Config::default_problem()).expect("the default problem is valid");
+    let mut config = Config::default_problem();
+    config.physics.dt = arg(&args, "--dt", config.physics.dt);
+    let scenario = Scenario::new(config).expect("the default problem is valid");
     let pool: Vec<Vec<f64>> = (0..genomes).map(|seed| scenario.random_genome(seed)).collect();
 
     // One untimed pass: warms caches and gives the per-genome fitness values.
