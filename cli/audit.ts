@@ -5,13 +5,15 @@
  * the WASM core: at dt/N (default 4) and with each contact parameter scaled by ¼ and 4,
  * and records what the physics did (push-off ground force averaged over 20 ms in body
  * weights, the largest landing impulse, flights, take-off speed against the figure's
- * kinematic bound). Writes DIR/audit.csv and DIR/audit.json and prints a per-preset
- * table for REPORT.md. Bad input prints one line and exits with code 2.
+ * kinematic bound). Writes DIR/audit.csv and DIR/audit.json (with every best motion as a
+ * share link fragment) and prints a per-preset table for REPORT.md. Bad input prints one line and exits with code 2.
  */
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { decodeGenome } from '../web/src/config/base64url';
+import { SCHEMA_VERSION, type Config } from '../web/src/config/schema';
+import { encodeShareUrl, ShareEncodeError } from '../web/src/config/share';
 import { loadCoreNode } from '../web/src/wasm/node';
 import { parseRecords, sortRecords, stableJson, STUDY_FORMAT, type RunRecord, type Study } from './study';
 import { runCommand, UsageError } from './usage';
@@ -39,6 +41,9 @@ export interface AuditRow {
   /** The study's recorded best; `replayed` is the audit's own evaluation of the genome. */
   best: number;
   replayed: number;
+  /** The run's best motion as a share link fragment (`#share=…`): append it to the app's
+   * address to watch it, or null if it cannot be shared. */
+  share: string | null;
   audit: CoreAudit;
 }
 
@@ -70,11 +75,35 @@ export function auditStudy(dir: string, refine: number, progress?: (done: number
   records.forEach((r, i) => {
     const genome = decodeGenome(r.genome, 100_000);
     const audit = JSON.parse(scenario.audit(genome, refine)) as CoreAudit;
-    rows.push({ preset: r.preset, run: r.run, seed: r.seed, best: r.best, replayed: audit.stats.fitness ?? Number.NEGATIVE_INFINITY, audit });
+    const replayed = audit.stats.fitness ?? Number.NEGATIVE_INFINITY;
+    rows.push({ preset: r.preset, run: r.run, seed: r.seed, best: r.best, replayed, share: shareFragment(study, r, genome), audit });
     progress?.(i + 1, records.length);
   });
   scenario.free();
   return { study, rows };
+}
+
+/** The share link fragment of a run's best motion (null when the state cannot be shared). */
+function shareFragment(study: Study, r: RunRecord, genome: ArrayLike<number>): string | null {
+  try {
+    return encodeShareUrl(
+      {
+        v: SCHEMA_VERSION,
+        physicsVersion: study.physicsVersion,
+        title: `${study.title}: ${r.preset} run ${r.run}`,
+        config: study.config as Config,
+        algorithm: { preset: r.preset },
+        budget: study.evals,
+        seed: r.seed,
+        genome: Array.from(genome),
+        fitness: Number.isFinite(r.best) ? r.best : null,
+      },
+      '',
+    );
+  } catch (error) {
+    if (error instanceof ShareEncodeError) return null;
+    throw error;
+  }
 }
 
 const fmt = (x: number, digits: number): string => (Number.isFinite(x) ? x.toFixed(digits) : x > 0 ? '∞' : '−∞');

@@ -10,7 +10,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { main } from '../../cli/experiment';
 import { main as audit } from '../../cli/audit';
-import { encodeShareUrl } from '../../web/src/config/share';
+import { decodeShareUrl, encodeShareUrl } from '../../web/src/config/share';
 import { SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeGenome } from '../../web/src/config/base64url';
 import { loadCoreNode } from '../../web/src/wasm/node';
@@ -140,6 +140,8 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
   }, 120_000);
 });
 
+const replayCore = (config: unknown): InstanceType<typeof core.Core> => new core.Core(JSON.stringify(config));
+
 describe('audit CLI', () => {
   it('re-simulates every best controller of a study and reports its physics', async () => {
     const dir = join(root, 'audited');
@@ -165,6 +167,13 @@ describe('audit CLI', () => {
     for (const line of csv.slice(1)) {
       const cells = line.split(',');
       expect(cells[3]).toBe(cells[4]); // the stored genome replays its recorded best exactly
+    }
+    // Every best motion opens as a share link with its exact genome.
+    const runs = (JSON.parse(readFileSync(join(dir, 'audit.json'), 'utf8')) as { runs: { best: number; share: string }[] }).runs;
+    for (const r of runs) {
+      const opened = decodeShareUrl(`https://example.org/app/${r.share}`);
+      expect(opened.ok).toBe(true);
+      if (opened.ok) expect(replayCore(opened.value.config).evaluate(Float64Array.from(opened.value.genome!))[0]).toBe(r.best);
     }
     expect(out.join('')).toMatch(/\| SHC \| 2 \|/);
     expect(out.join('')).toMatch(/All 4 runs: at dt\/2 the median change is/);

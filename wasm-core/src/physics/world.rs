@@ -480,11 +480,12 @@ impl World {
         self.vel = Vec2::new(u[0], u[1]);
         self.omega = u[2];
         let turn = if count > 0 {
-            // In flight L is untouched, so it is conserved exactly, not up to rounding.
+            // The contact changed L; in flight it is untouched, so it is conserved exactly,
+            // not up to rounding.
             self.ang_mom = self.inertia * u[2] + self.shape_mom;
             (u[2] + shift[2]) * dt
         } else {
-            // ω = (L − h)/I changes with the shape within the step: its Taylor term.
+            // In flight ω = (L − h)/I changes with the shape within the step: its Taylor term.
             let omega_rate = -(self.shape_mom_rate + u[2] * self.inertia_rate) / self.inertia;
             (u[2] + 0.5 * omega_rate * dt) * dt
         };
