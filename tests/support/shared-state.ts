@@ -16,7 +16,7 @@ export const STAR_MAN = {
 
 export const PHYSICS = {
   model: 'kinematicShape',
-  alphaMax: 150,
+  alphaMax: 120,
   contactCompliance: 1e-9,
   contactSweeps: 64,
   contactTolerance: 1e-6,

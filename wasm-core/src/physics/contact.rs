@@ -129,6 +129,19 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
     [x0, x1, x2]
 }
 
+/// The mode a contact joins in: sliding if it moves along the ground at `vt` (m/s) by more
+/// than `slack`, else sticking.
+#[inline(always)]
+fn landing_mode(vt: f64, slack: f64) -> u8 {
+    if vt > slack {
+        SLIDE_POS
+    } else if vt < -slack {
+        SLIDE_NEG
+    } else {
+        STICK
+    }
+}
+
 /// The active-set stage: new body velocities from the free velocities `u`, and the
 /// contacts' impulses, exact for the modes it settles on. Returns the velocities and
 /// whether the modes settled (false: they still changed after the last pass).
@@ -149,7 +162,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
     let slack = body.tolerance * im;
     // The first guess: a contact that pushed in the last step keeps its mode (sliding if
     // its friction was on the cone's edge), one that the free motion takes into the
-    // ground starts sticking.
+    // ground joins sticking or sliding as it moves.
     for ct in contacts.iter_mut() {
         ct.mode = if ct.normal > 0.0 {
             let edge = mu * ct.normal * (1.0 - 1e-9);
@@ -161,7 +174,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
                 STICK
             }
         } else if u[1] + u[2] * ct.r.x + ct.s.y < -ct.y.max(0.0) * inv_dt {
-            STICK
+            landing_mode(u[0] - u[2] * ct.r.y + ct.s.x, slack)
         } else {
             APART
         };
@@ -220,15 +233,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
                 ct.normal = 0.0;
                 ct.tangent = 0.0;
                 if vn < floor - slack {
-                    // It lands sliding if it moves along the ground, else it sticks.
-                    let mode = if vt > slack {
-                        SLIDE_POS
-                    } else if vt < -slack {
-                        SLIDE_NEG
-                    } else {
-                        STICK
-                    };
-                    *proposal = (mode, (floor - vn) / im);
+                    *proposal = (landing_mode(vt, slack), (floor - vn) / im);
                 }
             } else {
                 let rn = floor - ct.s.y - (u[1] + u[2] * rx);

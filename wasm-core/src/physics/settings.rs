@@ -29,10 +29,11 @@ pub struct PhysicsSettings {
     /// Joint speed cap ω_max, rad/s. Usually 10.
     pub omega_max: f64,
     /// Joint acceleration bound α_max, rad/s²: a joint's rate changes by at most
-    /// α_max·dt per step, and joints brake at this rate before their limits. Usually 150:
-    /// ω_max is reached in 67 ms, and a 0.6 m limb accelerating at α_max loads the ground
-    /// with about L·α_max/g ≈ 9 body weights on top of the L·ω_max²/g ≈ 6 of a limb turning
-    /// at full speed, so a push-off stays under 20 body weights.
+    /// α_max·dt per step, and joints brake at this rate before their limits. Usually 120:
+    /// ω_max is reached in 83 ms; a 0.6 m limb accelerating at α_max loads the ground with
+    /// about L·α_max/g ≈ 7 body weights on top of the L·ω_max²/g ≈ 6 of a limb turning at
+    /// full speed. At 150 the best evolved jumps pushed off with up to 20.9 body weights
+    /// (20 ms average); at 120 they stay under 20 (docs/physics.md §2).
     pub alpha_max: f64,
     /// Coulomb friction coefficient μ. Usually 1.0.
     pub friction: f64,
@@ -64,7 +65,7 @@ impl Default for PhysicsSettings {
             control_interval: 0.01,
             gravity: 9.81,
             omega_max: 10.0,
-            alpha_max: 150.0,
+            alpha_max: 120.0,
             friction: 1.0,
             contact_tolerance: 1e-6,
             contact_sweeps: 64,
