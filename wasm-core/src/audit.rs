@@ -11,6 +11,9 @@ use serde::Serialize;
 /// Length of the window over which push-off forces are averaged, s.
 pub const PUSH_WINDOW: f64 = 0.02;
 
+/// Steps of a node's landing: it arrives in the first and is stopped in the second.
+const LANDING_STEPS: usize = 2;
+
 /// What happened physically in one motion.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -19,14 +22,13 @@ pub struct MotionStats {
     pub fitness: f64,
     /// Why the motion is invalid, if it is.
     pub invalid: Option<&'static str>,
-    /// Highest push-off force: the ground force of the nodes that stay on the ground
-    /// (that also pushed in the step before), summed and averaged over [`PUSH_WINDOW`]
-    /// while the figure pushes off (every step of the window in contact with the centre of
-    /// mass rising), in body weights.
+    /// Highest push-off force: the summed ground force averaged over [`PUSH_WINDOW`] while
+    /// the figure pushes off (every step of the window in contact, with the centre of mass
+    /// rising and no node landing), in body weights.
     pub push_force: f64,
-    /// Largest impulse of one step on the nodes that arrive at the ground in it (that did
-    /// not push in the step before), in body-weight seconds (N·s / (M·g)). A rigid contact
-    /// takes up an arrival at once, so these are impulses, not bounded forces.
+    /// Largest impulse of a step in which a node lands (its first two steps on the ground),
+    /// summed over all nodes, in body-weight seconds (N·s / (M·g)). A rigid contact takes
+    /// up a landing at once, so these are impulses, not bounded forces.
     pub landing_impulse: f64,
     /// Airborne phases lasting at least [`PUSH_WINDOW`].
     pub flights: usize,
@@ -60,25 +62,28 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
         takeoff_ratio: 0.0,
         unsettled_steps: 0,
     };
-    let mut pushed = vec![0.0; world0.node_count()];
+    let mut pushed = vec![0usize; world0.node_count()]; // steps each node has pushed in a row
     // The world before the current step (the pose its contact solve used), and the pose
     // at the start of the last contact step.
     let mut before = world0.clone();
     let mut last_contact: Option<(World, World)> = None;
     let eval = scenario.evaluate_observed(genome, |w| {
         let touching = w.touching();
-        // Split the step's impulses into those of nodes staying on the ground and arrivals.
-        let (mut staying, mut arriving) = (0.0, 0.0);
-        for (i, &j) in w.normal_impulse().iter().enumerate() {
-            if pushed[i] > 0.0 {
-                staying += j;
-            } else {
-                arriving += j;
-            }
-            pushed[i] = j;
+        // A node's first two steps on the ground are its landing: a speculative contact
+        // brings it exactly to the ground in the first and stops it in the second. Rigid
+        // contact takes a landing up at once, on every node in contact, so the whole
+        // impulse of such a step is a landing impulse and no push-off window runs through it.
+        let impulses = w.normal_impulse();
+        let mut arrival = false;
+        for (steps, &j) in pushed.iter_mut().zip(impulses) {
+            *steps = if j > 0.0 { *steps + 1 } else { 0 };
+            arrival |= (1..=LANDING_STEPS).contains(steps);
         }
-        forces[step % window] = staying / dt;
-        stats.landing_impulse = stats.landing_impulse.max(arriving / weight);
+        let total: f64 = impulses.iter().sum();
+        forces[step % window] = total / dt;
+        if arrival {
+            stats.landing_impulse = stats.landing_impulse.max(total / weight);
+        }
         step += 1;
         if w.sweeps > 0 {
             stats.unsettled_steps += 1;
@@ -88,7 +93,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
                 stats.flights += 1;
             }
             air_run = 0;
-            pushing_run = if w.vel.y > 0.0 { pushing_run + 1 } else { 0 };
+            pushing_run = if w.vel.y > 0.0 && !arrival { pushing_run + 1 } else { 0 };
             if pushing_run >= window {
                 let mean = forces.iter().sum::<f64>() / window as f64;
                 stats.push_force = stats.push_force.max(mean / weight);
