@@ -339,10 +339,14 @@ pub fn solve(contacts: &mut [Contact], body: &Body, mut u: [f64; 3]) -> ([f64; 3
 /// J·w ≥ −y/dt for nodes with y < 0 and J·w ≥ 0 for the rest. It moves the positions of
 /// one step and is then discarded, so it adds no velocity (split impulse).
 #[inline(always)]
-pub fn separate(contacts: &mut [Contact], body: &Body) -> [f64; 3] {
+pub fn separate(contacts: &[Contact], body: &Body) -> [f64; 3] {
     let mut w = [0.0; 3];
     let inv_dt = 1.0 / body.dt;
     let mut pushes = [0.0f64; 32];
+    let mut masses = [0.0f64; 32];
+    for (k, ct) in contacts.iter().enumerate() {
+        masses[k & 31] = 1.0 / (body.inv_mass + ct.r.x * ct.r.x * body.inv_inertia);
+    }
     let mut sweep = 0;
     while sweep < body.sweeps {
         sweep += 1;
@@ -351,7 +355,7 @@ pub fn separate(contacts: &mut [Contact], body: &Body) -> [f64; 3] {
             let floor = (-ct.y).max(0.0) * inv_dt;
             let vn = w[1] + w[2] * ct.r.x;
             let p = &mut pushes[k & 31];
-            let next = (*p - (vn - floor) * ct.mass_n).max(0.0);
+            let next = (*p - (vn - floor) * masses[k & 31]).max(0.0);
             let dn = next - *p;
             *p = next;
             apply(&mut w, body, ct.r, dn, 0.0);
@@ -466,12 +470,13 @@ mod tests {
     fn separation_lifts_only_what_is_in_the_ground() {
         let b = body(1.0);
         // Two nodes, one 1 mm deep: the body turns and lifts it out, the other stays put.
-        let mut cts = [
+        // Separation needs nothing from the velocity solve (which of the two solvers ran
+        // is the step's business), so it is called on fresh contacts.
+        let cts = [
             Contact::new(0, Vec2::new(-0.5, 0.0), Vec2::ZERO, -0.001, 0.0, 0.0),
             Contact::new(1, Vec2::new(0.5, 0.0), Vec2::ZERO, 0.0, 0.0, 0.0),
         ];
-        let _ = solve(&mut cts, &b, [0.0; 3]);
-        let w = separate(&mut cts, &b);
+        let w = separate(&cts, &b);
         let lift = |r: Vec2| (w[1] + w[2] * r.x) * b.dt;
         assert!((lift(cts[0].r) - 0.001).abs() < 1e-9, "{w:?}");
         assert!(lift(cts[1].r) > -1e-12);

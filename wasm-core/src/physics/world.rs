@@ -465,7 +465,7 @@ impl World {
                 }
             }
             if in_ground {
-                shift = contact::separate(&mut self.contacts[..count], &body);
+                shift = contact::separate(&self.contacts[..count], &body);
             }
             for ct in &self.contacts[..count] {
                 let i = ct.node & MASK;
