@@ -27,7 +27,8 @@ fn main() {
     let mean = valid.iter().sum::<f64>() / valid.len().max(1) as f64;
     let best = valid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
 
-    let Timing { evals, passes, seconds, cpu } = timed_passes(&pool, min_seconds, |g| std::hint::black_box(scenario.evaluate(g)).fitness);
+    let Timing { evals, passes, seconds, cpu } =
+        timed_passes(&pool, min_seconds, |g| std::hint::black_box(scenario.evaluate(g)).fitness);
     let p = &scenario.config.physics;
     println!(
         "{{\"engine\":\"native\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{:.2},\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{:.2},\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{},\"dt\":{},\"duration\":{},\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{},\"fitnessHash\":\"{:016x}\"}}",

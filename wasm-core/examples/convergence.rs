@@ -19,7 +19,11 @@ const SEEDS: [u64; 3] = [0, 1, 2];
 
 fn config(problem: &str, dt: f64) -> Config {
     let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
-    Config { figure: evomotion_core::figure::presets::star_man(), physics: PhysicsSettings { dt, ..Default::default() }, fitness }
+    Config {
+        figure: evomotion_core::figure::presets::star_man(),
+        physics: PhysicsSettings { dt, ..Default::default() },
+        fitness,
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -34,14 +38,17 @@ fn median(v: &mut [f64]) -> f64 {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let budget: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(4000);
-    let steps: Vec<f64> = args.get(2).map(|s| s.split(',').filter_map(|x| x.parse().ok()).collect()).unwrap_or(vec![5.0, 2.5, 1.0]);
+    let steps: Vec<f64> =
+        args.get(2).map(|s| s.split(',').filter_map(|x| x.parse().ok()).collect()).unwrap_or(vec![5.0, 2.5, 1.0]);
     for ms in steps {
         let dt = ms * 1e-3;
         println!("## dt = {ms} ms: best controllers after {budget} evaluations, audited at dt/10");
         println!("| problem | preset | seed | fitness | at dt/10 | change | contact spread | push-off (BW, 20 ms) | landing (BW·s) | flights | take-off / bound (m/s) |");
         println!("|---|---|---|---|---|---|---|---|---|---|---|");
-        let jobs: Vec<(&str, &str, u64)> =
-            ["jump", "walk"].iter().flat_map(|p| PRESETS.iter().flat_map(move |a| SEEDS.iter().map(move |s| (*p, *a, *s)))).collect();
+        let jobs: Vec<(&str, &str, u64)> = ["jump", "walk"]
+            .iter()
+            .flat_map(|p| PRESETS.iter().flat_map(move |a| SEEDS.iter().map(move |s| (*p, *a, *s))))
+            .collect();
         let results: Vec<(usize, Audit, Vec<f64>)> = std::thread::scope(|scope| {
             let handles: Vec<_> = (0..2)
                 .map(|t| {

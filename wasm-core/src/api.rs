@@ -12,7 +12,6 @@ use crate::scenario::{Evaluation, Scenario};
 use crate::{figure, fitness, physics};
 use wasm_bindgen::prelude::*;
 
-
 /// Version of the simulation results (see `PHYSICS_VERSION`).
 #[wasm_bindgen]
 pub fn physics_version() -> u32 {
@@ -113,10 +112,12 @@ impl Core {
     /// Node positions at t = 0, `[x₀, y₀, x₁, y₁, …]`, metres.
     pub fn initial_nodes(&self) -> Vec<f64> {
         let w = self.scenario.initial_world();
-        (0..w.node_count()).flat_map(|i| {
-            let p = w.node(i);
-            [p.x, p.y]
-        }).collect()
+        (0..w.node_count())
+            .flat_map(|i| {
+                let p = w.node(i);
+                [p.x, p.y]
+            })
+            .collect()
     }
 
     /// Node indices of each rod, `[a₀, b₀, a₁, b₁, …]`.
@@ -134,7 +135,10 @@ impl Core {
 
     fn check_len(&self, len: usize) -> Result<(), JsError> {
         if len != self.genome_len() {
-            return Err(JsError::new(&format!("genome has {len} genes; this figure's controller needs {}", self.genome_len())));
+            return Err(JsError::new(&format!(
+                "genome has {len} genes; this figure's controller needs {}",
+                self.genome_len()
+            )));
         }
         Ok(())
     }
@@ -151,7 +155,10 @@ impl Core {
     pub fn evaluate_batch(&self, genomes: &[f64]) -> Result<Vec<f64>, JsError> {
         let dim = self.genome_len();
         if genomes.len() % dim != 0 {
-            return Err(JsError::new(&format!("batch has {} genes, not a multiple of the genome length {dim}", genomes.len())));
+            return Err(JsError::new(&format!(
+                "batch has {} genes, not a multiple of the genome length {dim}",
+                genomes.len()
+            )));
         }
         let mut out = Vec::with_capacity(genomes.len() / dim * self.eval_stride());
         for g in genomes.chunks_exact(dim) {
@@ -174,7 +181,8 @@ impl Core {
         if !(1..=1000).contains(&refine) {
             return Err(JsError::new(&format!("refine is {refine}; it must lie in 1–1000")));
         }
-        let audit = crate::audit::audit(&self.scenario.config, genome, refine).map_err(|e| JsError::new(&e.to_string()))?;
+        let audit =
+            crate::audit::audit(&self.scenario.config, genome, refine).map_err(|e| JsError::new(&e.to_string()))?;
         serde_json::to_string(&audit).map_err(|e| JsError::new(&e.to_string()))
     }
 }
@@ -275,9 +283,12 @@ impl DemeRun {
     /// The demes `owned` (deme indices, ascending) of the dga RunSpec `run_json`.
     #[wasm_bindgen(constructor)]
     pub fn new(run_json: &str, owned: &[u32]) -> Result<DemeRun, JsError> {
-        let spec: crate::experiment::RunSpec = serde_json::from_str(run_json).map_err(|e| JsError::new(&format!("run: {e}")))?;
+        let spec: crate::experiment::RunSpec =
+            serde_json::from_str(run_json).map_err(|e| JsError::new(&format!("run: {e}")))?;
         let owned: Vec<usize> = owned.iter().map(|&d| d as usize).collect();
-        crate::experiment::demes::DemeGroup::new(&spec, &owned).map(|group| DemeRun { group }).map_err(|e| JsError::new(&e))
+        crate::experiment::demes::DemeGroup::new(&spec, &owned)
+            .map(|group| DemeRun { group })
+            .map_err(|e| JsError::new(&e))
     }
 
     /// Number of demes of the run (all workers together).

@@ -63,8 +63,8 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
         unsettled_steps: 0,
     };
     let mut pushed = vec![0usize; world0.node_count()]; // steps each node has pushed in a row
-    // The world before the current step (the pose its contact solve used), and the pose
-    // at the start of the last contact step.
+                                                        // The world before the current step (the pose its contact solve used), and the pose
+                                                        // at the start of the last contact step.
     let mut before = world0.clone();
     let mut last_contact: Option<(World, World)> = None;
     let eval = scenario.evaluate_observed(genome, |w| {
@@ -126,7 +126,8 @@ fn takeoff(pose: &World, after: &World, stats: &mut MotionStats) {
     if speed <= 0.0 {
         return;
     }
-    let stance: Vec<usize> = after.normal_impulse().iter().enumerate().filter(|(_, &j)| j > 0.0).map(|(i, _)| i).collect();
+    let stance: Vec<usize> =
+        after.normal_impulse().iter().enumerate().filter(|(_, &j)| j > 0.0).map(|(i, _)| i).collect();
     let mut pose = pose.clone();
     pose.refresh();
     let bound = pose.takeoff_bound(&stance);
@@ -177,12 +178,21 @@ impl Audit {
 pub fn variants(physics: &PhysicsSettings, refine: u32) -> Vec<(String, PhysicsSettings)> {
     let mut out = vec![(format!("dt/{refine}"), PhysicsSettings { dt: physics.dt / refine as f64, ..physics.clone() })];
     for (factor, label) in [(0.25, "¼"), (4.0, "4")] {
-        out.push((format!("contactTolerance×{label}"), PhysicsSettings { contact_tolerance: physics.contact_tolerance * factor, ..physics.clone() }));
+        out.push((
+            format!("contactTolerance×{label}"),
+            PhysicsSettings { contact_tolerance: physics.contact_tolerance * factor, ..physics.clone() },
+        ));
         out.push((
             format!("contactSweeps×{label}"),
-            PhysicsSettings { contact_sweeps: ((physics.contact_sweeps as f64 * factor).round() as u32).max(1), ..physics.clone() },
+            PhysicsSettings {
+                contact_sweeps: ((physics.contact_sweeps as f64 * factor).round() as u32).max(1),
+                ..physics.clone()
+            },
         ));
-        out.push((format!("contactCompliance×{label}"), PhysicsSettings { contact_compliance: physics.contact_compliance * factor, ..physics.clone() }));
+        out.push((
+            format!("contactCompliance×{label}"),
+            PhysicsSettings { contact_compliance: physics.contact_compliance * factor, ..physics.clone() },
+        ));
     }
     out
 }

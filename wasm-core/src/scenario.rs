@@ -216,7 +216,9 @@ impl Scenario {
         let score = fitness.score(&rec, &mut values);
         match invalid {
             Some(reason) => Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(reason), terms: values },
-            None if !score.is_finite() => Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(Invalid::NonFinite), terms: values },
+            None if !score.is_finite() => {
+                Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(Invalid::NonFinite), terms: values }
+            }
             None => Evaluation { fitness: score, invalid: None, terms: values },
         }
     }
@@ -235,20 +237,26 @@ impl Scenario {
     /// Evaluate and return replay frames at t = 0 and every control tick.
     pub fn trace(&self, genome: &[f64]) -> (Evaluation, Vec<Frame>) {
         let mut frames = Vec::new();
-        let eval = self.simulate(genome, |world, controller, sense| {
-            let mut w = world.clone();
-            w.refresh();
-            frames.push(Frame {
-                time: w.time,
-                rule: controller.active,
-                com: [w.com.x, w.com.y],
-                nodes: (0..w.node_count()).map(|i| {
-                    let p = w.node(i);
-                    [p.x, p.y]
-                }).collect(),
-                sense: sense.to_vec(),
-            });
-        }, |_| {});
+        let eval = self.simulate(
+            genome,
+            |world, controller, sense| {
+                let mut w = world.clone();
+                w.refresh();
+                frames.push(Frame {
+                    time: w.time,
+                    rule: controller.active,
+                    com: [w.com.x, w.com.y],
+                    nodes: (0..w.node_count())
+                        .map(|i| {
+                            let p = w.node(i);
+                            [p.x, p.y]
+                        })
+                        .collect(),
+                    sense: sense.to_vec(),
+                });
+            },
+            |_| {},
+        );
         (eval, frames)
     }
 

@@ -30,7 +30,11 @@ fn cases() -> Vec<Case> {
         .map(|c| {
             let problem = c["problem"].as_str().unwrap().to_string();
             let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
-            let config = Config { figure: evomotion_core::figure::presets::star_man(), physics: PhysicsSettings::default(), fitness };
+            let config = Config {
+                figure: evomotion_core::figure::presets::star_man(),
+                physics: PhysicsSettings::default(),
+                fitness,
+            };
             let genome: Vec<f64> = serde_json::from_value(c["genome"].clone()).unwrap();
             let audit = audit(&config, &genome, 10).unwrap();
             let label = format!("{problem} {} seed {}", c["preset"].as_str().unwrap(), c["seed"]);
@@ -55,7 +59,9 @@ fn evolved_motions_are_physically_honest() {
     let cases = cases();
     assert!(cases.len() >= 20, "{} controllers", cases.len());
     let presets: std::collections::BTreeSet<&str> = cases.iter().map(|c| c.label.split(' ').nth(1).unwrap()).collect();
-    assert!(presets.len() >= 5 && cases.iter().any(|c| c.problem == "jump") && cases.iter().any(|c| c.problem == "walk"));
+    assert!(
+        presets.len() >= 5 && cases.iter().any(|c| c.problem == "jump") && cases.iter().any(|c| c.problem == "walk")
+    );
 
     // A finer step changes the fitness little (median under 1%).
     let fine: Vec<f64> = cases.iter().map(|c| c.audit.variant("dt/10").unwrap().change).collect();
@@ -73,7 +79,13 @@ fn evolved_motions_are_physically_honest() {
     let share = share_under(&spread, 0.05);
     println!("contact parameters ×¼, ×4: median spread {:.3}%, {:.0}% under 5%", 100.0 * m, 100.0 * share);
     for (c, s) in cases.iter().zip(&spread).filter(|(_, &s)| s >= 0.05) {
-        let worst = c.audit.variants.iter().filter(|v| v.name.starts_with("contact")).max_by(|a, b| a.change.total_cmp(&b.change)).unwrap();
+        let worst = c
+            .audit
+            .variants
+            .iter()
+            .filter(|v| v.name.starts_with("contact"))
+            .max_by(|a, b| a.change.total_cmp(&b.change))
+            .unwrap();
         println!("  {}: {:.2}% with {}", c.label, 100.0 * s, worst.name);
     }
     assert!(m < 0.02 && share >= 0.9, "contact spread median {:.3}%, {:.0}% under 5%", 100.0 * m, 100.0 * share);

@@ -85,7 +85,11 @@ fn hundred_thousand_random_genomes_never_panic_or_score_nan_as_valid() {
     let (mut clean, mut clean_valid) = (0u64, 0u64);
     let mut reasons = [0u64; 5];
     for _ in 0..FIGURES {
-        let config = Config { figure: random_figure(&mut rng), physics: random_physics(&mut rng), fitness: random_fitness(&mut rng) };
+        let config = Config {
+            figure: random_figure(&mut rng),
+            physics: random_physics(&mut rng),
+            fitness: random_fitness(&mut rng),
+        };
         let s = Scenario::new(config.clone()).unwrap_or_else(|e| panic!("generated figure rejected: {e}\n{config:?}"));
         for k in 0..GENOMES_PER_FIGURE {
             let mut g = s.random_genome(rng.next_u64());

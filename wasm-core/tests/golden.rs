@@ -37,7 +37,12 @@ fn compute() -> Value {
     let mut rows = vec![];
     for (fig, prob, seed) in cases() {
         let fitness = problems::all().into_iter().find(|p| p.0 == prob).unwrap().2;
-        let s = Scenario::new(Config { figure: presets::by_id(fig).unwrap(), physics: PhysicsSettings::default(), fitness }).unwrap();
+        let s = Scenario::new(Config {
+            figure: presets::by_id(fig).unwrap(),
+            physics: PhysicsSettings::default(),
+            fitness,
+        })
+        .unwrap();
         let g = s.random_genome(seed);
         let e = s.evaluate(&g);
         let trace = s.trace_flat(&g);
@@ -67,7 +72,8 @@ fn results_match_the_committed_goldens() {
         std::fs::write(golden_dir().join("fitness.json"), serde_json::to_string_pretty(&fit).unwrap() + "\n").unwrap();
         return;
     }
-    let committed: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/determinism.json")).unwrap();
+    let committed: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/determinism.json")).unwrap();
     assert_eq!(
         committed["physicsVersion"], now["physicsVersion"],
         "PHYSICS_VERSION changed: regenerate the goldens (UPDATE_GOLDEN=1) in the same commit"
@@ -77,7 +83,8 @@ fn results_match_the_committed_goldens() {
     for (c, n) in a.iter().zip(b) {
         assert_eq!(c, n, "results changed without a PHYSICS_VERSION bump");
     }
-    let fit: Value = serde_json::from_str(&std::fs::read_to_string(golden_dir().join("fitness.json")).unwrap()).unwrap();
+    let fit: Value =
+        serde_json::from_str(&std::fs::read_to_string(golden_dir().join("fitness.json")).unwrap()).unwrap();
     assert_eq!(fit["star_jump_random_seed1"], now["cases"][0]["fitness"]);
 }
 

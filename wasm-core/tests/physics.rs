@@ -18,7 +18,13 @@ fn wiggle(w: &World, t: f64) -> Vec<f64> {
 
 /// Angular momentum about the centre of mass from finite differences of the node
 /// positions at three instants: independent of the model's own inertia bookkeeping.
-fn angular_momentum_fd(f: &evomotion_core::figure::Figure, before: &[Vec2], after: &[Vec2], now: &[Vec2], dt: f64) -> f64 {
+fn angular_momentum_fd(
+    f: &evomotion_core::figure::Figure,
+    before: &[Vec2],
+    after: &[Vec2],
+    now: &[Vec2],
+    dt: f64,
+) -> f64 {
     let mass: f64 = f.rods.iter().map(|r| r.mass).sum();
     let centre = |p: &[Vec2]| {
         let mut c = Vec2::ZERO;
@@ -143,8 +149,17 @@ fn a_passive_drop_does_not_bounce_and_never_gains_energy() {
             assert!(landed, "{id} dt {dt}: never landed");
             assert!(rebound < 1e-3, "{id} dt {dt}: rebounded {rebound} m after touching down");
             assert!(deepest > -1e-4, "{id} dt {dt}: sank {deepest} m into the ground");
-            assert!(w.vel.length() < 1e-6 && w.omega.abs() < 1e-6, "{id} dt {dt}: still moving {:?} {}", w.vel, w.omega);
-            assert!((w.ground_force() - w.mass * 9.81).abs() < 1e-4 * w.mass * 9.81, "{id}: the ground carries {} N", w.ground_force());
+            assert!(
+                w.vel.length() < 1e-6 && w.omega.abs() < 1e-6,
+                "{id} dt {dt}: still moving {:?} {}",
+                w.vel,
+                w.omega
+            );
+            assert!(
+                (w.ground_force() - w.mass * 9.81).abs() < 1e-4 * w.mass * 9.81,
+                "{id}: the ground carries {} N",
+                w.ground_force()
+            );
         }
     }
 }
@@ -288,13 +303,21 @@ fn flight_reorientation_is_second_order() {
         for step in [dt, 2.0 * dt] {
             let coarse = rotation_of_a_shape_cycle(&figure, step, period, 3);
             let error = (coarse - fine).abs() / fine.abs();
-            assert!(error < 0.01, "{} dt {step}: turned {coarse} rad, fine step {fine} rad ({:.2}%)", figure.name, 100.0 * error);
+            assert!(
+                error < 0.01,
+                "{} dt {step}: turned {coarse} rad, fine step {fine} rad ({:.2}%)",
+                figure.name,
+                100.0 * error
+            );
         }
     }
 }
 
 /// `figure` with every rod's length and mass set by `size(rod)`.
-fn resized(mut figure: evomotion_core::figure::Figure, size: impl Fn(usize) -> (f64, f64)) -> evomotion_core::figure::Figure {
+fn resized(
+    mut figure: evomotion_core::figure::Figure,
+    size: impl Fn(usize) -> (f64, f64),
+) -> evomotion_core::figure::Figure {
     for (i, r) in figure.rods.iter_mut().enumerate() {
         (r.length, r.mass) = size(i);
     }
@@ -345,7 +368,10 @@ fn every_accepted_figure_stands_still_validly_with_its_joints_held() {
         assert!((w.com.x - x0).abs() < 1e-6 * extent, "{what}: crept {}", w.com.x - x0);
     }
     // Outside the range, validation says why.
-    for (figure, word) in [(resized(presets::star_man(), |_| (0.5 * short, 1.0)), "m long"), (resized(presets::star_man(), |_| (0.6, 2.0 * heavy)), "kg")] {
+    for (figure, word) in [
+        (resized(presets::star_man(), |_| (0.5 * short, 1.0)), "m long"),
+        (resized(presets::star_man(), |_| (0.6, 2.0 * heavy)), "kg"),
+    ] {
         let e = figure.validate().unwrap_err();
         assert!(e[0].message.contains(word), "{}", e[0].message);
     }

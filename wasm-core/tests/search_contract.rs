@@ -115,10 +115,16 @@ fn budget_is_exact_for_every_preset() {
             assert!(d.is_done() && d.next_batch(&OPS).is_none(), "{name}: asks past the budget");
             assert!(budget == 0 || batches > 0);
             let mut calls = 0;
-            let r = run_preset(&preset(name).unwrap(), &OPS, &mut |g| {
-                calls += 1;
-                sphere(g)
-            }, budget, 1)
+            let r = run_preset(
+                &preset(name).unwrap(),
+                &OPS,
+                &mut |g| {
+                    calls += 1;
+                    sphere(g)
+                },
+                budget,
+                1,
+            )
             .unwrap();
             assert_eq!((calls, r.curve.len()), (budget, budget), "{name}: run_preset");
         }
@@ -229,11 +235,8 @@ fn invalid_evaluations_are_counted_and_never_best() {
 #[test]
 fn degenerate_objectives_do_not_break_any_algorithm() {
     type Objective = fn(&[f64]) -> f64;
-    let objectives: [(&str, Objective); 3] = [
-        ("always invalid", |_| f64::NEG_INFINITY),
-        ("always NaN", |_| f64::NAN),
-        ("flat", |_| 1.0),
-    ];
+    let objectives: [(&str, Objective); 3] =
+        [("always invalid", |_| f64::NEG_INFINITY), ("always NaN", |_| f64::NAN), ("flat", |_| 1.0)];
     for name in preset_names() {
         for (label, f) in objectives {
             let mut d = driver(name, 900, 4);
@@ -334,7 +337,15 @@ fn dga_on_workers(params: &DgaParams, budget: usize, seed: u64, workers: usize) 
     log.sort_by_key(|&(at, _)| at);
     assert!(log.iter().enumerate().all(|(i, &(at, _))| i == at), "evaluation indices are not 0..budget");
     let mut best = f64::NEG_INFINITY;
-    (log.iter().map(|&(_, f)| { best = best.max(f); best }).collect(), migrants_moved)
+    (
+        log.iter()
+            .map(|&(_, f)| {
+                best = best.max(f);
+                best
+            })
+            .collect(),
+        migrants_moved,
+    )
 }
 
 #[test]
@@ -360,7 +371,15 @@ fn dga_with_demes_on_workers_matches_the_driver_bit_for_bit() {
     }
     // The epoch length matters (so the test above is not vacuous about migration).
     let curve_for = |interval| {
-        let p = DgaParams { demes: 5, population: 40, mutation_rate: 0.1, crossover_rate: 0.6, selection_pressure: 2.0, migration_rate: 0.3, migration_interval: interval };
+        let p = DgaParams {
+            demes: 5,
+            population: 40,
+            mutation_rate: 0.1,
+            crossover_rate: 0.6,
+            selection_pressure: 2.0,
+            migration_rate: 0.3,
+            migration_interval: interval,
+        };
         dga_on_workers(&p, 1237, 9, 2).0
     };
     assert_ne!(bits(&curve_for(1)), bits(&curve_for(3)));

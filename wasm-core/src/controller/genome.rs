@@ -366,7 +366,10 @@ mod tests {
         for rule in 0..RULES {
             let r = rule * 29..(rule + 1) * 29;
             assert!(a[r.clone()] == a0[r.clone()] || a[r.clone()] == b0[r.clone()]);
-            assert!(a[r.clone()] == a0[r.clone()] && b[r.clone()] == b0[r.clone()] || a[r.clone()] == b0[r.clone()] && b[r.clone()] == a0[r]);
+            assert!(
+                a[r.clone()] == a0[r.clone()] && b[r.clone()] == b0[r.clone()]
+                    || a[r.clone()] == b0[r.clone()] && b[r.clone()] == a0[r]
+            );
         }
         assert!(a != a0, "crossover changed something");
     }

@@ -71,7 +71,8 @@ impl Controller {
             let row = &mut c.sides[rule * s..(rule + 1) * s];
             for (k, side) in row.iter_mut().enumerate() {
                 let (lo, hi) = layout.box_bounds(genome, rule, k);
-                *side = Side { centre: 0.5 * (lo + hi), inv_half: 1.0 / (0.5 * (hi - lo)).max(MIN_HALF_WIDTH), sense: k };
+                *side =
+                    Side { centre: 0.5 * (lo + hi), inv_half: 1.0 / (0.5 * (hi - lo)).max(MIN_HALF_WIDTH), sense: k };
             }
             row.sort_by(|a, b| b.inv_half.total_cmp(&a.inv_half));
             for (j, &rod) in layout.joint_rods.iter().enumerate() {

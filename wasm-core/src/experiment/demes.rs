@@ -244,7 +244,11 @@ mod tests {
             let mut whole = Run::new(&s).unwrap();
             whole.step(usize::MAX);
             let r = whole.driver().result();
-            for groups in [vec![vec![0, 1, 2, 3, 4]], vec![vec![0, 2, 4], vec![1, 3]], vec![vec![0, 4], vec![1], vec![2], vec![3]]] {
+            for groups in [
+                vec![vec![0, 1, 2, 3, 4]],
+                vec![vec![0, 2, 4], vec![1, 3]],
+                vec![vec![0, 4], vec![1], vec![2], vec![3]],
+            ] {
                 let (curve, best, genome) = split_run(&s, &groups);
                 assert_eq!(curve, r.curve, "{preset} {budget} {groups:?}");
                 assert_eq!(best, r.best_fitness);

@@ -122,7 +122,12 @@ mod tests {
     use super::*;
 
     fn spec(preset: &str, budget: usize) -> RunSpec {
-        RunSpec { config: Config::default_problem(), algorithm: Algorithm::Preset { preset: preset.into() }, budget, seed: 3 }
+        RunSpec {
+            config: Config::default_problem(),
+            algorithm: Algorithm::Preset { preset: preset.into() },
+            budget,
+            seed: 3,
+        }
     }
 
     #[test]

@@ -158,18 +158,31 @@ impl Figure {
             }
             let (lo, hi) = ROD_LENGTH;
             if !r.length.is_finite() || r.length <= 0.0 {
-                errors.push(err("length", Some(i), None, format!("Rod {i} has length {}; it must be a positive number of metres.", r.length)));
+                errors.push(err(
+                    "length",
+                    Some(i),
+                    None,
+                    format!("Rod {i} has length {}; it must be a positive number of metres.", r.length),
+                ));
             } else if r.length < lo || r.length > hi {
                 errors.push(err(
                     "length",
                     Some(i),
                     None,
-                    format!("Rod {i} is {} m long; rods are {lo}–{hi} m (the physics step is made for that range).", r.length),
+                    format!(
+                        "Rod {i} is {} m long; rods are {lo}–{hi} m (the physics step is made for that range).",
+                        r.length
+                    ),
                 ));
             }
             let (lo, hi) = ROD_MASS;
             if !r.mass.is_finite() || r.mass <= 0.0 {
-                errors.push(err("mass", Some(i), None, format!("Rod {i} has mass {}; it must be a positive number of kilograms.", r.mass)));
+                errors.push(err(
+                    "mass",
+                    Some(i),
+                    None,
+                    format!("Rod {i} has mass {}; it must be a positive number of kilograms.", r.mass),
+                ));
             } else if r.mass < lo || r.mass > hi {
                 errors.push(err(
                     "mass",
@@ -179,7 +192,12 @@ impl Figure {
                 ));
             }
             if !r.angle.is_finite() || r.angle.abs() > 100.0 {
-                errors.push(err("angle", Some(i), None, format!("Rod {i} has initial angle {}; it must be a finite angle in radians.", r.angle)));
+                errors.push(err(
+                    "angle",
+                    Some(i),
+                    None,
+                    format!("Rod {i} has initial angle {}; it must be a finite angle in radians.", r.angle),
+                ));
             }
             if i != self.reference {
                 if !r.min.is_finite() || !r.max.is_finite() {
@@ -192,20 +210,33 @@ impl Figure {
                         format!("Rod {i} has inverted joint limits (min {:.3} > max {:.3} rad).", r.min, r.max),
                     ));
                 } else if r.max - r.min > core::f64::consts::TAU {
-                    errors.push(err("limits", Some(i), None, format!("Rod {i}'s joint limits span more than a full turn.")));
+                    errors.push(err(
+                        "limits",
+                        Some(i),
+                        None,
+                        format!("Rod {i}'s joint limits span more than a full turn."),
+                    ));
                 } else if r.angle.is_finite() && (r.angle < r.min || r.angle > r.max) {
                     errors.push(err(
                         "angle",
                         Some(i),
                         None,
-                        format!("Rod {i}'s initial joint angle {:.3} rad lies outside its limits [{:.3}, {:.3}].", r.angle, r.min, r.max),
+                        format!(
+                            "Rod {i}'s initial joint angle {:.3} rad lies outside its limits [{:.3}, {:.3}].",
+                            r.angle, r.min, r.max
+                        ),
                     ));
                 }
             }
         }
         for &k in &self.no_touch {
             if k >= nodes {
-                errors.push(err("noTouch", None, Some(k), format!("Must-not-touch node {k} does not exist (nodes are 0 to {n}).")));
+                errors.push(err(
+                    "noTouch",
+                    None,
+                    Some(k),
+                    format!("Must-not-touch node {k} does not exist (nodes are 0 to {n})."),
+                ));
             }
         }
         if !errors.is_empty() {
@@ -227,7 +258,10 @@ impl Figure {
                     "cycle",
                     Some(i),
                     None,
-                    format!("Rod {i} closes a loop: nodes {} and {} are already connected. Figures must be trees.", r.a, r.b),
+                    format!(
+                        "Rod {i} closes a loop: nodes {} and {} are already connected. Figures must be trees.",
+                        r.a, r.b
+                    ),
                 ));
             } else {
                 root[x] = y;
@@ -322,7 +356,13 @@ impl Figure {
             let mut stack = vec![start];
             while let Some(k) = stack.pop() {
                 for r in &self.rods {
-                    let other = if r.a == k { r.b } else if r.b == k { r.a } else { continue };
+                    let other = if r.a == k {
+                        r.b
+                    } else if r.b == k {
+                        r.a
+                    } else {
+                        continue;
+                    };
                     if dist[other] < 0.0 {
                         dist[other] = dist[k] + r.length;
                         best = best.max(dist[other]);

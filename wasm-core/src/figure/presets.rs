@@ -31,8 +31,8 @@ pub fn lamp() -> Figure {
     Figure {
         name: "Lamp".into(),
         rods: vec![
-            rod(0, 1, 0.4, 1.5, 0.0, 0.0, 0.0),       // foot (reference), horizontal
-            rod(1, 2, 0.5, 0.5, 100.0, 20.0, 160.0),  // lower arm
+            rod(0, 1, 0.4, 1.5, 0.0, 0.0, 0.0),         // foot (reference), horizontal
+            rod(1, 2, 0.5, 0.5, 100.0, 20.0, 160.0),    // lower arm
             rod(2, 3, 0.4, 0.5, -120.0, -160.0, -20.0), // upper arm and shade
         ],
         reference: 0,
@@ -44,7 +44,9 @@ pub fn lamp() -> Figure {
 pub fn worm() -> Figure {
     Figure {
         name: "Worm".into(),
-        rods: (0..5).map(|i| rod(i, i + 1, 0.3, 0.5, 0.0, if i == 0 { 0.0 } else { -70.0 }, if i == 0 { 0.0 } else { 70.0 })).collect(),
+        rods: (0..5)
+            .map(|i| rod(i, i + 1, 0.3, 0.5, 0.0, if i == 0 { 0.0 } else { -70.0 }, if i == 0 { 0.0 } else { 70.0 }))
+            .collect(),
         reference: 0,
         no_touch: vec![],
     }
@@ -56,12 +58,12 @@ pub fn biped() -> Figure {
     Figure {
         name: "Biped".into(),
         rods: vec![
-            rod(0, 1, 0.6, 3.0, -90.0, 0.0, 0.0),     // torso (reference): shoulder 0 → hip 1
-            rod(1, 2, 0.45, 1.0, 8.0, -80.0, 70.0),   // left thigh
-            rod(2, 3, 0.45, 0.6, -8.0, -140.0, 0.0),  // left shin (knee bends one way)
-            rod(1, 4, 0.45, 1.0, -8.0, -80.0, 70.0),  // right thigh
-            rod(4, 5, 0.45, 0.6, 8.0, -140.0, 10.0),  // right shin
-            rod(0, 6, 0.5, 0.5, 10.0, -170.0, 170.0), // left arm
+            rod(0, 1, 0.6, 3.0, -90.0, 0.0, 0.0),      // torso (reference): shoulder 0 → hip 1
+            rod(1, 2, 0.45, 1.0, 8.0, -80.0, 70.0),    // left thigh
+            rod(2, 3, 0.45, 0.6, -8.0, -140.0, 0.0),   // left shin (knee bends one way)
+            rod(1, 4, 0.45, 1.0, -8.0, -80.0, 70.0),   // right thigh
+            rod(4, 5, 0.45, 0.6, 8.0, -140.0, 10.0),   // right shin
+            rod(0, 6, 0.5, 0.5, 10.0, -170.0, 170.0),  // left arm
             rod(0, 7, 0.5, 0.5, -10.0, -170.0, 170.0), // right arm
         ],
         reference: 0,
@@ -74,11 +76,11 @@ pub fn table() -> Figure {
     Figure {
         name: "Table".into(),
         rods: vec![
-            rod(0, 1, 0.8, 2.0, 0.0, 0.0, 0.0),       // body (reference), back 0 → front 1
+            rod(0, 1, 0.8, 2.0, 0.0, 0.0, 0.0),         // body (reference), back 0 → front 1
             rod(0, 2, 0.35, 0.5, -90.0, -150.0, -30.0), // back thigh
-            rod(2, 3, 0.35, 0.4, 0.0, -90.0, 90.0),   // back shin
+            rod(2, 3, 0.35, 0.4, 0.0, -90.0, 90.0),     // back shin
             rod(1, 4, 0.35, 0.5, -90.0, -150.0, -30.0), // front thigh
-            rod(4, 5, 0.35, 0.4, 0.0, -90.0, 90.0),   // front shin
+            rod(4, 5, 0.35, 0.4, 0.0, -90.0, 90.0),     // front shin
         ],
         reference: 0,
         no_touch: vec![0, 1],

@@ -127,14 +127,30 @@ impl Fitness {
         }
         for (i, t) in self.terms.iter().enumerate() {
             if !t.weight.is_finite() || t.weight.abs() > 1e6 {
-                return Err(format!("fitness term {} ({}) has weight {}; it must be a finite number within ±10⁶", i + 1, t.term.name(), t.weight));
+                return Err(format!(
+                    "fitness term {} ({}) has weight {}; it must be a finite number within ±10⁶",
+                    i + 1,
+                    t.term.name(),
+                    t.weight
+                ));
             }
             match t.term {
-                Term::Distance { direction } | Term::Rotation { direction, .. } if !direction.is_finite() || direction.abs() > 1e6 => {
-                    return Err(format!("fitness term {} ({}) has direction {direction}; use 1 or −1", i + 1, t.term.name()));
+                Term::Distance { direction } | Term::Rotation { direction, .. }
+                    if !direction.is_finite() || direction.abs() > 1e6 =>
+                {
+                    return Err(format!(
+                        "fitness term {} ({}) has direction {direction}; use 1 or −1",
+                        i + 1,
+                        t.term.name()
+                    ));
                 }
-                Term::Rotation { upright_tolerance, .. } if !(0.0..=core::f64::consts::PI).contains(&upright_tolerance) => {
-                    return Err(format!("fitness term {} (rotation) has upright tolerance {upright_tolerance}; it must lie in [0, π]", i + 1));
+                Term::Rotation { upright_tolerance, .. }
+                    if !(0.0..=core::f64::consts::PI).contains(&upright_tolerance) =>
+                {
+                    return Err(format!(
+                        "fitness term {} (rotation) has upright tolerance {upright_tolerance}; it must lie in [0, π]",
+                        i + 1
+                    ));
                 }
                 _ => {}
             }
@@ -161,7 +177,10 @@ impl Fitness {
             .map(|t| {
                 let what = match &t.term {
                     Term::MaxHeight => "highest centre-of-mass height (m)".to_string(),
-                    Term::Distance { direction } => format!("distance travelled {} (m)", if *direction >= 0.0 { "to the right" } else { "to the left" }),
+                    Term::Distance { direction } => format!(
+                        "distance travelled {} (m)",
+                        if *direction >= 0.0 { "to the right" } else { "to the left" }
+                    ),
                     Term::Clearance => "highest clearance of the lowest node (m)".to_string(),
                     Term::Airtime => "time in the air (s)".to_string(),
                     Term::Leap => "distance covered while airborne (m)".to_string(),
@@ -192,7 +211,8 @@ mod tests {
         )
         .unwrap();
         assert_eq!(f.terms[0].term, Term::Rotation { direction: -1.0, upright_only: true, upright_tolerance: 0.5 });
-        assert!(serde_json::from_str::<Fitness>(r#"{"terms":[{"weight":1,"term":"rotation","upright_only":true}]}"#).is_err());
+        assert!(serde_json::from_str::<Fitness>(r#"{"terms":[{"weight":1,"term":"rotation","upright_only":true}]}"#)
+            .is_err());
         assert!(serde_json::from_str::<Fitness>(r#"{"terms":[{"weight":1,"term":"jump"}]}"#).is_err());
     }
 }

@@ -52,7 +52,15 @@ impl Recorder {
     /// `rate_sum` = Σ |θ̇| over the joints (rad/s). A caller whose fitness lacks the terms
     /// that need them may pass 0, false and an empty `no_touch`.
     #[inline]
-    pub fn record(&mut self, world: &World, prev_x: f64, lowest: f64, airborne: bool, rate_sum: f64, no_touch: &[usize]) {
+    pub fn record(
+        &mut self,
+        world: &World,
+        prev_x: f64,
+        lowest: f64,
+        airborne: bool,
+        rate_sum: f64,
+        no_touch: &[usize],
+    ) {
         let dt = world.settings.dt;
         let dx = world.com.x - prev_x;
         if world.com.y > self.max_height {

@@ -247,7 +247,8 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
                     ct.tangent = (rt - (du[0] - du[2] * ry)) * inv_eps;
                     if ct.tangent.abs() > mu * ct.normal {
                         // Friction would leave the cone: the node slides against it.
-                        *proposal = (if ct.tangent > 0.0 { SLIDE_NEG } else { SLIDE_POS }, ct.tangent.abs() - mu * ct.normal);
+                        *proposal =
+                            (if ct.tangent > 0.0 { SLIDE_NEG } else { SLIDE_POS }, ct.tangent.abs() - mu * ct.normal);
                     }
                 } else {
                     let sigma = if ct.mode == SLIDE_POS { 1.0 } else { -1.0 };
@@ -424,7 +425,6 @@ mod tests {
         }
         assert!(swaps > 5_000);
     }
-
 
     fn body(mu: f64) -> Body {
         Body { inv_mass: 1.0, inv_inertia: 1.0, mu, dt: 0.005, tolerance: 1e-12, sweeps: 200, compliance: 1e-9 }

@@ -39,7 +39,8 @@ pub fn small_sin_cos(d: f64) -> (f64, f64) {
         // Horner form with reciprocal constants: a division costs ~15 cycles on the
         // dependency chain, a multiplication ~4.
         let s = d * (1.0 - d2 * S3 * (1.0 - d2 * S5 * (1.0 - d2 * S7 * (1.0 - d2 * S9 * (1.0 - d2 * S11)))));
-        let c = 1.0 - d2 * C2 * (1.0 - d2 * C4 * (1.0 - d2 * C6 * (1.0 - d2 * C8 * (1.0 - d2 * C10 * (1.0 - d2 * C12)))));
+        let c =
+            1.0 - d2 * C2 * (1.0 - d2 * C4 * (1.0 - d2 * C6 * (1.0 - d2 * C8 * (1.0 - d2 * C10 * (1.0 - d2 * C12)))));
         (s, c)
     } else {
         (libm::sin(d), libm::cos(d))

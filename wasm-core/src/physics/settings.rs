@@ -109,7 +109,10 @@ impl PhysicsSettings {
         check("depthGuard", self.depth_guard, 1e-4, 10.0)?;
         check("speedGuard", self.speed_guard, 1e-3, 1e3)?;
         if self.steps() > 10_000_000 {
-            return Err(format!("physics: {} steps per evaluation is too many; raise dt or shorten the duration", self.steps()));
+            return Err(format!(
+                "physics: {} steps per evaluation is too many; raise dt or shorten the duration",
+                self.steps()
+            ));
         }
         Ok(())
     }

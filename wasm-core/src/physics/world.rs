@@ -49,8 +49,8 @@ pub struct World {
     // --- state ---
     /// Simulated time, s.
     pub time: f64,
-    theta: [f64; SLOTS],     // joint angle per rod relative to its parent (reference: 0)
-    rel_dir: [Vec2; SLOTS],  // (cos θ, sin θ) per rod
+    theta: [f64; SLOTS],    // joint angle per rod relative to its parent (reference: 0)
+    rel_dir: [Vec2; SLOTS], // (cos θ, sin θ) per rod
     /// Absolute angle of the reference rod, rad, unwrapped (counts whole turns).
     pub phi: f64,
     ref_dir: Vec2,
@@ -70,8 +70,8 @@ pub struct World {
     // --- derived each step ---
     abs_dir: [Vec2; SLOTS],
     beta_dot: [f64; SLOTS],
-    q: [Vec2; SLOTS], // node positions relative to the reference rod's base node
-    w: [Vec2; SLOTS], // node velocities from shape change alone (reference rod not turning)
+    q: [Vec2; SLOTS],   // node positions relative to the reference rod's base node
+    w: [Vec2; SLOTS],   // node velocities from shape change alone (reference rod not turning)
     acc: [Vec2; SLOTS], // node accelerations from shape change at constant joint rates
     shape_com: Vec2,
     shape_com_vel: Vec2,

@@ -103,8 +103,7 @@ impl CmaEs {
         let nf = n as f64;
         let lambda = params.lambda.unwrap_or_else(|| default_lambda(n));
         let mu = lambda / 2;
-        let raw: Vec<f64> =
-            (1..=mu).map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64)).collect();
+        let raw: Vec<f64> = (1..=mu).map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64)).collect();
         let total: f64 = raw.iter().sum();
         let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
         let mueff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();

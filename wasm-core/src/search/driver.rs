@@ -58,10 +58,8 @@ pub fn checkpoints(curve: &[f64], every: usize) -> Vec<Checkpoint> {
     if every == 0 {
         return Vec::new();
     }
-    let mut out: Vec<Checkpoint> = (every..=curve.len())
-        .step_by(every)
-        .map(|n| Checkpoint { evaluations: n, best: curve[n - 1] })
-        .collect();
+    let mut out: Vec<Checkpoint> =
+        (every..=curve.len()).step_by(every).map(|n| Checkpoint { evaluations: n, best: curve[n - 1] }).collect();
     if !curve.is_empty() && !curve.len().is_multiple_of(every) {
         out.push(Checkpoint { evaluations: curve.len(), best: curve[curve.len() - 1] });
     }
@@ -239,7 +237,12 @@ impl Driver {
 
     /// The results, consuming the driver.
     pub fn into_result(self) -> RunResult {
-        RunResult { curve: self.curve, best_fitness: self.best_fitness, best_genome: self.best_genome, invalid: self.invalid }
+        RunResult {
+            curve: self.curve,
+            best_fitness: self.best_fitness,
+            best_genome: self.best_genome,
+            invalid: self.invalid,
+        }
     }
 }
 
@@ -350,11 +353,14 @@ mod tests {
     fn checkpoint_counts() {
         let curve: Vec<f64> = (0..250).map(|i| i as f64).collect();
         let c = checkpoints(&curve, 100);
-        assert_eq!(c, vec![
-            Checkpoint { evaluations: 100, best: 99.0 },
-            Checkpoint { evaluations: 200, best: 199.0 },
-            Checkpoint { evaluations: 250, best: 249.0 },
-        ]);
+        assert_eq!(
+            c,
+            vec![
+                Checkpoint { evaluations: 100, best: 99.0 },
+                Checkpoint { evaluations: 200, best: 199.0 },
+                Checkpoint { evaluations: 250, best: 249.0 },
+            ]
+        );
         assert_eq!(checkpoints(&curve[..200], 100).len(), 2);
         assert!(checkpoints(&curve, 0).is_empty());
         assert!(checkpoints(&[], 10).is_empty());

@@ -216,7 +216,8 @@ impl AlgorithmSpec {
             }
             Ok(v)
         };
-        let count_or = |name: &str, v: Option<usize>, default: usize, min: usize| count(name, Some(v.unwrap_or(default)), min);
+        let count_or =
+            |name: &str, v: Option<usize>, default: usize, min: usize| count(name, Some(v.unwrap_or(default)), min);
         let rate = |name: &str, v: Option<f64>| -> Result<f64, String> {
             let v = v.ok_or_else(|| err(format!("{name} is required")))?;
             if !(0.0..=1.0).contains(&v) {
@@ -251,7 +252,12 @@ impl AlgorithmSpec {
                 crossover_rate: rate("crossoverRate", self.crossover_rate)?,
                 selection_pressure: pressure()?,
                 migration_rate: rate("migrationRate", self.migration_rate)?,
-                migration_interval: count_or("migrationInterval", self.migration_interval, DEFAULT_MIGRATION_INTERVAL, 1)?,
+                migration_interval: count_or(
+                    "migrationInterval",
+                    self.migration_interval,
+                    DEFAULT_MIGRATION_INTERVAL,
+                    1,
+                )?,
             })),
             AlgorithmId::Ep1 => Box::new(Ep1::new(Ep1Params {
                 population: count("population", self.population, 1)?,
@@ -387,7 +393,10 @@ mod tests {
         assert_eq!((p.demes, p.population, p.migration_rate), (Some(5), Some(100), Some(0.005)));
         assert_eq!((p.mutation_rate, p.crossover_rate), (Some(0.1), Some(0.6)));
         let p = preset("EP1-2").unwrap();
-        assert_eq!((p.algorithm, p.population, p.mutation_rate, p.crossover_rate), (AlgorithmId::Ep1, Some(50), Some(1.0), None));
+        assert_eq!(
+            (p.algorithm, p.population, p.mutation_rate, p.crossover_rate),
+            (AlgorithmId::Ep1, Some(50), Some(1.0), None)
+        );
         let p = preset("SPHC-5").unwrap();
         assert_eq!((p.population, p.reseed_interval), (Some(10), Some(800)));
         assert_eq!(preset("SHC").unwrap().population, Some(1));
@@ -402,16 +411,40 @@ mod tests {
             s.build(30).err().unwrap_or_default()
         };
         assert_eq!(with("SSGA-1", &|s| s.population = Some(0)), "ssga: population must be at least 1 (got 0)");
-        assert_eq!(with("GGA-1", &|s| s.mutation_rate = Some(1.5)), "gga: mutationRate must be a probability in [0, 1] (got 1.5)");
-        assert_eq!(with("GGA-1", &|s| s.crossover_rate = Some(f64::NAN)), "gga: crossoverRate must be a probability in [0, 1] (got NaN)");
-        assert_eq!(with("DGA-1", &|s| s.migration_rate = Some(-0.1)), "dga: migrationRate must be a probability in [0, 1] (got -0.1)");
-        assert_eq!(with("DGA-1", &|s| s.migration_interval = Some(0)), "dga: migrationInterval must be at least 1 (got 0)");
+        assert_eq!(
+            with("GGA-1", &|s| s.mutation_rate = Some(1.5)),
+            "gga: mutationRate must be a probability in [0, 1] (got 1.5)"
+        );
+        assert_eq!(
+            with("GGA-1", &|s| s.crossover_rate = Some(f64::NAN)),
+            "gga: crossoverRate must be a probability in [0, 1] (got NaN)"
+        );
+        assert_eq!(
+            with("DGA-1", &|s| s.migration_rate = Some(-0.1)),
+            "dga: migrationRate must be a probability in [0, 1] (got -0.1)"
+        );
+        assert_eq!(
+            with("DGA-1", &|s| s.migration_interval = Some(0)),
+            "dga: migrationInterval must be at least 1 (got 0)"
+        );
         assert_eq!(with("DGA-1", &|s| s.demes = None), "dga: demes is required");
-        assert_eq!(with("EP1-1", &|s| s.crossover_rate = Some(0.5)), "ep1: crossoverRate is not a parameter of ep1 (it takes population, mutationRate)");
-        assert_eq!(with("RGT", &|s| s.population = Some(5)), "rgt: population is not a parameter of rgt (it takes no parameters)");
-        assert_eq!(with("SHC", &|s| s.population = Some(3)), "shc: population must be 1: hill climbing keeps a single genome (got 3)");
+        assert_eq!(
+            with("EP1-1", &|s| s.crossover_rate = Some(0.5)),
+            "ep1: crossoverRate is not a parameter of ep1 (it takes population, mutationRate)"
+        );
+        assert_eq!(
+            with("RGT", &|s| s.population = Some(5)),
+            "rgt: population is not a parameter of rgt (it takes no parameters)"
+        );
+        assert_eq!(
+            with("SHC", &|s| s.population = Some(3)),
+            "shc: population must be 1: hill climbing keeps a single genome (got 3)"
+        );
         assert_eq!(with("SPHC-1", &|s| s.reseed_interval = Some(0)), "sphc: reseedInterval must be at least 1 (got 0)");
-        assert_eq!(with("EP2-1", &|s| s.selection_pressure = Some(2.5)), "ep2: selectionPressure must be in [1, 2] (got 2.5)");
+        assert_eq!(
+            with("EP2-1", &|s| s.selection_pressure = Some(2.5)),
+            "ep2: selectionPressure must be in [1, 2] (got 2.5)"
+        );
         assert_eq!(with("PGA", &|s| s.grid_width = Some(2)), "pga: gridWidth must be at least 3 (got 2)");
         assert_eq!(with("CMA-ES", &|s| s.sigma0 = Some(0.0)), "cmaes: sigma0 must be a positive number (got 0)");
         assert_eq!(with("CMA-ES", &|s| s.population = Some(1)), "cmaes: population must be at least 2 (got 1)");

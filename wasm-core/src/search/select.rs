@@ -85,13 +85,7 @@ impl Wheel {
         let span = hi * 0.5 - lo * 0.5;
         let weights: Vec<f64> = fitness
             .iter()
-            .map(|&f| {
-                if is_valid(f) && span > 0.0 {
-                    ((f * 0.5 - lo * 0.5) / span).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                }
-            })
+            .map(|&f| if is_valid(f) && span > 0.0 { ((f * 0.5 - lo * 0.5) / span).clamp(0.0, 1.0) } else { 0.0 })
             .collect();
         let fallback = if valid.is_empty() { (0..fitness.len()).collect() } else { valid };
         Wheel::from_weights(&weights, fallback)
@@ -184,11 +178,8 @@ impl RankedPop {
     /// "Rank order the population": the evaluated rows of `batch`, sorted best first
     /// (a stable sort: equal fitness keeps row order).
     pub fn from_evaluated(batch: &super::Batch, fitness: &[f64]) -> Self {
-        let mut members: Vec<Member> = batch
-            .rows()
-            .zip(fitness)
-            .map(|(g, &f)| Member { genome: g.to_vec(), fitness: key(f) })
-            .collect();
+        let mut members: Vec<Member> =
+            batch.rows().zip(fitness).map(|(g, &f)| Member { genome: g.to_vec(), fitness: key(f) }).collect();
         members.sort_by(|a, b| better_first(a.fitness, b.fitness));
         RankedPop { members }
     }
