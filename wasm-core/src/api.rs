@@ -127,7 +127,7 @@ impl Core {
 
     /// A random initial genome; `seed` must be an integer in [0, 2⁵³].
     pub fn random_genome(&self, seed: f64) -> Result<Vec<f64>, JsError> {
-        if !(seed.is_finite() && seed >= 0.0 && seed <= 9_007_199_254_740_992.0 && seed.fract() == 0.0) {
+        if !((0.0..=9_007_199_254_740_992.0).contains(&seed) && seed.fract() == 0.0) {
             return Err(JsError::new(&format!("seed {seed} must be a whole number between 0 and 2^53")));
         }
         Ok(self.scenario.random_genome(seed as u64))
@@ -154,7 +154,7 @@ impl Core {
     /// Evaluate many genomes laid end to end; returns one flat evaluation per genome.
     pub fn evaluate_batch(&self, genomes: &[f64]) -> Result<Vec<f64>, JsError> {
         let dim = self.genome_len();
-        if genomes.len() % dim != 0 {
+        if !genomes.len().is_multiple_of(dim) {
             return Err(JsError::new(&format!(
                 "batch has {} genes, not a multiple of the genome length {dim}",
                 genomes.len()
@@ -333,7 +333,7 @@ impl DemeRun {
     /// this group keeps its own demes' share.
     pub fn receive(&mut self, flat: &[f64]) -> Result<(), JsError> {
         let stride = 3 + self.group.dim();
-        if flat.len() % stride != 0 {
+        if !flat.len().is_multiple_of(stride) {
             return Err(JsError::new(&format!("migrants: {} values, not rows of {stride}", flat.len())));
         }
         let demes = self.group.params().demes;

@@ -215,8 +215,8 @@ impl GenomeOps {
         g[self.layout.tau_offset(rule)] = lo * libm::exp(rng.uniform() * libm::log(hi / lo));
     }
 
-    /// Perturb gene `i` (SPEC §3): box bounds + N(0, 0.1), clipped and re-sorted; angles
-    /// + N(0, 0.2π), clipped; τ × exp(N(0, 0.3)), clipped; or, with probability 0.05,
+    /// Perturb gene `i` (SPEC §3): box bounds + N(0, 0.1), clipped and re-sorted;
+    /// angles + N(0, 0.2π), clipped; τ × exp(N(0, 0.3)), clipped; or, with probability 0.05,
     /// a re-draw from the initial distribution.
     fn perturb(&self, rng: &mut Rng, g: &mut [f64], i: usize) {
         let l = &self.layout;
@@ -297,8 +297,8 @@ impl Operators for GenomeOps {
     }
 
     fn repair(&self, g: &mut [f64]) {
-        for i in 0..g.len() {
-            g[i] = clip(g[i], self.layout.range(i));
+        for (i, x) in g.iter_mut().enumerate() {
+            *x = clip(*x, self.layout.range(i));
         }
         for rule in 0..self.layout.rules {
             for k in 0..self.layout.senses {

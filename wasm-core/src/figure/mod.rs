@@ -306,8 +306,8 @@ impl Figure {
                 }
             }
         }
-        for i in 0..n {
-            if parent[i] == usize::MAX && !errors.iter().any(|e| e.rod == Some(i)) {
+        for (i, &p) in parent.iter().enumerate() {
+            if p == usize::MAX && !errors.iter().any(|e| e.rod == Some(i)) {
                 errors.push(err(
                     "disconnected",
                     Some(i),

@@ -384,6 +384,7 @@ mod tests {
         }
     }
     /// The textbook loop form of the same elimination, which `solve3` writes out.
+    #[allow(clippy::needless_range_loop, reason = "the index form is the textbook's, on purpose")]
     fn solve3_by_loops(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
         for col in 0..3 {
             let mut piv = col;

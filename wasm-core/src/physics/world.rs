@@ -13,7 +13,7 @@ use crate::math::{clamp, Vec2};
 /// Array slots for rods and nodes (a power of two above `MAX_RODS + 1`).
 pub const SLOTS: usize = 32;
 const MASK: usize = SLOTS - 1;
-const _: () = assert!(MAX_RODS + 1 <= SLOTS);
+const _: () = assert!(MAX_RODS < SLOTS);
 
 /// Fraction of the way to its target that a servoed joint covers in one step of `dt`
 /// seconds with time constant `tau`: 1 − e^(−dt/τ) (the exact solution of θ̇ = (θ⁰ − θ)/τ).
