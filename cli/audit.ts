@@ -47,26 +47,36 @@ export interface AuditRow {
   audit: CoreAudit;
 }
 
-
 /** |f′ − f| / |f| of a variant (∞ for a variant that turned invalid). */
 const changeOf = (v: CoreAudit['variants'][number]): number => v.change ?? Number.POSITIVE_INFINITY;
 
 /** Audits every run of the study in `dir`. */
-export function auditStudy(dir: string, refine: number, progress?: (done: number, total: number) => void): { study: Study; rows: AuditRow[] } {
+export function auditStudy(
+  dir: string,
+  refine: number,
+  progress?: (done: number, total: number) => void,
+): { study: Study; rows: AuditRow[] } {
   for (const f of ['study.json', 'runs.csv', 'finals.csv']) {
     if (!existsSync(join(dir, f))) throw new UsageError(`${dir} has no ${f} (is it an experiment output?)`);
   }
   const study = JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as Study;
   if (study.format !== STUDY_FORMAT) {
-    throw new UsageError(`${dir}/study.json has format ${study.format}; audits need format ${STUDY_FORMAT} (studies that store every best genome)`);
+    throw new UsageError(
+      `${dir}/study.json has format ${study.format}; audits need format ${STUDY_FORMAT} (studies that store every best genome)`,
+    );
   }
   const core = loadCoreNode();
   if (study.physicsVersion !== core.physics_version()) {
-    throw new UsageError(`${dir} was made with physics version ${study.physicsVersion}; this core runs version ${core.physics_version()}, so its motions would not replay`);
+    throw new UsageError(
+      `${dir} was made with physics version ${study.physicsVersion}; this core runs version ${core.physics_version()}, so its motions would not replay`,
+    );
   }
   let records: RunRecord[];
   try {
-    records = sortRecords(study, parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir));
+    records = sortRecords(
+      study,
+      parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir),
+    );
   } catch (error) {
     throw new UsageError((error as Error).message);
   }
@@ -116,12 +126,40 @@ function median(xs: number[]): number {
 
 export function auditCsv(rows: AuditRow[]): string {
   const variants = rows[0]?.audit.variants.map((v) => v.name) ?? [];
-  const header = ['preset', 'run', 'seed', 'best', 'replayed', ...variants.map((v) => `fitness ${v}`), 'pushForceBW', 'landingImpulseBWs', 'flights', 'takeoffSpeed', 'takeoffBound', 'takeoffRatio', 'unsettledSteps'];
+  const header = [
+    'preset',
+    'run',
+    'seed',
+    'best',
+    'replayed',
+    ...variants.map((v) => `fitness ${v}`),
+    'pushForceBW',
+    'landingImpulseBWs',
+    'flights',
+    'takeoffSpeed',
+    'takeoffBound',
+    'takeoffRatio',
+    'unsettledSteps',
+  ];
   const lines = [header.join(',')];
   for (const r of rows) {
     const s = r.audit.stats;
     lines.push(
-      [r.preset, r.run, r.seed, r.best, r.replayed, ...r.audit.variants.map((v) => v.fitness ?? '-Infinity'), s.pushForce, s.landingImpulse, s.flights, s.takeoffSpeed, s.takeoffBound, s.takeoffRatio, s.unsettledSteps].join(','),
+      [
+        r.preset,
+        r.run,
+        r.seed,
+        r.best,
+        r.replayed,
+        ...r.audit.variants.map((v) => v.fitness ?? '-Infinity'),
+        s.pushForce,
+        s.landingImpulse,
+        s.flights,
+        s.takeoffSpeed,
+        s.takeoffBound,
+        s.takeoffRatio,
+        s.unsettledSteps,
+      ].join(','),
     );
   }
   return lines.join('\n') + '\n';
@@ -169,14 +207,21 @@ export async function main(argv: string[]): Promise<number> {
     });
     if (positionals.length !== 1) throw new UsageError('name one study directory, e.g. npm run audit -- results/star-man-jump');
     const refine = values.refine === undefined ? 4 : Number(values.refine);
-    if (!Number.isInteger(refine) || refine < 1 || refine > 1000) throw new UsageError(`--refine must be a whole number from 1 to 1000, got "${values.refine}"`);
+    if (!Number.isInteger(refine) || refine < 1 || refine > 1000)
+      throw new UsageError(`--refine must be a whole number from 1 to 1000, got "${values.refine}"`);
     const dir = resolve(positionals[0]!);
     const quiet = Boolean(values.quiet);
-    const { study, rows } = auditStudy(dir, refine, quiet ? undefined : (done, total) => process.stderr.write(`\raudit: ${done}/${total} runs`));
+    const { study, rows } = auditStudy(
+      dir,
+      refine,
+      quiet ? undefined : (done, total) => process.stderr.write(`\raudit: ${done}/${total} runs`),
+    );
     if (!quiet) process.stderr.write('\n');
     const mismatched = rows.filter((r) => !Object.is(r.best, r.replayed));
     if (mismatched.length > 0) {
-      throw new UsageError(`${mismatched.length} stored genome${mismatched.length === 1 ? '' : 's'} no longer replay their recorded fitness (first: ${mismatched[0]!.preset} run ${mismatched[0]!.run})`);
+      throw new UsageError(
+        `${mismatched.length} stored genome${mismatched.length === 1 ? '' : 's'} no longer replay their recorded fitness (first: ${mismatched[0]!.preset} run ${mismatched[0]!.run})`,
+      );
     }
     writeFileSync(join(dir, 'audit.csv'), auditCsv(rows));
     writeFileSync(join(dir, 'audit.json'), stableJson({ refine, physicsVersion: study.physicsVersion, runs: rows }));

@@ -54,10 +54,22 @@ r.free();
 const baseline = evals / ((performance.now() - t0) / 1000);
 
 console.log(`# Experiment runner benchmark`);
-console.log(`${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads, Node ${process.version}; Mr. Star-Man jump (5 s motions), ${evals} evaluations per run`);
+console.log(
+  `${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads, Node ${process.version}; Mr. Star-Man jump (5 s motions), ${evals} evaluations per run`,
+);
 console.log(`one SearchRun in the main thread (SSGA-1, no workers): ${Math.round(baseline)} evaluations/s\n`);
-console.log(`| workload | ${counts.map((n) => `${n} worker${n === 1 ? '' : 's'} (eval/s)`).join(' | ')} | ${counts.slice(1).map((n) => `efficiency ×${n}`).join(' | ')} |`);
-console.log(`|---|${counts.map(() => '---:').join('|')}|${counts.slice(1).map(() => '---:').join('|')}|`);
+console.log(
+  `| workload | ${counts.map((n) => `${n} worker${n === 1 ? '' : 's'} (eval/s)`).join(' | ')} | ${counts
+    .slice(1)
+    .map((n) => `efficiency ×${n}`)
+    .join(' | ')} |`,
+);
+console.log(
+  `|---|${counts.map(() => '---:').join('|')}|${counts
+    .slice(1)
+    .map(() => '---:')
+    .join('|')}|`,
+);
 const coordinators = new Map<number, Coordinator>();
 for (const n of counts) {
   const c = new Coordinator(() => startCoreNodeWorker(), n);

@@ -55,8 +55,26 @@ const MAX_BUDGET = 100_000_000;
 
 /** The 19 presets of the study (RGT + Table 2) and CMA-ES: the default list. */
 export const DEFAULT_PRESETS = [
-  'RGT', 'GGA-1', 'GGA-2', 'SSGA-1', 'SSGA-2', 'DGA-1', 'DGA-2', 'DGA-3', 'DGA-4', 'EP1-1', 'EP1-2',
-  'EP2-1', 'EP2-2', 'SHC', 'SPHC-1', 'SPHC-2', 'SPHC-3', 'SPHC-4', 'SPHC-5', 'CMA-ES',
+  'RGT',
+  'GGA-1',
+  'GGA-2',
+  'SSGA-1',
+  'SSGA-2',
+  'DGA-1',
+  'DGA-2',
+  'DGA-3',
+  'DGA-4',
+  'EP1-1',
+  'EP1-2',
+  'EP2-1',
+  'EP2-2',
+  'SHC',
+  'SPHC-1',
+  'SPHC-2',
+  'SPHC-3',
+  'SPHC-4',
+  'SPHC-5',
+  'CMA-ES',
 ];
 
 const HELP = `usage:
@@ -80,7 +98,8 @@ function intOption(name: string, text: string | undefined, fallback: number, min
   if (text === undefined) return fallback;
   if (!/^\s*\d+\s*$/.test(text)) throw new UsageError(`--${name} must be a whole number, got "${text}"`);
   const v = Number(text);
-  if (v < min || v > max) throw new UsageError(`--${name} must be between ${min.toLocaleString('en-US')} and ${max.toLocaleString('en-US')}, got ${text}`);
+  if (v < min || v > max)
+    throw new UsageError(`--${name} must be between ${min.toLocaleString('en-US')} and ${max.toLocaleString('en-US')}, got ${text}`);
   return v;
 }
 
@@ -137,7 +156,11 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
       const decoded = share.decodeShareUrl(opts.config);
       if (!decoded.ok) throw new UsageError(`the share link cannot be used: ${decoded.error}`);
       const figName = (decoded.value.config.figure as { name?: string }).name;
-      choice = { config: decoded.value.config, title: decoded.value.title ?? figName ?? 'shared configuration', budget: decoded.value.budget };
+      choice = {
+        config: decoded.value.config,
+        title: decoded.value.title ?? figName ?? 'shared configuration',
+        budget: decoded.value.budget,
+      };
     } else {
       const json = parseJsonFile(opts.config);
       if (!json || typeof json !== 'object' || Array.isArray(json)) {
@@ -150,7 +173,7 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
       }
       const budget = typeof obj.budget === 'number' ? obj.budget : undefined;
       const name = (config as { figure: { name?: string } }).figure?.name;
-      choice = { config, title: typeof obj.title === 'string' ? obj.title : name ?? opts.config, ...(budget ? { budget } : {}) };
+      choice = { config, title: typeof obj.title === 'string' ? obj.title : (name ?? opts.config), ...(budget ? { budget } : {}) };
     }
   } else {
     const figId = opts.figure ?? 'star-man';
@@ -159,7 +182,10 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
     if (!fig) throw new UsageError(`unknown figure "${figId}"; known figures: ${presets.figures.map((f) => f.id).join(', ')}`);
     const prob = presets.problems.find((p) => p.id === probId);
     if (!prob) throw new UsageError(`unknown problem "${probId}"; known problems: ${presets.problems.map((p) => p.id).join(', ')}`);
-    choice = { config: { figure: fig.figure, physics: presets.physics, fitness: prob.fitness }, title: `${fig.figure.name ?? figId} / ${prob.name}` };
+    choice = {
+      config: { figure: fig.figure, physics: presets.physics, fitness: prob.fitness },
+      title: `${fig.figure.name ?? figId} / ${prob.name}`,
+    };
   }
   try {
     new core.Core(JSON.stringify(choice.config)).free();
@@ -172,7 +198,10 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
 function parsePresets(core: CoreAll, text: string | undefined): string[] {
   const known = (JSON.parse(core.algorithm_presets_json()) as { name: string }[]).map((p) => p.name);
   if (text === undefined) return DEFAULT_PRESETS.filter((p) => known.includes(p));
-  const names = text.split(',').map((s) => s.trim()).filter(Boolean);
+  const names = text
+    .split(',')
+    .map((s) => s.trim())
+    .filter(Boolean);
   if (names.length === 0) throw new UsageError('--presets is empty');
   const out: string[] = [];
   for (const n of names) {
@@ -329,12 +358,19 @@ async function runCommand(argv: string[]): Promise<number> {
       const sum = [...done.values()].reduce((a, b) => a + b, 0);
       const secs = (performance.now() - started) / 1000;
       const rate = secs > 0 ? sum / secs : 0;
-      return { jobs: `${finished}/${jobs.length}`, rate: Math.round(rate).toLocaleString('en-US'), etaText: rate > 0 ? formatDuration((total - sum) / rate) : '?' };
+      return {
+        jobs: `${finished}/${jobs.length}`,
+        rate: Math.round(rate).toLocaleString('en-US'),
+        etaText: rate > 0 ? formatDuration((total - sum) / rate) : '?',
+      };
     };
     bar?.start(total, 0, payload());
     const onProgress = (p: JobProgress): void => {
       done.set(p.id, p.evaluations);
-      bar?.update([...done.values()].reduce((a, b) => a + b, 0), payload());
+      bar?.update(
+        [...done.values()].reduce((a, b) => a + b, 0),
+        payload(),
+      );
     };
     const stop = (): void => {
       bar?.stop();
@@ -365,7 +401,10 @@ async function runCommand(argv: string[]): Promise<number> {
             checkpoints: Array.from(r.checkpoints ?? []),
           });
           timingJobs.push({ preset: j.preset, run: j.run, seconds: Math.round(r.elapsedMs) / 1000 });
-          bar?.update([...done.values()].reduce((a, b) => a + b, 0), payload());
+          bar?.update(
+            [...done.values()].reduce((a, b) => a + b, 0),
+            payload(),
+          );
         },
       );
     } finally {
@@ -390,10 +429,14 @@ async function runCommand(argv: string[]): Promise<number> {
     writeAtomic(join(out, 'finals.csv'), finalsCsv(study, records));
     writeAtomic(join(out, 'timing.json'), stableJson(timing));
     writeAtomic(join(out, 'shard.json'), stableJson({ index: shard.index, count: shard.count, jobs: jobs.map((j) => j.index) }));
-    log(`experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge <shard dirs…> --out DIR`);
+    log(
+      `experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge <shard dirs…> --out DIR`,
+    );
   } else {
     await writeStudyOutputs(out, study, records, timing);
-    log(`experiment: done in ${formatDuration(wallSeconds)} (${wallSeconds} s); wrote ${out}/{runs.csv,finals.csv,summary.json,comparison.svg,comparison.png,timing.json}`);
+    log(
+      `experiment: done in ${formatDuration(wallSeconds)} (${wallSeconds} s); wrote ${out}/{runs.csv,finals.csv,summary.json,comparison.svg,comparison.png,timing.json}`,
+    );
   }
   return 0;
 }
@@ -450,7 +493,8 @@ export async function mergeDirs(dirs: string[], out: string, png = true): Promis
         throw new UsageError(`merge: ${dir} has ${r.preset} run ${r.run}, which is not a job of the study`);
       }
       const expected = checkpointCounts(r.evaluations, study.checkpoint).length;
-      if (r.checkpoints.length !== expected) throw new UsageError(`merge: ${dir}: ${r.preset} run ${r.run} has ${r.checkpoints.length} checkpoints, expected ${expected}`);
+      if (r.checkpoints.length !== expected)
+        throw new UsageError(`merge: ${dir}: ${r.preset} run ${r.run} has ${r.checkpoints.length} checkpoints, expected ${expected}`);
       records.set(key, r);
     }
     if (existsSync(join(dir, 'timing.json'))) {
@@ -464,8 +508,13 @@ export async function mergeDirs(dirs: string[], out: string, png = true): Promis
   const all = [...records.values()];
   const missing = missingJobs(study!, all);
   if (missing.length > 0) {
-    const list = missing.slice(0, 5).map((j) => `${j.preset} run ${j.run}`).join(', ');
-    throw new UsageError(`merge: ${missing.length} job${missing.length === 1 ? ' is' : 's are'} missing (${list}${missing.length > 5 ? ', …' : ''}); re-run the shard that holds ${missing.length === 1 ? 'it' : 'them'}`);
+    const list = missing
+      .slice(0, 5)
+      .map((j) => `${j.preset} run ${j.run}`)
+      .join(', ');
+    throw new UsageError(
+      `merge: ${missing.length} job${missing.length === 1 ? ' is' : 's are'} missing (${list}${missing.length > 5 ? ', …' : ''}); re-run the shard that holds ${missing.length === 1 ? 'it' : 'them'}`,
+    );
   }
   const jobs = timings.flatMap((t) => t.jobs ?? []);
   const timing: Timing = {
@@ -488,7 +537,10 @@ async function mergeCommand(argv: string[]): Promise<number> {
   });
   if (!values.out) throw new UsageError('merge: --out DIR is required');
   const { study, records } = await mergeDirs(positionals, resolve(values.out), !values['no-png']);
-  if (!values.quiet) console.error(`experiment: merged ${records.length} runs of ${study.presets.length} presets from ${positionals.length} director${positionals.length === 1 ? 'y' : 'ies'} → ${values.out}`);
+  if (!values.quiet)
+    console.error(
+      `experiment: merged ${records.length} runs of ${study.presets.length} presets from ${positionals.length} director${positionals.length === 1 ? 'y' : 'ies'} → ${values.out}`,
+    );
   return 0;
 }
 

@@ -29,7 +29,9 @@ summary.ranking.forEach((name, i) => {
   const s = summary.presets.find((x) => x.preset === name)!;
   const vsR = name === 'RGT' || !names.includes('RGT') ? '–' : p(pOf(name, 'RGT'));
   const vsB = name === best ? '–' : p(pOf(name, best));
-  console.log(`| ${i + 1} | ${name} | ${f(s.final.mean)} | ${f(s.final.sd)} | ${f(s.final.median)} | ${f(s.final.min)} | ${f(s.final.max)} | ${s.invalid.total} | ${vsR} | ${vsB} |`);
+  console.log(
+    `| ${i + 1} | ${name} | ${f(s.final.mean)} | ${f(s.final.sd)} | ${f(s.final.median)} | ${f(s.final.min)} | ${f(s.final.max)} | ${s.invalid.total} | ${vsR} | ${vsB} |`,
+  );
 });
 
 const family = (name: string): string =>
@@ -55,7 +57,10 @@ console.log('\n| algorithm | best preset | mean | beats RGT (p) |');
 console.log('|---|---|---:|---:|');
 for (const b of [...bestOf].sort((x, y) => summary.ranking.indexOf(x) - summary.ranking.indexOf(y))) {
   const s = summary.presets.find((x) => x.preset === b)!;
-  const vsR = b === 'RGT' ? '–' : `${s.final.mean > summary.presets.find((x) => x.preset === 'RGT')!.final.mean ? 'yes' : 'no'} (${p(pOf(b, 'RGT'))})`;
+  const vsR =
+    b === 'RGT'
+      ? '–'
+      : `${s.final.mean > summary.presets.find((x) => x.preset === 'RGT')!.final.mean ? 'yes' : 'no'} (${p(pOf(b, 'RGT'))})`;
   console.log(`| ${algo(b)} | ${b} | ${f(s.final.mean)} | ${vsR} |`);
 }
 // Every preset vs RGT.

@@ -91,7 +91,7 @@ export function recordKey(r: { preset: string; run: number }): string {
 /** Records sorted in job order (preset order of the study, then run). */
 export function sortRecords(study: Study, records: RunRecord[]): RunRecord[] {
   const p = new Map(study.presets.map((name, i) => [name, i]));
-  return [...records].sort((a, b) => (p.get(a.preset)! - p.get(b.preset)!) || a.run - b.run);
+  return [...records].sort((a, b) => p.get(a.preset)! - p.get(b.preset)! || a.run - b.run);
 }
 
 export function runsCsv(study: Study, records: RunRecord[]): string {
@@ -107,7 +107,8 @@ const FINALS_HEADER = 'preset,run,seed,evaluations,best,invalid,genome';
 
 export function finalsCsv(study: Study, records: RunRecord[]): string {
   const lines = [FINALS_HEADER];
-  for (const r of sortRecords(study, records)) lines.push(`${r.preset},${r.run},${r.seed},${r.evaluations},${num(r.best)},${r.invalid},${r.genome}`);
+  for (const r of sortRecords(study, records))
+    lines.push(`${r.preset},${r.run},${r.seed},${r.evaluations},${num(r.best)},${r.invalid},${r.genome}`);
   return lines.join('\n') + '\n';
 }
 
@@ -118,7 +119,8 @@ export function parseRecords(runsText: string, finalsText: string, where: string
     if (lines[0] !== header) throw new Error(`${where}/${file}: the first line is not "${header}"`);
     return lines.slice(1).map((l, i) => {
       const cells = l.split(',');
-      if (cells.length !== header.split(',').length) throw new Error(`${where}/${file}:${i + 2}: expected ${header.split(',').length} fields`);
+      if (cells.length !== header.split(',').length)
+        throw new Error(`${where}/${file}:${i + 2}: expected ${header.split(',').length} fields`);
       return cells;
     });
   };
@@ -222,7 +224,10 @@ export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary
       }
     }
   }
-  const ranking = presets.map((x) => x).sort((a, b) => b.final.mean - a.final.mean || study.presets.indexOf(a.preset) - study.presets.indexOf(b.preset)).map((x) => x.preset);
+  const ranking = presets
+    .map((x) => x)
+    .sort((a, b) => b.final.mean - a.final.mean || study.presets.indexOf(a.preset) - study.presets.indexOf(b.preset))
+    .map((x) => x.preset);
   return {
     format: STUDY_FORMAT,
     title: study.title,

@@ -46,7 +46,11 @@ if (!existsSync('dist/index.html')) {
 }
 
 const core = loadCoreNode();
-const presets = JSON.parse(core.presets_json()) as { figures: { id: string; figure: unknown }[]; problems: { id: string; fitness: unknown }[]; physics: unknown };
+const presets = JSON.parse(core.presets_json()) as {
+  figures: { id: string; figure: unknown }[];
+  problems: { id: string; fitness: unknown }[];
+  physics: unknown;
+};
 const config = {
   figure: presets.figures.find((f) => f.id === 'star-man')!.figure,
   physics: presets.physics,
@@ -149,7 +153,10 @@ try {
     best.browserOne = Math.max(best.browserOne, bs.evalsPerSecond);
     best.nodeOne = Math.max(best.nodeOne, ns.evalsPerSecond);
     const nodeMean = nc.best.reduce((a, b) => a + b, 0) / nc.best.length;
-    checks.push({ what: 'comparison mean best', browser: bc.best, node: [nodeMean] }, { what: 'sliced best', browser: bs.best, node: ns.best });
+    checks.push(
+      { what: 'comparison mean best', browser: bc.best, node: [nodeMean] },
+      { what: 'sliced best', browser: bs.best, node: ns.best },
+    );
     console.error(
       `rep ${rep + 1}: comparison ${Math.round(bc.evalsPerSecond)} (browser) vs ${Math.round(nc.evalsPerSecond)} (node); ` +
         `sliced ${Math.round(bs.evalsPerSecond)} vs ${Math.round(ns.evalsPerSecond)} evaluations/s`,
@@ -171,11 +178,17 @@ for (const c of checks) {
 const ratio = (a: number, b: number): string => `${((100 * a) / b).toFixed(1)} %`;
 const chromeVersion = browser.version();
 console.log(`## Browser throughput (issue 5)\n`);
-console.log(`Command: \`npm run bench:browser\` (${new Date().toISOString().slice(0, 10)}): ${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads; Chromium ${chromeVersion} (headless), Node ${process.version}; ${workers} workers in both; best of ${reps}.\n`);
+console.log(
+  `Command: \`npm run bench:browser\` (${new Date().toISOString().slice(0, 10)}): ${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads; Chromium ${chromeVersion} (headless), Node ${process.version}; ${workers} workers in both; best of ${reps}.\n`,
+);
 console.log(`| workload | Chromium (eval/s) | Node (eval/s) | Chromium / Node |`);
 console.log(`|---|---:|---:|---:|`);
-console.log(`| comparison: ${runs} whole SPHC-1 runs × ${budget.toLocaleString('en-US')} evaluations (Compare view) | ${Math.round(best.browserCmp)} | ${Math.round(best.nodeCmp)} | ${ratio(best.browserCmp, best.nodeCmp)} |`);
-console.log(`| one SPHC-1 run of ${(2 * budget).toLocaleString('en-US')}, generations sliced over the workers (Evolve view) | ${Math.round(best.browserOne)} | ${Math.round(best.nodeOne)} | ${ratio(best.browserOne, best.nodeOne)} |`);
+console.log(
+  `| comparison: ${runs} whole SPHC-1 runs × ${budget.toLocaleString('en-US')} evaluations (Compare view) | ${Math.round(best.browserCmp)} | ${Math.round(best.nodeCmp)} | ${ratio(best.browserCmp, best.nodeCmp)} |`,
+);
+console.log(
+  `| one SPHC-1 run of ${(2 * budget).toLocaleString('en-US')}, generations sliced over the workers (Evolve view) | ${Math.round(best.browserOne)} | ${Math.round(best.nodeOne)} | ${ratio(best.browserOne, best.nodeOne)} |`,
+);
 console.log(`\nTarget: ≥ ${TARGET * 100} % of Node's throughput. Best fitness identical in Chromium and Node: ${agree ? 'yes' : 'NO'}.`);
 const ok = agree && best.browserCmp >= TARGET * best.nodeCmp;
 process.exit(ok ? 0 : 1);

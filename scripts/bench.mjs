@@ -352,46 +352,72 @@ const ratiosPerCpuSecond = Object.fromEntries(
 );
 const targets = {
   wasmEvalsPerSec: { target: TARGET_WASM_EVALS, value: wasm.evalsPerSec, met: wasm.evalsPerSec >= TARGET_WASM_EVALS },
-  wasmOverRapier: ratios.wasmOverRapier === null
-    ? null
-    : { target: TARGET_RAPIER_RATIO, value: ratios.wasmOverRapier, met: ratios.wasmOverRapier >= TARGET_RAPIER_RATIO },
+  wasmOverRapier:
+    ratios.wasmOverRapier === null
+      ? null
+      : { target: TARGET_RAPIER_RATIO, value: ratios.wasmOverRapier, met: ratios.wasmOverRapier >= TARGET_RAPIER_RATIO },
 };
 const sameFitness = rounds.every((r) => r.native.fitnessHash === r.wasm.fitnessHash);
 
-const fmt = (x, d = 0) => (x === null || x === undefined || Number.isNaN(x) ? '—' : x.toLocaleString('en-US', { minimumFractionDigits: d, maximumFractionDigits: d }));
+const fmt = (x, d = 0) =>
+  x === null || x === undefined || Number.isNaN(x)
+    ? '—'
+    : x.toLocaleString('en-US', { minimumFractionDigits: d, maximumFractionDigits: d });
 const lines = [];
 lines.push('');
-lines.push(`Evaluation throughput, Mr. Star-Man jump, dt ${native.dt} s × ${native.duration} s = ${native.stepsPerEval} steps, ${GENOMES} genomes, single thread`);
-lines.push(`${cpuModel()}, ${os.cpus().length} cores; load average ${load0.map((x) => x.toFixed(2)).join(' ')} before, ${load1.map((x) => x.toFixed(2)).join(' ')} after`);
+lines.push(
+  `Evaluation throughput, Mr. Star-Man jump, dt ${native.dt} s × ${native.duration} s = ${native.stepsPerEval} steps, ${GENOMES} genomes, single thread`,
+);
+lines.push(
+  `${cpuModel()}, ${os.cpus().length} cores; load average ${load0.map((x) => x.toFixed(2)).join(' ')} before, ${load1.map((x) => x.toFixed(2)).join(' ')} after`,
+);
 lines.push('');
 lines.push(`Medians over ${ROUNDS} rounds (each round measures every engine once, in the order below).`);
 lines.push('');
-lines.push('| engine | evaluations/s | per round | µs/evaluation | evaluations per CPU-s | mean fitness (m) | other load (cores) | niced load (cores) |');
+lines.push(
+  '| engine | evaluations/s | per round | µs/evaluation | evaluations per CPU-s | mean fitness (m) | other load (cores) | niced load (cores) |',
+);
 lines.push('| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |');
 for (const r of rows) {
-  lines.push(`| ${r.label} | ${fmt(r.evalsPerSec)} | ${r.perRound.map((x) => fmt(x)).join(' / ')} | ${fmt(1e6 / r.evalsPerSec, 1)} | ${fmt(r.evalsPerCpuSec)} | ${fmt(r.meanFitness, 4)} | ${fmt(r.otherLoad, 2)} | ${fmt(r.nicedLoad, 2)} |`);
+  lines.push(
+    `| ${r.label} | ${fmt(r.evalsPerSec)} | ${r.perRound.map((x) => fmt(x)).join(' / ')} | ${fmt(1e6 / r.evalsPerSec, 1)} | ${fmt(r.evalsPerCpuSec)} | ${fmt(r.meanFitness, 4)} | ${fmt(r.otherLoad, 2)} | ${fmt(r.nicedLoad, 2)} |`,
+  );
 }
 lines.push('');
 const rounded = (d, digits) => (d ? `${fmt(d.median, digits)}× (rounds: ${d.perRound.map((x) => fmt(x, digits)).join(', ')})` : '—');
 lines.push(`WASM / native            ${rounded(ratioDetail.wasmOverNative, 2)}; batch: ${rounded(ratioDetail.wasmBatchOverNative, 2)}`);
-lines.push(`WASM / rapier2d          ${rounded(ratioDetail.wasmOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.wasmOverRapierTuned, 1)}`);
-lines.push(`native / rapier2d        ${rounded(ratioDetail.nativeOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.nativeOverRapierTuned, 1)}`);
-lines.push(`per CPU-second           WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`);
+lines.push(
+  `WASM / rapier2d          ${rounded(ratioDetail.wasmOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.wasmOverRapierTuned, 1)}`,
+);
+lines.push(
+  `native / rapier2d        ${rounded(ratioDetail.nativeOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.nativeOverRapierTuned, 1)}`,
+);
+lines.push(
+  `per CPU-second           WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`,
+);
 lines.push(`native and WASM fitness  ${sameFitness ? 'bit-identical' : `DIFFER (${native.fitnessHash} vs ${wasm.fitnessHash})`}`);
 lines.push('');
 const verdict = (ok) => (ok ? 'MET' : 'NOT MET');
-lines.push(`target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasm.evalsPerSec)}/s)`);
+lines.push(
+  `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasm.evalsPerSec)}/s)`,
+);
 if (targets.wasmOverRapier) {
-  lines.push(`target: WASM ≥ ${TARGET_RAPIER_RATIO}× rapier2d             ${verdict(targets.wasmOverRapier.met)} (${fmt(ratios.wasmOverRapier, 1)}×)`);
+  lines.push(
+    `target: WASM ≥ ${TARGET_RAPIER_RATIO}× rapier2d             ${verdict(targets.wasmOverRapier.met)} (${fmt(ratios.wasmOverRapier, 1)}×)`,
+  );
 }
 if (rapier.length) {
   const t = rapierDefault.tracking;
   lines.push('');
-  lines.push(`rapier sanity: standing COM ${rapierDefault.standing.initialComHeight.toFixed(4)} → ${rapierDefault.standing.finalComHeight.toFixed(4)} m, ground force (last second) ${rapierDefault.standing.groundForce.toFixed(1)} N vs weight ${rapierDefault.standing.weight.toFixed(1)} N; joint rate error (rms) ${t.rmsRateError.toFixed(3)} of ${t.rmsCommandedRate.toFixed(3)} rad/s commanded (tuned: ${rapier[1].tracking.rmsRateError.toFixed(3)} of ${rapier[1].tracking.rmsCommandedRate.toFixed(3)})`);
+  lines.push(
+    `rapier sanity: standing COM ${rapierDefault.standing.initialComHeight.toFixed(4)} → ${rapierDefault.standing.finalComHeight.toFixed(4)} m, ground force (last second) ${rapierDefault.standing.groundForce.toFixed(1)} N vs weight ${rapierDefault.standing.weight.toFixed(1)} N; joint rate error (rms) ${t.rmsRateError.toFixed(3)} of ${t.rmsCommandedRate.toFixed(3)} rad/s commanded (tuned: ${rapier[1].tracking.rmsRateError.toFixed(3)} of ${rapier[1].tracking.rmsCommandedRate.toFixed(3)})`,
+  );
 }
 const busy = rows.some((r) => r.otherLoad > 0.25);
-if (busy) lines.push('\nWARNING: other processes used more than a quarter of a core during a measurement; re-run when the machine is idle.');
-else if (rows.some((r) => r.nicedLoad > 0.25)) lines.push('\nNote: niced background jobs ran meanwhile (they yield the CPU, but share caches and memory).');
+if (busy)
+  lines.push('\nWARNING: other processes used more than a quarter of a core during a measurement; re-run when the machine is idle.');
+else if (rows.some((r) => r.nicedLoad > 0.25))
+  lines.push('\nNote: niced background jobs ran meanwhile (they yield the CPU, but share caches and memory).');
 console.log(lines.join('\n'));
 
 const result = {
@@ -404,7 +430,14 @@ const result = {
     rustc: version('rustc', ['--version']),
   },
   loadAverage: { before: load0, after: load1 },
-  settings: { genomes: GENOMES, minSeconds: MIN_SECONDS, rounds: ROUNDS, dt: native.dt, duration: native.duration, stepsPerEval: native.stepsPerEval },
+  settings: {
+    genomes: GENOMES,
+    minSeconds: MIN_SECONDS,
+    rounds: ROUNDS,
+    dt: native.dt,
+    duration: native.duration,
+    stepsPerEval: native.stepsPerEval,
+  },
   engines: rows,
   ratios,
   ratiosPerRound: Object.fromEntries(Object.entries(ratioDetail).map(([k, v]) => [k, v ? v.perRound : null])),

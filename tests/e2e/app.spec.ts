@@ -20,8 +20,7 @@ interface DebugInfo {
   fitness: number | null;
 }
 
-const debugInfo = (page: Page): Promise<DebugInfo> =>
-  page.evaluate(() => (window as unknown as { __evomotion: DebugInfo }).__evomotion);
+const debugInfo = (page: Page): Promise<DebugInfo> => page.evaluate(() => (window as unknown as { __evomotion: DebugInfo }).__evomotion);
 
 /** Pixels of the canvas close to the rod colour (#38bdf8), i.e. the drawn figure. */
 const figurePixels = (page: Page): Promise<number> =>

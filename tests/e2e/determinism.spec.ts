@@ -16,7 +16,9 @@ const cases = [
 ] as const;
 
 for (const { workers, parallelism } of cases) {
-  test(`SPHC-1, seed 4, ${BUDGET} evaluations on ${workers} worker(s), ${parallelism}: the best fitness of Node's WASM`, async ({ page }) => {
+  test(`SPHC-1, seed 4, ${BUDGET} evaluations on ${workers} worker(s), ${parallelism}: the best fitness of Node's WASM`, async ({
+    page,
+  }) => {
     test.setTimeout(60_000);
     const expected = nodeRun('SPHC-1', BUDGET, 4);
     await openApp(page, `?workers=${workers}`);

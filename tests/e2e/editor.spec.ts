@@ -18,7 +18,13 @@ async function ready(page: Page, url = './'): Promise<void> {
 /** Page coordinates of node `i` of the rod editor. */
 async function nodeAt(page: Page, i: number): Promise<{ x: number; y: number }> {
   const box = (await page.getByTestId('rod-canvas').boundingBox())!;
-  const p = await page.evaluate((k) => (window as unknown as { __evomotionShare: { editor: { nodeScreen(i: number): { x: number; y: number } } } }).__evomotionShare.editor.nodeScreen(k), i);
+  const p = await page.evaluate(
+    (k) =>
+      (
+        window as unknown as { __evomotionShare: { editor: { nodeScreen(i: number): { x: number; y: number } } } }
+      ).__evomotionShare.editor.nodeScreen(k),
+    i,
+  );
   return { x: box.x + p.x, y: box.y + p.y };
 }
 
@@ -88,7 +94,9 @@ test('build a figure by mouse, evolve it, share the link, and the fresh page get
   const link = await page.evaluate(() => navigator.clipboard.readText());
   expect(link).toBe(await page.getByTestId('share-url').inputValue());
   expect(link).toMatch(new RegExp(`#share=v${SCHEMA_VERSION}\\.[A-Za-z0-9_-]+$`));
-  const shared = await page.evaluate(() => (window as unknown as { __evomotionShare: { state(): { genome: number[]; fitness: number } } }).__evomotionShare.state());
+  const shared = await page.evaluate(() =>
+    (window as unknown as { __evomotionShare: { state(): { genome: number[]; fitness: number } } }).__evomotionShare.state(),
+  );
   expect(shared.genome).toHaveLength(240);
   const bestText = await page.locator('#evolve-best').textContent();
   await page.screenshot({ path: `${ARTIFACTS}/share-evolved.png`, fullPage: true });
@@ -113,7 +121,9 @@ test('build a figure by mouse, evolve it, share the link, and the fresh page get
   await fresh.locator('#evolve-start').click();
   await expect(fresh.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 60_000 });
   await expect(fresh.locator('#evolve-best')).toHaveText(bestText!);
-  const again = await fresh.evaluate(() => (window as unknown as { __evomotionShare: { state(): { genome: number[]; fitness: number } } }).__evomotionShare.state());
+  const again = await fresh.evaluate(() =>
+    (window as unknown as { __evomotionShare: { state(): { genome: number[]; fitness: number } } }).__evomotionShare.state(),
+  );
   expect(again.fitness).toBe(shared.fitness);
   expect(again.genome).toEqual(shared.genome);
   await fresh.getByRole('tab', { name: 'Editor' }).click();
@@ -174,7 +184,11 @@ test('live validation points at the offending rod; undo and redo', async ({ page
   await expect(page.getByTestId('figure-verdict')).toContainText('A mass is 0.01–1000 kg');
   await page.locator('[data-field=mass]').fill('2.5');
   await page.locator('[data-field=mass]').press('Enter');
-  const fig = await page.evaluate(() => (window as unknown as { __evomotionShare: { editor: { getFigure(): { rods: { length: number; mass: number }[] } } } }).__evomotionShare.editor.getFigure());
+  const fig = await page.evaluate(() =>
+    (
+      window as unknown as { __evomotionShare: { editor: { getFigure(): { rods: { length: number; mass: number }[] } } } }
+    ).__evomotionShare.editor.getFigure(),
+  );
   expect(fig.rods[0]).toMatchObject({ length: 0.9, mass: 2.5 });
 });
 
@@ -197,16 +211,21 @@ test('bad links give a clear message, keep the last state, and never run their c
     { url: `./#share=v${SCHEMA_VERSION}.<script>alert(1)</script>`, message: /damaged/ },
   ];
   // A well-formed link whose figure name is markup, built in the page with the app's own encoder rules.
-  const hostile = await page.evaluate(async ({ name, version }) => {
-    const state = (window as unknown as { __evomotionShare: { state(g: boolean): { config: { figure: { name: string } } } } }).__evomotionShare.state(false);
-    state.config.figure.name = name;
-    const json = new TextEncoder().encode(JSON.stringify(state));
-    const cs = new CompressionStream('deflate-raw');
-    const out = new Uint8Array(await new Response(new Blob([json]).stream().pipeThrough(cs)).arrayBuffer());
-    let bin = '';
-    out.forEach((b) => (bin += String.fromCharCode(b)));
-    return `./#share=v${version}.${btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '')}`;
-  }, { name: hostileName, version: SCHEMA_VERSION });
+  const hostile = await page.evaluate(
+    async ({ name, version }) => {
+      const state = (
+        window as unknown as { __evomotionShare: { state(g: boolean): { config: { figure: { name: string } } } } }
+      ).__evomotionShare.state(false);
+      state.config.figure.name = name;
+      const json = new TextEncoder().encode(JSON.stringify(state));
+      const cs = new CompressionStream('deflate-raw');
+      const out = new Uint8Array(await new Response(new Blob([json]).stream().pipeThrough(cs)).arrayBuffer());
+      let bin = '';
+      out.forEach((b) => (bin += String.fromCharCode(b)));
+      return `./#share=v${version}.${btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '')}`;
+    },
+    { name: hostileName, version: SCHEMA_VERSION },
+  );
   cases.push({ url: hostile, message: /figure name contains markup/ });
 
   for (const c of cases) {

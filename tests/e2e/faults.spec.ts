@@ -15,7 +15,12 @@ const hooks = (page: Page) => ({
   crash: (i: number) => page.evaluate((i) => (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.crashWorker(i), i),
   watch: (genome: number[], label: string, physics: Record<string, unknown> = {}) =>
     page.evaluate(
-      ([g, l, p]) => (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.watch(g as number[], l as string, p as Record<string, unknown>),
+      ([g, l, p]) =>
+        (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.watch(
+          g as number[],
+          l as string,
+          p as Record<string, unknown>,
+        ),
       [genome, label, physics] as const,
     ),
 });

@@ -76,10 +76,15 @@ test('save a figure and a controller, reload, find them, open one, export, impor
 
   // A hostile file: markup in a name is refused, the good entry is kept, nothing runs.
   const hostile = JSON.parse(readFileSync(file, 'utf8')) as { entries: Record<string, unknown>[] };
-  hostile.entries = [{ ...hostile.entries[0]!, id: 'evil1', name: '<img src=x onerror="window.__pwned=1">' }, { ...hostile.entries[0]!, id: 'fine1', name: 'Imported again' }];
+  hostile.entries = [
+    { ...hostile.entries[0]!, id: 'evil1', name: '<img src=x onerror="window.__pwned=1">' },
+    { ...hostile.entries[0]!, id: 'fine1', name: 'Imported again' },
+  ];
   writeFileSync(`${ARTIFACTS}/gallery-hostile.json`, JSON.stringify(hostile));
   await page.getByTestId('gallery-import-file').setInputFiles(`${ARTIFACTS}/gallery-hostile.json`);
-  await expect(page.getByTestId('gallery-status')).toContainText('Imported 1 entry; 1 refused — Entry 1: name: the entry name contains markup');
+  await expect(page.getByTestId('gallery-status')).toContainText(
+    'Imported 1 entry; 1 refused — Entry 1: name: the entry name contains markup',
+  );
   await expect(gallery).toHaveAttribute('data-count', '3');
   expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
   expect(await page.locator('img[src="x"]').count()).toBe(0);
@@ -100,10 +105,7 @@ test('the replay exports as a PNG frame and a WebM video', async ({ page }) => {
   expect(pngBytes.subarray(1, 4).toString('latin1')).toBe('PNG');
   expect(pngBytes.length).toBeGreaterThan(2000);
 
-  const [webm] = await Promise.all([
-    page.waitForEvent('download', { timeout: 30_000 }),
-    page.locator('[data-action=export-webm]').click(),
-  ]);
+  const [webm] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.locator('[data-action=export-webm]').click()]);
   expect(webm.suggestedFilename()).toMatch(/\.webm$/);
   const webmPath = `${ARTIFACTS}/replay.webm`;
   await webm.saveAs(webmPath);

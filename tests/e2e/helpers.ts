@@ -13,7 +13,16 @@ export interface Debug {
   workersStarted: number;
   workersReady: number;
   workersReplaced: number;
-  evolve: { id: string; status: string; evaluations: number; budget: number; bestFitness: number; invalid: number; curveLength: number; bestGenome: number[] | null } | null;
+  evolve: {
+    id: string;
+    status: string;
+    evaluations: number;
+    budget: number;
+    bestFitness: number;
+    invalid: number;
+    curveLength: number;
+    bestGenome: number[] | null;
+  } | null;
   watch: { origin: string | null; valid: boolean | null; fitness: number | null; time: number; playing: boolean; speed: number };
   compare: { status: string; jobs: number; finished: number; means: Record<string, number> };
   inputLatencyMs: { ms: number; target: string }[];
@@ -38,7 +47,10 @@ export function collectErrors(page: Page): string[] {
 }
 
 /** Sets the Evolve form and starts the run. */
-export async function startRun(page: Page, opts: { algorithm?: string; budget: number; seed?: number; figure?: string; problem?: string; parallelism?: string }): Promise<void> {
+export async function startRun(
+  page: Page,
+  opts: { algorithm?: string; budget: number; seed?: number; figure?: string; problem?: string; parallelism?: string },
+): Promise<void> {
   if (opts.figure) await page.selectOption('#evolve-figure', opts.figure);
   if (opts.problem) await page.selectOption('#evolve-problem', opts.problem);
   if (opts.algorithm) await page.selectOption('#evolve-algorithm', opts.algorithm);
@@ -63,9 +75,19 @@ export function nodeCore(): typeof core {
 }
 
 /** Best fitness and curve of a run computed by one SearchRun in Node (the expected value). */
-export function nodeRun(preset: string, budget: number, seed: number, figure = 'star-man', problem = 'jump'): { best: number; genome: number[]; curve: number[] } {
+export function nodeRun(
+  preset: string,
+  budget: number,
+  seed: number,
+  figure = 'star-man',
+  problem = 'jump',
+): { best: number; genome: number[]; curve: number[] } {
   const c = nodeCore();
-  const presets = JSON.parse(c.presets_json()) as { figures: { id: string; figure: unknown }[]; problems: { id: string; fitness: unknown }[]; physics: unknown };
+  const presets = JSON.parse(c.presets_json()) as {
+    figures: { id: string; figure: unknown }[];
+    problems: { id: string; fitness: unknown }[];
+    physics: unknown;
+  };
   const config = {
     figure: presets.figures.find((f) => f.id === figure)!.figure,
     physics: presets.physics,

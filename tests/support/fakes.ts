@@ -97,7 +97,6 @@ export function fakeCoreModule(tag = 0, opts: { rejectConfig?: boolean } = {}): 
     Core: Core as unknown as CoreModule['Core'],
     physics_version: () => 7,
     default_config_json: () => JSON.stringify({ figure: { id: 'tri' }, physics: {}, fitness: {} }),
-    presets_json: () =>
-      JSON.stringify({ figures: [{ id: 'tri', name: 'Triangle', figure: { id: 'tri' } }], problems: [] }),
+    presets_json: () => JSON.stringify({ figures: [{ id: 'tri', name: 'Triangle', figure: { id: 'tri' } }], problems: [] }),
   };
 }

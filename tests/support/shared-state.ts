@@ -37,7 +37,12 @@ export function sampleState(overrides: Partial<SharedState> = {}): SharedState {
     config: {
       figure: structuredClone(STAR_MAN),
       physics: { ...PHYSICS },
-      fitness: { terms: [{ term: 'maxHeight', weight: 1 }, { term: 'rotation', weight: -0.25, direction: -1, uprightOnly: true, uprightTolerance: 0.5 }] },
+      fitness: {
+        terms: [
+          { term: 'maxHeight', weight: 1 },
+          { term: 'rotation', weight: -0.25, direction: -1, uprightOnly: true, uprightTolerance: 0.5 },
+        ],
+      },
     },
     algorithm: { preset: 'SPHC-1' },
     budget: 400,
@@ -49,6 +54,7 @@ export function sampleState(overrides: Partial<SharedState> = {}): SharedState {
 /** A genome with awkward doubles (subnormal, −0, long mantissas) to check exact bits. */
 export function awkwardGenome(n = 290): number[] {
   const out: number[] = [];
-  for (let i = 0; i < n; i++) out.push(i === 0 ? -0 : i === 1 ? 5e-324 : Math.sin(i * 12.9898) * 43758.5453 - Math.floor(Math.sin(i * 12.9898) * 43758.5453) + i / 3);
+  for (let i = 0; i < n; i++)
+    out.push(i === 0 ? -0 : i === 1 ? 5e-324 : Math.sin(i * 12.9898) * 43758.5453 - Math.floor(Math.sin(i * 12.9898) * 43758.5453) + i / 3);
   return out;
 }

@@ -6,7 +6,13 @@ import type { FailureStage } from '../../web/src/workers/protocol';
 describe('app state', () => {
   it('goes from starting to ready', () => {
     let s = update(initialState, { type: 'pool-starting', size: 2 });
-    s = update(s, { type: 'workers', workers: [{ index: 0, state: 'ready' }, { index: 1, state: 'starting' }] });
+    s = update(s, {
+      type: 'workers',
+      workers: [
+        { index: 0, state: 'ready' },
+        { index: 1, state: 'starting' },
+      ],
+    });
     expect(readyCount(s)).toBe(1);
     s = update(s, { type: 'ready' });
     expect(s.phase).toBe('ready');

@@ -92,7 +92,11 @@ describe('drawing ↔ figure', () => {
     // Rod 1 drawn from the new node towards the tip of rod 0 (b = 1 is shared).
     const d: EditorDoc = {
       name: 'x',
-      nodes: [{ x: 0, y: 0 }, { x: 0, y: 1 }, { x: 1, y: 1 }],
+      nodes: [
+        { x: 0, y: 0 },
+        { x: 0, y: 1 },
+        { x: 1, y: 1 },
+      ],
       rods: [
         { a: 0, b: 1, mass: 1, min: 0, max: 0 },
         { a: 2, b: 1, mass: 1, min: -Math.PI, max: Math.PI },
@@ -134,9 +138,7 @@ describe('edits', () => {
     expect(d.nodes).toHaveLength(4);
     expect(coreCanCheck(d)).toBe(false);
     const issues = structuralIssues(d);
-    expect(issues).toEqual([
-      { kind: 'disconnected', rod: 1, node: null, message: 'Rod 1 is not connected to the reference rod 0.' },
-    ]);
+    expect(issues).toEqual([{ kind: 'disconnected', rod: 1, node: null, message: 'Rod 1 is not connected to the reference rod 0.' }]);
   });
 
   it('joining two existing nodes closes a loop', () => {
@@ -188,7 +190,10 @@ describe('history and hits', () => {
   });
 
   it('finds nodes before rods', () => {
-    const nodes = [{ x: 0, y: 0 }, { x: 100, y: 0 }];
+    const nodes = [
+      { x: 0, y: 0 },
+      { x: 100, y: 0 },
+    ];
     const rods = [{ a: 0, b: 1 }];
     expect(hitTest({ x: 3, y: 2 }, nodes, rods)).toEqual({ kind: 'node', index: 0 });
     expect(hitTest({ x: 50, y: 4 }, nodes, rods)).toEqual({ kind: 'rod', index: 0 });

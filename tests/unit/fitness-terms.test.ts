@@ -9,7 +9,17 @@ import { addRod, docToFigure, newDoc } from '../../web/src/editor/model';
 describe('fitness terms', () => {
   it('every catalogue term makes a valid fitness on its own', () => {
     for (const t of TERM_CATALOGUE) expect(parseFitness({ terms: [newTerm(t.kind)] }).ok, t.kind).toBe(true);
-    expect(TERM_CATALOGUE.map((t) => t.kind)).toEqual(['maxHeight', 'distance', 'clearance', 'airtime', 'leap', 'rotation', 'meanSpeed', 'effort', 'noTouch']);
+    expect(TERM_CATALOGUE.map((t) => t.kind)).toEqual([
+      'maxHeight',
+      'distance',
+      'clearance',
+      'airtime',
+      'leap',
+      'rotation',
+      'meanSpeed',
+      'effort',
+      'noTouch',
+    ]);
   });
 
   it('changing a kind keeps the weight and resets the parameters', () => {
@@ -19,12 +29,26 @@ describe('fitness terms', () => {
 
   it('says the fitness in words', () => {
     const walk = DEFAULT_PROBLEMS[1]!.fitness as Fitness;
-    expect(describeFitness(walk)).toBe('1 × distance travelled to the right (m) + -0.5 × seconds a must-not-touch node spends on the ground');
-    expect(explainFitness(walk)).toBe('Higher is better: reward distance travelled to the right (m), penalise seconds a must-not-touch node spends on the ground (× 0.5).');
+    expect(describeFitness(walk)).toBe(
+      '1 × distance travelled to the right (m) + -0.5 × seconds a must-not-touch node spends on the ground',
+    );
+    expect(explainFitness(walk)).toBe(
+      'Higher is better: reward distance travelled to the right (m), penalise seconds a must-not-touch node spends on the ground (× 0.5).',
+    );
   });
 
   it('recognises the presets whatever the defaults look like', () => {
-    expect(matchProblem({ terms: [{ term: 'distance', weight: 1 }, { term: 'noTouch', weight: -0.5 }] }, DEFAULT_PROBLEMS)?.id).toBe('walk');
+    expect(
+      matchProblem(
+        {
+          terms: [
+            { term: 'distance', weight: 1 },
+            { term: 'noTouch', weight: -0.5 },
+          ],
+        },
+        DEFAULT_PROBLEMS,
+      )?.id,
+    ).toBe('walk');
     expect(matchProblem({ terms: [{ term: 'maxHeight', weight: 2 }] }, DEFAULT_PROBLEMS)).toBeNull();
   });
 });
@@ -34,7 +58,10 @@ describe('figure checks without the core', () => {
     expect(readCheck('not json').ok).toBe(false);
     expect(readCheck({ ok: true }).ok).toBe(false);
     expect(readCheck('{"ok":false,"errors":[{"kind":"cycle","rod":2,"node":null,"message":"Rod 2 closes a loop"}]}').errors[0]).toEqual({
-      kind: 'cycle', rod: 2, node: null, message: 'Rod 2 closes a loop',
+      kind: 'cycle',
+      rod: 2,
+      node: null,
+      message: 'Rod 2 closes a loop',
     });
   });
 

@@ -67,13 +67,15 @@ describe('gallery store', () => {
 
   it('imports the good entries of a hostile file and says why the rest were refused', async () => {
     const g = await fresh();
-    const good = JSON.parse(await (async () => {
-      const src = await fresh();
-      await src.save(figureDraft('fine'));
-      const t = await src.exportJson();
-      src.close();
-      return t;
-    })()) as { entries: Record<string, unknown>[] };
+    const good = JSON.parse(
+      await (async () => {
+        const src = await fresh();
+        await src.save(figureDraft('fine'));
+        const t = await src.exportJson();
+        src.close();
+        return t;
+      })(),
+    ) as { entries: Record<string, unknown>[] };
     const entry = good.entries[0]!;
     const hostile = {
       format: 'evomotion-gallery',
@@ -95,8 +97,13 @@ describe('gallery store', () => {
     expect(report.rejected.join(' ')).toMatch(/PNG data URL/);
     expect(report.rejected.join(' ')).toMatch(/budget/);
     expect((await g.importJson('{nope')).rejected[0]).toMatch(/not JSON/);
-    expect((await g.importJson(JSON.stringify({ format: 'other', version: 1, entries: [] }))).rejected[0]).toMatch(/not an EvoMotion gallery file/);
-    expect((await g.importJson(JSON.stringify({ format: 'evomotion-gallery', version: 1, entries: new Array(MAX_ENTRIES + 1).fill(0) }))).rejected[0]).toMatch(/at most 500/);
+    expect((await g.importJson(JSON.stringify({ format: 'other', version: 1, entries: [] }))).rejected[0]).toMatch(
+      /not an EvoMotion gallery file/,
+    );
+    expect(
+      (await g.importJson(JSON.stringify({ format: 'evomotion-gallery', version: 1, entries: new Array(MAX_ENTRIES + 1).fill(0) })))
+        .rejected[0],
+    ).toMatch(/at most 500/);
     expect((await g.list()).map((e) => e.name)).toEqual(['fine']);
     g.close();
   });

@@ -47,8 +47,7 @@ describe('WorkerPool', () => {
     // Worker 0 is slow, worker 1 fast: replies arrive out of order.
     const pool = await WorkerPool.start({
       size: 2,
-      createEndpoint: (i) =>
-        fakeEndpoint(() => fakeCoreModule(i), { delay: (r) => (r.method === 'init' ? 0 : i === 0 ? 30 : 1) }),
+      createEndpoint: (i) => fakeEndpoint(() => fakeCoreModule(i), { delay: (r) => (r.method === 'init' ? 0 : i === 0 ? 30 : 1) }),
     });
     const seeds = [10, 20, 30, 40, 50];
     const results = await pool.map(
@@ -178,8 +177,6 @@ describe('WorkerPool', () => {
   });
 
   it('refuses a size that is not a positive integer', async () => {
-    await expect(WorkerPool.start({ size: 0, createEndpoint: () => fakeEndpoint(() => fakeCoreModule()) })).rejects.toThrow(
-      RangeError,
-    );
+    await expect(WorkerPool.start({ size: 0, createEndpoint: () => fakeEndpoint(() => fakeCoreModule()) })).rejects.toThrow(RangeError);
   });
 });

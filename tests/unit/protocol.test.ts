@@ -1,20 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import {
-  isWorkerMessage,
-  makeRequest,
-  makeResult,
-  transferablesOf,
-  WorkerFailure,
-} from '../../web/src/workers/protocol';
+import { isWorkerMessage, makeRequest, makeResult, transferablesOf, WorkerFailure } from '../../web/src/workers/protocol';
 
 describe('isWorkerMessage', () => {
   it('accepts every well-formed kind of message', () => {
     expect(isWorkerMessage({ type: 'hello' })).toBe(true);
     expect(isWorkerMessage(makeRequest(1, 'evaluateRandom', { seed: 3 }))).toBe(true);
     expect(isWorkerMessage(makeResult(2, 'randomGenome', { genome: new Float64Array(2) }))).toBe(true);
-    expect(
-      isWorkerMessage({ type: 'failure', id: 3, method: 'init', failure: { stage: 'config', message: 'x' } }),
-    ).toBe(true);
+    expect(isWorkerMessage({ type: 'failure', id: 3, method: 'init', failure: { stage: 'config', message: 'x' } })).toBe(true);
   });
 
   it('rejects unknown types, unknown methods and bad ids', () => {

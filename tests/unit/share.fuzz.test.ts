@@ -15,7 +15,10 @@ const BASE = 'https://example.org/app/';
 const VALID = [
   encodeShareUrl(sampleState(), BASE),
   encodeShareUrl(sampleState({ genome: awkwardGenome(), fitness: 0.75, title: 'Run 3' }), BASE),
-  encodeShareUrl(sampleState({ algorithm: { algorithm: 'dga', population: 40, demes: 5, mutationRate: 0.1, crossoverRate: 0.6, migrationRate: 0.05 } }), BASE),
+  encodeShareUrl(
+    sampleState({ algorithm: { algorithm: 'dga', population: 40, demes: 5, mutationRate: 0.1, crossoverRate: 0.6, migrationRate: 0.05 } }),
+    BASE,
+  ),
 ];
 
 let calls = 0;
@@ -54,7 +57,9 @@ function checkDecode(url: string): DecodeResult {
 const charMutation = (url: string) =>
   fc.oneof(
     fc.nat({ max: url.length }).map((n) => url.slice(0, n)), // truncated
-    fc.tuple(fc.nat({ max: url.length - 1 }), fc.string({ minLength: 1, maxLength: 3 })).map(([i, s]) => url.slice(0, i) + s + url.slice(i + 1)), // replaced
+    fc
+      .tuple(fc.nat({ max: url.length - 1 }), fc.string({ minLength: 1, maxLength: 3 }))
+      .map(([i, s]) => url.slice(0, i) + s + url.slice(i + 1)), // replaced
     fc.tuple(fc.nat({ max: url.length }), fc.string({ maxLength: 8 })).map(([i, s]) => url.slice(0, i) + s + url.slice(i)), // inserted
     fc.tuple(fc.nat({ max: url.length - 1 }), fc.nat({ max: 50 })).map(([i, n]) => url.slice(0, i) + url.slice(i + n)), // deleted
     fc.tuple(fc.nat({ max: url.length - 1 }), fc.integer({ min: 0, max: 63 })).map(([i, bit]) => {
@@ -68,9 +73,28 @@ const charMutation = (url: string) =>
 /** Hostile values to put anywhere in the JSON. */
 const hostile = fc.oneof(
   fc.constantFrom<unknown>(
-    null, true, 0, -0, -1, 1e308, -1e308, 2 ** 53 + 2, 1e-320, 'NaN', 'Infinity', '', '<script>alert(1)</script>',
-    '<img src=x onerror=alert(1)>', 'javascript:alert(1)', '\u202e', 'x'.repeat(1000), [], {}, [[[[[]]]]],
-    { __proto__: { polluted: true } }, { term: 'maxHeight', weight: 1 },
+    null,
+    true,
+    0,
+    -0,
+    -1,
+    1e308,
+    -1e308,
+    2 ** 53 + 2,
+    1e-320,
+    'NaN',
+    'Infinity',
+    '',
+    '<script>alert(1)</script>',
+    '<img src=x onerror=alert(1)>',
+    'javascript:alert(1)',
+    '\u202e',
+    'x'.repeat(1000),
+    [],
+    {},
+    [[[[[]]]]],
+    { __proto__: { polluted: true } },
+    { term: 'maxHeight', weight: 1 },
   ),
   fc.double(),
   fc.integer(),
@@ -108,7 +132,10 @@ const linkOfJson = (json: Json): string => `${BASE}#share=v1.${encodeBase64Url(d
 describe('share link fuzz', () => {
   it('survives 9,000 character-level mutations of valid links', () => {
     for (const url of VALID) {
-      fc.assert(fc.property(charMutation(url), (mutated) => void checkDecode(mutated)), { numRuns: 3000, seed: 42 });
+      fc.assert(
+        fc.property(charMutation(url), (mutated) => void checkDecode(mutated)),
+        { numRuns: 3000, seed: 42 },
+      );
     }
   }, 120_000);
 
@@ -132,13 +159,22 @@ describe('share link fuzz', () => {
   }, 120_000);
 
   it('survives arbitrary text and arbitrary payloads', () => {
-    fc.assert(fc.property(fc.string({ maxLength: 300 }), (s) => void checkDecode(s)), { numRuns: 1000, seed: 1 });
-    fc.assert(fc.property(fc.string({ maxLength: 300 }), (s) => void checkDecode(`${BASE}#share=v1.${s}`)), { numRuns: 1000, seed: 2 });
+    fc.assert(
+      fc.property(fc.string({ maxLength: 300 }), (s) => void checkDecode(s)),
+      { numRuns: 1000, seed: 1 },
+    );
+    fc.assert(
+      fc.property(fc.string({ maxLength: 300 }), (s) => void checkDecode(`${BASE}#share=v1.${s}`)),
+      { numRuns: 1000, seed: 2 },
+    );
     fc.assert(
       fc.property(fc.uint8Array({ maxLength: 400 }), (bytes) => void checkDecode(`${BASE}#share=v1.${encodeBase64Url(bytes)}`)),
       { numRuns: 1000, seed: 3 },
     );
-    fc.assert(fc.property(fc.jsonValue({ maxDepth: 4 }), (j) => void checkDecode(linkOfJson(j))), { numRuns: 1000, seed: 4 });
+    fc.assert(
+      fc.property(fc.jsonValue({ maxDepth: 4 }), (j) => void checkDecode(linkOfJson(j))),
+      { numRuns: 1000, seed: 4 },
+    );
   }, 120_000);
 
   it('sent more than 10,000 links through the decoder', () => {

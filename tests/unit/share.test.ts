@@ -51,7 +51,7 @@ describe('share links', () => {
     expect(back.ok).toBe(true);
     if (!back.ok) return;
     expect(back.value).toEqual(state);
-    expect(back.value.genome!.map((x) => Object.is(x, -0) ? '-0' : x)[0]).toBe('-0');
+    expect(back.value.genome!.map((x) => (Object.is(x, -0) ? '-0' : x))[0]).toBe('-0');
     // The payload alone, and the query form, decode too.
     expect(decodeShareUrl(encodeSharePayload(state)).ok).toBe(true);
     expect(decodeShareUrl(`${BASE}?share=${encodeSharePayload(state)}`).ok).toBe(true);
@@ -95,12 +95,16 @@ describe('share links', () => {
   });
 
   it('rejects hostile content with a message that names the field', () => {
-    const fig = (patch: Record<string, unknown>) => wire({ config: { ...sampleState().config, figure: { ...sampleState().config.figure, ...patch } } });
+    const fig = (patch: Record<string, unknown>) =>
+      wire({ config: { ...sampleState().config, figure: { ...sampleState().config.figure, ...patch } } });
     expectError(linkOf(fig({ name: '<img src=x onerror=alert(1)>' })), /figure name contains markup/);
     expectError(linkOf(fig({ name: 'x'.repeat(500) })), /500 characters/);
     expectError(linkOf(fig({ name: 'evil\u202eevil' })), /control characters/);
     const rods = sampleState().config.figure.rods;
-    expectError(linkOf(fig({ rods: [{ ...rods[0], mass: -1 }, ...rods.slice(1)] })), /rods\[0\]\.mass: a rod mass \(kg\) must be at least 0.01 \(got -1\)/);
+    expectError(
+      linkOf(fig({ rods: [{ ...rods[0], mass: -1 }, ...rods.slice(1)] })),
+      /rods\[0\]\.mass: a rod mass \(kg\) must be at least 0.01 \(got -1\)/,
+    );
     expectError(linkOf(fig({ rods: [{ ...rods[0], length: 1e308 }] })), /at most 100/);
     expectError(linkOf(fig({ rods: Array.from({ length: 3000 }, () => rods[0]) })), /3000 rods; at most 16/);
     expectError(linkOf(fig({ rods: [{ ...rods[0], angle: 'NaN' }] })), /angle.*must be a number/);
@@ -140,8 +144,25 @@ describe('share links', () => {
   });
 
   it('opens a format-1 link made for the penalty ground, dropping only the ground constants', () => {
-    const { alphaMax: _a, contactCompliance: _c, contactSweeps: _s, contactTolerance: _t, depthGuard: _d, speedGuard: _g, ...kept } = sampleState().config.physics as Record<string, unknown>;
-    const old = { ...kept, contact: 'implicit', groundStiffness: 20000, groundDamping: 450, frictionVelocity: 0.05, maxDepth: 0.1, maxSpeed: 50, dt: 0.005 };
+    const {
+      alphaMax: _a,
+      contactCompliance: _c,
+      contactSweeps: _s,
+      contactTolerance: _t,
+      depthGuard: _d,
+      speedGuard: _g,
+      ...kept
+    } = sampleState().config.physics as Record<string, unknown>;
+    const old = {
+      ...kept,
+      contact: 'implicit',
+      groundStiffness: 20000,
+      groundDamping: 450,
+      frictionVelocity: 0.05,
+      maxDepth: 0.1,
+      maxSpeed: 50,
+      dt: 0.005,
+    };
     const r = decodeShareUrl(linkOf({ ...wire({ v: 1 }), config: { ...sampleState().config, physics: old } }, 1));
     expect(r.ok).toBe(true);
     if (r.ok) expect(r.value.config.physics).toEqual({ ...kept, dt: 0.005 });

@@ -7,7 +7,18 @@ import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
-import { allJobs, finalsCsv, parseRecords, parseShard, runsCsv, shardJobs, summarizeStudy, STUDY_FORMAT, type RunRecord, type Study } from '../../cli/study';
+import {
+  allJobs,
+  finalsCsv,
+  parseRecords,
+  parseShard,
+  runsCsv,
+  shardJobs,
+  summarizeStudy,
+  STUDY_FORMAT,
+  type RunRecord,
+  type Study,
+} from '../../cli/study';
 import { encodeGenome } from '../../web/src/config/base64url';
 import { mergeDirs, UsageError, writeStudyOutputs } from '../../cli/experiment';
 import { checkpointCounts } from '../../web/src/workers/coordinator';
@@ -31,7 +42,16 @@ function record(preset: string, run: number): RunRecord {
   const base = 0.5 + 0.1 * p + 0.01 * run;
   const checkpoints = counts.map((_, i) => (run === 3 && p === 0 && i === 0 ? -Infinity : base + 0.001 * i * (p + 1)));
   const genome = encodeGenome([base, -0, 1e-300, run]);
-  return { preset, run, seed: study.seedBase + run, evaluations: study.evals, invalid: run, best: checkpoints[checkpoints.length - 1]!, genome, checkpoints };
+  return {
+    preset,
+    run,
+    seed: study.seedBase + run,
+    evaluations: study.evals,
+    invalid: run,
+    best: checkpoints[checkpoints.length - 1]!,
+    genome,
+    checkpoints,
+  };
 }
 
 const dirs: string[] = [];
@@ -56,7 +76,10 @@ describe('shards', () => {
     expect(jobs.map((j) => j.index)).toEqual(jobs.map((_, i) => i));
     expect(jobs[6]).toEqual({ index: 6, preset: 'SSGA-1', run: 1, seed: 8 });
     const parts = Array.from({ length: n }, (_, i) => shardJobs(jobs, { index: i + 1, count: n }));
-    const all = parts.flat().map((j) => j.index).sort((a, b) => a - b);
+    const all = parts
+      .flat()
+      .map((j) => j.index)
+      .sort((a, b) => a - b);
     expect(all).toEqual(jobs.map((j) => j.index)); // union = every job, each once
     expect(parts).toEqual(Array.from({ length: n }, (_, i) => shardJobs(allJobs(study), { index: i + 1, count: n })));
   });

@@ -29,7 +29,18 @@ describe('comparison numbers', () => {
     const groups = runsByPreset(state);
     expect(groups.get('A')!.map((r) => r.seed)).toEqual([0, 1, 2]);
     const [a, b] = summarizePresets(groups, STATS);
-    expect(a).toMatchObject({ preset: 'A', runs: 3, finals: [3, 5, 4], mean: 4, median: 4, min: 3, max: 5, q1: 3.5, q3: 4.5, invalidEvaluations: 1 });
+    expect(a).toMatchObject({
+      preset: 'A',
+      runs: 3,
+      finals: [3, 5, 4],
+      mean: 4,
+      median: 4,
+      min: 3,
+      max: 5,
+      q1: 3.5,
+      q3: 4.5,
+      invalidEvaluations: 1,
+    });
     expect(a!.sd).toBeCloseTo(1, 12);
     expect(a!.ci[0]).toBeLessThan(4);
     expect(a!.ci[1]).toBeGreaterThan(4);

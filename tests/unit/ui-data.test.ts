@@ -67,14 +67,20 @@ describe('catalogue', () => {
     problems: [{ id: 'walk', name: 'Walk', description: 'distance', fitness: { terms: [{ term: 'distance' }] } }],
     physics: { dt: 0.005 },
   });
-  const algos = JSON.stringify([{ name: 'DGA-1', spec: { algorithm: 'dga', demes: 5, population: 40, migrationRate: 0.05, crossoverRate: 0.6, mutationRate: 0.1 } }]);
+  const algos = JSON.stringify([
+    { name: 'DGA-1', spec: { algorithm: 'dga', demes: 5, population: 40, migrationRate: 0.05, crossoverRate: 0.6, mutationRate: 0.1 } },
+  ]);
 
   it('reads figures, problems and algorithm presets, and builds run specs from a choice', () => {
     const c = parseCatalog(presets, algos);
     expect(c.figures[0]).toMatchObject({ id: 'lamp', name: 'Lamp', rods: 3 });
     expect(c.algorithms[0]!.family).toBe('Distributed GA');
     expect(c.algorithms[0]!.summary).toBe('DGA-1 — Distributed GA, 5 demes × 40, crossover 0.6, mutation 0.1, migration 0.05');
-    expect(configFor(c, 'lamp', 'walk')).toEqual({ figure: { rods: [{}, {}, {}] }, physics: { dt: 0.005 }, fitness: { terms: [{ term: 'distance' }] } });
+    expect(configFor(c, 'lamp', 'walk')).toEqual({
+      figure: { rods: [{}, {}, {}] },
+      physics: { dt: 0.005 },
+      fitness: { terms: [{ term: 'distance' }] },
+    });
     expect(runSpecFor(c, { figure: 'lamp', problem: 'walk', algorithm: 'DGA-1', seed: 4, budget: 99 })).toMatchObject({
       algorithm: { preset: 'DGA-1' },
       seed: 4,
@@ -111,22 +117,25 @@ describe('controller table', () => {
   it('reads boxes (clipped, sorted), targets (clipped to the limits) and τ as the core does', () => {
     const genome = [0.8, -0.1, 0.2, 1.1, 5, 0.05, /* rule 2 */ -3, 0.5, 3, 0.6, -0.5, 2];
     const [r1, r2] = rulesOf(layout, genome);
-    expect(r1!.boxes).toEqual([[0.2, 0.8], [-0.1, 1.1]]);
+    expect(r1!.boxes).toEqual([
+      [0.2, 0.8],
+      [-0.1, 1.1],
+    ]);
     expect(r1!.dontCare).toEqual([false, true]);
     expect(r1!.targets).toEqual([1]);
     expect(r1!.tau).toBe(0.1);
-    expect(r2!.boxes).toEqual([[-0.1, 1.1], [0.5, 0.6]]);
+    expect(r2!.boxes).toEqual([
+      [-0.1, 1.1],
+      [0.5, 0.6],
+    ]);
     expect(r2!.tau).toBe(1);
     expect(sensesUsed(r1!)).toBe(1);
     expect(inBox(r1!, 0, 0.5)).toBe(true);
     expect(inBox(r1!, 0, 0.9)).toBe(false);
     expect(() => rulesOf(layout, [1, 2])).toThrow(/genome has 2 genes/);
-    expect(['angle of rod 3', 'force on node 5', 'height of centre of mass', 'vertical speed of centre of mass'].map(shortSenseName)).toEqual([
-      'θ3',
-      'F5',
-      'y',
-      'ẏ',
-    ]);
+    expect(
+      ['angle of rod 3', 'force on node 5', 'height of centre of mass', 'vertical speed of centre of mass'].map(shortSenseName),
+    ).toEqual(['θ3', 'F5', 'y', 'ẏ']);
   });
 });
 

@@ -44,13 +44,19 @@ describe('evolve state', () => {
     expect(s.run?.budget).toBe(100);
     expect(s.run?.choice.seed).toBe(3);
     expect(isActive(s.run)).toBe(true);
-    s = updateEvolve(s, { type: 'evolve-progress', progress: { id: 'run-1', evaluations: 40, budget: 100, bestFitness: 0.5, invalid: 1, evalsPerSecond: 400 } });
+    s = updateEvolve(s, {
+      type: 'evolve-progress',
+      progress: { id: 'run-1', evaluations: 40, budget: 100, bestFitness: 0.5, invalid: 1, evalsPerSecond: 400 },
+    });
     s = updateEvolve(s, { type: 'evolve-curve', id: 'run-1', start: 0, values: [0.1, 0.2] });
     s = updateEvolve(s, { type: 'evolve-curve', id: 'run-1', start: 2, values: [0.3] });
     expect(s.run?.evaluations).toBe(40);
     expect(Array.from(curveValues(s.run!.curve))).toEqual([0.1, 0.2, 0.3]);
     // Messages of another run are ignored.
-    const other = updateEvolve(s, { type: 'evolve-progress', progress: { id: 'run-9', evaluations: 99, budget: 100, bestFitness: 9, invalid: 0, evalsPerSecond: 1 } });
+    const other = updateEvolve(s, {
+      type: 'evolve-progress',
+      progress: { id: 'run-9', evaluations: 99, budget: 100, bestFitness: 9, invalid: 0, evalsPerSecond: 1 },
+    });
     expect(other).toBe(s);
   });
 
@@ -63,17 +69,27 @@ describe('evolve state', () => {
     expect(s.run?.status).toBe('running');
     expect(s.run?.pausedMs).toBe(2000);
     expect(elapsedSeconds(s.run!, 4000)).toBe(1);
-    s = updateEvolve(s, { type: 'evolve-progress', progress: { id: 'run-1', evaluations: 30, budget: 100, bestFitness: 0.5, invalid: 0, evalsPerSecond: 1 } });
+    s = updateEvolve(s, {
+      type: 'evolve-progress',
+      progress: { id: 'run-1', evaluations: 30, budget: 100, bestFitness: 0.5, invalid: 0, evalsPerSecond: 1 },
+    });
     expect(activeRate(s.run!, 4000)).toBe(30);
     s = updateEvolve(s, { type: 'evolve-stopping', id: 'run-1' });
     expect(s.run?.status).toBe('stopping');
-    s = updateEvolve(s, { type: 'evolve-finished', result: result({ stopped: true, evaluations: 50, curve: new Float64Array(50).fill(0.7), bestFitness: 0.7 }), at: 2000 });
+    s = updateEvolve(s, {
+      type: 'evolve-finished',
+      result: result({ stopped: true, evaluations: 50, curve: new Float64Array(50).fill(0.7), bestFitness: 0.7 }),
+      at: 2000,
+    });
     expect(s.run?.status).toBe('stopped');
     expect(s.run?.best?.fitness).toBe(0.7);
     expect(Array.from(s.run!.best!.genome)).toEqual([1, 2, 3]);
     expect(isActive(s.run)).toBe(false);
     // A late progress message does not revive it.
-    const late = updateEvolve(s, { type: 'evolve-progress', progress: { id: 'run-1', evaluations: 60, budget: 100, bestFitness: 0.8, invalid: 0, evalsPerSecond: 1 } });
+    const late = updateEvolve(s, {
+      type: 'evolve-progress',
+      progress: { id: 'run-1', evaluations: 60, budget: 100, bestFitness: 0.8, invalid: 0, evalsPerSecond: 1 },
+    });
     expect(late.run?.evaluations).toBe(50);
   });
 
@@ -88,7 +104,11 @@ describe('evolve state', () => {
   });
 
   it('a run that found nothing valid keeps no genome', () => {
-    const s = updateEvolve(started(), { type: 'evolve-finished', result: result({ bestFitness: -Infinity, bestGenome: new Float64Array(0) }), at: 3 });
+    const s = updateEvolve(started(), {
+      type: 'evolve-finished',
+      result: result({ bestFitness: -Infinity, bestGenome: new Float64Array(0) }),
+      at: 3,
+    });
     expect(s.run?.best).toBeNull();
     expect(s.run?.bestFitness).toBe(-Infinity);
   });
@@ -143,7 +163,9 @@ describe('watch state', () => {
     const s = { ...loaded(), time: 2 };
     const src = s.source!;
     expect(updateWatch(s, { type: 'watch-load', source: { ...src, fitness: 2 }, trace, error: null, fitnessText: '' }).time).toBe(2);
-    expect(updateWatch(s, { type: 'watch-load', source: { ...src, origin: 'random-1' }, trace, error: null, fitnessText: '' }).time).toBe(0);
+    expect(updateWatch(s, { type: 'watch-load', source: { ...src, origin: 'random-1' }, trace, error: null, fitnessText: '' }).time).toBe(
+      0,
+    );
     // Without a trace (an invalid genome the core refused) nothing plays.
     expect(updateWatch(s, { type: 'watch-load', source: src, trace: null, error: 'bad', fitnessText: '' }).playing).toBe(false);
   });
@@ -166,9 +188,13 @@ describe('compare state', () => {
     let s = updateCompare({ ...initialCompare, form }, { type: 'compare-started', jobs, at: 0 });
     expect(s.status).toBe('running');
     expect(s.presets).toEqual(['SPHC-1', 'RGT']);
-    s = updateCompare(s, { type: 'compare-progress', progress: { id: 'RGT#2', evaluations: 5, budget: 10, bestFitness: 0.4, invalid: 0, evalsPerSecond: 100 } });
+    s = updateCompare(s, {
+      type: 'compare-progress',
+      progress: { id: 'RGT#2', evaluations: 5, budget: 10, bestFitness: 0.4, invalid: 0, evalsPerSecond: 100 },
+    });
     expect(compareTotals(s)).toMatchObject({ done: 5, total: 40, finished: 0, perSecond: 100 });
-    const r = (id: string, f: number, stopped = false): JobResult => result({ id, bestFitness: f, curve: new Float64Array(10).fill(f), evaluations: 10, stopped });
+    const r = (id: string, f: number, stopped = false): JobResult =>
+      result({ id, bestFitness: f, curve: new Float64Array(10).fill(f), evaluations: 10, stopped });
     s = updateCompare(s, { type: 'compare-result', result: r('SPHC-1#1', 0.9) });
     expect(s.status).toBe('running');
     expect(s.results['SPHC-1#1']?.seed).toBe(5);

@@ -25,7 +25,14 @@ beforeAll(() => {
   c.physics.duration = 0.3;
   configFile = join(root, 'config.json');
   writeFileSync(configFile, JSON.stringify(c, null, 2));
-  const state = { v: SCHEMA_VERSION, physicsVersion: core.physics_version(), config: c, algorithm: { preset: 'SHC' }, budget: 200, seed: 0 };
+  const state = {
+    v: SCHEMA_VERSION,
+    physicsVersion: core.physics_version(),
+    config: c,
+    algorithm: { preset: 'SHC' },
+    budget: 200,
+    seed: 0,
+  };
   shareUrl = encodeShareUrl(state as unknown as Parameters<typeof encodeShareUrl>[0], 'https://example.org/app/');
 });
 afterAll(() => rmSync(root, { recursive: true, force: true }));
@@ -107,7 +114,19 @@ describe('experiment CLI: configuration sources', () => {
 });
 
 describe('experiment CLI: shards merge into the unsharded result', () => {
-  const base = (): string[] => ['--config', configFile, '--presets', 'SHC,GGA-1,DGA-1', '--runs', '2', '--evals', '300', '--checkpoint', '50', '--quiet'];
+  const base = (): string[] => [
+    '--config',
+    configFile,
+    '--presets',
+    'SHC,GGA-1,DGA-1',
+    '--runs',
+    '2',
+    '--evals',
+    '300',
+    '--checkpoint',
+    '50',
+    '--quiet',
+  ];
   const files = ['study.json', 'runs.csv', 'finals.csv', 'summary.json', 'comparison.svg', 'comparison.png'];
 
   it('byte for byte, and a re-run shard is identical', async () => {
@@ -129,12 +148,19 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
     expect(csv).toHaveLength(1 + 3 * 2 * 6);
     expect(csv[1]).toMatch(/^SHC,0,0,50,/);
     // Every run's best genome is stored exactly: it replays its recorded fitness bit for bit.
-    const finals = readFileSync(join(whole, 'finals.csv'), 'utf8').trim().split('\n').slice(1).map((l) => l.split(','));
+    const finals = readFileSync(join(whole, 'finals.csv'), 'utf8')
+      .trim()
+      .split('\n')
+      .slice(1)
+      .map((l) => l.split(','));
     const replay = new core.Core(JSON.stringify(JSON.parse(readFileSync(configFile, 'utf8'))));
     for (const [, , , , best, , genome] of finals) {
       expect(replay.evaluate(decodeGenome(genome!, 10_000))[0]).toBe(Number(best));
     }
-    const summary = JSON.parse(readFileSync(join(whole, 'summary.json'), 'utf8')) as { presets: { preset: string }[]; mannWhitney: { p: unknown[][] } };
+    const summary = JSON.parse(readFileSync(join(whole, 'summary.json'), 'utf8')) as {
+      presets: { preset: string }[];
+      mannWhitney: { p: unknown[][] };
+    };
     expect(summary.presets.map((p) => p.preset)).toEqual(['SHC', 'GGA-1', 'DGA-1']);
     expect(summary.mannWhitney.p).toHaveLength(3);
   }, 120_000);
@@ -145,7 +171,9 @@ const replayCore = (config: unknown): InstanceType<typeof core.Core> => new core
 describe('audit CLI', () => {
   it('re-simulates every best controller of a study and reports its physics', async () => {
     const dir = join(root, 'audited');
-    expect((await cli(['--config', configFile, '--presets', 'SHC,SPHC-1', '--runs', '2', '--evals', '150', '--quiet', '--out', dir])).code).toBe(0);
+    expect(
+      (await cli(['--config', configFile, '--presets', 'SHC,SPHC-1', '--runs', '2', '--evals', '150', '--quiet', '--out', dir])).code,
+    ).toBe(0);
     const err: string[] = [];
     const out: string[] = [];
     const spyErr = vi.spyOn(console, 'error').mockImplementation((...a: unknown[]) => void err.push(a.join(' ')));

@@ -13,10 +13,23 @@ import { decodeShareUrl, encodeShareUrl } from '../../web/src/config/share';
 import { resolveStartup, saveLastState } from '../../web/src/config/startup';
 import { checkFigure } from '../../web/src/editor/check';
 import { DEFAULT_PROBLEMS } from '../../web/src/editor/fitness-editor';
-import { addRod, docToFigure, figureToDoc, moveNode, newDoc, placeStanding, setReference, type EditorDoc } from '../../web/src/editor/model';
+import {
+  addRod,
+  docToFigure,
+  figureToDoc,
+  moveNode,
+  newDoc,
+  placeStanding,
+  setReference,
+  type EditorDoc,
+} from '../../web/src/editor/model';
 import { describeFitness } from '../../web/src/editor/terms';
 
-type Presets = { figures: { id: string; figure: unknown }[]; problems: { id: string; name: string; fitness: unknown; description: string }[]; defaultConfig: unknown };
+type Presets = {
+  figures: { id: string; figure: unknown }[];
+  problems: { id: string; name: string; fitness: unknown; description: string }[];
+  defaultConfig: unknown;
+};
 // Property tests on the real core: give them room on a busy 2-core machine.
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -59,8 +72,19 @@ describe('schema and core agree', () => {
     const figure = presets.figures[0]!.figure;
     const samples = [
       ...presets.problems.map((p) => p.fitness),
-      { terms: [{ term: 'distance', weight: 2.5, direction: -1 }, { term: 'effort', weight: -0.01 }, { term: 'airtime', weight: 0.25 }] },
-      { terms: [{ term: 'rotation', weight: 1, direction: -1, uprightOnly: false }, { term: 'meanSpeed', weight: 3 }] },
+      {
+        terms: [
+          { term: 'distance', weight: 2.5, direction: -1 },
+          { term: 'effort', weight: -0.01 },
+          { term: 'airtime', weight: 0.25 },
+        ],
+      },
+      {
+        terms: [
+          { term: 'rotation', weight: 1, direction: -1, uprightOnly: false },
+          { term: 'meanSpeed', weight: 3 },
+        ],
+      },
     ];
     for (const fitness of samples) {
       const parsed = parseFitness(fitness);
@@ -103,7 +127,10 @@ describe('schema and core agree', () => {
     });
     fc.assert(
       fc.property(fc.array(rod, { minLength: 1, maxLength: 6 }), fc.nat({ max: 5 }), (rods, reference) => {
-        const s = { ...base, config: { ...base.config, figure: { name: 'fuzz', rods, reference: Math.min(reference, rods.length - 1), noTouch: [] } } };
+        const s = {
+          ...base,
+          config: { ...base.config, figure: { name: 'fuzz', rods, reference: Math.min(reference, rods.length - 1), noTouch: [] } },
+        };
         const parsed = parseSharedState(s);
         if (!parsed.ok) return;
         const r = checkWithCore(parsed.value, pkg);
@@ -140,7 +167,10 @@ describe('the drawn pose is the initial pose', () => {
   it('for random drawings: the core places the drawn nodes where they were drawn', () => {
     fc.assert(
       fc.property(
-        fc.array(fc.tuple(fc.nat(), fc.double({ min: -1, max: 1, noNaN: true }), fc.double({ min: -1, max: 1, noNaN: true })), { minLength: 1, maxLength: 12 }),
+        fc.array(fc.tuple(fc.nat(), fc.double({ min: -1, max: 1, noNaN: true }), fc.double({ min: -1, max: 1, noNaN: true })), {
+          minLength: 1,
+          maxLength: 12,
+        }),
         fc.nat(),
         (steps, refSeed) => {
           let doc: EditorDoc = newDoc('random');
@@ -166,11 +196,15 @@ describe('the drawn pose is the initial pose', () => {
   });
 
   it("the editor's messages are the core's where both can judge", () => {
-    let doc = figureToDoc(parseFigure(presets.figures[0]!.figure).ok ? (parseFigure(presets.figures[0]!.figure) as { value: Figure }).value : ({} as Figure));
+    let doc = figureToDoc(
+      parseFigure(presets.figures[0]!.figure).ok ? (parseFigure(presets.figures[0]!.figure) as { value: Figure }).value : ({} as Figure),
+    );
     doc = addRod(doc, 2, 3); // arm tip to arm tip: a loop
     const figure = docToFigure(doc);
     const mine = checkFigure(doc, figure);
-    const core = JSON.parse(pkg.validate_figure(JSON.stringify({ ...figure, rods: figure.rods.map((r) => ({ ...r, min: -Math.PI, max: Math.PI })) }))) as { errors: { kind: string; rod: number; message: string }[] };
+    const core = JSON.parse(
+      pkg.validate_figure(JSON.stringify({ ...figure, rods: figure.rods.map((r) => ({ ...r, min: -Math.PI, max: Math.PI })) })),
+    ) as { errors: { kind: string; rod: number; message: string }[] };
     expect(mine.errors[0]).toMatchObject({ kind: 'cycle', rod: 5 });
     expect(core.errors[0]!.message).toBe(mine.errors[0]!.message);
     // Dragging the arm beyond its joint limit: the core names the rod.

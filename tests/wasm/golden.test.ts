@@ -19,9 +19,10 @@ interface GoldenCase {
   traceHash: string;
 }
 
-const golden = JSON.parse(
-  readFileSync(fileURLToPath(new URL('../golden/determinism.json', import.meta.url)), 'utf8'),
-) as { physicsVersion: number; cases: GoldenCase[] };
+const golden = JSON.parse(readFileSync(fileURLToPath(new URL('../golden/determinism.json', import.meta.url)), 'utf8')) as {
+  physicsVersion: number;
+  cases: GoldenCase[];
+};
 
 let core: CoreModule;
 let presets: {
@@ -40,29 +41,26 @@ describe('determinism goldens (same file as cargo test)', () => {
     expect(core.physics_version()).toBe(golden.physicsVersion);
   });
 
-  it.each(golden.cases.map((c) => [`${c.figure}/${c.problem}/seed ${c.seed}`, c] as const))(
-    '%s',
-    (_, c) => {
-      const figure = presets.figures.find((f) => f.id === c.figure)?.figure;
-      const fitness = presets.problems.find((p) => p.id === c.problem)?.fitness;
-      expect(figure).toBeDefined();
-      expect(fitness).toBeDefined();
-      const instance = new core.Core(JSON.stringify({ figure, physics: presets.physics, fitness }));
-      try {
-        const genome = instance.random_genome(c.seed);
-        expect(fnv1aF64(genome)).toBe(c.genomeHash);
-        const evaluation = instance.evaluate(genome);
-        expect(f64Bits(evaluation[0] ?? NaN)).toBe(c.fitnessBits);
-        expect(evaluation[0]).toBe(c.fitness);
-        expect(fnv1aF64(instance.trace(genome))).toBe(c.traceHash);
-        // The batch path gives the same bits as one-by-one evaluation.
-        const batch = instance.evaluate_batch(Float64Array.from([...genome, ...genome]));
-        const stride = instance.eval_stride();
-        expect(f64Bits(batch[0] ?? NaN)).toBe(c.fitnessBits);
-        expect(f64Bits(batch[stride] ?? NaN)).toBe(c.fitnessBits);
-      } finally {
-        instance.free();
-      }
-    },
-  );
+  it.each(golden.cases.map((c) => [`${c.figure}/${c.problem}/seed ${c.seed}`, c] as const))('%s', (_, c) => {
+    const figure = presets.figures.find((f) => f.id === c.figure)?.figure;
+    const fitness = presets.problems.find((p) => p.id === c.problem)?.fitness;
+    expect(figure).toBeDefined();
+    expect(fitness).toBeDefined();
+    const instance = new core.Core(JSON.stringify({ figure, physics: presets.physics, fitness }));
+    try {
+      const genome = instance.random_genome(c.seed);
+      expect(fnv1aF64(genome)).toBe(c.genomeHash);
+      const evaluation = instance.evaluate(genome);
+      expect(f64Bits(evaluation[0] ?? NaN)).toBe(c.fitnessBits);
+      expect(evaluation[0]).toBe(c.fitness);
+      expect(fnv1aF64(instance.trace(genome))).toBe(c.traceHash);
+      // The batch path gives the same bits as one-by-one evaluation.
+      const batch = instance.evaluate_batch(Float64Array.from([...genome, ...genome]));
+      const stride = instance.eval_stride();
+      expect(f64Bits(batch[0] ?? NaN)).toBe(c.fitnessBits);
+      expect(f64Bits(batch[stride] ?? NaN)).toBe(c.fitnessBits);
+    } finally {
+      instance.free();
+    }
+  });
 });

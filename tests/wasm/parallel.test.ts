@@ -9,7 +9,15 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { Worker } from 'node:worker_threads';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
-import { Coordinator, defaultParallelism, type BestReport, type JobResult, type RunHandle, type Parallelism, type RunSpecJson } from '../../web/src/workers/coordinator';
+import {
+  Coordinator,
+  defaultParallelism,
+  type BestReport,
+  type JobResult,
+  type RunHandle,
+  type Parallelism,
+  type RunSpecJson,
+} from '../../web/src/workers/coordinator';
 import { NODE_WORKER_URL, nodeWorkerEndpoint, startCoreNodeWorker } from '../../web/src/workers/node-endpoint';
 import type { WorkerEndpoint } from '../../web/src/workers/endpoint';
 
@@ -130,24 +138,28 @@ describe('coordinator on worker_threads: independent of the number of workers', 
     ['DGA-1', 'demes', 901],
     ['DGA-2', 'demes', 455],
     ['SSGA-1', 'whole', 300],
-  ] as [string, Parallelism, number][])('%s %s: same curve with 1, 2 and 4 workers', async (preset, mode, budget) => {
-    const s = spec(preset, budget, 3);
-    const ref = reference(s);
-    for (const [n, c] of coordinators) {
-      const handle = c.runSearch({ id: `${preset}-${n}`, spec: s }, mode);
-      const live = new Float64Array(budget);
-      let next = 0;
-      handle.onCurve((start, values) => {
-        expect(start).toBe(next); // contiguous, never repeated
-        live.set(values, start);
-        next = start + values.length;
-      });
-      const r = await handle.result;
-      expectSame(r, ref, `${preset} ${mode} on ${n} workers`);
-      expect(next).toBe(budget);
-      expect(Array.from(live)).toEqual(Array.from(ref.curve));
-    }
-  }, 120_000);
+  ] as [string, Parallelism, number][])(
+    '%s %s: same curve with 1, 2 and 4 workers',
+    async (preset, mode, budget) => {
+      const s = spec(preset, budget, 3);
+      const ref = reference(s);
+      for (const [n, c] of coordinators) {
+        const handle = c.runSearch({ id: `${preset}-${n}`, spec: s }, mode);
+        const live = new Float64Array(budget);
+        let next = 0;
+        handle.onCurve((start, values) => {
+          expect(start).toBe(next); // contiguous, never repeated
+          live.set(values, start);
+          next = start + values.length;
+        });
+        const r = await handle.result;
+        expectSame(r, ref, `${preset} ${mode} on ${n} workers`);
+        expect(next).toBe(budget);
+        expect(Array.from(live)).toEqual(Array.from(ref.curve));
+      }
+    },
+    120_000,
+  );
 });
 
 /** Starts worker threads and kills the `victim`-th one (0-based) after `afterRequests` requests of `method`. */
@@ -182,31 +194,35 @@ describe('a crashed worker is replaced and its work redone', () => {
     ['GGA-1', 'sliced', 'runBatch', 0, 3], // the holder
     ['GGA-1', 'sliced', 'evaluateRows', 1, 3], // a slice
     ['DGA-1', 'demes', 'demeEpoch', 1, 3],
-  ] as [string, Parallelism, string, number, number][])('%s %s: %s on worker %i crashes → same result', async (preset, mode, method, victim, after) => {
-    const s = spec(preset, 520, 5);
-    const ref = reference(s);
-    const f = crashingFactory(victim, method, after);
-    const replaced: number[] = [];
-    const c = new Coordinator(f.make, 2, { onWorkerReplaced: (i) => replaced.push(i) });
-    try {
-      await c.start();
-      const h = c.runSearch({ id: 'crash', spec: s }, mode);
-      const bests = collectBests(h);
-      let next = 0;
-      h.onCurve((start, values) => {
-        expect(start).toBe(next);
-        next = start + values.length;
-      });
-      const r = await h.result;
-      expect(f.crashed()).toBe(true);
-      expect(replaced).toEqual([victim]);
-      expectSame(r, ref, `${preset} ${mode} after a crash`);
-      expect(next).toBe(520);
-      expectBests(bests, r, `${preset} ${mode} bests after a crash`); // nothing heard twice
-    } finally {
-      c.close();
-    }
-  }, 60_000);
+  ] as [string, Parallelism, string, number, number][])(
+    '%s %s: %s on worker %i crashes → same result',
+    async (preset, mode, method, victim, after) => {
+      const s = spec(preset, 520, 5);
+      const ref = reference(s);
+      const f = crashingFactory(victim, method, after);
+      const replaced: number[] = [];
+      const c = new Coordinator(f.make, 2, { onWorkerReplaced: (i) => replaced.push(i) });
+      try {
+        await c.start();
+        const h = c.runSearch({ id: 'crash', spec: s }, mode);
+        const bests = collectBests(h);
+        let next = 0;
+        h.onCurve((start, values) => {
+          expect(start).toBe(next);
+          next = start + values.length;
+        });
+        const r = await h.result;
+        expect(f.crashed()).toBe(true);
+        expect(replaced).toEqual([victim]);
+        expectSame(r, ref, `${preset} ${mode} after a crash`);
+        expect(next).toBe(520);
+        expectBests(bests, r, `${preset} ${mode} bests after a crash`); // nothing heard twice
+      } finally {
+        c.close();
+      }
+    },
+    60_000,
+  );
 
   it('a comparison job whose worker dies is re-run with the same result', async () => {
     const jobs = ['SHC', 'EP2-1', 'SSGA-1'].map((p, i) => ({ id: p, spec: spec(p, 400, i) }));
@@ -238,31 +254,35 @@ describe('onBest: the best controller so far', () => {
     ['GGA-1', 'sliced', 530],
     ['CMA-ES', 'sliced', 400],
     ['DGA-1', 'demes', 901],
-  ] as [string, Parallelism, number][])('%s %s: strictly better bests, the last one the result’s, on any pool', async (preset, mode, budget) => {
-    const s = spec(preset, budget, 3);
-    const ref = reference(s);
-    const check = new core.Core(JSON.stringify(config));
-    try {
-      const heard: number[][] = [];
-      for (const [label, c] of [...[...coordinators].map(([n, c]) => [`${n} workers`, c] as const), ['3 fast workers', fast] as const]) {
-        const h = c.runSearch({ id: `best-${preset}`, spec: s }, mode);
-        const bests = collectBests(h);
-        let curveAt = 0;
-        h.onCurve((start, values) => (curveAt = start + values.length));
-        h.onBest((b) => expect(b.evaluations, 'a best is heard with (or after) its curve value').toBeLessThanOrEqual(curveAt));
-        const r = await h.result;
-        expectSame(r, ref, `${preset} ${mode} on ${label}`);
-        expectBests(bests, r, `${preset} ${mode} on ${label}`);
-        // Each best genome scores its fitness.
-        for (const b of bests) expect(Object.is(check.evaluate(b.genome)[0], b.fitness)).toBe(true);
-        heard.push(bests.map((b) => b.evaluations));
+  ] as [string, Parallelism, number][])(
+    '%s %s: strictly better bests, the last one the result’s, on any pool',
+    async (preset, mode, budget) => {
+      const s = spec(preset, budget, 3);
+      const ref = reference(s);
+      const check = new core.Core(JSON.stringify(config));
+      try {
+        const heard: number[][] = [];
+        for (const [label, c] of [...[...coordinators].map(([n, c]) => [`${n} workers`, c] as const), ['3 fast workers', fast] as const]) {
+          const h = c.runSearch({ id: `best-${preset}`, spec: s }, mode);
+          const bests = collectBests(h);
+          let curveAt = 0;
+          h.onCurve((start, values) => (curveAt = start + values.length));
+          h.onBest((b) => expect(b.evaluations, 'a best is heard with (or after) its curve value').toBeLessThanOrEqual(curveAt));
+          const r = await h.result;
+          expectSame(r, ref, `${preset} ${mode} on ${label}`);
+          expectBests(bests, r, `${preset} ${mode} on ${label}`);
+          // Each best genome scores its fitness.
+          for (const b of bests) expect(Object.is(check.evaluate(b.genome)[0], b.fitness)).toBe(true);
+          heard.push(bests.map((b) => b.evaluations));
+        }
+        // Callbacks every step: several bests heard (seed 3 improves over several batches).
+        expect(heard[heard.length - 1]!.length).toBeGreaterThan(1);
+      } finally {
+        check.free();
       }
-      // Callbacks every step: several bests heard (seed 3 improves over several batches).
-      expect(heard[heard.length - 1]!.length).toBeGreaterThan(1);
-    } finally {
-      check.free();
-    }
-  }, 120_000);
+    },
+    120_000,
+  );
 
   it('a stopped run’s last best is its result’s best', async () => {
     const h = coordinators.get(2)!.runSearch({ id: 'best-stop', spec: spec('GGA-1', 40_000, 4) }, 'sliced');

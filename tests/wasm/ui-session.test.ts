@@ -73,7 +73,11 @@ describe('session on the real coordinator', () => {
       state = update(state, a);
     };
     const replaced: number[] = [];
-    const tracker = trackWorkers(2, () => fakeEndpoint(() => loadCoreNode()), () => {});
+    const tracker = trackWorkers(
+      2,
+      () => fakeEndpoint(() => loadCoreNode()),
+      () => {},
+    );
     const coordinator = new Coordinator(() => tracker.makeEndpoint(), 2, {
       onWorkerReplaced: (i) => {
         tracker.replacing(i);
@@ -90,7 +94,9 @@ describe('session on the real coordinator', () => {
       expect(state.evolve.run?.status).toBe('running');
       await until(() => state.evolve.run?.status === 'done');
 
-      const alone = new pkg.SearchRun(JSON.stringify({ config: JSON.parse(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 300, seed: 2 }));
+      const alone = new pkg.SearchRun(
+        JSON.stringify({ config: JSON.parse(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 300, seed: 2 }),
+      );
       alone.step(300);
       const run = state.evolve.run!;
       expect(run.bestFitness).toBe(alone.best_fitness());
@@ -146,7 +152,11 @@ describe('session on the real coordinator', () => {
     const dispatch = (a: Action): void => {
       state = update(state, a);
     };
-    const tracker = trackWorkers(2, () => fakeEndpoint(() => loadCoreNode()), (workers) => dispatch({ type: 'workers', workers }));
+    const tracker = trackWorkers(
+      2,
+      () => fakeEndpoint(() => loadCoreNode()),
+      (workers) => dispatch({ type: 'workers', workers }),
+    );
     const coordinator = new Coordinator(() => tracker.makeEndpoint(), 2, {
       onWorkerReplaced: (index, message) => {
         tracker.replacing(index);
@@ -165,7 +175,9 @@ describe('session on the real coordinator', () => {
       expect(tracker.crash(0)).toBe(true);
       tracker.crash(1);
       await until(() => state.evolve.run?.status === 'done');
-      const alone = new pkg.SearchRun(JSON.stringify({ config: JSON.parse(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 600, seed: 5 }));
+      const alone = new pkg.SearchRun(
+        JSON.stringify({ config: JSON.parse(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 600, seed: 5 }),
+      );
       alone.step(600);
       expect(state.evolve.run!.bestFitness).toBe(alone.best_fitness());
       alone.free();
@@ -209,7 +221,16 @@ describe('session on the real coordinator', () => {
     expect(state.watch.source?.origin).toBe('run-1');
     expect(state.watch.source?.label).toContain('best after 120 of 1,000 evaluations');
     expect(state.watch.trace?.fitness).toBe(f);
-    finish!({ id: 'run-1', curve: new Float64Array(1000).fill(f), bestFitness: f, bestGenome: g, invalid: 0, evaluations: 1000, stopped: false, elapsedMs: 1 });
+    finish!({
+      id: 'run-1',
+      curve: new Float64Array(1000).fill(f),
+      bestFitness: f,
+      bestGenome: g,
+      invalid: 0,
+      evaluations: 1000,
+      stopped: false,
+      elapsedMs: 1,
+    });
     await until(() => state.evolve.run?.status === 'done');
     expect(state.watch.source?.label).toContain('after all 1,000 evaluations');
   });

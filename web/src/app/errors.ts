@@ -9,8 +9,7 @@ export interface UserMessage {
   hints: string[];
 }
 
-const SELF_HOST =
-  'If you host EvoMotion yourself, rebuild with `npm run build` and upload the whole dist/ folder, including dist/assets/.';
+const SELF_HOST = 'If you host EvoMotion yourself, rebuild with `npm run build` and upload the whole dist/ folder, including dist/assets/.';
 
 const TEXT: Record<FailureStage, { title: string; hints: string[] }> = {
   worker: {
@@ -23,11 +22,7 @@ const TEXT: Record<FailureStage, { title: string; hints: string[] }> = {
   },
   'wasm-fetch': {
     title: 'The physics core (a WebAssembly file) could not be downloaded.',
-    hints: [
-      'Check your network connection and reload the page.',
-      'Make sure no browser extension or proxy blocks .wasm files.',
-      SELF_HOST,
-    ],
+    hints: ['Check your network connection and reload the page.', 'Make sure no browser extension or proxy blocks .wasm files.', SELF_HOST],
   },
   'wasm-compile': {
     title: 'The physics core (WebAssembly) was downloaded but could not be started.',
@@ -57,10 +52,7 @@ export function describeFailure(failure: FailureInfo): UserMessage {
 }
 
 /** Checks what the app needs before any worker is started; null when all is there. */
-export function missingBrowserFeature(g: {
-  Worker?: unknown;
-  WebAssembly?: unknown;
-}): FailureInfo | null {
+export function missingBrowserFeature(g: { Worker?: unknown; WebAssembly?: unknown }): FailureInfo | null {
   if (typeof g.Worker !== 'function') {
     return { stage: 'worker', message: 'this browser has no Web Workers' };
   }

@@ -152,7 +152,13 @@ export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveSt
       });
     }
     case 'evolve-failed':
-      return withRun(state, action.id, (run) => ({ ...run, status: 'failed', error: action.message, endedAt: action.at, ...unpause(run, action.at) }));
+      return withRun(state, action.id, (run) => ({
+        ...run,
+        status: 'failed',
+        error: action.message,
+        endedAt: action.at,
+        ...unpause(run, action.at),
+      }));
   }
 }
 

@@ -38,8 +38,7 @@ export function etaSeconds(done: number, total: number, perSecond: number): numb
 }
 
 /** Fraction done in [0, 1]. */
-export const fraction = (done: number, total: number): number =>
-  total > 0 ? Math.min(1, Math.max(0, done / total)) : 0;
+export const fraction = (done: number, total: number): number => (total > 0 ? Math.min(1, Math.max(0, done / total)) : 0);
 
 /** "42 %" (floored, so 100 % means done). */
 export const percent = (done: number, total: number): string => `${Math.floor(fraction(done, total) * 100)} %`;

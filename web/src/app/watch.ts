@@ -58,8 +58,7 @@ export type WatchAction =
   | { type: 'watch-loop'; loop: boolean }
   | { type: 'watch-tick'; dt: number };
 
-const clampTime = (state: WatchState, t: number): number =>
-  Math.min(Math.max(0, Number.isFinite(t) ? t : 0), state.trace?.duration ?? 0);
+const clampTime = (state: WatchState, t: number): number => Math.min(Math.max(0, Number.isFinite(t) ? t : 0), state.trace?.duration ?? 0);
 
 /** The nearest offered speed to `speed`. */
 export function snapSpeed(speed: number): number {

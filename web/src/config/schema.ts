@@ -83,7 +83,10 @@ const CONTROL = /[\u0000-\u001f\u007f-\u009f\u2028\u2029\u202a-\u202e\u2066-\u20
 export const nameSchema = (what: string) =>
   v.pipe(
     v.string((i) => `${what} must be text (got ${fmt(i.input)})`),
-    v.maxLength(LIMITS.maxNameLength, (i) => `${what} is ${(i.input as string).length} characters long; at most ${LIMITS.maxNameLength} are allowed`),
+    v.maxLength(
+      LIMITS.maxNameLength,
+      (i) => `${what} is ${(i.input as string).length} characters long; at most ${LIMITS.maxNameLength} are allowed`,
+    ),
     v.check((s) => !/[<>]/.test(s), `${what} contains markup characters (< or >); names must be plain text`),
     v.check((s) => !CONTROL.test(s), `${what} contains control characters; names must be plain text`),
   );

@@ -28,8 +28,20 @@ export interface ShareBox {
 export function mountShareBox(container: HTMLElement, opts: ShareBoxOptions): ShareBox {
   let url: string | null = null;
   let lastKey = '';
-  const field = h('input', { class: 'em-input em-share-url', type: 'text', readonly: true, 'aria-label': 'Link to this configuration', 'data-testid': 'share-url' });
-  const button = h('button', { class: 'em-btn em-primary', type: 'button', text: 'Copy link', 'data-action': 'copy-link', onclick: () => void api.copy() });
+  const field = h('input', {
+    class: 'em-input em-share-url',
+    type: 'text',
+    readonly: true,
+    'aria-label': 'Link to this configuration',
+    'data-testid': 'share-url',
+  });
+  const button = h('button', {
+    class: 'em-btn em-primary',
+    type: 'button',
+    text: 'Copy link',
+    'data-action': 'copy-link',
+    onclick: () => void api.copy(),
+  });
   const note = h('p', { class: 'em-share-note em-muted', role: 'status', 'data-testid': 'share-note' });
   const root = h('div', { class: 'em-share', 'data-testid': 'share-box' }, h('div', { class: 'em-share-row' }, field, button), note);
   container.append(root);
@@ -85,7 +97,9 @@ export function mountShareBox(container: HTMLElement, opts: ShareBoxOptions): Sh
         }
       }
       note.dataset.state = ok ? 'ok' : 'bad';
-      note.textContent = ok ? 'Link copied to the clipboard.' : 'Copying was not allowed here: the link is selected in the field, copy it from there.';
+      note.textContent = ok
+        ? 'Link copied to the clipboard.'
+        : 'Copying was not allowed here: the link is selected in the field, copy it from there.';
       return ok;
     },
     link: () => url,

@@ -53,12 +53,27 @@ export function checkFigure(doc: EditorDoc, figure: Figure, validate?: ValidateF
     try {
       result = readCheck(validate(JSON.stringify(figure)));
     } catch (error) {
-      result = { ok: false, errors: [{ kind: 'check', rod: null, node: null, message: `The figure could not be checked: ${error instanceof Error ? error.message : String(error)}` }] };
+      result = {
+        ok: false,
+        errors: [
+          {
+            kind: 'check',
+            rod: null,
+            node: null,
+            message: `The figure could not be checked: ${error instanceof Error ? error.message : String(error)}`,
+          },
+        ],
+      };
     }
   } else {
     const issues = [...structure];
     if (doc.rods.length > LIMITS.maxRods) {
-      issues.unshift({ kind: 'tooManyRods', rod: null, node: null, message: `The figure has ${doc.rods.length} rods; at most ${LIMITS.maxRods} are allowed.` });
+      issues.unshift({
+        kind: 'tooManyRods',
+        rod: null,
+        node: null,
+        message: `The figure has ${doc.rods.length} rods; at most ${LIMITS.maxRods} are allowed.`,
+      });
     } else if (!issues.length && !topologyOf(doc.rods, doc.reference, doc.nodes.length)) {
       issues.push({ kind: 'structure', rod: null, node: null, message: 'The rods do not form one tree.' });
     }

@@ -38,7 +38,16 @@ export interface FitnessEditor {
 /** The five problems of SPEC §4, as the core defines them (tests/wasm checks they agree). */
 export const DEFAULT_PROBLEMS: readonly ProblemOption[] = [
   { id: 'jump', name: 'Jump', fitness: { terms: [{ term: 'maxHeight', weight: 1 }] } },
-  { id: 'walk', name: 'Walk', fitness: { terms: [{ term: 'distance', weight: 1, direction: 1 }, { term: 'noTouch', weight: -0.5 }] } },
+  {
+    id: 'walk',
+    name: 'Walk',
+    fitness: {
+      terms: [
+        { term: 'distance', weight: 1, direction: 1 },
+        { term: 'noTouch', weight: -0.5 },
+      ],
+    },
+  },
   { id: 'clearance', name: 'Clearance', fitness: { terms: [{ term: 'clearance', weight: 1 }] } },
   {
     id: 'somersault',
@@ -53,16 +62,20 @@ export const DEFAULT_PROBLEMS: readonly ProblemOption[] = [
   { id: 'leap', name: 'Leap', fitness: { terms: [{ term: 'leap', weight: 1 }] } },
 ];
 
-const canonical = (f: unknown): string => JSON.stringify(f, (_k, v: unknown) =>
-  v && typeof v === 'object' && !Array.isArray(v) ? Object.fromEntries(Object.entries(v).sort(([a], [b]) => (a < b ? -1 : 1))) : v);
+const canonical = (f: unknown): string =>
+  JSON.stringify(f, (_k, v: unknown) =>
+    v && typeof v === 'object' && !Array.isArray(v) ? Object.fromEntries(Object.entries(v).sort(([a], [b]) => (a < b ? -1 : 1))) : v,
+  );
 
 /** Which preset a fitness is, if any. */
 export function matchProblem(f: Fitness, problems: readonly ProblemOption[]): ProblemOption | null {
   const want = canonical(parseFitness(f).ok ? normalise(f) : f);
-  return problems.find((p) => {
-    const parsed = parseFitness(p.fitness);
-    return parsed.ok && canonical(normalise(parsed.value)) === want;
-  }) ?? null;
+  return (
+    problems.find((p) => {
+      const parsed = parseFitness(p.fitness);
+      return parsed.ok && canonical(normalise(parsed.value)) === want;
+    }) ?? null
+  );
 }
 
 /** Defaults made explicit, so `{term:'distance'}` equals `{term:'distance', direction: 1}`. */
@@ -71,7 +84,12 @@ function normalise(f: Fitness): Fitness {
     terms: f.terms.map((t) => {
       if (t.term === 'distance') return { ...t, direction: t.direction ?? 1 };
       if (t.term === 'rotation') {
-        return { ...t, direction: t.direction ?? 1, uprightOnly: t.uprightOnly ?? false, uprightTolerance: t.uprightTolerance ?? Math.PI / 4 };
+        return {
+          ...t,
+          direction: t.direction ?? 1,
+          uprightOnly: t.uprightOnly ?? false,
+          uprightTolerance: t.uprightTolerance ?? Math.PI / 4,
+        };
       }
       return t;
     }),
@@ -87,8 +105,11 @@ export function mountFitnessEditor(container: HTMLElement, opts: FitnessEditorOp
   const root = h('div', { class: 'em-fx', 'data-testid': 'fitness-editor' });
   const presetBar = h('div', { class: 'em-fx-presets', role: 'group', 'aria-label': 'Problem presets' });
   const list = h('ol', { class: 'em-fx-terms' });
-  const addKind = h('select', { class: 'em-select', 'aria-label': 'Term to add' },
-    ...TERM_CATALOGUE.map((t) => h('option', { value: t.kind, text: `${t.label} (${t.unit})` })));
+  const addKind = h(
+    'select',
+    { class: 'em-select', 'aria-label': 'Term to add' },
+    ...TERM_CATALOGUE.map((t) => h('option', { value: t.kind, text: `${t.label} (${t.unit})` })),
+  );
   const addButton = h('button', { class: 'em-btn', type: 'button', text: 'Add term' });
   const words = h('p', { class: 'em-fx-words', 'data-testid': 'fitness-words' });
   const explain = h('p', { class: 'em-fx-explain em-muted' });
@@ -188,8 +209,11 @@ export function mountFitnessEditor(container: HTMLElement, opts: FitnessEditorOp
       rowErrors.delete(i);
       update({ ...terms[i]!, weight: w } as FitnessTerm);
     });
-    const kind = h('select', { class: 'em-select em-fx-kind', 'aria-label': `Kind of term ${i + 1}` },
-      ...TERM_CATALOGUE.map((c) => h('option', { value: c.kind, text: c.label, selected: c.kind === t.term })));
+    const kind = h(
+      'select',
+      { class: 'em-select em-fx-kind', 'aria-label': `Kind of term ${i + 1}` },
+      ...TERM_CATALOGUE.map((c) => h('option', { value: c.kind, text: c.label, selected: c.kind === t.term })),
+    );
     kind.addEventListener('change', () => {
       terms = terms.map((x, k) => (k === i ? withKind(x, kind.value as TermKind) : x));
       rowErrors.delete(i);
@@ -199,14 +223,21 @@ export function mountFitnessEditor(container: HTMLElement, opts: FitnessEditorOp
     const params: HTMLElement[] = [];
     if (t.term === 'distance' || t.term === 'rotation') {
       const labels = t.term === 'distance' ? ['to the right', 'to the left'] : ['counter-clockwise', 'clockwise'];
-      const dir = h('select', { class: 'em-select', 'aria-label': `Direction of term ${i + 1}` },
+      const dir = h(
+        'select',
+        { class: 'em-select', 'aria-label': `Direction of term ${i + 1}` },
         h('option', { value: '1', text: labels[0]!, selected: (t.direction ?? 1) >= 0 }),
-        h('option', { value: '-1', text: labels[1]!, selected: (t.direction ?? 1) < 0 }));
+        h('option', { value: '-1', text: labels[1]!, selected: (t.direction ?? 1) < 0 }),
+      );
       dir.addEventListener('change', () => update({ ...terms[i]!, direction: dir.value === '-1' ? -1 : 1 } as FitnessTerm));
       params.push(dir);
     }
     if (t.term === 'rotation') {
-      const upright = h('input', { type: 'checkbox', checked: t.uprightOnly ?? false, 'aria-label': `Count term ${i + 1} only when upright` });
+      const upright = h('input', {
+        type: 'checkbox',
+        checked: t.uprightOnly ?? false,
+        'aria-label': `Count term ${i + 1} only when upright`,
+      });
       const tol = h('input', {
         class: 'em-input em-fx-tol',
         type: 'number',
@@ -249,9 +280,12 @@ export function mountFitnessEditor(container: HTMLElement, opts: FitnessEditorOp
         emit();
       },
     });
-    return h('li', { class: 'em-fx-term', 'data-term': t.term },
+    return h(
+      'li',
+      { class: 'em-fx-term', 'data-term': t.term },
       h('div', { class: 'em-fx-line' }, weight, h('span', { class: 'em-muted', text: '×' }), kind, ...params, remove),
-      h('div', { class: 'em-fx-help em-muted', text: `${info.help} Unit: ${info.unit}.` }));
+      h('div', { class: 'em-fx-help em-muted', text: `${info.help} Unit: ${info.unit}.` }),
+    );
   }
 
   function render(): void {

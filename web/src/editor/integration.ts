@@ -58,7 +58,8 @@ export interface Issue6 {
 
 const canonical = (v: unknown): string =>
   JSON.stringify(v, (_k, x: unknown) =>
-    x && typeof x === 'object' && !Array.isArray(x) ? Object.fromEntries(Object.entries(x).sort(([a], [b]) => (a < b ? -1 : 1))) : x);
+    x && typeof x === 'object' && !Array.isArray(x) ? Object.fromEntries(Object.entries(x).sort(([a], [b]) => (a < b ? -1 : 1))) : x,
+  );
 
 const byIdOrNull = <T extends HTMLElement>(id: string): T | null => document.getElementById(id) as T | null;
 
@@ -72,7 +73,12 @@ export function wireIssue6(deps: Issue6Deps): Issue6 {
     inner = wire(deps);
   } catch (error) {
     console.error('EvoMotion: the editor, gallery and share link could not be set up:', error);
-    deps.dispatch({ type: 'notice', level: 'error', text: `The editor, gallery and share link could not be set up: ${error instanceof Error ? error.message : String(error)}`, at: Date.now() });
+    deps.dispatch({
+      type: 'notice',
+      level: 'error',
+      text: `The editor, gallery and share link could not be set up: ${error instanceof Error ? error.message : String(error)}`,
+      at: Date.now(),
+    });
     return { render() {}, open() {}, currentState: () => null };
   }
   let reported = false;
@@ -85,7 +91,12 @@ export function wireIssue6(deps: Issue6Deps): Issue6 {
         if (reported) return;
         reported = true;
         console.error('EvoMotion: the editor, gallery or share link failed:', error);
-        deps.dispatch({ type: 'notice', level: 'error', text: `The editor, gallery or share link failed: ${error instanceof Error ? error.message : String(error)}`, at: Date.now() });
+        deps.dispatch({
+          type: 'notice',
+          level: 'error',
+          text: `The editor, gallery or share link failed: ${error instanceof Error ? error.message : String(error)}`,
+          at: Date.now(),
+        });
       }
     },
   };
@@ -107,7 +118,8 @@ function wire(deps: Issue6Deps): Issue6 {
     if (!run || !cat) return null;
     const f = state.evolve.form;
     const c = run.choice;
-    if (f.figure !== c.figure || f.problem !== c.problem || f.algorithm !== c.algorithm || f.seed !== c.seed || f.budget !== c.budget) return null;
+    if (f.figure !== c.figure || f.problem !== c.problem || f.algorithm !== c.algorithm || f.seed !== c.seed || f.budget !== c.budget)
+      return null;
     try {
       if (canonical(configFor(cat, f.figure, f.problem)) !== canonical(run.spec.config)) return null;
     } catch {
@@ -123,7 +135,14 @@ function wire(deps: Issue6Deps): Issue6 {
     const run = matchingRun(state);
     let draft: Record<string, unknown>;
     if (run) {
-      draft = { v: SCHEMA_VERSION, physicsVersion, config: run.spec.config, algorithm: run.spec.algorithm, budget: run.spec.budget, seed: run.spec.seed };
+      draft = {
+        v: SCHEMA_VERSION,
+        physicsVersion,
+        config: run.spec.config,
+        algorithm: run.spec.algorithm,
+        budget: run.spec.budget,
+        seed: run.spec.seed,
+      };
       if (withGenome && run.best && run.best.genome.length > 0) {
         draft.genome = Array.from(run.best.genome);
         draft.fitness = Number.isFinite(run.best.fitness) ? run.best.fitness : null;
@@ -163,14 +182,25 @@ function wire(deps: Issue6Deps): Issue6 {
     if ('preset' in algo) {
       const known = cat.algorithms.find((a) => a.name.toLowerCase() === algo.preset.toLowerCase());
       if (known) patch.algorithm = known.name;
-      else notice('warn', `The algorithm preset “${algo.preset}” is not known here; the Evolve form keeps ${getState().evolve.form.algorithm}.`);
+      else
+        notice(
+          'warn',
+          `The algorithm preset “${algo.preset}” is not known here; the Evolve form keeps ${getState().evolve.form.algorithm}.`,
+        );
     } else {
       const same = cat.algorithms.find((a) => canonical(a.spec) === canonical(algo));
       if (same) patch.algorithm = same.name;
-      else notice('warn', `The link's algorithm (${algo.algorithm} with its own parameters) is not one of the presets the Evolve form offers; the form keeps ${getState().evolve.form.algorithm}. The CLI runs it as given.`);
+      else
+        notice(
+          'warn',
+          `The link's algorithm (${algo.algorithm} with its own parameters) is not one of the presets the Evolve form offers; the form keeps ${getState().evolve.form.algorithm}. The CLI runs it as given.`,
+        );
     }
     if (shared.budget > MAX_UI_BUDGET) {
-      notice('warn', `The link's budget of ${shared.budget.toLocaleString('en')} evaluations is more than a browser run allows (${MAX_UI_BUDGET.toLocaleString('en')}); lower it in the Evolve form, or run the link with the CLI.`);
+      notice(
+        'warn',
+        `The link's budget of ${shared.budget.toLocaleString('en')} evaluations is more than a browser run allows (${MAX_UI_BUDGET.toLocaleString('en')}); lower it in the Evolve form, or run the link with the CLI.`,
+      );
     }
     dispatch({ type: 'catalog', catalog: next });
     dispatch({ type: 'evolve-form', patch });
@@ -183,7 +213,14 @@ function wire(deps: Issue6Deps): Issue6 {
       };
       const genome = Float64Array.from(shared.genome);
       deps.session.watch(
-        { origin: 'link', label: `${figure.name} · controller ${how}`, genome, config, fitness: shared.fitness ?? Number.NaN, noTouch: figure.noTouch ?? [] },
+        {
+          origin: 'link',
+          label: `${figure.name} · controller ${how}`,
+          genome,
+          config,
+          fitness: shared.fitness ?? Number.NaN,
+          noTouch: figure.noTouch ?? [],
+        },
         true,
       );
       reportReplay(config, genome, shared.fitness, shared.physicsVersion);
@@ -212,20 +249,37 @@ function wire(deps: Issue6Deps): Issue6 {
     } else if (Object.is(recorded, here)) {
       notice('info', `The shared controller scores ${fmt(here)} here — exactly as when it was shared.`);
     } else {
-      notice('warn', `The shared controller scores ${fmt(here)} here, but scored ${fmt(recorded)} when it was shared${madeWith !== physicsVersion ? ` (with physics version ${madeWith}; this app runs ${physicsVersion})` : ''}.`);
+      notice(
+        'warn',
+        `The shared controller scores ${fmt(here)} here, but scored ${fmt(recorded)} when it was shared${madeWith !== physicsVersion ? ` (with physics version ${madeWith}; this app runs ${physicsVersion})` : ''}.`,
+      );
     }
   }
   let lastReplay: { fitness: number; recorded: number | null } | null = null;
 
   function withCustomFigure(cat: Catalog, figure: Figure): Catalog {
-    const entry: FigurePreset = { id: CUSTOM_FIGURE, name: figure.name ? `${figure.name} (edited)` : 'Edited figure', figure: structuredClone(figure) as unknown as Record<string, unknown>, rods: figure.rods.length };
-    const figures = cat.figures.some((f) => f.id === CUSTOM_FIGURE) ? cat.figures.map((f) => (f.id === CUSTOM_FIGURE ? entry : f)) : [...cat.figures, entry];
+    const entry: FigurePreset = {
+      id: CUSTOM_FIGURE,
+      name: figure.name ? `${figure.name} (edited)` : 'Edited figure',
+      figure: structuredClone(figure) as unknown as Record<string, unknown>,
+      rods: figure.rods.length,
+    };
+    const figures = cat.figures.some((f) => f.id === CUSTOM_FIGURE)
+      ? cat.figures.map((f) => (f.id === CUSTOM_FIGURE ? entry : f))
+      : [...cat.figures, entry];
     return { ...cat, figures };
   }
 
   function withCustomProblem(cat: Catalog, fitness: Fitness): Catalog {
-    const entry: ProblemPreset = { id: CUSTOM_PROBLEM, name: 'Custom fitness', description: describeFitness(fitness), fitness: structuredClone(fitness) as unknown as Record<string, unknown> };
-    const problems = cat.problems.some((p) => p.id === CUSTOM_PROBLEM) ? cat.problems.map((p) => (p.id === CUSTOM_PROBLEM ? entry : p)) : [...cat.problems, entry];
+    const entry: ProblemPreset = {
+      id: CUSTOM_PROBLEM,
+      name: 'Custom fitness',
+      description: describeFitness(fitness),
+      fitness: structuredClone(fitness) as unknown as Record<string, unknown>,
+    };
+    const problems = cat.problems.some((p) => p.id === CUSTOM_PROBLEM)
+      ? cat.problems.map((p) => (p.id === CUSTOM_PROBLEM ? entry : p))
+      : [...cat.problems, entry];
     return { ...cat, problems };
   }
 
@@ -247,12 +301,29 @@ function wire(deps: Issue6Deps): Issue6 {
     const fig = parseFigure(formFigure(state));
     const fit = parseFitness(formFitness(state));
     if (fig.ok && fit.ok) {
-      const rodCard = h('section', { class: 'em-card-block' },
-        h('div', { class: 'card-head' }, h('h2', { text: 'Figure' }),
-          h('span', { class: 'muted small', text: 'Draw the rods; the drawing is the pose at t = 0. Valid edits go straight to the Evolve form.' })));
-      const fxCard = h('section', { class: 'em-card-block' },
-        h('div', { class: 'card-head' }, h('h2', { text: 'Fitness' }),
-          h('span', { class: 'muted small', text: 'A weighted sum of terms, higher is better; the five problems are presets.' })));
+      const rodCard = h(
+        'section',
+        { class: 'em-card-block' },
+        h(
+          'div',
+          { class: 'card-head' },
+          h('h2', { text: 'Figure' }),
+          h('span', {
+            class: 'muted small',
+            text: 'Draw the rods; the drawing is the pose at t = 0. Valid edits go straight to the Evolve form.',
+          }),
+        ),
+      );
+      const fxCard = h(
+        'section',
+        { class: 'em-card-block' },
+        h(
+          'div',
+          { class: 'card-head' },
+          h('h2', { text: 'Fitness' }),
+          h('span', { class: 'muted small', text: 'A weighted sum of terms, higher is better; the five problems are presets.' }),
+        ),
+      );
       editorMount.replaceChildren(rodCard, fxCard);
       rodEditor = mountRodEditor(rodCard, {
         figure: fig.value,
@@ -261,9 +332,19 @@ function wire(deps: Issue6Deps): Issue6 {
           const lens = deps.lens();
           const cat = catalog();
           if (!lens || !cat) return null;
-          const facts = lens.facts({ figure: figure as unknown as Record<string, unknown>, physics: cat.physics, fitness: formFitness(getState()) ?? { terms: [{ term: 'maxHeight', weight: 1 }] } });
+          const facts = lens.facts({
+            figure: figure as unknown as Record<string, unknown>,
+            physics: cat.physics,
+            fitness: formFitness(getState()) ?? { terms: [{ term: 'maxHeight', weight: 1 }] },
+          });
           const { layout } = facts;
-          return { genomeLen: facts.genomeLen, joints: layout.joints, senses: layout.senses, rules: layout.rules, signature: JSON.stringify([layout.ruleLen, layout.jointRods, layout.jointLimits]) };
+          return {
+            genomeLen: facts.genomeLen,
+            joints: layout.joints,
+            senses: layout.senses,
+            rules: layout.rules,
+            signature: JSON.stringify([layout.ruleLen, layout.jointRods, layout.jointLimits]),
+          };
         },
         onChange: (figure, check) => {
           if (!check.ok) return;
@@ -309,14 +390,25 @@ function wire(deps: Issue6Deps): Issue6 {
   let shareBox: ShareBox | null = null;
   const progress = byIdOrNull('evolve-progress');
   if (progress?.parentElement) {
-    const card = h('section', { class: 'card em-share-card', id: 'share-card', 'aria-labelledby': 'share-title' },
-      h('div', { class: 'card-head' }, h('h2', { id: 'share-title', text: 'Share' }),
-        h('span', { class: 'muted small', text: 'figure, fitness, physics, algorithm, seed, budget and the best controller, in one link' })));
+    const card = h(
+      'section',
+      { class: 'card em-share-card', id: 'share-card', 'aria-labelledby': 'share-title' },
+      h(
+        'div',
+        { class: 'card-head' },
+        h('h2', { id: 'share-title', text: 'Share' }),
+        h('span', { class: 'muted small', text: 'figure, fitness, physics, algorithm, seed, budget and the best controller, in one link' }),
+      ),
+    );
     progress.insertAdjacentElement('afterend', card);
     shareBox = mountShareBox(card, {
       getState: () => currentState(true),
       describe: (s) => {
-        const parts = [`${s.config.figure.name}`, describeFitness(s.config.fitness), `${'preset' in s.algorithm ? s.algorithm.preset : s.algorithm.algorithm}, seed ${s.seed}, budget ${s.budget.toLocaleString('en')}`];
+        const parts = [
+          `${s.config.figure.name}`,
+          describeFitness(s.config.fitness),
+          `${'preset' in s.algorithm ? s.algorithm.preset : s.algorithm.algorithm}, seed ${s.seed}, budget ${s.budget.toLocaleString('en')}`,
+        ];
         if (s.genome) parts.push(`best controller (fitness ${fmt(s.fitness ?? Number.NaN)})`);
         return parts.join(' · ');
       },
@@ -375,7 +467,8 @@ function wire(deps: Issue6Deps): Issue6 {
       text: 'PNG',
       title: 'Save the current frame as a PNG image',
       'data-action': 'export-png',
-      onclick: () => void exportPng(watchCanvas, title()).catch((e: unknown) => notice('error', `The frame could not be saved: ${String(e)}`)),
+      onclick: () =>
+        void exportPng(watchCanvas, title()).catch((e: unknown) => notice('error', `The frame could not be saved: ${String(e)}`)),
     });
     const webm = h('button', {
       class: 'btn small',
@@ -397,16 +490,21 @@ function wire(deps: Issue6Deps): Issue6 {
     button.disabled = true;
     button.textContent = 'Recording…';
     try {
-      await exportWebm(watchCanvas, () => new Promise<void>((resolve) => {
-        const rec = { resolve, started: false };
-        recording = rec;
-        dispatch({ type: 'watch-loop', loop: false });
-        dispatch({ type: 'watch-speed', speed: 1 });
-        dispatch({ type: 'watch-pause' });
-        dispatch({ type: 'watch-seek', time: 0 });
-        rec.started = true;
-        dispatch({ type: 'watch-play' });
-      }), w.source?.label ?? 'evomotion-replay');
+      await exportWebm(
+        watchCanvas,
+        () =>
+          new Promise<void>((resolve) => {
+            const rec = { resolve, started: false };
+            recording = rec;
+            dispatch({ type: 'watch-loop', loop: false });
+            dispatch({ type: 'watch-speed', speed: 1 });
+            dispatch({ type: 'watch-pause' });
+            dispatch({ type: 'watch-seek', time: 0 });
+            rec.started = true;
+            dispatch({ type: 'watch-play' });
+          }),
+        w.source?.label ?? 'evomotion-replay',
+      );
       notice('info', 'The replay was saved as a WebM video.');
     } catch (error) {
       notice('error', error instanceof RecordingError ? error.message : `The video could not be recorded: ${String(error)}`);
@@ -425,7 +523,10 @@ function wire(deps: Issue6Deps): Issue6 {
   for (const n of startup.notices) if (n.level !== 'info') notice(levelOf(n), n.text);
   if (startup.state && startup.source === 'link') {
     open(startup.state, 'from the link');
-    notice('info', startup.state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.');
+    notice(
+      'info',
+      startup.state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.',
+    );
   } else if (startup.state && linkFailed) {
     open(startup.state, 'from your last session');
   }

@@ -341,7 +341,13 @@ export function deleteRod(doc: EditorDoc, rod: number): EditorDoc {
     // The rod that took the reference rod's place in the tree: one sharing its node a, else b, else the first.
     const gone = doc.rods[rod]!;
     const next = rods.findIndex((r) => r.a === gone.a || r.b === gone.a);
-    reference = next >= 0 ? next : Math.max(0, rods.findIndex((r) => r.a === gone.b || r.b === gone.b));
+    reference =
+      next >= 0
+        ? next
+        : Math.max(
+            0,
+            rods.findIndex((r) => r.a === gone.b || r.b === gone.b),
+          );
   } else if (rod < doc.reference) reference--;
   return pruneNodes({ ...doc, rods, reference });
 }
@@ -356,7 +362,10 @@ export function deleteNode(doc: EditorDoc, node: number): EditorDoc {
   const ref = doc.rods[doc.reference]!;
   if (touching(ref)) {
     const other = ref.a === node ? ref.b : ref.a;
-    reference = Math.max(0, rods.findIndex((r) => r.a === other || r.b === other));
+    reference = Math.max(
+      0,
+      rods.findIndex((r) => r.a === other || r.b === other),
+    );
   } else {
     reference = rods.indexOf(ref);
   }

@@ -144,8 +144,22 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
       onclick: () => api.setTool(t),
     }),
   );
-  const undoBtn = h('button', { class: 'em-btn', type: 'button', text: 'Undo', title: 'Undo (Ctrl+Z)', 'data-action': 'undo', onclick: () => api.undo() });
-  const redoBtn = h('button', { class: 'em-btn', type: 'button', text: 'Redo', title: 'Redo (Ctrl+Shift+Z)', 'data-action': 'redo', onclick: () => api.redo() });
+  const undoBtn = h('button', {
+    class: 'em-btn',
+    type: 'button',
+    text: 'Undo',
+    title: 'Undo (Ctrl+Z)',
+    'data-action': 'undo',
+    onclick: () => api.undo(),
+  });
+  const redoBtn = h('button', {
+    class: 'em-btn',
+    type: 'button',
+    text: 'Redo',
+    title: 'Redo (Ctrl+Shift+Z)',
+    'data-action': 'redo',
+    onclick: () => api.redo(),
+  });
   const newBtn = h('button', {
     class: 'em-btn',
     type: 'button',
@@ -160,7 +174,16 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
       render();
     },
   });
-  const fitBtn = h('button', { class: 'em-btn', type: 'button', text: 'Fit view', 'data-action': 'fit', onclick: () => { fit(); draw(); } });
+  const fitBtn = h('button', {
+    class: 'em-btn',
+    type: 'button',
+    text: 'Fit view',
+    'data-action': 'fit',
+    onclick: () => {
+      fit();
+      draw();
+    },
+  });
   const nameInput = h('input', {
     class: 'em-input em-name',
     type: 'text',
@@ -170,7 +193,12 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   });
   nameInput.addEventListener('change', () => commit(rename(cur(), nameInput.value.trim())));
 
-  const canvas = h('canvas', { class: 'em-canvas', tabindex: '0', 'aria-label': 'Rod editor: the figure in its initial pose', 'data-testid': 'rod-canvas' });
+  const canvas = h('canvas', {
+    class: 'em-canvas',
+    tabindex: '0',
+    'aria-label': 'Rod editor: the figure in its initial pose',
+    'data-testid': 'rod-canvas',
+  });
   const canvasWrap = h('div', { class: 'em-canvas-wrap' }, canvas);
   const help = h('p', { class: 'em-help em-muted' });
   const props = h('section', { class: 'em-props', 'aria-label': 'Selection' });
@@ -182,17 +210,26 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   const root = h(
     'div',
     { class: 'em-editor', 'data-testid': 'rod-editor' },
-    h('div', { class: 'em-toolbar', role: 'toolbar', 'aria-label': 'Rod editor tools' },
+    h(
+      'div',
+      { class: 'em-toolbar', role: 'toolbar', 'aria-label': 'Rod editor tools' },
       h('div', { class: 'em-group' }, ...toolButtons),
       h('div', { class: 'em-group' }, undoBtn, redoBtn),
       h('div', { class: 'em-group' }, newBtn, fitBtn),
-      nameInput),
-    h('div', { class: 'em-body' },
+      nameInput,
+    ),
+    h(
+      'div',
+      { class: 'em-body' },
       h('div', { class: 'em-stage' }, canvasWrap, help),
-      h('aside', { class: 'em-side' },
+      h(
+        'aside',
+        { class: 'em-side' },
         props,
         h('section', { class: 'em-check' }, h('h3', { text: 'Check' }), verdict, problems),
-        h('section', { class: 'em-controller' }, h('h3', { text: 'Controller' }), layoutLine, layoutChange))),
+        h('section', { class: 'em-controller' }, h('h3', { text: 'Controller' }), layoutLine, layoutChange),
+      ),
+    ),
   );
   container.append(root);
   const ctx = canvas.getContext('2d');
@@ -240,7 +277,8 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     const doc = cur();
     figure = history.value.figure;
     check = checkFigure(doc, figure, opts.validate);
-    if (selection && (selection.kind === 'rod' ? selection.index >= doc.rods.length : selection.index >= doc.nodes.length)) selection = null;
+    if (selection && (selection.kind === 'rod' ? selection.index >= doc.rods.length : selection.index >= doc.nodes.length))
+      selection = null;
     updateLayout(true);
     opts.onChange(structuredClone(figure), check);
   }
@@ -361,12 +399,22 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
       const dy = a.x - b.x;
       const len = Math.hypot(dx, dy) || 1;
       const off = rodWidth / 2 + 13;
-      label(`${i === doc.reference ? 'ref ' : ''}${i}`, mx + (dx / len) * off, my + (dy / len) * off, bad.rods.has(i) ? COLORS.bad : i === doc.reference ? COLORS.reference : COLORS.label);
+      label(
+        `${i === doc.reference ? 'ref ' : ''}${i}`,
+        mx + (dx / len) * off,
+        my + (dy / len) * off,
+        bad.rods.has(i) ? COLORS.bad : i === doc.reference ? COLORS.reference : COLORS.label,
+      );
     });
     doc.nodes.forEach((p, i) => {
       const s = pts[i]!;
       const tag = doc.noTouch.includes(i) ? `n${i} ⊘` : `n${i}`;
-      label(tag, s.x + nodeR + 10, s.y - nodeR - 4, bad.nodes.has(i) ? COLORS.bad : doc.noTouch.includes(i) ? COLORS.noTouch : 'rgba(148, 163, 184, 0.75)');
+      label(
+        tag,
+        s.x + nodeR + 10,
+        s.y - nodeR - 4,
+        bad.nodes.has(i) ? COLORS.bad : doc.noTouch.includes(i) ? COLORS.noTouch : 'rgba(148, 163, 184, 0.75)',
+      );
       void p;
     });
 
@@ -406,7 +454,13 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   }
 
   // ----- side panel -----
-  function field(labelText: string, value: string, onCommit: (v: number) => void, attrs: Record<string, string> = {}, disabled = false): HTMLElement {
+  function field(
+    labelText: string,
+    value: string,
+    onCommit: (v: number) => void,
+    attrs: Record<string, string> = {},
+    disabled = false,
+  ): HTMLElement {
     const input = h('input', { class: 'em-input', type: 'number', value, disabled, 'aria-label': labelText, ...attrs });
     const err = h('span', { class: 'em-field-error', role: 'alert' });
     input.addEventListener('change', () => {
@@ -427,8 +481,14 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     if (!selection) {
       props.replaceChildren(
         h('h3', { text: 'Figure' }),
-        h('p', { class: 'em-muted', text: `${doc.rods.length} rods, ${doc.nodes.length} nodes; reference rod ${doc.reference}. Select a rod or a node to edit it.` }),
-        h('p', { class: 'em-muted em-small', text: 'At t = 0 the figure stands with its lowest node on the ground and its centre of mass (orange cross) at x = 0, as drawn.' }),
+        h('p', {
+          class: 'em-muted',
+          text: `${doc.rods.length} rods, ${doc.nodes.length} nodes; reference rod ${doc.reference}. Select a rod or a node to edit it.`,
+        }),
+        h('p', {
+          class: 'em-muted em-small',
+          text: 'At t = 0 the figure stands with its lowest node on the ground and its centre of mass (orange cross) at x = 0, as drawn.',
+        }),
       );
       return;
     }
@@ -448,22 +508,57 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
       });
       props.replaceChildren(
         h('h3', {}, `Rod ${i}`, h('span', { class: 'em-muted', text: ` · nodes ${r.a}–${r.b}` })),
-        field('Length (m)', short(fr?.length ?? 0, 4), (v) => {
-          if (v < MIN_ROD_LENGTH || v > 100) return void showFieldError(`A rod is ${MIN_ROD_LENGTH}–100 m long.`);
-          commit(placeStanding(setLength(cur(), i, v)));
-        }, { min: String(MIN_ROD_LENGTH), max: '100', step: '0.05', 'data-field': 'length' }),
-        field('Mass (kg)', short(r.mass, 4), (v) => {
-          if (!(v >= 0.01) || v > 1000) return void showFieldError('A mass is 0.01–1000 kg.');
-          commit(setRod(cur(), i, { mass: v }));
-        }, { min: '0.01', max: '1000', step: '0.1', 'data-field': 'mass' }),
-        h('p', { class: 'em-muted em-small', text: isRef
-          ? `Reference rod: its angle is absolute, ${toDegrees(fr?.angle ?? 0)}° from the +x axis; it has no joint.`
-          : `Joint angle as drawn: ${angle === null || angle === undefined ? '—' : `${toDegrees(angle)}°`} relative to its parent rod.` }),
-        field('Joint min (°)', toDegrees(r.min), (v) => commit(setRod(cur(), i, { min: v / DEG })), { step: '5', 'data-field': 'min' }, isRef),
-        field('Joint max (°)', toDegrees(r.max), (v) => commit(setRod(cur(), i, { max: v / DEG })), { step: '5', 'data-field': 'max' }, isRef),
-        h('div', { class: 'em-row' },
+        field(
+          'Length (m)',
+          short(fr?.length ?? 0, 4),
+          (v) => {
+            if (v < MIN_ROD_LENGTH || v > 100) return void showFieldError(`A rod is ${MIN_ROD_LENGTH}–100 m long.`);
+            commit(placeStanding(setLength(cur(), i, v)));
+          },
+          { min: String(MIN_ROD_LENGTH), max: '100', step: '0.05', 'data-field': 'length' },
+        ),
+        field(
+          'Mass (kg)',
+          short(r.mass, 4),
+          (v) => {
+            if (!(v >= 0.01) || v > 1000) return void showFieldError('A mass is 0.01–1000 kg.');
+            commit(setRod(cur(), i, { mass: v }));
+          },
+          { min: '0.01', max: '1000', step: '0.1', 'data-field': 'mass' },
+        ),
+        h('p', {
+          class: 'em-muted em-small',
+          text: isRef
+            ? `Reference rod: its angle is absolute, ${toDegrees(fr?.angle ?? 0)}° from the +x axis; it has no joint.`
+            : `Joint angle as drawn: ${angle === null || angle === undefined ? '—' : `${toDegrees(angle)}°`} relative to its parent rod.`,
+        }),
+        field(
+          'Joint min (°)',
+          toDegrees(r.min),
+          (v) => commit(setRod(cur(), i, { min: v / DEG })),
+          { step: '5', 'data-field': 'min' },
+          isRef,
+        ),
+        field(
+          'Joint max (°)',
+          toDegrees(r.max),
+          (v) => commit(setRod(cur(), i, { max: v / DEG })),
+          { step: '5', 'data-field': 'max' },
+          isRef,
+        ),
+        h(
+          'div',
+          { class: 'em-row' },
           refBtn,
-          h('button', { class: 'em-btn em-danger', type: 'button', text: 'Delete rod', disabled: doc.rods.length <= 1, 'data-action': 'delete-rod', onclick: () => removeSelection() })),
+          h('button', {
+            class: 'em-btn em-danger',
+            type: 'button',
+            text: 'Delete rod',
+            disabled: doc.rods.length <= 1,
+            'data-action': 'delete-rod',
+            onclick: () => removeSelection(),
+          }),
+        ),
       );
       return;
     }
@@ -475,10 +570,29 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     props.replaceChildren(
       h('h3', {}, `Node ${k}`, h('span', { class: 'em-muted', text: ` · rod${rodsHere.length === 1 ? '' : 's'} ${rodsHere.join(', ')}` })),
       h('label', { class: 'em-check-row' }, noTouch, ' Must not touch the ground'),
-      h('p', { class: 'em-muted em-small', text: `At (${short(p.x, 3)}, ${short(p.y, 3)}) m. Must-not-touch nodes (a head) count for the fitness's no-touch penalty.` }),
-      h('div', { class: 'em-row' },
-        h('button', { class: 'em-btn', type: 'button', text: 'Add rod from here', 'data-action': 'add-from-node', onclick: () => api.setTool('add') }),
-        h('button', { class: 'em-btn em-danger', type: 'button', text: 'Delete node', disabled: rodsHere.length >= doc.rods.length, 'data-action': 'delete-node', onclick: () => removeSelection() })),
+      h('p', {
+        class: 'em-muted em-small',
+        text: `At (${short(p.x, 3)}, ${short(p.y, 3)}) m. Must-not-touch nodes (a head) count for the fitness's no-touch penalty.`,
+      }),
+      h(
+        'div',
+        { class: 'em-row' },
+        h('button', {
+          class: 'em-btn',
+          type: 'button',
+          text: 'Add rod from here',
+          'data-action': 'add-from-node',
+          onclick: () => api.setTool('add'),
+        }),
+        h('button', {
+          class: 'em-btn em-danger',
+          type: 'button',
+          text: 'Delete node',
+          disabled: rodsHere.length >= doc.rods.length,
+          'data-action': 'delete-node',
+          onclick: () => removeSelection(),
+        }),
+      ),
     );
   }
 
@@ -662,12 +776,15 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     }
   });
 
-  const resize = typeof ResizeObserver === 'function' ? new ResizeObserver(() => {
-    const before = size;
-    size = fitCanvas(canvas, globalThis.devicePixelRatio || 1);
-    if (before.width !== size.width || before.height !== size.height) fit();
-    draw();
-  }) : null;
+  const resize =
+    typeof ResizeObserver === 'function'
+      ? new ResizeObserver(() => {
+          const before = size;
+          size = fitCanvas(canvas, globalThis.devicePixelRatio || 1);
+          if (before.width !== size.width || before.height !== size.height) fit();
+          draw();
+        })
+      : null;
   resize?.observe(canvasWrap);
 
   const api: RodEditor = {

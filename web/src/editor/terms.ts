@@ -17,14 +17,44 @@ export interface TermInfo {
 
 export const TERM_CATALOGUE: readonly TermInfo[] = [
   { kind: 'maxHeight', label: 'Max height', unit: 'm', help: 'Highest height the centre of mass reaches (jump).', defaultWeight: 1 },
-  { kind: 'distance', label: 'Distance', unit: 'm', help: 'Final horizontal displacement of the centre of mass, to the right or left (walk).', defaultWeight: 1 },
-  { kind: 'clearance', label: 'Clearance', unit: 'm', help: 'Highest height of the lowest node: every node off the ground.', defaultWeight: 1 },
+  {
+    kind: 'distance',
+    label: 'Distance',
+    unit: 'm',
+    help: 'Final horizontal displacement of the centre of mass, to the right or left (walk).',
+    defaultWeight: 1,
+  },
+  {
+    kind: 'clearance',
+    label: 'Clearance',
+    unit: 'm',
+    help: 'Highest height of the lowest node: every node off the ground.',
+    defaultWeight: 1,
+  },
   { kind: 'airtime', label: 'Airtime', unit: 's', help: 'Time with no node on the ground.', defaultWeight: 1 },
   { kind: 'leap', label: 'Leap', unit: 'm', help: 'Horizontal distance the centre of mass covers while airborne.', defaultWeight: 1 },
-  { kind: 'rotation', label: 'Rotation', unit: 'turns', help: 'Net turns of the reference rod (somersault), optionally only when it ends upright.', defaultWeight: 1 },
+  {
+    kind: 'rotation',
+    label: 'Rotation',
+    unit: 'turns',
+    help: 'Net turns of the reference rod (somersault), optionally only when it ends upright.',
+    defaultWeight: 1,
+  },
   { kind: 'meanSpeed', label: 'Mean speed', unit: 'm/s', help: 'Mean horizontal speed of the centre of mass.', defaultWeight: 1 },
-  { kind: 'effort', label: 'Effort', unit: 'rad', help: 'Joint effort ∫Σ|θ̇|dt; give it a negative weight to save energy.', defaultWeight: -0.01 },
-  { kind: 'noTouch', label: 'No-touch penalty', unit: 's', help: 'Seconds that must-not-touch nodes (a head) spend on the ground; use a negative weight.', defaultWeight: -0.5 },
+  {
+    kind: 'effort',
+    label: 'Effort',
+    unit: 'rad',
+    help: 'Joint effort ∫Σ|θ̇|dt; give it a negative weight to save energy.',
+    defaultWeight: -0.01,
+  },
+  {
+    kind: 'noTouch',
+    label: 'No-touch penalty',
+    unit: 's',
+    help: 'Seconds that must-not-touch nodes (a head) spend on the ground; use a negative weight.',
+    defaultWeight: -0.5,
+  },
 ];
 
 export const termInfo = (kind: TermKind): TermInfo => TERM_CATALOGUE.find((t) => t.kind === kind) ?? TERM_CATALOGUE[0]!;

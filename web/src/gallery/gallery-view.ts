@@ -53,21 +53,60 @@ export function mountGallery(container: HTMLElement, opts: GalleryOptions): Gall
   let pendingDelete: string | null = null;
 
   const status = h('p', { class: 'em-gal-status em-muted', role: 'status', 'data-testid': 'gallery-status' });
-  const saveFigure = h('button', { class: 'em-btn em-primary', type: 'button', text: 'Save figure', 'data-action': 'save-figure', onclick: () => void api.save('figure') });
-  const saveController = h('button', { class: 'em-btn em-primary', type: 'button', text: 'Save best controller', 'data-action': 'save-controller', onclick: () => void api.save('controller') });
-  const exportBtn = h('button', { class: 'em-btn', type: 'button', text: 'Export all…', 'data-action': 'export', onclick: () => void exportAll() });
-  const fileInput = h('input', { type: 'file', accept: 'application/json,.json', class: 'em-hidden-file', 'aria-label': 'Gallery file to import', 'data-testid': 'gallery-import-file' });
-  const importBtn = h('button', { class: 'em-btn', type: 'button', text: 'Import…', 'data-action': 'import', onclick: () => fileInput.click() });
+  const saveFigure = h('button', {
+    class: 'em-btn em-primary',
+    type: 'button',
+    text: 'Save figure',
+    'data-action': 'save-figure',
+    onclick: () => void api.save('figure'),
+  });
+  const saveController = h('button', {
+    class: 'em-btn em-primary',
+    type: 'button',
+    text: 'Save best controller',
+    'data-action': 'save-controller',
+    onclick: () => void api.save('controller'),
+  });
+  const exportBtn = h('button', {
+    class: 'em-btn',
+    type: 'button',
+    text: 'Export all…',
+    'data-action': 'export',
+    onclick: () => void exportAll(),
+  });
+  const fileInput = h('input', {
+    type: 'file',
+    accept: 'application/json,.json',
+    class: 'em-hidden-file',
+    'aria-label': 'Gallery file to import',
+    'data-testid': 'gallery-import-file',
+  });
+  const importBtn = h('button', {
+    class: 'em-btn',
+    type: 'button',
+    text: 'Import…',
+    'data-action': 'import',
+    onclick: () => fileInput.click(),
+  });
   const grid = h('ul', { class: 'em-gal-grid', 'aria-label': 'Saved figures and controllers', 'data-testid': 'gallery-list' });
-  const empty = h('p', { class: 'em-gal-empty em-muted', text: 'Nothing saved yet. Save the current figure, or the best controller of a run; saved things stay here after a reload.' });
+  const empty = h('p', {
+    class: 'em-gal-empty em-muted',
+    text: 'Nothing saved yet. Save the current figure, or the best controller of a run; saved things stay here after a reload.',
+  });
 
-  const root = h('div', { class: 'em-gallery', 'data-testid': 'gallery' },
-    h('div', { class: 'em-gal-bar' },
+  const root = h(
+    'div',
+    { class: 'em-gallery', 'data-testid': 'gallery' },
+    h(
+      'div',
+      { class: 'em-gal-bar' },
       h('div', { class: 'em-group' }, saveFigure, saveController),
-      h('div', { class: 'em-group' }, exportBtn, importBtn, fileInput)),
+      h('div', { class: 'em-group' }, exportBtn, importBtn, fileInput),
+    ),
     status,
     empty,
-    grid);
+    grid,
+  );
   container.append(root);
 
   const say = (text: string, bad = false): void => {
@@ -119,19 +158,43 @@ export function mountGallery(container: HTMLElement, opts: GalleryOptions): Gall
       onclick: () => void remove(e.id),
     });
     const algo = 'preset' in e.state.algorithm ? e.state.algorithm.preset : e.state.algorithm.algorithm;
-    return h('li', { class: 'em-gal-card', 'data-id': e.id, 'data-kind': e.kind },
+    return h(
+      'li',
+      { class: 'em-gal-card', 'data-id': e.id, 'data-kind': e.kind },
       img,
-      h('div', { class: 'em-gal-info' },
+      h(
+        'div',
+        { class: 'em-gal-info' },
         h('div', { class: 'em-gal-name', text: e.name, title: e.name }),
-        h('div', { class: 'em-gal-meta' },
+        h(
+          'div',
+          { class: 'em-gal-meta' },
           h('span', { class: `em-gal-kind em-gal-kind-${e.kind}`, text: e.kind === 'controller' ? 'controller' : 'figure' }),
-          e.fitness !== null ? h('span', { class: 'em-gal-fitness', 'data-fitness': String(e.fitness), text: `fitness ${e.fitness.toFixed(4)}` }) : null),
+          e.fitness !== null
+            ? h('span', { class: 'em-gal-fitness', 'data-fitness': String(e.fitness), text: `fitness ${e.fitness.toFixed(4)}` })
+            : null,
+        ),
         h('div', { class: 'em-gal-detail em-muted', text: `${fig.name} · ${fig.rods.length} rods · ${algo}, seed ${e.state.seed}` }),
-        h('div', { class: 'em-gal-detail em-muted', text: describeFitness(e.state.config.fitness), title: describeFitness(e.state.config.fitness) }),
+        h('div', {
+          class: 'em-gal-detail em-muted',
+          text: describeFitness(e.state.config.fitness),
+          title: describeFitness(e.state.config.fitness),
+        }),
         h('div', { class: 'em-gal-detail em-muted', text: `saved ${dateFormat(e.savedAt)}` }),
-        h('div', { class: 'em-row' },
-          h('button', { class: 'em-btn', type: 'button', text: 'Open', 'data-action': 'open', onclick: () => opts.onOpen(structuredClone(e)) }),
-          del)));
+        h(
+          'div',
+          { class: 'em-row' },
+          h('button', {
+            class: 'em-btn',
+            type: 'button',
+            text: 'Open',
+            'data-action': 'open',
+            onclick: () => opts.onOpen(structuredClone(e)),
+          }),
+          del,
+        ),
+      ),
+    );
   }
 
   async function remove(id: string): Promise<void> {
@@ -172,7 +235,10 @@ export function mountGallery(container: HTMLElement, opts: GalleryOptions): Gall
     async save(kind) {
       const draft = kind === 'figure' ? opts.source?.figure() : opts.source?.controller();
       if (!draft) {
-        say(kind === 'figure' ? 'There is no valid figure to save.' : 'There is no evolved controller to save yet: run a search first.', true);
+        say(
+          kind === 'figure' ? 'There is no valid figure to save.' : 'There is no evolved controller to save yet: run a search first.',
+          true,
+        );
         return null;
       }
       try {

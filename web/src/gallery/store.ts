@@ -63,7 +63,10 @@ const FileSchema = v.strictObject({
   format: v.literal(FILE_FORMAT, 'this is not an EvoMotion gallery file'),
   version: v.literal(FILE_VERSION, `this gallery file is of another version (this app reads version ${FILE_VERSION})`),
   exportedAt: v.optional(v.number()),
-  entries: v.pipe(v.array(v.unknown(), 'the file has no list of entries'), v.maxLength(MAX_ENTRIES, `a gallery file holds at most ${MAX_ENTRIES} entries`)),
+  entries: v.pipe(
+    v.array(v.unknown(), 'the file has no list of entries'),
+    v.maxLength(MAX_ENTRIES, `a gallery file holds at most ${MAX_ENTRIES} entries`),
+  ),
 });
 
 interface GallerySchemaDb extends DBSchema {
@@ -137,7 +140,10 @@ export async function openGallery(options: { name?: string; now?: () => number }
   const list = async (): Promise<GalleryEntry[]> => {
     const all = await db.getAllFromIndex(GALLERY_STORE, 'savedAt');
     // Newest first; anything that no longer passes the schema is not shown.
-    return all.map(valid).filter((e): e is GalleryEntry => e !== null).reverse();
+    return all
+      .map(valid)
+      .filter((e): e is GalleryEntry => e !== null)
+      .reverse();
   };
 
   return {

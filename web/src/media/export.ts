@@ -93,7 +93,11 @@ export async function recordWebm(canvas: HTMLCanvasElement, play: () => Promise<
   });
   const stopped = new Promise<void>((resolve) => recorder.addEventListener('stop', () => resolve(), { once: true }));
   const failed = new Promise<never>((_, reject) =>
-    recorder.addEventListener('error', (e) => reject(new RecordingError(`recording failed: ${String((e as ErrorEvent).message ?? 'unknown error')}`)), { once: true }),
+    recorder.addEventListener(
+      'error',
+      (e) => reject(new RecordingError(`recording failed: ${String((e as ErrorEvent).message ?? 'unknown error')}`)),
+      { once: true },
+    ),
   );
   recorder.start(250);
   try {
@@ -109,7 +113,12 @@ export async function recordWebm(canvas: HTMLCanvasElement, play: () => Promise<
   return blob;
 }
 
-export async function exportWebm(canvas: HTMLCanvasElement, play: () => Promise<void>, title = 'evomotion-replay', options: RecordOptions = {}): Promise<Blob> {
+export async function exportWebm(
+  canvas: HTMLCanvasElement,
+  play: () => Promise<void>,
+  title = 'evomotion-replay',
+  options: RecordOptions = {},
+): Promise<Blob> {
   const blob = await recordWebm(canvas, play, options);
   downloadBlob(blob, safeFileName(title, 'webm'));
   return blob;

@@ -98,13 +98,20 @@ export function createCompareChart(container: HTMLElement): CompareChart {
       legend: { show: false },
       cursor: { drag: { x: true, y: false }, points: { show: false }, y: false },
       scales: {
-        x: logX ? { time: false, distr: 3, log: 10, range: (_u, lo, hi) => [Math.max(1, lo), hi] } : { time: false, range: (_u, _lo, hi) => [0, hi] },
+        x: logX
+          ? { time: false, distr: 3, log: 10, range: (_u, lo, hi) => [Math.max(1, lo), hi] }
+          : { time: false, range: (_u, _lo, hi) => [0, hi] },
         // From the visible means only: with few runs a 95% band can be many times wider
         // than the spread of the means, and would flatten every line (it is clipped).
         y: { range: (u) => meanRange(u, data) },
       },
       axes: [
-        { ...AXIS_STYLE, values: (_u, ticks) => ticks.map((t) => (t == null ? '' : shortCount(t))), label: logX ? 'evaluations (log)' : 'evaluations', labelSize: 18 },
+        {
+          ...AXIS_STYLE,
+          values: (_u, ticks) => ticks.map((t) => (t == null ? '' : shortCount(t))),
+          label: logX ? 'evaluations (log)' : 'evaluations',
+          labelSize: 18,
+        },
         { ...AXIS_STYLE, size: 56, values: (_u, ticks) => ticks.map((t) => (t == null ? '' : String(+t.toFixed(3)))) },
       ],
       series,

@@ -148,7 +148,11 @@ export function meanChartSvg(data: MeanCurves, options: LineChartOptions = {}): 
     const idx = c.lo.map((v, i) => (v === null || c.hi[i] === null ? -1 : i)).filter((i) => i >= 0);
     if (idx.length > 1) {
       d = idx.map((i, k) => `${k ? 'L' : 'M'}${f(sx(xs[i]!))},${f(sy(c.hi[i]!))}`).join('');
-      d += [...idx].reverse().map((i) => `L${f(sx(xs[i]!))},${f(sy(c.lo[i]!))}`).join('') + 'Z';
+      d +=
+        [...idx]
+          .reverse()
+          .map((i) => `L${f(sx(xs[i]!))},${f(sy(c.lo[i]!))}`)
+          .join('') + 'Z';
       parts.push(`<path d="${d}" fill="${color}" fill-opacity="0.13" stroke="none" clip-path="url(#plot-area)"/>`);
     }
   }

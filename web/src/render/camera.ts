@@ -105,13 +105,7 @@ export function replayScale(extent: Bounds, width: number, height: number, optio
 }
 
 /** The camera with zoom `scale` centred on world x = `centerX`, ground `below` m above the bottom margin. */
-export function followCamera(
-  centerX: number,
-  scale: number,
-  width: number,
-  height: number,
-  options: FollowOptions = {},
-): Camera {
+export function followCamera(centerX: number, scale: number, width: number, height: number, options: FollowOptions = {}): Camera {
   const below = options.below ?? 0.3;
   const margin = options.margin ?? 0.1;
   return { scale, originX: width / 2 - centerX * scale, originY: height * (1 - margin) - below * scale };

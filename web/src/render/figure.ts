@@ -100,12 +100,7 @@ export function drawBackdrop(
 }
 
 /** Distance marks along the ground every metre ("−1 m", "0 m", "1 m"…), so a followed figure visibly moves. */
-export function drawGroundMarks(
-  ctx: CanvasRenderingContext2D,
-  cam: Camera,
-  width: number,
-  theme: SceneTheme = DARK_THEME,
-): void {
+export function drawGroundMarks(ctx: CanvasRenderingContext2D, cam: Camera, width: number, theme: SceneTheme = DARK_THEME): void {
   const [x0] = toWorld(cam, 0, 0);
   const [x1] = toWorld(cam, width, 0);
   const [, gy] = toScreen(cam, 0, 0);

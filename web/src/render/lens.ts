@@ -11,10 +11,7 @@ import type * as Pkg from '@core/evomotion_core.js';
 import { parseCatalog, type Catalog, type ConfigJson } from '../app/catalog';
 import { parseTrace, type Trace } from './trace';
 
-export type LensModule = Pick<
-  typeof Pkg,
-  'Core' | 'presets_json' | 'algorithm_presets_json' | 'invalid_reason' | 'physics_version'
->;
+export type LensModule = Pick<typeof Pkg, 'Core' | 'presets_json' | 'algorithm_presets_json' | 'invalid_reason' | 'physics_version'>;
 
 /** The genome layout as `Core.layout_json` describes it. */
 export interface GenomeLayout {

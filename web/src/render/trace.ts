@@ -25,9 +25,16 @@ export interface Trace {
 /** Parses and checks a flat trace; throws if its sizes do not add up. */
 export function parseTrace(flat: Float64Array): Trace {
   if (flat.length < TRACE_HEADER) throw new Error(`trace has ${flat.length} values, fewer than its header`);
-  const [nodeCount, senseLen, frameCount, stride, valid, reasonCode, fitness, termCount] = Array.from(
-    flat.subarray(0, TRACE_HEADER),
-  ) as [number, number, number, number, number, number, number, number];
+  const [nodeCount, senseLen, frameCount, stride, valid, reasonCode, fitness, termCount] = Array.from(flat.subarray(0, TRACE_HEADER)) as [
+    number,
+    number,
+    number,
+    number,
+    number,
+    number,
+    number,
+    number,
+  ];
   if (stride !== FRAME_FIXED + 2 * nodeCount + senseLen) {
     throw new Error(`trace frame stride ${stride} does not match ${nodeCount} nodes and ${senseLen} senses`);
   }

@@ -38,8 +38,26 @@ export interface ComparisonData {
 
 /** 20 distinguishable colours (Tableau 20, dark shades first). */
 export const PALETTE = [
-  '#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf',
-  '#0b3d91', '#b35806', '#1b7837', '#7f0000', '#542788', '#4d2600', '#c51b7d', '#333333', '#6b6b00', '#0a6c74',
+  '#1f77b4',
+  '#ff7f0e',
+  '#2ca02c',
+  '#d62728',
+  '#9467bd',
+  '#8c564b',
+  '#e377c2',
+  '#7f7f7f',
+  '#bcbd22',
+  '#17becf',
+  '#0b3d91',
+  '#b35806',
+  '#1b7837',
+  '#7f0000',
+  '#542788',
+  '#4d2600',
+  '#c51b7d',
+  '#333333',
+  '#6b6b00',
+  '#0a6c74',
 ];
 
 const esc = (s: string): string => s.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;');
@@ -165,7 +183,8 @@ export function renderComparisonSvg(data: ComparisonData): string {
         back.push(`${r2(sx(e))},${r2(sy(lo))}`);
       }
     });
-    if (pts.length > 1) out.push(`<polygon points="${[...pts, ...back.reverse()].join(' ')}" fill="${color}" fill-opacity="0.07" stroke="none"/>`);
+    if (pts.length > 1)
+      out.push(`<polygon points="${[...pts, ...back.reverse()].join(' ')}" fill="${color}" fill-opacity="0.07" stroke="none"/>`);
   });
   series.forEach((s, i) => {
     const color = PALETTE[i % PALETTE.length]!;
@@ -211,7 +230,16 @@ export function renderComparisonSvg(data: ComparisonData): string {
     const y = headY + (row + 1) * rowH;
     if (row % 2 === 1) out.push(`<rect x="36" y="${y - 15}" width="660" height="${rowH}" fill="#f4f4f4"/>`);
     const f = s.final;
-    const cells = [s.preset, String(f.n), formatValue(f.mean), formatValue(f.sd), formatValue(f.median), formatValue(f.min), formatValue(f.max), String(s.invalid)];
+    const cells = [
+      s.preset,
+      String(f.n),
+      formatValue(f.mean),
+      formatValue(f.sd),
+      formatValue(f.median),
+      formatValue(f.min),
+      formatValue(f.max),
+      String(s.invalid),
+    ];
     cells.forEach((c, j) => {
       const color = j === 0 ? ` fill="${PALETTE[i % PALETTE.length]}" font-weight="bold"` : '';
       out.push(`<text x="${colX[j]}" y="${y}"${color}>${esc(c)}</text>`);
@@ -220,7 +248,9 @@ export function renderComparisonSvg(data: ComparisonData): string {
   out.push(`</g>`);
 
   // p-value matrix (rows and columns in legend order).
-  out.push(`<text x="${matrixLeft - 100}" y="${tableTop}" font-size="16" font-weight="bold">Mann–Whitney U, two-sided p (final fitness)</text>`);
+  out.push(
+    `<text x="${matrixLeft - 100}" y="${tableTop}" font-size="16" font-weight="bold">Mann–Whitney U, two-sided p (final fitness)</text>`,
+  );
   out.push(
     `<text x="${matrixLeft - 100}" y="${tableTop + 20}" font-size="11" fill="#444">green: row better than column (higher median), red: worse; shaded when p &lt; 0.05, darker when p &lt; 0.01</text>`,
   );

@@ -89,7 +89,11 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     const which = b.dataset.select;
     patch({
       presets:
-        which === 'all' ? catalog.algorithms.map((a) => a.name) : which === 'none' ? [] : catalog.algorithms.map((a) => a.name).filter((n) => DEFAULT_COMPARE_PRESETS.includes(n)),
+        which === 'all'
+          ? catalog.algorithms.map((a) => a.name)
+          : which === 'none'
+            ? []
+            : catalog.algorithms.map((a) => a.name).filter((n) => DEFAULT_COMPARE_PRESETS.includes(n)),
     });
   });
   const numeric = (input: HTMLInputElement, key: 'runs' | 'budget', lo: number, hi: number, what: string): void => {
@@ -161,7 +165,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     const s = deps.getState().compare;
     const ranked = rankSummaries(derived.summaries);
     const tests = pairwiseTests(ranked, STATS);
-    const p = ranked.map((a) => ranked.map((b) => (a === b ? NaN : tests.find((t) => t.a === a.preset && t.b === b.preset)?.p ?? NaN)));
+    const p = ranked.map((a) => ranked.map((b) => (a === b ? NaN : (tests.find((t) => t.a === a.preset && t.b === b.preset)?.p ?? NaN))));
     const svg = renderComparisonSvg({
       ...titleOf(s),
       series: ranked.map((sum) => {
@@ -190,13 +194,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
       const families = new Map<string, HTMLElement[]>();
       for (const a of catalog.algorithms) {
         const input = h('input', { type: 'checkbox', 'data-preset': a.name });
-        const label = h(
-          'label',
-          { class: 'preset', title: a.summary },
-          input,
-          h('i', { class: 'sw' }),
-          h('span', {}, a.name),
-        );
+        const label = h('label', { class: 'preset', title: a.summary }, input, h('i', { class: 'sw' }), h('span', {}, a.name));
         (label.querySelector('.sw') as HTMLElement).style.background = presetColor(a.name);
         const list = families.get(a.family) ?? [];
         list.push(label);
@@ -210,10 +208,19 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
       input.checked = selected.has(input.dataset.preset!);
     }
     setText(byId('compare-preset-count'), `${s.form.presets.length} selected`);
-    fillSelect(figure, catalog.figures.map((x) => ({ value: x.id, label: x.name })), s.form.figure);
-    fillSelect(problem, catalog.problems.map((x) => ({ value: x.id, label: x.name, title: x.description })), s.form.problem);
+    fillSelect(
+      figure,
+      catalog.figures.map((x) => ({ value: x.id, label: x.name })),
+      s.form.figure,
+    );
+    fillSelect(
+      problem,
+      catalog.problems.map((x) => ({ value: x.id, label: x.name, title: x.description })),
+      s.form.problem,
+    );
     if (document.activeElement !== runs && parseWhole(runs.value, 1, 100) !== s.form.runs) runs.value = String(s.form.runs);
-    if (document.activeElement !== budget && parseWhole(budget.value, 10, MAX_UI_BUDGET) !== s.form.budget) budget.value = String(s.form.budget);
+    if (document.activeElement !== budget && parseWhole(budget.value, 10, MAX_UI_BUDGET) !== s.form.budget)
+      budget.value = String(s.form.budget);
   };
 
   let gridCells = new Map<string, { cell: HTMLElement; fill: HTMLElement }>();
@@ -293,7 +300,10 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
               h('td', { class: 'mono' }, fmt.fitness(r.mean)),
               h(
                 'td',
-                { class: 'mono muted', title: Number.isFinite(r.ci[0]) ? `95% CI of the mean: ${r.ci[0]} – ${r.ci[1]}` : 'needs two valid runs' },
+                {
+                  class: 'mono muted',
+                  title: Number.isFinite(r.ci[0]) ? `95% CI of the mean: ${r.ci[0]} – ${r.ci[1]}` : 'needs two valid runs',
+                },
                 Number.isFinite(r.ci[0]) ? `± ${fmt.fitness((r.ci[1] - r.ci[0]) / 2)}` : '—',
               ),
               h('td', { class: 'mono' }, fmt.fitness(r.sd)),
@@ -326,7 +336,11 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
                   {
                     class: `mono ${cls}`,
                     title: `${a.preset} vs ${b.preset}: p = ${Number.isFinite(t.p) ? t.p.toPrecision(3) : '—'}${
-                      significant ? (t.direction > 0 ? ` — ${a.preset} is better` : ` — ${b.preset} is better`) : ' — no significant difference'
+                      significant
+                        ? t.direction > 0
+                          ? ` — ${a.preset} is better`
+                          : ` — ${b.preset} is better`
+                        : ' — no significant difference'
                     }`,
                   },
                   fmt.pValue(t.p),
@@ -371,7 +385,13 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
         sw.style.background = presetColor(r.preset);
         return h(
           'button',
-          { type: 'button', class: `legend-item${on ? '' : ' off'}`, 'data-preset': r.preset, 'aria-pressed': String(on), title: on ? 'Hide' : 'Show' },
+          {
+            type: 'button',
+            class: `legend-item${on ? '' : ' off'}`,
+            'data-preset': r.preset,
+            'aria-pressed': String(on),
+            title: on ? 'Hide' : 'Show',
+          },
           sw,
           r.preset,
         );
@@ -422,7 +442,9 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
         setText(pill, s.status === 'idle' ? 'not started' : s.status === 'stopping' ? 'stopping…' : s.status);
         setText(
           byId('compare-count'),
-          s.jobs.length ? `${t.finished} / ${s.jobs.length} runs finished · ${fmt.count(t.done)} / ${fmt.count(t.total)} evaluations` : 'No comparison yet.',
+          s.jobs.length
+            ? `${t.finished} / ${s.jobs.length} runs finished · ${fmt.count(t.done)} / ${fmt.count(t.total)} evaluations`
+            : 'No comparison yet.',
         );
         setText(
           byId('compare-eta'),
@@ -435,9 +457,15 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
                 : '',
         );
       }
-      if (s.results !== p?.results || s.hidden !== p?.hidden || s.logX !== p?.logX || (state.tab === 'compare' && prev?.tab !== 'compare')) {
+      if (
+        s.results !== p?.results ||
+        s.hidden !== p?.hidden ||
+        s.logX !== p?.logX ||
+        (state.tab === 'compare' && prev?.tab !== 'compare')
+      ) {
         if (state.tab === 'compare' || s.results !== p?.results) renderResults(s);
-        for (const b of byId('compare-scale').querySelectorAll<HTMLElement>('[data-logx]')) b.classList.toggle('on', (b.dataset.logx === '1') === s.logX);
+        for (const b of byId('compare-scale').querySelectorAll<HTMLElement>('[data-logx]'))
+          b.classList.toggle('on', (b.dataset.logx === '1') === s.logX);
         for (const b of exports) b.disabled = !derived;
       }
     },

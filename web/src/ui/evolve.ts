@@ -131,8 +131,16 @@ export function createEvolveView(deps: ViewDeps): Part {
   new ResizeObserver(() => drawPreview()).observe(canvas);
 
   const fillForm = (catalog: Catalog, f: EvolveForm): void => {
-    fillSelect(figure, catalog.figures.map((x) => ({ value: x.id, label: `${x.name} (${x.rods} rods)` })), f.figure);
-    fillSelect(problem, catalog.problems.map((x) => ({ value: x.id, label: x.name, title: x.description })), f.problem);
+    fillSelect(
+      figure,
+      catalog.figures.map((x) => ({ value: x.id, label: `${x.name} (${x.rods} rods)` })),
+      f.figure,
+    );
+    fillSelect(
+      problem,
+      catalog.problems.map((x) => ({ value: x.id, label: x.name, title: x.description })),
+      f.problem,
+    );
     fillSelect(
       algorithm,
       catalog.algorithms.map((a) => ({ value: a.name, label: a.name, group: a.family, title: a.summary })),
@@ -173,7 +181,10 @@ export function createEvolveView(deps: ViewDeps): Part {
         setAttr(byId('evolve-bar'), 'aria-valuenow', String(Math.floor(frac * 100)));
         setText(byId('evolve-status'), run ? STATUS_TEXT[run.status] : 'no run yet');
         byId('evolve-status').dataset.status = run?.status ?? 'idle';
-        setText(byId('evolve-count'), run ? `${fmt.count(run.evaluations)} / ${fmt.count(run.budget)} evaluations` : `0 / ${fmt.count(ev.form.budget)} evaluations`);
+        setText(
+          byId('evolve-count'),
+          run ? `${fmt.count(run.evaluations)} / ${fmt.count(run.budget)} evaluations` : `0 / ${fmt.count(ev.form.budget)} evaluations`,
+        );
         setText(byId('evolve-percent'), run ? fmt.percent(run.evaluations, run.budget) : '0 %');
         const best = byId('evolve-best');
         setText(best, run ? (run.evaluations === 0 ? '—' : fmt.fitness(run.bestFitness)) : '—');
@@ -182,24 +193,37 @@ export function createEvolveView(deps: ViewDeps): Part {
         // Average evaluations/s over the time the run was running (pauses left out).
         const rate = run ? activeRate(run, Date.now()) || run.evalsPerSecond : 0;
         setText(byId('evolve-rate'), run && run.evaluations > 0 ? fmt.rate(rate) : '—');
-        const eta =
-          !run ? '—'
-          : run.status === 'paused' ? 'paused'
-          : run.status === 'running' && run.evaluations === 0 ? 'starting…'
-          : run.status === 'running' ? fmt.duration(fmt.etaSeconds(run.evaluations, run.budget, rate))
-          : run.status === 'stopping' ? 'stopping…'
-          : run.status === 'done' ? 'done'
-          : '—';
+        const eta = !run
+          ? '—'
+          : run.status === 'paused'
+            ? 'paused'
+            : run.status === 'running' && run.evaluations === 0
+              ? 'starting…'
+              : run.status === 'running'
+                ? fmt.duration(fmt.etaSeconds(run.evaluations, run.budget, rate))
+                : run.status === 'stopping'
+                  ? 'stopping…'
+                  : run.status === 'done'
+                    ? 'done'
+                    : '—';
         setText(byId('evolve-eta'), eta);
         setText(byId('evolve-elapsed'), run ? fmt.duration(elapsedSeconds(run, Date.now())) : '—');
         setText(
           byId('evolve-invalid'),
-          run ? (run.invalid ? `${fmt.count(run.invalid)} (${((100 * run.invalid) / Math.max(run.evaluations, 1)).toFixed(1)} %)` : '0') : '—',
+          run
+            ? run.invalid
+              ? `${fmt.count(run.invalid)} (${((100 * run.invalid) / Math.max(run.evaluations, 1)).toFixed(1)} %)`
+              : '0'
+            : '—',
         );
         const words = run ? deps.lens()?.factsOrNull(run.spec.config)?.fitnessText : null;
         setText(
           byId('evolve-fitness-words'),
-          run?.error ? `The run failed: ${run.error}` : words ? `Fitness: ${words}. Higher is better; “invalid” marks a controller whose simulation broke the physics guards.` : '',
+          run?.error
+            ? `The run failed: ${run.error}`
+            : words
+              ? `Fitness: ${words}. Higher is better; “invalid” marks a controller whose simulation broke the physics guards.`
+              : '',
         );
 
         // The live chart (created on first use, so an idle page has no uPlot).
@@ -208,7 +232,8 @@ export function createEvolveView(deps: ViewDeps): Part {
             byId('evolve-chart-empty').hidden = true;
             chart = createLiveChart(byId('evolve-chart'));
           }
-          if (run.curve !== prev?.evolve.run?.curve || run.budget !== prev?.evolve.run?.budget) chart.update(curveValues(run.curve), run.budget);
+          if (run.curve !== prev?.evolve.run?.curve || run.budget !== prev?.evolve.run?.budget)
+            chart.update(curveValues(run.curve), run.budget);
         }
       }
 
@@ -217,7 +242,11 @@ export function createEvolveView(deps: ViewDeps): Part {
       const lens = deps.lens();
       const trace = run && w.source?.origin === run.id ? w.trace : null;
       const config = run ? run.spec.config : state.catalog ? formConfig(state.catalog, ev.form) : null;
-      if (config && lens && (run !== prev?.evolve.run || ev.form !== prev?.evolve.form || trace !== previewTrace || state.catalog !== prev?.catalog)) {
+      if (
+        config &&
+        lens &&
+        (run !== prev?.evolve.run || ev.form !== prev?.evolve.form || trace !== previewTrace || state.catalog !== prev?.catalog)
+      ) {
         const facts = lens.factsOrNull(config);
         rods = facts?.rods ?? null;
         noTouch = facts?.noTouch ?? [];

@@ -27,15 +27,13 @@ export interface Session {
   stopCompare(): void;
 }
 
-export function createSession(
-  deps: {
-    getState: () => AppState;
-    dispatch: (a: Action) => void;
-    search: () => SearchService | null;
-    lens: () => Lens | null;
-    now?: () => number;
-  },
-): Session {
+export function createSession(deps: {
+  getState: () => AppState;
+  dispatch: (a: Action) => void;
+  search: () => SearchService | null;
+  lens: () => Lens | null;
+  now?: () => number;
+}): Session {
   const { getState, dispatch } = deps;
   const now = deps.now ?? (() => Date.now());
   let handle: RunHandle | null = null;
@@ -43,8 +41,7 @@ export function createSession(
 
   const notice = (level: 'info' | 'warn' | 'error', text: string): void => dispatch({ type: 'notice', level, text, at: now() });
 
-  const noTouchOf = (config: ConfigJson): number[] =>
-    Array.isArray(config.figure.noTouch) ? (config.figure.noTouch as number[]) : [];
+  const noTouchOf = (config: ConfigJson): number[] => (Array.isArray(config.figure.noTouch) ? (config.figure.noTouch as number[]) : []);
 
   const load = (source: WatchSource, autoplay?: boolean): void => {
     const lens = deps.lens();
@@ -66,7 +63,10 @@ export function createSession(
     const run = getState().evolve.run;
     if (!run) return null;
     const { choice } = run;
-    const when = final && best.evaluations >= run.budget ? `after all ${count(run.budget)} evaluations` : `best after ${count(best.evaluations)} of ${count(run.budget)} evaluations`;
+    const when =
+      final && best.evaluations >= run.budget
+        ? `after all ${count(run.budget)} evaluations`
+        : `best after ${count(best.evaluations)} of ${count(run.budget)} evaluations`;
     return {
       origin: run.id,
       label: `${choice.algorithm}, seed ${choice.seed} · ${when}`,
@@ -171,7 +171,10 @@ export function createSession(
       } catch {
         /* shown by load() */
       }
-      load({ origin: `random-${s}`, label: `${figure} · random controller, seed ${s}`, genome, config, fitness, noTouch: noTouchOf(config) }, true);
+      load(
+        { origin: `random-${s}`, label: `${figure} · random controller, seed ${s}`, genome, config, fitness, noTouch: noTouchOf(config) },
+        true,
+      );
     },
     watch(source, autoplay = true) {
       load(source, autoplay);
@@ -191,23 +194,25 @@ export function createSession(
       compareAbort = new AbortController();
       const abort = compareAbort;
       dispatch({ type: 'compare-started', jobs: planned.map((p) => p.info), at: now() });
-      search.runJobs(
-        planned.map((p) => p.job),
-        (progress) => dispatch({ type: 'compare-progress', progress }),
-        abort.signal,
-        // Per-job results as they end (the coordinator's onResult extension), so the
-        // charts can fill in while the comparison runs.
-        (result: JobResult) => dispatch({ type: 'compare-result', result }),
-      ).then(
-        (results) => {
-          if (compareAbort === abort) compareAbort = null;
-          dispatch({ type: 'compare-results', results, at: now() });
-        },
-        (e: unknown) => {
-          if (compareAbort === abort) compareAbort = null;
-          dispatch({ type: 'compare-failed', message: e instanceof Error ? e.message : String(e), at: now() });
-        },
-      );
+      search
+        .runJobs(
+          planned.map((p) => p.job),
+          (progress) => dispatch({ type: 'compare-progress', progress }),
+          abort.signal,
+          // Per-job results as they end (the coordinator's onResult extension), so the
+          // charts can fill in while the comparison runs.
+          (result: JobResult) => dispatch({ type: 'compare-result', result }),
+        )
+        .then(
+          (results) => {
+            if (compareAbort === abort) compareAbort = null;
+            dispatch({ type: 'compare-results', results, at: now() });
+          },
+          (e: unknown) => {
+            if (compareAbort === abort) compareAbort = null;
+            dispatch({ type: 'compare-failed', message: e instanceof Error ? e.message : String(e), at: now() });
+          },
+        );
     },
     stopCompare() {
       if (!compareAbort) return;

@@ -26,12 +26,7 @@ export interface ViewDeps {
 }
 
 export function createView(deps: ViewDeps): View {
-  const parts: Part[] = [
-    createShell(deps.dispatch),
-    createEvolveView(deps),
-    createWatchView(deps),
-    createCompareView(deps),
-  ];
+  const parts: Part[] = [createShell(deps.dispatch), createEvolveView(deps), createWatchView(deps), createCompareView(deps)];
   let prev: AppState | null = null;
   return {
     render(state) {

@@ -143,7 +143,9 @@ export function createWatchView(deps: ViewDeps): Part {
       {},
       h('th', { scope: 'col', class: 'rule-no' }, 'Rule'),
       ...names.map((n, k) => h('th', { scope: 'col', class: 'sense', title: layout!.senseNames[k] }, n)),
-      ...layout.jointRods.map((r) => h('th', { scope: 'col', class: 'target', title: `target angle of rod ${r} relative to its parent` }, `θ⁰${r}`)),
+      ...layout.jointRods.map((r) =>
+        h('th', { scope: 'col', class: 'target', title: `target angle of rod ${r} relative to its parent` }, `θ⁰${r}`),
+      ),
       h('th', { scope: 'col', class: 'tau', title: 'time constant: how fast the joints approach the targets' }, 'τ (s)'),
       h('th', { scope: 'col', class: 'uses', title: 'senses the rule looks at (the others are “don’t care”)' }, 'uses'),
     );
@@ -264,7 +266,7 @@ export function createWatchView(deps: ViewDeps): Part {
         setText(validity, !w.source ? '' : w.trace?.valid ? 'valid' : `invalid${w.error ? `: ${w.error}` : ''}`);
         setText(
           byId('watch-fitness'),
-          w.trace ? `fitness ${fmt.fitness(w.trace.fitness)}${w.fitnessText ? ` = ${w.fitnessText}` : ''}` : w.error ?? '',
+          w.trace ? `fitness ${fmt.fitness(w.trace.fitness)}${w.fitnessText ? ` = ${w.fitnessText}` : ''}` : (w.error ?? ''),
         );
         byId('watch-empty').hidden = !!w.source;
         play.disabled = !w.trace;

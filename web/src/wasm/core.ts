@@ -7,10 +7,7 @@
 import type * as Pkg from '@core/evomotion_core.js';
 
 /** The exports of the initialised core module that the app uses. */
-export type CoreModule = Pick<
-  typeof Pkg,
-  'Core' | 'physics_version' | 'presets_json' | 'default_config_json'
->;
+export type CoreModule = Pick<typeof Pkg, 'Core' | 'physics_version' | 'presets_json' | 'default_config_json'>;
 
 /**
  * The search bindings a worker needs for runs (`SearchRun`, `DemeRun`); optional on

@@ -8,9 +8,7 @@ import * as pkg from '@core/evomotion_core.js';
 import { CoreLoadError, errorMessage, type CoreModule } from './core';
 
 /** wasm-core/pkg/evomotion_core_bg.wasm, relative to this source file. */
-export const DEFAULT_WASM_PATH = fileURLToPath(
-  new URL('../../../wasm-core/pkg/evomotion_core_bg.wasm', import.meta.url),
-);
+export const DEFAULT_WASM_PATH = fileURLToPath(new URL('../../../wasm-core/pkg/evomotion_core_bg.wasm', import.meta.url));
 
 let loaded: CoreModule | null = null;
 
@@ -21,10 +19,7 @@ export function loadCoreNode(wasmPath: string = DEFAULT_WASM_PATH): CoreModule {
   try {
     bytes = readFileSync(wasmPath);
   } catch (error) {
-    throw new CoreLoadError(
-      'wasm-fetch',
-      `could not read ${wasmPath} (run 'npm run build:wasm' first): ${errorMessage(error)}`,
-    );
+    throw new CoreLoadError('wasm-fetch', `could not read ${wasmPath} (run 'npm run build:wasm' first): ${errorMessage(error)}`);
   }
   try {
     pkg.initSync({ module: bytes });

@@ -376,7 +376,11 @@ export class Coordinator {
     const sink = new Sink(job.id, job.spec.budget, this.stepMs);
     this.controls.add(ctl);
     const run =
-      parallelism === 'demes' ? this.runDemes(job, ctl, sink) : parallelism === 'sliced' ? this.runSliced(job, ctl, sink) : this.runWhole(job, ctl, sink);
+      parallelism === 'demes'
+        ? this.runDemes(job, ctl, sink)
+        : parallelism === 'sliced'
+          ? this.runSliced(job, ctl, sink)
+          : this.runWhole(job, ctl, sink);
     const result = run.finally(() => this.controls.delete(ctl));
     return {
       pause: () => ctl.pause(),
@@ -650,7 +654,10 @@ export class Coordinator {
       Array.from({ length: k }, (_, i) => {
         const a = Math.floor((i * rows) / k);
         const b = Math.floor(((i + 1) * rows) / k);
-        return this.call(slots[i]!, 'evaluateRows', { key: coreKey, genes: genes.slice(a * dim, b * dim) }).then((r) => ({ a, f: r.fitness }));
+        return this.call(slots[i]!, 'evaluateRows', { key: coreKey, genes: genes.slice(a * dim, b * dim) }).then((r) => ({
+          a,
+          f: r.fitness,
+        }));
       }),
     );
     const out = new Float64Array(rows);
@@ -696,9 +703,7 @@ export class Coordinator {
         done = false;
         try {
           await Promise.all(
-            slots.map((s, j) =>
-              this.call(s, 'demeOpen', { key, specJson, demes: range(probe.demes).filter((d) => d % k === j) }),
-            ),
+            slots.map((s, j) => this.call(s, 'demeOpen', { key, specJson, demes: range(probe.demes).filter((d) => d % k === j) })),
           );
           let inbound: Float64Array = new Float64Array(0);
           while (!done) {
@@ -723,7 +728,10 @@ export class Coordinator {
             sink.accept(start, curve.subarray(start, prefix));
             for (const r of epoch) if (r.best) live = betterBest(live, r.best);
             if (live.index >= 0 && live.index < prefix) sink.improve(live.fitness, live.genome, prefix, live.index + 1);
-            inbound = joinMigrants(epoch.map((r) => r.migrants), stride);
+            inbound = joinMigrants(
+              epoch.map((r) => r.migrants),
+              stride,
+            );
             done = epoch.every((r) => r.done);
             known = prefix;
             sink.flush({ evaluations: prefix, bestFitness: running, invalid });
@@ -739,7 +747,11 @@ export class Coordinator {
         return best;
       });
       sink.flush({ evaluations: known, bestFitness: result.fitness, invalid }, true);
-      return sink.result({ bestFitness: result.fitness, bestGenome: result.genome, invalid, evaluations: known }, !done, job.checkpointEvery);
+      return sink.result(
+        { bestFitness: result.fitness, bestGenome: result.genome, invalid, evaluations: known },
+        !done,
+        job.checkpointEvery,
+      );
     } finally {
       for (const s of slots) this.release(s);
     }

@@ -40,11 +40,13 @@ export function presetFigureName(presetsJson: string, configJson: string): strin
 
 /** JSON with object keys sorted, so key order does not matter in comparisons. */
 export function canonicalJson(value: unknown): string {
-  return JSON.stringify(value, (_key, v: unknown) =>
-    v && typeof v === 'object' && !Array.isArray(v)
-      ? Object.fromEntries(Object.entries(v as Record<string, unknown>).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)))
-      : v,
-  ) ?? 'undefined';
+  return (
+    JSON.stringify(value, (_key, v: unknown) =>
+      v && typeof v === 'object' && !Array.isArray(v)
+        ? Object.fromEntries(Object.entries(v as Record<string, unknown>).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)))
+        : v,
+    ) ?? 'undefined'
+  );
 }
 
 export type CoreLoader = (wasmUrl?: string) => CoreModule | Promise<CoreModule>;
@@ -273,8 +275,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       const result = (await run(request.params)) as ResultOf<typeof method>;
       return { message: makeResult(id, method, result), transfer: transferablesOf(result) };
     } catch (error) {
-      const failure: FailureInfo =
-        error instanceof StageError ? error.failure : { stage: 'request', message: errorMessage(error) };
+      const failure: FailureInfo = error instanceof StageError ? error.failure : { stage: 'request', message: errorMessage(error) };
       return { message: { type: 'failure', id, method, failure }, transfer: [] };
     }
   };

@@ -24,10 +24,7 @@ import {
 export const MAX_POOL_SIZE = 8;
 
 /** `min(hardwareConcurrency || 2, cap)`, at least 1. */
-export function defaultPoolSize(
-  hardwareConcurrency: number | undefined,
-  cap: number = MAX_POOL_SIZE,
-): number {
+export function defaultPoolSize(hardwareConcurrency: number | undefined, cap: number = MAX_POOL_SIZE): number {
   const hc = hardwareConcurrency && hardwareConcurrency > 0 ? Math.floor(hardwareConcurrency) : 2;
   return Math.max(1, Math.min(hc, cap));
 }

@@ -194,25 +194,16 @@ export function isCoreMethod(value: unknown): value is CoreMethod {
 }
 
 /** Builds a request message; the params type follows the method. */
-export function makeRequest<M extends CoreMethod>(
-  id: number,
-  method: M,
-  params: ParamsOf<M>,
-): RequestMessage {
+export function makeRequest<M extends CoreMethod>(id: number, method: M, params: ParamsOf<M>): RequestMessage {
   return { type: 'request', id, method, params } as RequestMessage;
 }
 
 /** Builds a result message; the result type follows the method. */
-export function makeResult<M extends CoreMethod>(
-  id: number,
-  method: M,
-  result: ResultOf<M>,
-): ResultMessage {
+export function makeResult<M extends CoreMethod>(id: number, method: M, result: ResultOf<M>): ResultMessage {
   return { type: 'result', id, method, result } as ResultMessage;
 }
 
-const isRecord = (v: unknown): v is Record<string, unknown> =>
-  typeof v === 'object' && v !== null;
+const isRecord = (v: unknown): v is Record<string, unknown> => typeof v === 'object' && v !== null;
 
 /**
  * Checks the envelope of a message received from the other side (structured clone gives
