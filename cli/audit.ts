@@ -162,7 +162,7 @@ export function auditCsv(rows: AuditRow[]): string {
       ].join(','),
     );
   }
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 }
 
 /** The per-preset Markdown table (medians and extremes over the runs) and an overall line. */
@@ -194,7 +194,7 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
       `the median spread is ${pct(median(c))} (${share(c, 0.05)} under 5%); peak push-off ${fmt(Math.max(...rows.map((r) => r.audit.stats.pushForce)), 1)} body weights; ` +
       `take-off speed at most ${fmt(Math.max(...rows.map((r) => r.audit.stats.takeoffRatio)), 2)} × the kinematic bound.`,
   );
-  return out.join('\n') + '\n';
+  return `${out.join('\n')}\n`;
 }
 
 export async function main(argv: string[]): Promise<number> {

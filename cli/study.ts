@@ -98,9 +98,11 @@ export function runsCsv(study: Study, records: RunRecord[]): string {
   const lines = ['preset,run,seed,evaluations,best'];
   for (const r of sortRecords(study, records)) {
     const counts = checkpointCounts(r.evaluations, study.checkpoint);
-    counts.forEach((n, i) => lines.push(`${r.preset},${r.run},${r.seed},${n},${num(r.checkpoints[i]!)}`));
+    counts.forEach((n, i) => {
+      lines.push(`${r.preset},${r.run},${r.seed},${n},${num(r.checkpoints[i]!)}`);
+    });
   }
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 }
 
 const FINALS_HEADER = 'preset,run,seed,evaluations,best,invalid,genome';
@@ -109,7 +111,7 @@ export function finalsCsv(study: Study, records: RunRecord[]): string {
   const lines = [FINALS_HEADER];
   for (const r of sortRecords(study, records))
     lines.push(`${r.preset},${r.run},${r.seed},${r.evaluations},${num(r.best)},${r.invalid},${r.genome}`);
-  return lines.join('\n') + '\n';
+  return `${lines.join('\n')}\n`;
 }
 
 /** Reads runs.csv + finals.csv back into records; throws with the line on bad input. */
@@ -244,13 +246,11 @@ export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary
 
 /** JSON with non-finite numbers kept readable ("-Infinity" strings), 2-space indent. */
 export function stableJson(value: unknown): string {
-  return (
-    JSON.stringify(
-      value,
-      (_k, v: unknown) => (typeof v === 'number' && !Number.isFinite(v) ? (Number.isNaN(v) ? 'NaN' : v > 0 ? 'Infinity' : '-Infinity') : v),
-      2,
-    ) + '\n'
-  );
+  return `${JSON.stringify(
+    value,
+    (_k, v: unknown) => (typeof v === 'number' && !Number.isFinite(v) ? (Number.isNaN(v) ? 'NaN' : v > 0 ? 'Infinity' : '-Infinity') : v),
+    2,
+  )}\n`;
 }
 
 export function comparisonData(study: Study, summary: StudySummary): ComparisonData {

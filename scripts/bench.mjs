@@ -168,14 +168,25 @@ async function wasmBench() {
   for (let i = 0; i < GENOMES; i += BATCH) {
     const chunk = genomes.slice(i, i + BATCH);
     const flat = new Float64Array(chunk.length * dim);
-    chunk.forEach((g, k) => flat.set(g, k * dim));
+    chunk.forEach((g, k) => {
+      flat.set(g, k * dim);
+    });
     batches.push(flat);
   }
   // Untimed: the fitness values, then a second of each call pattern, so that V8 has
   // tiered the module up from its baseline compiler (Liftoff) to TurboFan; wasm has no
   // on-stack replacement, so a long call started in Liftoff code stays there.
   const fits = genomes.map((g) => core.evaluate(g)[0]);
-  for (const warm of [() => genomes.forEach((g) => core.evaluate(g)), () => batches.forEach((b) => core.evaluate_batch(b))]) {
+  for (const warm of [
+    () =>
+      genomes.forEach((g) => {
+        core.evaluate(g);
+      }),
+    () =>
+      batches.forEach((b) => {
+        core.evaluate_batch(b);
+      }),
+  ]) {
     const t0 = process.hrtime.bigint();
     do warm();
     while (Number(process.hrtime.bigint() - t0) / 1e9 < WARM_UP_SECONDS);

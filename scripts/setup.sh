@@ -46,6 +46,16 @@ else
   rustup target add "$WASM_TARGET"
 fi
 
+# rustfmt and clippy: the house formatter and linter (`npm run lint`, part of `npm test`).
+for component in rustfmt clippy; do
+  if rustup component list --installed | grep -q "^$component"; then
+    say "rust component $component: installed"
+  else
+    say "adding rust component $component"
+    rustup component add "$component"
+  fi
+done
+
 installed_version() { # prints "X.Y.Z" from "tool X.Y.Z", or nothing
   "$1" --version 2>/dev/null | awk '{ print $2; exit }' || true
 }

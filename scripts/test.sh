@@ -2,11 +2,12 @@
 # `npm test`: set up, build, then run every test runner and report each one.
 #
 #   1. scripts/setup.sh --test   (toolchain, npm packages, Debian chromium)
-#   2. build the WASM core        (wasm-pack)
-#   3. cargo test                 (native Rust tests)
-#   4. vitest run                 (tests/unit and tests/wasm, on the real WASM build)
-#   5. build the web app          (tsc + vite build -> dist/)
-#   6. playwright test            (tests/e2e in headless Chromium against dist/)
+#   2. lint                       (Biome, rustfmt, clippy: scripts/lint.sh)
+#   3. build the WASM core        (wasm-pack)
+#   4. cargo test                 (native Rust tests)
+#   5. vitest run                 (tests/unit and tests/wasm, on the real WASM build)
+#   6. build the web app          (tsc + vite build -> dist/)
+#   7. playwright test            (tests/e2e in headless Chromium against dist/)
 #
 # A failing build stops the run. A failing test runner does not stop the others, so one
 # run shows every runner's summary; the exit status is non-zero if anything failed.
@@ -39,6 +40,7 @@ run() { # name command... : a test runner
 }
 
 must "setup"            bash scripts/setup.sh --test
+run  "lint"             bash scripts/lint.sh
 must "build wasm"       bash scripts/build-wasm.sh
 run  "cargo test"       bash scripts/test-rust.sh
 run  "vitest"           npx --no-install vitest run

@@ -221,7 +221,9 @@ test('bad links give a clear message, keep the last state, and never run their c
       const cs = new CompressionStream('deflate-raw');
       const out = new Uint8Array(await new Response(new Blob([json]).stream().pipeThrough(cs)).arrayBuffer());
       let bin = '';
-      out.forEach((b) => (bin += String.fromCharCode(b)));
+      out.forEach((b) => {
+        bin += String.fromCharCode(b);
+      });
       return `./#share=v${version}.${btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '')}`;
     },
     { name: hostileName, version: SCHEMA_VERSION },

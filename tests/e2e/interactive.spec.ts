@@ -34,12 +34,10 @@ test('clicks are answered quickly during a 40,000-evaluation SPHC run', async ({
   expect(lat.length).toBeGreaterThanOrEqual(12);
   const max = Math.max(...lat);
   const median = [...lat].sort((a, b) => a - b)[Math.floor(lat.length / 2)]!;
-  test
-    .info()
-    .annotations.push({
-      type: 'click latency',
-      description: `median ${median.toFixed(1)} ms, max ${max.toFixed(1)} ms over ${lat.length} clicks`,
-    });
+  test.info().annotations.push({
+    type: 'click latency',
+    description: `median ${median.toFixed(1)} ms, max ${max.toFixed(1)} ms over ${lat.length} clicks`,
+  });
   console.log(`click latency during the run: median ${median.toFixed(1)} ms, max ${max.toFixed(1)} ms (${lat.length} clicks)`);
   expect(max).toBeLessThan(200);
   // The search kept going meanwhile, and the views answered (the tab did switch).

@@ -54,8 +54,8 @@ describe('failure messages', () => {
   });
 
   it('detect a browser without workers or WebAssembly', () => {
-    expect(missingBrowserFeature({ Worker: function () {}, WebAssembly: {} })).toBeNull();
+    expect(missingBrowserFeature({ Worker: () => {}, WebAssembly: {} })).toBeNull();
     expect(missingBrowserFeature({ WebAssembly: {} })?.stage).toBe('worker');
-    expect(missingBrowserFeature({ Worker: function () {} })?.stage).toBe('wasm-compile');
+    expect(missingBrowserFeature({ Worker: () => {} })?.stage).toBe('wasm-compile');
   });
 });

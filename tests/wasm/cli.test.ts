@@ -177,7 +177,10 @@ describe('audit CLI', () => {
     const err: string[] = [];
     const out: string[] = [];
     const spyErr = vi.spyOn(console, 'error').mockImplementation((...a: unknown[]) => void err.push(a.join(' ')));
-    const spyOut = vi.spyOn(process.stdout, 'write').mockImplementation((chunk: string | Uint8Array) => (out.push(String(chunk)), true));
+    const spyOut = vi.spyOn(process.stdout, 'write').mockImplementation((chunk: string | Uint8Array) => {
+      out.push(String(chunk));
+      return true;
+    });
     try {
       expect(await audit([dir, '--quiet', '--refine', '2'])).toBe(0);
       // Bad input: one line, exit code 2.

@@ -232,7 +232,9 @@ describe('a crashed worker is replaced and its work redone', () => {
       await c.start();
       const rs = await c.runJobs(jobs);
       expect(f.crashed()).toBe(true);
-      rs.forEach((r, i) => expectSame(r, reference(jobs[i]!.spec), r.id));
+      rs.forEach((r, i) => {
+        expectSame(r, reference(jobs[i]!.spec), r.id);
+      });
     } finally {
       c.close();
     }

@@ -78,7 +78,7 @@ const intIn = (lo: number, hi: number, what: string) =>
  * characters and no control characters. (Names are also always rendered as text, never
  * as markup; refusing `<` and `>` makes a hostile link visible as such.)
  */
-// eslint-disable-next-line no-control-regex
+// biome-ignore lint/suspicious/noControlCharactersInRegex: finding control characters is what the pattern is for
 const CONTROL = /[\u0000-\u001f\u007f-\u009f\u2028\u2029\u202a-\u202e\u2066-\u2069]/;
 export const nameSchema = (what: string) =>
   v.pipe(

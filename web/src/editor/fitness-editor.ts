@@ -183,7 +183,9 @@ export function mountFitnessEditor(container: HTMLElement, opts: FitnessEditorOp
       explain.textContent = '';
     }
     const match = parsed.ok ? matchProblem(parsed.value, problems) : null;
-    presetButtons.forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.problem === match?.id)));
+    presetButtons.forEach((b) => {
+      b.setAttribute('aria-pressed', String(b.dataset.problem === match?.id));
+    });
   }
 
   function row(t: FitnessTerm, i: number): HTMLLIElement {

@@ -421,7 +421,11 @@ export function setLength(doc: EditorDoc, rod: number, length: number): EditorDo
   const dx = p.x + ux * length - q.x;
   const dy = p.y + uy * length - q.y;
   const moving = sideBeyond(doc, rod, baseNode);
-  if (moving.has(baseNode)) moving.clear(), moving.add(tipNode); // a loop: move the end only
+  if (moving.has(baseNode)) {
+    // A loop: move the end only.
+    moving.clear();
+    moving.add(tipNode);
+  }
   return { ...doc, nodes: doc.nodes.map((n, i) => (moving.has(i) ? { x: n.x + dx, y: n.y + dy } : n)) };
 }
 

@@ -630,7 +630,9 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
 
   function render(): void {
     const doc = cur();
-    toolButtons.forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.tool === tool)));
+    toolButtons.forEach((b) => {
+      b.setAttribute('aria-pressed', String(b.dataset.tool === tool));
+    });
     undoBtn.disabled = !history.canUndo;
     redoBtn.disabled = !history.canRedo;
     if (document.activeElement !== nameInput) nameInput.value = doc.name;

@@ -105,7 +105,9 @@ export async function recordWebm(canvas: HTMLCanvasElement, play: () => Promise<
     await Promise.race([play(), aborted, failed]);
   } finally {
     if (recorder.state !== 'inactive') recorder.stop();
-    stream.getTracks().forEach((t) => t.stop());
+    stream.getTracks().forEach((t) => {
+      t.stop();
+    });
   }
   await Promise.race([stopped, failed]);
   const blob = new Blob(chunks, { type: type.split(';')[0] });

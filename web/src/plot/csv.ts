@@ -8,7 +8,7 @@ const cell = (v: string | number | null): string => {
   return /[",\r\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : v;
 };
 
-export const csvRows = (rows: (string | number | null)[][]): string => rows.map((r) => r.map(cell).join(',')).join('\r\n') + '\r\n';
+export const csvRows = (rows: (string | number | null)[][]): string => `${rows.map((r) => r.map(cell).join(',')).join('\r\n')}\r\n`;
 
 /**
  * One file for the whole comparison, in long ("tidy") form so any tool can read it:
@@ -22,7 +22,9 @@ export function comparisonCsv(curves: MeanCurves, runs: CompareRun[], summaries:
     ['kind', 'preset', 'evaluations', 'seed', 'value', 'ci_low', 'ci_high', 'n', 'sd', 'median', 'invalid'],
   ];
   for (const c of curves.curves) {
-    curves.x.forEach((x, i) => rows.push(['curve', c.preset, x, null, c.mean[i]!, c.lo[i]!, c.hi[i]!, null, null, null, null]));
+    curves.x.forEach((x, i) => {
+      rows.push(['curve', c.preset, x, null, c.mean[i]!, c.lo[i]!, c.hi[i]!, null, null, null, null]);
+    });
   }
   for (const r of [...runs].sort((a, b) => a.preset.localeCompare(b.preset) || a.seed - b.seed)) {
     rows.push(['run', r.preset, r.evaluations, r.seed, r.bestFitness, null, null, null, null, null, r.invalid]);

@@ -34,7 +34,7 @@ export function niceTicks(lo: number, hi: number, target = 6): number[] {
   if (!Number.isFinite(lo) || !Number.isFinite(hi)) return [];
   if (hi <= lo) return [lo];
   const raw = (hi - lo) / Math.max(1, target);
-  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
+  const mag = 10 ** Math.floor(Math.log10(raw));
   const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => s >= raw) ?? 10 * mag;
   const out: number[] = [];
   for (let k = Math.ceil(lo / step - 1e-9); k * step <= hi + step * 1e-9; k++) out.push(Number((k * step).toPrecision(12)));
@@ -44,8 +44,8 @@ export function niceTicks(lo: number, hi: number, target = 6): number[] {
 /** Powers of ten within [lo, hi] (lo ≥ 1). */
 export function logTicks(lo: number, hi: number): number[] {
   const out: number[] = [];
-  for (let e = Math.floor(Math.log10(Math.max(lo, 1))); Math.pow(10, e) <= hi * (1 + 1e-9); e++) {
-    const v = Math.pow(10, e);
+  for (let e = Math.floor(Math.log10(Math.max(lo, 1))); 10 ** e <= hi * (1 + 1e-9); e++) {
+    const v = 10 ** e;
     if (v >= lo * (1 - 1e-9)) out.push(v);
   }
   return out;
@@ -148,11 +148,10 @@ export function meanChartSvg(data: MeanCurves, options: LineChartOptions = {}): 
     const idx = c.lo.map((v, i) => (v === null || c.hi[i] === null ? -1 : i)).filter((i) => i >= 0);
     if (idx.length > 1) {
       d = idx.map((i, k) => `${k ? 'L' : 'M'}${f(sx(xs[i]!))},${f(sy(c.hi[i]!))}`).join('');
-      d +=
-        [...idx]
-          .reverse()
-          .map((i) => `L${f(sx(xs[i]!))},${f(sy(c.lo[i]!))}`)
-          .join('') + 'Z';
+      d += `${[...idx]
+        .reverse()
+        .map((i) => `L${f(sx(xs[i]!))},${f(sy(c.lo[i]!))}`)
+        .join('')}Z`;
       parts.push(`<path d="${d}" fill="${color}" fill-opacity="0.13" stroke="none" clip-path="url(#plot-area)"/>`);
     }
   }

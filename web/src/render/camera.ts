@@ -119,6 +119,6 @@ export function followCamera(centerX: number, scale: number, width: number, heig
 export function followStep(current: number, target: number, dt: number, halfLife = 0.35, snapAt = 3): number {
   if (!Number.isFinite(current) || Math.abs(target - current) > snapAt) return target;
   if (dt <= 0) return current;
-  const keep = Math.pow(0.5, dt / Math.max(halfLife, 1e-6));
+  const keep = 0.5 ** (dt / Math.max(halfLife, 1e-6));
   return target + (current - target) * keep;
 }

@@ -205,7 +205,7 @@ export function renderComparisonSvg(data: ComparisonData): string {
   out.push(`</g>`);
 
   // Legend, ordered by final mean (best first), with the final mean.
-  const order = series.map((s, i) => i).sort((a, b) => series[b]!.final.mean - series[a]!.final.mean || a - b);
+  const order = series.map((_s, i) => i).sort((a, b) => series[b]!.final.mean - series[a]!.final.mean || a - b);
   const lx = chart.x + chart.w + 30;
   out.push(`<text x="${lx}" y="${chart.y - 8}" font-weight="bold">preset (final mean)</text>`);
   order.forEach((i, row) => {
@@ -223,7 +223,9 @@ export function renderComparisonSvg(data: ComparisonData): string {
   out.push(`<text x="40" y="${tableTop}" font-size="16" font-weight="bold">Final best fitness</text>`);
   out.push(`<g font-size="12">`);
   const headY = tableTop + 28;
-  cols.forEach((c, j) => out.push(`<text x="${colX[j]}" y="${headY}" font-weight="bold">${c}</text>`));
+  cols.forEach((c, j) => {
+    out.push(`<text x="${colX[j]}" y="${headY}" font-weight="bold">${c}</text>`);
+  });
   out.push(`<line x1="40" x2="690" y1="${headY + 6}" y2="${headY + 6}" stroke="#555"/>`);
   order.forEach((i, row) => {
     const s = series[i]!;
@@ -280,5 +282,5 @@ export function renderComparisonSvg(data: ComparisonData): string {
   });
   out.push(`</g>`);
   out.push(`</svg>`);
-  return out.join('\n') + '\n';
+  return `${out.join('\n')}\n`;
 }

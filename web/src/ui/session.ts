@@ -99,7 +99,7 @@ export function createSession(deps: {
       if (!(f.budget >= 1 && f.budget <= MAX_UI_BUDGET) || !Number.isSafeInteger(f.seed) || f.seed < 0) return;
       handle?.stop();
       const id = `run-${state.evolve.started + 1}`;
-      let spec;
+      let spec: ReturnType<typeof runSpecFor>;
       try {
         spec = runSpecFor(state.catalog, f);
       } catch (e) {
@@ -183,7 +183,7 @@ export function createSession(deps: {
       const state = getState();
       const search = deps.search();
       if (!search || !state.catalog || state.compare.status === 'running' || state.compare.status === 'stopping') return;
-      let planned;
+      let planned: ReturnType<typeof compareJobs>;
       try {
         planned = compareJobs(state.catalog, state.compare.form);
       } catch (e) {

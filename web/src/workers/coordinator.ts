@@ -406,7 +406,10 @@ export class Coordinator {
   ): Promise<JobResult[]> {
     const ctls = jobs.map(() => new Control());
     for (const c of ctls) this.controls.add(c);
-    const abort = (): void => ctls.forEach((c) => c.stop());
+    const abort = (): void =>
+      ctls.forEach((c) => {
+        c.stop();
+      });
     if (signal?.aborted) abort();
     signal?.addEventListener('abort', abort, { once: true });
     try {
@@ -794,6 +797,8 @@ export function joinMigrants(parts: Float64Array[], stride: number): Float64Arra
   }
   rows.sort((a, b) => a.from - b.from); // stable: emission order kept within a deme
   const out = new Float64Array(rows.length * stride);
-  rows.forEach((r, i) => out.set(r.part.subarray(r.at, r.at + stride), i * stride));
+  rows.forEach((r, i) => {
+    out.set(r.part.subarray(r.at, r.at + stride), i * stride);
+  });
   return out;
 }
