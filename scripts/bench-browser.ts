@@ -177,7 +177,7 @@ for (const c of checks) {
 
 const ratio = (a: number, b: number): string => `${((100 * a) / b).toFixed(1)} %`;
 const chromeVersion = browser.version();
-console.log(`## Browser throughput (issue 5)\n`);
+console.log(`## Browser throughput\n`);
 console.log(
   `Command: \`npm run bench:browser\` (${new Date().toISOString().slice(0, 10)}): ${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads; Chromium ${chromeVersion} (headless), Node ${process.version}; ${workers} workers in both; best of ${reps}.\n`,
 );

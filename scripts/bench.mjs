@@ -13,7 +13,7 @@
 //   node scripts/bench.mjs [--genomes N] [--min-seconds S] [--rounds R] [--no-rapier] [--wait-idle MINUTES]
 //
 // --wait-idle waits (up to MINUTES) until less than a quarter of a core is busy before
-// measuring: other engineers build on this machine.
+// measuring: other builds and tests share this machine.
 //
 // The host's speed drifts by tens of per cent within minutes (a shared VM), and the engines
 // are measured one after another, so one pass can catch rapier in a slow spell and the

@@ -1,5 +1,5 @@
 /**
- * Issue 6 in headless Chromium: build a figure by mouse in the Editor tab, evolve it
+ * The editor in headless Chromium: build a figure by mouse in the Editor tab, evolve it
  * briefly, copy the link, open it in a fresh page and get the same fitness; undo/redo
  * and live validation; bad links.
  */

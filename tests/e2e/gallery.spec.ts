@@ -1,5 +1,5 @@
 /**
- * Issue 6 in headless Chromium: the gallery (IndexedDB) — save a figure and an evolved
+ * The gallery (IndexedDB) in headless Chromium: save a figure and an evolved
  * controller, reload, find them again, open, export, import, delete — and the replay's
  * PNG and WebM export.
  */

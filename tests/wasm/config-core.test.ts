@@ -1,5 +1,5 @@
 /**
- * Issue 6 against the real WASM core: the schema and the core agree, the editor's drawing
+ * Configuration and sharing against the real WASM core: the schema and the core agree, the editor's drawing
  * is the core's initial pose, the fitness wording is the core's, links reproduce runs
  * bit for bit, and the core has the last word on what the schema lets through.
  */

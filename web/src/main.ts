@@ -9,7 +9,7 @@ import { parsePageParams } from './app/params';
 import { initialState, parseEvaluation, update, type Action, type AppState } from './app/state';
 import { exposeDebug, recordInputLatency } from './debug';
 import { createLens, type Lens } from './render/lens';
-import { wireIssue6, type Issue6 } from './editor/integration'; // issue 6: editor, gallery, share links, media
+import { type EditorAndSharing, wireEditorAndSharing } from './editor/integration'; // editor, gallery, share links, media
 import { trackWorkers } from './ui/engine';
 import { createSession } from './ui/session';
 import { installTestHooks } from './ui/test-hooks';
@@ -41,11 +41,11 @@ const view = createView({
   session,
   lens: () => lens,
 });
-let issue6: Issue6 | null = null; // issue 6
+let editorAndSharing: EditorAndSharing | null = null;
 function dispatch(action: Action): void {
   state = update(state, action);
   view.render(state);
-  issue6?.render(state); // issue 6
+  editorAndSharing?.render(state);
   exposeDebug(state);
 }
 watchInputLatency(document, recordInputLatency);
@@ -99,8 +99,8 @@ async function boot(): Promise<void> {
   dispatch({ type: 'figure', figure: test.figure });
   dispatch({ type: 'evaluation', evaluation: parseEvaluation(TEST_SEED, test.evaluation.values) });
   dispatch({ type: 'ready' });
-  // issue 6: Editor and Gallery tabs, share link, PNG/WebM export; opens a shared link if the URL has one.
-  issue6 = wireIssue6({ getState: () => state, dispatch, session, lens: () => lens, core: corePkg });
+  // Editor and Gallery tabs, share link, PNG/WebM export; opens a shared link if the URL has one.
+  editorAndSharing = wireEditorAndSharing({ getState: () => state, dispatch, session, lens: () => lens, core: corePkg });
 
   if (params.debug) installTestHooks({ tracker, session, getState: () => state, dispatch });
 }

@@ -1,5 +1,5 @@
 /**
- * Page parameters that are not part of a shared configuration (those are engineer B's
+ * Page parameters that are not part of a shared configuration (those are
  * web/src/config/): the worker count and the test hooks. Pure.
  *
  * - `?workers=N` (1–8): the pool size, instead of min(hardwareConcurrency, 8). Results do

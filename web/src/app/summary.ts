@@ -4,7 +4,7 @@
  * summary table) and pairwise Mann–Whitney U tests. Pure.
  *
  * The statistics themselves (mean, sd, median, confidence interval, Mann–Whitney U) are
- * engineer A's web/src/stats/, shared with the CLI's reports; {@link StatsLib} is the
+ * web/src/stats/, shared with the CLI's reports; {@link StatsLib} is the
  * part used here, passed in so these functions stay testable with any implementation.
  */
 import type { CompareRun, CompareState } from './compare';
@@ -23,7 +23,7 @@ export interface StatsLib {
   mannWhitneyP(a: readonly number[], b: readonly number[]): number;
 }
 
-/** engineer A's statistics (web/src/stats/), shared with the CLI's reports. */
+/** The statistics of web/src/stats/, shared with the CLI's reports. */
 export const STATS: StatsLib = {
   mean,
   sd,

@@ -1,5 +1,5 @@
 /**
- * Wires issue 6's parts into the app: the Editor tab (rod and fitness editors), the
+ * Wires the editing and sharing parts into the app: the Editor tab (rod and fitness editors), the
  * Gallery tab, the share box ("Copy link") under the Evolve view's progress card, PNG and
  * WebM export in the Watch view, opening a shared link (or the last state after a bad
  * one), and keeping the last state in localStorage.
@@ -8,7 +8,7 @@
  * `evolve-form`, `tab`, `notice`, `watch-*`) and the session's `watch`: an edited figure
  * or fitness becomes a "custom" entry of the catalogue that the Evolve form selects.
  *
- * main.ts calls {@link wireIssue6} once the app is ready and `render(state)` on every
+ * main.ts calls {@link wireEditorAndSharing} once the app is ready and `render(state)` on every
  * state change.
  */
 import { configFor, MAX_UI_BUDGET, type Catalog, type ConfigJson, type FigurePreset, type ProblemPreset } from '../app/catalog';
@@ -33,23 +33,23 @@ export const CUSTOM_FIGURE = 'custom-figure';
 export const CUSTOM_PROBLEM = 'custom-fitness';
 
 /** The WASM module's parts used here (the real module has them all). */
-export interface Issue6Core extends CoreForCheck {
+export interface EditorAndSharingCore extends CoreForCheck {
   validate_figure(json: string): string;
   Core: new (configJson: string) => { genome_len(): number; evaluate(genome: Float64Array): Float64Array; free(): void };
 }
 
-export interface Issue6Deps {
+export interface EditorAndSharingDeps {
   getState(): AppState;
   dispatch(action: Action): void;
   session: Session;
   lens(): Lens | null;
-  core: Issue6Core;
+  core: EditorAndSharingCore;
   storage?: KeyValueStorage | null;
   /** The page's URL (default: location.href). */
   url?: string;
 }
 
-export interface Issue6 {
+export interface EditorAndSharing {
   render(state: AppState): void;
   /** Opens a shared state as a link would (tests, the gallery). */
   open(state: SharedState, how: string): void;
@@ -67,8 +67,8 @@ const byIdOrNull = <T extends HTMLElement>(id: string): T | null => document.get
  * Never lets a failure here break the rest of the app: a problem while wiring or
  * rendering becomes a notice, and the other views go on.
  */
-export function wireIssue6(deps: Issue6Deps): Issue6 {
-  let inner: Issue6;
+export function wireEditorAndSharing(deps: EditorAndSharingDeps): EditorAndSharing {
+  let inner: EditorAndSharing;
   try {
     inner = wire(deps);
   } catch (error) {
@@ -102,7 +102,7 @@ export function wireIssue6(deps: Issue6Deps): Issue6 {
   };
 }
 
-function wire(deps: Issue6Deps): Issue6 {
+function wire(deps: EditorAndSharingDeps): EditorAndSharing {
   const { dispatch, getState, core } = deps;
   const storage = deps.storage === undefined ? safeLocalStorage() : deps.storage;
   const physicsVersion = core.physics_version();

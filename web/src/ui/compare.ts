@@ -161,7 +161,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
   });
   byId('compare-report').addEventListener('click', () => {
     if (!derived) return;
-    // The CLI's report figure (engineer A's renderer): chart, final-fitness table, p-values.
+    // The CLI's report figure (web/src/report/comparison-svg.ts): chart, final-fitness table, p-values.
     const s = deps.getState().compare;
     const ranked = rankSummaries(derived.summaries);
     const tests = pairwiseTests(ranked, STATS);
