@@ -47,35 +47,15 @@ import {
 } from './study';
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
+import { CATALOGUE } from '../web/src/generated/catalogue';
 import { runCommand as run, UsageError } from './usage';
 
 export { UsageError };
 
-const MAX_BUDGET = 100_000_000;
+const MAX_BUDGET = CATALOGUE.limits.maxBudget;
 
-/** The 19 presets of the study (RGT + Table 2) and CMA-ES: the default list. */
-export const DEFAULT_PRESETS = [
-  'RGT',
-  'GGA-1',
-  'GGA-2',
-  'SSGA-1',
-  'SSGA-2',
-  'DGA-1',
-  'DGA-2',
-  'DGA-3',
-  'DGA-4',
-  'EP1-1',
-  'EP1-2',
-  'EP2-1',
-  'EP2-2',
-  'SHC',
-  'SPHC-1',
-  'SPHC-2',
-  'SPHC-3',
-  'SPHC-4',
-  'SPHC-5',
-  'CMA-ES',
-];
+/** The study's presets (RGT + Table 2) and CMA-ES: the default list (the core's). */
+export const DEFAULT_PRESETS: readonly string[] = CATALOGUE.defaultComparison;
 
 const HELP = `usage:
   npm run experiment -- [--config FILE|URL | --figure ID --problem ID] [--presets A,B,…]

@@ -4,11 +4,21 @@
  * bit for bit, and the core has the last word on what the schema lets through.
  */
 import fc from 'fast-check';
+import * as v from 'valibot';
 import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import * as pkg from '@core/evomotion_core.js';
 import { checkWithCore, configJson, newSharedState, runSpecJson } from '../../web/src/config/run';
-import { parseFigure, parseFitness, parseSharedState, type Figure, type SharedState } from '../../web/src/config/schema';
+import {
+  parseFigure,
+  parseFitness,
+  parseSharedState,
+  PhysicsSchema,
+  TermSchema,
+  type Figure,
+  type SharedState,
+} from '../../web/src/config/schema';
+import { CATALOGUE } from '../../web/src/generated/catalogue';
 import { decodeShareUrl, encodeShareUrl } from '../../web/src/config/share';
 import { resolveStartup, saveLastState } from '../../web/src/config/startup';
 import { checkFigure } from '../../web/src/editor/check';
@@ -48,6 +58,25 @@ const memoryStorage = () => {
 };
 
 describe('schema and core agree', () => {
+  it('the generated catalogue is what this WASM build exports', () => {
+    expect(CATALOGUE).toEqual(JSON.parse(pkg.catalogue_json()));
+  });
+
+  it("every term kind of the core, with its default parameters, passes the schema's variant for it", () => {
+    for (const term of CATALOGUE.terms) expect(v.safeParse(TermSchema, { ...term, weight: 1 }).success, term.term).toBe(true);
+    expect(TermSchema.options.map((o) => o.entries.term.literal)).toEqual(CATALOGUE.terms.map((t) => t.term));
+  });
+
+  it("physics ranges: the schema refuses just outside each of the core's ranges, and so does the core", () => {
+    for (const r of CATALOGUE.physics.ranges) {
+      const outside = r.max * 2 + 1;
+      expect(v.safeParse(PhysicsSchema, { [r.name]: outside }).success, r.name).toBe(false);
+      expect(v.safeParse(PhysicsSchema, { [r.name]: r.max }).success, r.name).toBe(true);
+      const config = { ...(presets.defaultConfig as object), physics: { [r.name]: outside } };
+      expect(() => new pkg.Core(JSON.stringify(config)), r.name).toThrow();
+    }
+  });
+
   it('every preset figure, problem and algorithm passes the schema, and the default state the core', () => {
     for (const f of presets.figures) expect(parseFigure(f.figure).ok, f.id).toBe(true);
     for (const p of presets.problems) expect(parseFitness(p.fitness).ok, p.id).toBe(true);

@@ -39,6 +39,13 @@ pub fn presets_json() -> String {
     .to_string()
 }
 
+/// The catalogue (limits, parameter ranges, algorithms, presets, term kinds) as JSON; the
+/// app's generated `web/src/generated/catalogue.ts` must equal it.
+#[wasm_bindgen]
+pub fn catalogue_json() -> String {
+    crate::catalogue::catalogue().to_string()
+}
+
 /// The default configuration (Mr. Star-Man jump) as JSON.
 #[wasm_bindgen]
 pub fn default_config_json() -> String {

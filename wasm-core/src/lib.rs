@@ -2,17 +2,19 @@
 //! banked stimulus–response (BSR) controller, fitness terms and evolutionary search.
 //!
 //! The crate has no web code except [`api`], the thin wasm-bindgen binding; everything
-//! else builds and tests natively. See `../shared/SPEC.md` for the model.
+//! else builds and tests natively. See `docs/MODEL.md` (repository root) for the model.
 #![warn(missing_docs)]
 
 pub mod api;
 pub mod audit;
+pub mod catalogue;
 pub mod controller;
 pub mod experiment;
 pub mod figure;
 pub mod fitness;
 pub mod math;
 pub mod physics;
+pub mod range;
 pub mod rng;
 pub mod scenario;
 pub mod search;

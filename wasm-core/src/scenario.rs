@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 pub struct Config {
     /// The figure.
     pub figure: Figure,
-    /// Physics parameters (every field optional, defaults from SPEC §2).
+    /// Physics parameters (every field optional, defaults in MODEL.md §2).
     #[serde(default)]
     pub physics: PhysicsSettings,
     /// The fitness function.

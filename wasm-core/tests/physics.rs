@@ -1,4 +1,4 @@
-//! Physics invariants that fail if the model is wrong (SPEC §2).
+//! Physics invariants that fail if the model is wrong (MODEL.md §2).
 
 use evomotion_core::figure::presets;
 use evomotion_core::math::Vec2;

@@ -19,7 +19,7 @@
 //!   combine rule), no restitution; the figure's colliders do not collide with each other;
 //! - dt, duration, gravity, control interval, ω_max and μ from the default `Config`; a
 //!   fresh rapier world and `PhysicsPipeline` per evaluation (the fair per-evaluation cost);
-//! - every control tick the sense vector of SPEC §3 — joint angles, per-node normal ground
+//! - every control tick the sense vector of MODEL.md §3 — joint angles, per-node normal ground
 //!   force from the contact graph (each contact point's impulse / dt, given to the nearer
 //!   end of its rod), COM height and vertical speed, normalised as in the core — goes to
 //!   `Controller::select`;
@@ -95,7 +95,7 @@ impl Model {
 /// How a servo drives a joint.
 #[derive(Clone, Copy, PartialEq)]
 enum Servo {
-    /// The SPEC's servo law: a velocity motor set every step to the commanded rate.
+    /// The servo law of MODEL.md §2: a velocity motor set every step to the commanded rate.
     Velocity,
     /// The same servo law with every target at the initial pose and τ = 0.1 s, whatever
     /// the controller says: the standing check.
@@ -279,7 +279,7 @@ impl Sim {
         }
     }
 
-    /// The sense vector S(t) of SPEC §3.
+    /// The sense vector S(t) of MODEL.md §3.
     fn sense(&self, m: &Model, forces: &mut [f64], out: &mut [f64]) {
         let mut k = 0;
         for &r in &m.topo.joints {

@@ -1,6 +1,6 @@
 //! The BSR genome: a flat array of reals, rule by rule — lo[S], hi[S], θ⁰[J], τ — with
 //! S = 2n + 2 senses and J = n − 1 joints (290 genes for Mr. Star-Man), and its
-//! initialisation, mutation and crossover operators (SPEC §3 [default]s).
+//! initialisation, mutation and crossover operators (MODEL.md §3 [default]s).
 
 use super::RULES;
 use crate::figure::{Figure, Topology};
@@ -175,7 +175,7 @@ fn clip(x: f64, (lo, hi): (f64, f64)) -> f64 {
     crate::math::clamp(x, lo, hi)
 }
 
-/// The genome operators of SPEC §3 for one layout.
+/// The genome operators of MODEL.md §3 for one layout.
 #[derive(Clone, Debug)]
 pub struct GenomeOps {
     /// The layout the operators work on.
@@ -215,7 +215,7 @@ impl GenomeOps {
         g[self.layout.tau_offset(rule)] = lo * libm::exp(rng.uniform() * libm::log(hi / lo));
     }
 
-    /// Perturb gene `i` (SPEC §3): box bounds + N(0, 0.1), clipped and re-sorted;
+    /// Perturb gene `i` (MODEL.md §3): box bounds + N(0, 0.1), clipped and re-sorted;
     /// angles + N(0, 0.2π), clipped; τ × exp(N(0, 0.3)), clipped; or, with probability 0.05,
     /// a re-draw from the initial distribution.
     fn perturb(&self, rng: &mut Rng, g: &mut [f64], i: usize) {

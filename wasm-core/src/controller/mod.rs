@@ -1,4 +1,4 @@
-//! The banked stimulus–response (BSR) controller of the study (SPEC §3).
+//! The banked stimulus–response (BSR) controller of the study (MODEL.md §3).
 //!
 //! N = 10 rules; rule i has a box [S_lo, S_hi] in sense space and a response: target
 //! joint angles θ⁰ and a time constant τ. Every control tick the rule whose box best

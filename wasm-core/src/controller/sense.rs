@@ -1,4 +1,4 @@
-//! The sense vector S(t) of Table 1 of the study, normalised to [0, 1] (SPEC §3):
+//! The sense vector S(t) of Table 1 of the study, normalised to [0, 1] (MODEL.md §3):
 //! joint angles, contact forces at the nodes, centre-of-mass height and vertical speed.
 
 use crate::math::{clamp, wrap_angle};

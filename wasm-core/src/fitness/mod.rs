@@ -1,4 +1,4 @@
-//! Fitness: a weighted sum of terms over the simulated motion (SPEC §4), higher is
+//! Fitness: a weighted sum of terms over the simulated motion (MODEL.md §4), higher is
 //! better, and the five problem presets.
 
 pub mod problems;
@@ -55,6 +55,21 @@ fn quarter_pi() -> f64 {
 }
 
 impl Term {
+    /// One term of every kind, with its default parameters (the catalogue lists these).
+    pub fn defaults() -> [Term; 9] {
+        [
+            Term::MaxHeight,
+            Term::Distance { direction: one() },
+            Term::Clearance,
+            Term::Airtime,
+            Term::Leap,
+            Term::Rotation { direction: one(), upright_only: false, upright_tolerance: quarter_pi() },
+            Term::MeanSpeed,
+            Term::Effort,
+            Term::NoTouch,
+        ]
+    }
+
     /// Stable name of the term kind.
     pub fn name(&self) -> &'static str {
         match self {

@@ -1,6 +1,7 @@
 //! Physics settings: every [default] of the model (docs/physics.md) as a named, documented
 //! parameter.
 
+use crate::range::Range;
 use serde::{Deserialize, Serialize};
 
 /// Which physical model simulates the figure.
@@ -10,6 +11,28 @@ pub enum PhysicsModel {
     /// Servoed joint angles (kinematic shape), Newton–Euler for the whole body.
     KinematicShape,
 }
+
+const fn range(name: &'static str, min: f64, max: f64, unit: &'static str) -> Range {
+    Range { name, min, max, integer: false, unit }
+}
+
+/// Every numeric physics parameter's accepted range. [`PhysicsSettings::validate`] checks
+/// these, and the app's schema is generated from them (`catalogue`). The bounds keep an
+/// evaluation finite in time (dt, duration) and the model inside what it was tested on.
+pub const PHYSICS_RANGES: [Range; 12] = [
+    range("dt", 1e-5, 0.02, "s"),
+    range("duration", 0.01, 120.0, "s"),
+    range("controlInterval", 1e-5, 1.0, "s"),
+    range("gravity", 0.0, 100.0, "m/s²"),
+    range("omegaMax", 0.01, 100.0, "rad/s"),
+    range("alphaMax", 0.1, 1e5, "rad/s²"),
+    range("friction", 0.0, 10.0, ""),
+    range("contactTolerance", 1e-12, 0.1, ""),
+    Range { name: "contactSweeps", min: 1.0, max: 1000.0, integer: true, unit: "sweeps" },
+    range("contactCompliance", 1e-12, 1e-3, ""),
+    range("depthGuard", 1e-4, 10.0, "figure extents"),
+    range("speedGuard", 1e-3, 1e3, "characteristic speeds"),
+];
 
 /// Physics parameters. Units are SI.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -87,27 +110,39 @@ impl PhysicsSettings {
         (libm::round(self.control_interval / self.dt) as usize).max(1)
     }
 
+    /// A parameter's value by its JSON name (one of [`PHYSICS_RANGES`]).
+    fn value(&self, name: &str) -> f64 {
+        match name {
+            "dt" => self.dt,
+            "duration" => self.duration,
+            "controlInterval" => self.control_interval,
+            "gravity" => self.gravity,
+            "omegaMax" => self.omega_max,
+            "alphaMax" => self.alpha_max,
+            "friction" => self.friction,
+            "contactTolerance" => self.contact_tolerance,
+            "contactSweeps" => self.contact_sweeps as f64,
+            "contactCompliance" => self.contact_compliance,
+            "depthGuard" => self.depth_guard,
+            "speedGuard" => self.speed_guard,
+            _ => f64::NAN,
+        }
+    }
+
     /// Check ranges; the message names the parameter and the allowed range.
     pub fn validate(&self) -> Result<(), String> {
-        fn check(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), String> {
-            if v.is_finite() && v >= lo && v <= hi {
-                Ok(())
-            } else {
-                Err(format!("physics.{name} is {v}; it must lie in [{lo}, {hi}]"))
+        for r in &PHYSICS_RANGES {
+            let v = self.value(r.name);
+            if !r.contains(v) {
+                return Err(format!("physics.{} is {v}; it must lie in [{}, {}]", r.name, r.min, r.max));
             }
         }
-        check("dt", self.dt, 1e-5, 0.02)?;
-        check("duration", self.duration, 0.01, 120.0)?;
-        check("controlInterval", self.control_interval, self.dt, 1.0)?;
-        check("gravity", self.gravity, 0.0, 100.0)?;
-        check("omegaMax", self.omega_max, 0.01, 100.0)?;
-        check("alphaMax", self.alpha_max, 0.1, 1e5)?;
-        check("friction", self.friction, 0.0, 10.0)?;
-        check("contactTolerance", self.contact_tolerance, 1e-12, 0.1)?;
-        check("contactSweeps", self.contact_sweeps as f64, 1.0, 1000.0)?;
-        check("contactCompliance", self.contact_compliance, 1e-12, 1e-3)?;
-        check("depthGuard", self.depth_guard, 1e-4, 10.0)?;
-        check("speedGuard", self.speed_guard, 1e-3, 1e3)?;
+        if self.control_interval < self.dt {
+            return Err(format!(
+                "physics.controlInterval is {}; it must be at least the step dt = {}",
+                self.control_interval, self.dt
+            ));
+        }
         if self.steps() > 10_000_000 {
             return Err(format!(
                 "physics: {} steps per evaluation is too many; raise dt or shorten the duration",

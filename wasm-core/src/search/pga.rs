@@ -14,7 +14,7 @@
 //!     end do
 //! end for
 //! ```
-//! Details the figure leaves open **\[default\]** (SPEC §5): a 20 × 20 torus; the mate is
+//! Details the figure leaves open **\[default\]** (MODEL.md §5): a 20 × 20 torus; the mate is
 //! the fittest of the 8 surrounding cells (ties: first in [`NEIGHBOUR_OFFSETS`] order);
 //! the child is the first offspring of `crossover(cell, mate)`, then mutated; it replaces
 //! the cell's genome if it is not worse. The figure crosses and mutates unconditionally,

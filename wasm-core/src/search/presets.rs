@@ -28,10 +28,11 @@ use super::shc::{Shc, ShcParams};
 use super::sphc::{Sphc, SphcParams};
 use super::ssga::{Ssga, SsgaParams};
 use super::Search;
+use crate::range::Range;
 use serde::{Deserialize, Serialize};
 
-/// PGA grid side when a spec does not say (the study's CM-2 layout is not given; SPEC
-/// §5 uses 20 × 20) **\[default\]**.
+/// PGA grid side when a spec does not say (the study's CM-2 layout is not given;
+/// MODEL.md §5 uses 20 × 20) **\[default\]**.
 pub const DEFAULT_PGA_SIDE: usize = 20;
 
 /// Which algorithm a spec runs.
@@ -61,6 +62,25 @@ pub enum AlgorithmId {
 }
 
 impl AlgorithmId {
+    /// Every algorithm, in the order of the study's figures.
+    pub const ALL: [AlgorithmId; 10] = [
+        AlgorithmId::Rgt,
+        AlgorithmId::Gga,
+        AlgorithmId::Ssga,
+        AlgorithmId::Dga,
+        AlgorithmId::Ep1,
+        AlgorithmId::Ep2,
+        AlgorithmId::Shc,
+        AlgorithmId::Sphc,
+        AlgorithmId::Pga,
+        AlgorithmId::Cmaes,
+    ];
+
+    /// The parameters this algorithm accepts (camelCase names, as in JSON).
+    pub fn parameters(self) -> &'static [&'static str] {
+        accepted(self)
+    }
+
     /// The id as written in configurations ("rgt", "gga", …, "cmaes").
     pub fn as_str(self) -> &'static str {
         match self {
@@ -120,6 +140,39 @@ pub struct AlgorithmSpec {
     /// Initial step size in normalised coordinates (cmaes; default 0.3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma0: Option<f64>,
+}
+
+/// Largest population, deme count × population, or grid an algorithm may ask for: beyond
+/// it one generation alone would take minutes of evaluation.
+pub const MAX_POPULATION: usize = 10_000;
+
+const fn count_range(name: &'static str, min: f64, max: f64) -> Range {
+    Range { name, min, max, integer: true, unit: "" }
+}
+const fn real_range(name: &'static str, min: f64, max: f64) -> Range {
+    Range { name, min, max, integer: false, unit: "" }
+}
+
+/// Every algorithm parameter's accepted range; [`AlgorithmSpec::build`] checks these and
+/// the app's schema is generated from them (`catalogue`). An algorithm may narrow a range
+/// further: SHC keeps a population of 1, CMA-ES needs λ ≥ 2.
+pub const PARAMETER_RANGES: [Range; 11] = [
+    count_range("population", 1.0, MAX_POPULATION as f64),
+    real_range("mutationRate", 0.0, 1.0),
+    real_range("crossoverRate", 0.0, 1.0),
+    count_range("demes", 1.0, 256.0),
+    real_range("migrationRate", 0.0, 1.0),
+    count_range("migrationInterval", 1.0, 1e6),
+    count_range("reseedInterval", 1.0, 1e7),
+    real_range("selectionPressure", 1.0, 2.0),
+    count_range("gridWidth", 3.0, 1000.0),
+    count_range("gridHeight", 3.0, 1000.0),
+    // σ₀ is a step in normalised coordinates: positive; 10 is ten times the whole box.
+    real_range("sigma0", 1e-9, 10.0),
+];
+
+fn parameter_range(name: &str) -> &'static Range {
+    PARAMETER_RANGES.iter().find(|r| r.name == name).expect("every parameter has a range")
 }
 
 /// Parameters each algorithm accepts (camelCase names, as in JSON).
@@ -211,8 +264,13 @@ impl AlgorithmSpec {
         }
         let count = |name: &str, v: Option<usize>, min: usize| -> Result<usize, String> {
             let v = v.ok_or_else(|| err(format!("{name} is required")))?;
+            let r = parameter_range(name);
+            let min = min.max(r.min as usize);
             if v < min {
                 return Err(err(format!("{name} must be at least {min} (got {v})")));
+            }
+            if v as f64 > r.max {
+                return Err(err(format!("{name} must be at most {} (got {v})", r.max)));
             }
             Ok(v)
         };
@@ -227,11 +285,25 @@ impl AlgorithmSpec {
         };
         let pressure = || -> Result<f64, String> {
             let s = self.selection_pressure.unwrap_or(DEFAULT_SELECTION_PRESSURE);
-            if !(1.0..=2.0).contains(&s) {
-                return Err(err(format!("selectionPressure must be in [1, 2] (got {s})")));
+            let r = parameter_range("selectionPressure");
+            if !(r.min..=r.max).contains(&s) {
+                return Err(err(format!("selectionPressure must be in [{}, {}] (got {s})", r.min, r.max)));
             }
             Ok(s)
         };
+        let total = |what: &str, n: usize| -> Result<(), String> {
+            if n > MAX_POPULATION {
+                return Err(err(format!("{what} is {n}; at most {MAX_POPULATION} genomes are allowed")));
+            }
+            Ok(())
+        };
+        if let (Some(d), Some(p)) = (self.demes, self.population) {
+            total("demes × population", d.saturating_mul(p))?;
+        }
+        total(
+            "gridWidth × gridHeight",
+            self.grid_width.unwrap_or(DEFAULT_PGA_SIDE).saturating_mul(self.grid_height.unwrap_or(DEFAULT_PGA_SIDE)),
+        )?;
         let search: Box<dyn Search> = match self.algorithm {
             AlgorithmId::Rgt => Box::new(Rgt::new()),
             AlgorithmId::Gga => Box::new(Gga::new(GgaParams {
@@ -292,8 +364,10 @@ impl AlgorithmSpec {
                     Some(l) => Some(count("population", Some(l), 2)?),
                 };
                 let sigma0 = self.sigma0.unwrap_or(DEFAULT_SIGMA0);
-                if !(sigma0 > 0.0 && sigma0.is_finite()) {
-                    return Err(err(format!("sigma0 must be a positive number (got {sigma0})")));
+                let r = parameter_range("sigma0");
+                if !r.contains(sigma0) {
+                    // The least value (1e-9) is "positive" for any practical purpose.
+                    return Err(err(format!("sigma0 must be a positive number up to {} (got {sigma0})", r.max)));
                 }
                 Box::new(CmaEs::new(dim, CmaParams { lambda, sigma0 }))
             }
@@ -308,6 +382,18 @@ pub fn preset_names() -> &'static [&'static str] {
         "RGT", "GGA-1", "GGA-2", "SSGA-1", "SSGA-2", "DGA-1", "DGA-2", "DGA-3", "DGA-4", "EP1-1", "EP1-2", "EP2-1",
         "EP2-2", "SHC", "SPHC-1", "SPHC-2", "SPHC-3", "SPHC-4", "SPHC-5", "PGA", "CMA-ES",
     ]
+}
+
+/// The study's own presets: the RGT baseline and the 18 of Table 2 (not PGA or CMA-ES).
+pub fn study_preset_names() -> &'static [&'static str] {
+    &preset_names()[..19]
+}
+
+/// What a comparison runs when not told otherwise: the study's presets and CMA-ES.
+pub fn default_comparison() -> Vec<&'static str> {
+    let mut names = study_preset_names().to_vec();
+    names.push("CMA-ES");
+    names
 }
 
 /// The preset called `name` (ASCII case-insensitive), or `None`.
@@ -446,7 +532,21 @@ mod tests {
             "ep2: selectionPressure must be in [1, 2] (got 2.5)"
         );
         assert_eq!(with("PGA", &|s| s.grid_width = Some(2)), "pga: gridWidth must be at least 3 (got 2)");
-        assert_eq!(with("CMA-ES", &|s| s.sigma0 = Some(0.0)), "cmaes: sigma0 must be a positive number (got 0)");
+        assert_eq!(
+            with("CMA-ES", &|s| s.sigma0 = Some(0.0)),
+            "cmaes: sigma0 must be a positive number up to 10 (got 0)"
+        );
+        assert_eq!(
+            with("SSGA-1", &|s| s.population = Some(10_001)),
+            "ssga: population must be at most 10000 (got 10001)"
+        );
+        assert_eq!(
+            with("DGA-1", &|s| {
+                s.demes = Some(100);
+                s.population = Some(200)
+            }),
+            "dga: demes × population is 20000; at most 10000 genomes are allowed"
+        );
         assert_eq!(with("CMA-ES", &|s| s.population = Some(1)), "cmaes: population must be at least 2 (got 1)");
         assert_eq!(preset("RGT").unwrap().build(0).err().unwrap(), "rgt: the genome has no genes");
         // Unknown JSON fields are refused too.

@@ -3,6 +3,7 @@
  * read from its JSON (`presets_json()`, `algorithm_presets_json()`), and the run
  * specifications built from a choice. Pure: no DOM, no WASM.
  */
+import { CATALOGUE } from '../generated/catalogue';
 
 /** A run as the core's `SearchRun` (and the coordinator) take it. */
 export interface RunSpecJson {
@@ -52,31 +53,11 @@ export interface Catalog {
   physics: Record<string, unknown>;
 }
 
-/** The presets of Table 2 of the study (and the RGT baseline): the 19 "study" presets. */
-export const STUDY_PRESETS = [
-  'RGT',
-  'GGA-1',
-  'GGA-2',
-  'SSGA-1',
-  'SSGA-2',
-  'DGA-1',
-  'DGA-2',
-  'DGA-3',
-  'DGA-4',
-  'EP1-1',
-  'EP1-2',
-  'EP2-1',
-  'EP2-2',
-  'SHC',
-  'SPHC-1',
-  'SPHC-2',
-  'SPHC-3',
-  'SPHC-4',
-  'SPHC-5',
-] as const;
+/** The presets of Table 2 of the study and the RGT baseline (the core's list). */
+export const STUDY_PRESETS: readonly string[] = CATALOGUE.studyPresets;
 
-/** The comparison's default selection: the 19 study presets and CMA-ES. */
-export const DEFAULT_COMPARE_PRESETS: readonly string[] = [...STUDY_PRESETS, 'CMA-ES'];
+/** The comparison's default selection: the study presets and CMA-ES (the core's list). */
+export const DEFAULT_COMPARE_PRESETS: readonly string[] = CATALOGUE.defaultComparison;
 
 const FAMILY_NAMES: Record<string, string> = {
   rgt: 'Random generate-and-test',

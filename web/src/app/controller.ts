@@ -1,5 +1,5 @@
 /**
- * A genome read as the controller it encodes (SPEC §3): per rule, a box over the sense
+ * A genome read as the controller it encodes (MODEL.md §3): per rule, a box over the sense
  * vector, joint-angle targets and a time constant — clipped and sorted the way the core
  * reads them (wasm-core/src/controller/genome.rs). Pure.
  */

@@ -5,8 +5,9 @@
  *
  * Every value that comes from outside (a link, localStorage, a gallery file) passes
  * through {@link parseSharedState} before the app touches it. The bounds here are the
- * app's own caps (≤ 16 rods, finite numbers, masses > 0, short names…); the WASM core's
- * own validation (`new Core`, `new SearchRun`) still has the last word, see
+ * core's (limits and parameter ranges come from the generated catalogue, the core's own
+ * tables) plus the app's caps on what crosses a link (short names, bounded sizes); the WASM
+ * core's own validation (`new Core`, `new SearchRun`) still has the last word, see
  * `checkWithCore` in ./core-check.ts.
  *
  * Field names follow the core's JSON exactly (camelCase throughout).
@@ -14,28 +15,34 @@
  * Runtime-agnostic: no DOM, usable from the page, workers and the Node CLI.
  */
 import * as v from 'valibot';
+import { CATALOGUE } from '../generated/catalogue';
 
 /** Version of the shared-state schema (the `v` field and the `v1.` link prefix). */
 export const SCHEMA_VERSION = 2 as const;
 
+const CORE_LIMITS = CATALOGUE.limits;
+
 /** Caps applied to everything decoded. */
 export const LIMITS = {
-  /** Rods per figure (the core's MAX_RODS). */
-  maxRods: 16,
+  /** Rods per figure (the core's). */
+  maxRods: CORE_LIMITS.maxRods,
+  /** Rod length and mass ranges (the core's). */
+  rodLength: CORE_LIMITS.rodLength,
+  rodMass: CORE_LIMITS.rodMass,
   /** Characters in a figure name or a title. */
   maxNameLength: 80,
   /** Characters in a whole link. */
   maxUrlLength: 32_768,
   /** Bytes of JSON after decompression (a compression bomb stops here). */
   maxJsonBytes: 262_144,
-  /** Fitness terms (the core's MAX_TERMS). */
-  maxTerms: 32,
+  /** Fitness terms (the core's). */
+  maxTerms: CORE_LIMITS.maxTerms,
   /** Genes in a shared genome (16 rods × 10 rules need 840). */
   maxGenes: 4096,
-  /** Evaluations per run (the core's MAX_BUDGET). */
-  maxBudget: 100_000_000,
-  /** Largest population, deme count × population, or grid cells an algorithm may ask for. */
-  maxPopulation: 10_000,
+  /** Evaluations per run (the core's). */
+  maxBudget: CORE_LIMITS.maxBudget,
+  /** Largest population, deme count × population, or grid cells an algorithm may ask for (the core's). */
+  maxPopulation: CORE_LIMITS.maxPopulation,
   /** Largest seed: seeds are whole numbers that JSON carries exactly. */
   maxSeed: Number.MAX_SAFE_INTEGER,
   /** Largest physics version a link may name. */
@@ -53,15 +60,6 @@ const finiteIn = (lo: number, hi: number, what: string) =>
     v.number(notANumber(what)),
     v.finite((i) => `${what} must be a finite number (got ${fmt(i.input)})`),
     v.minValue(lo, (i) => `${what} must be at least ${lo} (got ${fmt(i.input)})`),
-    v.maxValue(hi, (i) => `${what} must be at most ${hi} (got ${fmt(i.input)})`),
-  );
-
-/** A finite number in (lo, hi]. */
-const positiveUpTo = (hi: number, what: string) =>
-  v.pipe(
-    v.number(notANumber(what)),
-    v.finite((i) => `${what} must be a finite number (got ${fmt(i.input)})`),
-    v.gtValue(0, (i) => `${what} must be greater than 0 (got ${fmt(i.input)})`),
     v.maxValue(hi, (i) => `${what} must be at most ${hi} (got ${fmt(i.input)})`),
   );
 
@@ -98,8 +96,8 @@ export const RodSchema = v.strictObject(
   {
     a: nodeIndex,
     b: nodeIndex,
-    length: finiteIn(0.01, 100, 'a rod length (m)'),
-    mass: finiteIn(0.01, 1000, 'a rod mass (kg)'),
+    length: finiteIn(LIMITS.rodLength.min, LIMITS.rodLength.max, 'a rod length (m)'),
+    mass: finiteIn(LIMITS.rodMass.min, LIMITS.rodMass.max, 'a rod mass (kg)'),
     angle: finiteIn(-ANGLE, ANGLE, 'a rod angle (rad)'),
     min: v.optional(finiteIn(-ANGLE, ANGLE, 'a joint limit (rad)')),
     max: v.optional(finiteIn(-ANGLE, ANGLE, 'a joint limit (rad)')),
@@ -129,9 +127,10 @@ export const FigureSchema = v.strictObject(
 const weight = finiteIn(-1e6, 1e6, 'a fitness weight');
 const direction = v.picklist([1, -1], (i) => `a direction must be 1 or -1 (got ${fmt(i.input)})`);
 
-export const TERM_KINDS = ['maxHeight', 'distance', 'clearance', 'airtime', 'leap', 'rotation', 'meanSpeed', 'effort', 'noTouch'] as const;
+/** The core's fitness term kinds, in its order. */
+export const TERM_KINDS = CATALOGUE.terms.map((t) => t.term);
 
-/** One weighted term of the fitness catalogue (SPEC §4), as the core spells it. */
+/** One weighted term of the fitness catalogue (MODEL.md §4), as the core spells it. */
 export const TermSchema = v.variant(
   'term',
   [
@@ -168,22 +167,22 @@ export const FitnessSchema = v.strictObject(
   objectMessage('the fitness'),
 );
 
-/** Physics settings; absent fields take the core's defaults. Ranges mirror the core's. */
+/** A number in a range of the core's tables (integer ranges take whole numbers only). */
+type CoreRange = { readonly name: string; readonly min: number; readonly max: number; readonly integer: boolean; readonly unit: string };
+const inRange = (r: CoreRange, what: string) => (r.integer ? intIn(r.min, r.max, what) : finiteIn(r.min, r.max, what));
+/** Optional fields, one per range, named as the core names them. */
+function optionalFields<R extends CoreRange>(ranges: readonly R[], what: (r: R) => string) {
+  return Object.fromEntries(ranges.map((r) => [r.name, v.optional(inRange(r, what(r)))])) as {
+    [K in R['name']]: v.OptionalSchema<ReturnType<typeof finiteIn>, undefined>;
+  };
+}
+
+type PhysicsRange = (typeof CATALOGUE.physics.ranges)[number];
+/** Physics settings; absent fields take the core's defaults, ranges are the core's. */
 export const PhysicsSchema = v.strictObject(
   {
     model: v.optional(v.picklist(['kinematicShape'], 'physics.model must be "kinematicShape"')),
-    dt: v.optional(finiteIn(1e-5, 0.02, 'physics.dt (s)')),
-    duration: v.optional(finiteIn(0.01, 120, 'physics.duration (s)')),
-    controlInterval: v.optional(finiteIn(1e-5, 1, 'physics.controlInterval (s)')),
-    gravity: v.optional(finiteIn(0, 100, 'physics.gravity (m/s²)')),
-    omegaMax: v.optional(finiteIn(0.01, 100, 'physics.omegaMax (rad/s)')),
-    alphaMax: v.optional(finiteIn(0.1, 1e5, 'physics.alphaMax (rad/s²)')),
-    friction: v.optional(finiteIn(0, 10, 'physics.friction')),
-    contactTolerance: v.optional(finiteIn(1e-12, 0.1, 'physics.contactTolerance')),
-    contactSweeps: v.optional(intIn(1, 1000, 'physics.contactSweeps')),
-    contactCompliance: v.optional(finiteIn(1e-12, 1e-3, 'physics.contactCompliance')),
-    depthGuard: v.optional(finiteIn(1e-4, 10, 'physics.depthGuard (figure extents)')),
-    speedGuard: v.optional(finiteIn(1e-3, 1e3, 'physics.speedGuard (characteristic speeds)')),
+    ...optionalFields<PhysicsRange>(CATALOGUE.physics.ranges, (r) => `physics.${r.name}${r.unit ? ` (${r.unit})` : ''}`),
   },
   objectMessage('the physics settings'),
 );
@@ -197,27 +196,16 @@ export const ConfigSchema = v.strictObject(
   objectMessage('the configuration'),
 );
 
-export const ALGORITHM_IDS = ['rgt', 'gga', 'ssga', 'dga', 'ep1', 'ep2', 'shc', 'sphc', 'pga', 'cmaes'] as const;
+/** The core's algorithm ids. */
+export const ALGORITHM_IDS = CATALOGUE.algorithms.map((a) => a.id);
 
-const rate = (what: string) => v.optional(finiteIn(0, 1, what));
-const count = (what: string, hi: number) => v.optional(intIn(1, hi, what));
-
-/** Explicit algorithm parameters (the core's AlgorithmSpec). */
+type ParameterRange = (typeof CATALOGUE.algorithmParameters)[number];
+/** Explicit algorithm parameters (the core's AlgorithmSpec; ranges are the core's). */
 export const AlgorithmSpecSchema = v.pipe(
   v.strictObject(
     {
       algorithm: v.picklist(ALGORITHM_IDS, (i) => `unknown algorithm ${fmt(i.input)}; known: ${ALGORITHM_IDS.join(', ')}`),
-      population: count('population', LIMITS.maxPopulation),
-      mutationRate: rate('mutationRate'),
-      crossoverRate: rate('crossoverRate'),
-      demes: count('demes', 256),
-      migrationRate: rate('migrationRate'),
-      migrationInterval: count('migrationInterval', 1_000_000),
-      reseedInterval: count('reseedInterval', 10_000_000),
-      selectionPressure: v.optional(finiteIn(1, 2, 'selectionPressure')),
-      gridWidth: count('gridWidth', 1000),
-      gridHeight: count('gridHeight', 1000),
-      sigma0: v.optional(positiveUpTo(10, 'sigma0')),
+      ...optionalFields<ParameterRange>(CATALOGUE.algorithmParameters, (r) => r.name),
     },
     objectMessage('the algorithm'),
   ),
@@ -279,6 +267,14 @@ export type Rod = v.InferOutput<typeof RodSchema>;
 export type Figure = v.InferOutput<typeof FigureSchema>;
 export type FitnessTerm = v.InferOutput<typeof TermSchema>;
 export type TermKind = FitnessTerm['term'];
+
+// The term kinds the schema spells out must be the core's (checked by tsc: a kind added to
+// or missing from either side makes one of these a type error).
+type CoreTermKind = (typeof CATALOGUE.terms)[number]['term'];
+const schemaKindsAreCore: TermKind extends CoreTermKind ? true : never = true;
+const coreKindsAreSchema: CoreTermKind extends TermKind ? true : never = true;
+void schemaKindsAreCore;
+void coreKindsAreSchema;
 export type Fitness = v.InferOutput<typeof FitnessSchema>;
 export type PhysicsSettings = v.InferOutput<typeof PhysicsSchema>;
 export type Config = v.InferOutput<typeof ConfigSchema>;

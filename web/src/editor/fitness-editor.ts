@@ -35,7 +35,7 @@ export interface FitnessEditor {
   destroy(): void;
 }
 
-/** The five problems of SPEC §4, as the core defines them (tests/wasm checks they agree). */
+/** The five problems of MODEL.md §4, as the core defines them (tests/wasm checks they agree). */
 export const DEFAULT_PROBLEMS: readonly ProblemOption[] = [
   { id: 'jump', name: 'Jump', fitness: { terms: [{ term: 'maxHeight', weight: 1 }] } },
   {

@@ -40,6 +40,10 @@ import {
   type Point,
 } from './model';
 
+/** The core's accepted rod lengths (m) and masses (kg). */
+const LENGTH = LIMITS.rodLength;
+const MASS = LIMITS.rodMass;
+
 export type { FigureCheck } from './check';
 
 /** The controller's genome layout for a figure (from the core's `layout_json`). */
@@ -512,19 +516,19 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
           'Length (m)',
           short(fr?.length ?? 0, 4),
           (v) => {
-            if (v < MIN_ROD_LENGTH || v > 100) return void showFieldError(`A rod is ${MIN_ROD_LENGTH}–100 m long.`);
+            if (!(v >= LENGTH.min && v <= LENGTH.max)) return void showFieldError(`A rod is ${LENGTH.min}–${LENGTH.max} m long.`);
             commit(placeStanding(setLength(cur(), i, v)));
           },
-          { min: String(MIN_ROD_LENGTH), max: '100', step: '0.05', 'data-field': 'length' },
+          { min: String(LENGTH.min), max: String(LENGTH.max), step: '0.05', 'data-field': 'length' },
         ),
         field(
           'Mass (kg)',
           short(r.mass, 4),
           (v) => {
-            if (!(v >= 0.01) || v > 1000) return void showFieldError('A mass is 0.01–1000 kg.');
+            if (!(v >= MASS.min && v <= MASS.max)) return void showFieldError(`A mass is ${MASS.min}–${MASS.max} kg.`);
             commit(setRod(cur(), i, { mass: v }));
           },
-          { min: '0.01', max: '1000', step: '0.1', 'data-field': 'mass' },
+          { min: String(MASS.min), max: String(MASS.max), step: '0.1', 'data-field': 'mass' },
         ),
         h('p', {
           class: 'em-muted em-small',

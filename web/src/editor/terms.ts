@@ -1,5 +1,5 @@
 /**
- * The fitness term catalogue (SPEC §4) as the fitness editor shows it: a label, the
+ * The fitness term catalogue (MODEL.md §4) as the fitness editor shows it: a label, the
  * unit, a sentence, the parameters each term takes — and the fitness in words, worded
  * as the core's `describe_fitness` words it (tests/wasm checks that they agree).
  * No DOM.
