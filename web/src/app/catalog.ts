@@ -3,15 +3,11 @@
  * read from its JSON (`presets_json()`, `algorithm_presets_json()`), and the run
  * specifications built from a choice. Pure: no DOM, no WASM.
  */
+import type { AlgorithmJson, RunSpec } from '../config/run';
 import { CATALOGUE } from '../generated/catalogue';
 
-/** A run as the core's `SearchRun` (and the coordinator) take it. */
-export interface RunSpecJson {
-  config: ConfigJson;
-  algorithm: { preset: string } | ({ algorithm: string } & Record<string, unknown>);
-  budget: number;
-  seed: number;
-}
+/** A run with the configuration as the core wrote it. */
+export type RunSpecJson = RunSpec<ConfigJson, AlgorithmJson>;
 
 /** `{figure, physics, fitness}`, kept as the core wrote it. */
 export interface ConfigJson {

@@ -13,12 +13,21 @@ export const DEFAULT_ALGORITHM: AlgorithmChoice = { preset: 'SPHC-1' };
 export const DEFAULT_BUDGET = 2000;
 export const DEFAULT_SEED = 0;
 
-export interface RunSpec {
-  config: Config;
-  algorithm: AlgorithmChoice;
+/**
+ * A run as the core's `SearchRun` takes it: configuration, algorithm, budget, seed. The one
+ * definition; what the configuration and algorithm are typed as depends on who holds them:
+ * validated here, as the core wrote them in the catalogue ({@link import('../app/catalog').RunSpecJson}),
+ * opaque in the coordinator ({@link import('../workers/coordinator').RunSpecJson}).
+ */
+export interface RunSpec<C = Config, A = AlgorithmChoice> {
+  config: C;
+  algorithm: A;
   budget: number;
   seed: number;
 }
+
+/** An algorithm as JSON: a preset name or an algorithm id with parameters. */
+export type AlgorithmJson = { preset: string } | ({ algorithm: string } & Record<string, unknown>);
 
 /** `{figure, physics, fitness}` as the core's `Core` constructor takes it. */
 export const configJson = (state: Pick<SharedState, 'config'>): string => JSON.stringify(state.config);

@@ -11,6 +11,7 @@ import './editor.css';
 import { parseFitness, type Fitness, type FitnessTerm, type TermKind } from '../config/schema';
 import { DEG, h, readNumber, toDegrees } from './dom';
 import { describeFitness, explainFitness, newTerm, TERM_CATALOGUE, termInfo, withKind } from './terms';
+import { canonicalJson } from '../config/canonical';
 
 export interface ProblemOption {
   id: string;
@@ -62,18 +63,13 @@ export const DEFAULT_PROBLEMS: readonly ProblemOption[] = [
   { id: 'leap', name: 'Leap', fitness: { terms: [{ term: 'leap', weight: 1 }] } },
 ];
 
-const canonical = (f: unknown): string =>
-  JSON.stringify(f, (_k, v: unknown) =>
-    v && typeof v === 'object' && !Array.isArray(v) ? Object.fromEntries(Object.entries(v).sort(([a], [b]) => (a < b ? -1 : 1))) : v,
-  );
-
 /** Which preset a fitness is, if any. */
 export function matchProblem(f: Fitness, problems: readonly ProblemOption[]): ProblemOption | null {
-  const want = canonical(parseFitness(f).ok ? normalise(f) : f);
+  const want = canonicalJson(parseFitness(f).ok ? normalise(f) : f);
   return (
     problems.find((p) => {
       const parsed = parseFitness(p.fitness);
-      return parsed.ok && canonical(normalise(parsed.value)) === want;
+      return parsed.ok && canonicalJson(normalise(parsed.value)) === want;
     }) ?? null
   );
 }

@@ -27,6 +27,7 @@ import { h, short } from './dom';
 import { mountFitnessEditor, type FitnessEditor } from './fitness-editor';
 import { mountRodEditor, type RodEditor } from './rod-editor';
 import { describeFitness } from './terms';
+import { canonicalJson } from '../config/canonical';
 
 /** Catalogue ids of the edited (or opened) figure and fitness. */
 export const CUSTOM_FIGURE = 'custom-figure';
@@ -55,11 +56,6 @@ export interface EditorAndSharing {
   open(state: SharedState, how: string): void;
   currentState(withGenome: boolean): SharedState | null;
 }
-
-const canonical = (v: unknown): string =>
-  JSON.stringify(v, (_k, x: unknown) =>
-    x && typeof x === 'object' && !Array.isArray(x) ? Object.fromEntries(Object.entries(x).sort(([a], [b]) => (a < b ? -1 : 1))) : x,
-  );
 
 const byIdOrNull = <T extends HTMLElement>(id: string): T | null => document.getElementById(id) as T | null;
 
@@ -121,7 +117,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
     if (f.figure !== c.figure || f.problem !== c.problem || f.algorithm !== c.algorithm || f.seed !== c.seed || f.budget !== c.budget)
       return null;
     try {
-      if (canonical(configFor(cat, f.figure, f.problem)) !== canonical(run.spec.config)) return null;
+      if (canonicalJson(configFor(cat, f.figure, f.problem)) !== canonicalJson(run.spec.config)) return null;
     } catch {
       return null;
     }
@@ -167,8 +163,8 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
     if (!cat) return;
     const figure = shared.config.figure;
     const fitness = shared.config.fitness;
-    const figurePreset = cat.figures.find((p) => p.id !== CUSTOM_FIGURE && canonical(p.figure) === canonical(figure));
-    const problemPreset = cat.problems.find((p) => p.id !== CUSTOM_PROBLEM && canonical(p.fitness) === canonical(fitness));
+    const figurePreset = cat.figures.find((p) => p.id !== CUSTOM_FIGURE && canonicalJson(p.figure) === canonicalJson(figure));
+    const problemPreset = cat.problems.find((p) => p.id !== CUSTOM_PROBLEM && canonicalJson(p.fitness) === canonicalJson(fitness));
     let next: Catalog = { ...cat, physics: { ...cat.physics, ...shared.config.physics } };
     if (!figurePreset) next = withCustomFigure(next, figure);
     if (!problemPreset) next = withCustomProblem(next, fitness);
@@ -188,7 +184,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
           `The algorithm preset “${algo.preset}” is not known here; the Evolve form keeps ${getState().evolve.form.algorithm}.`,
         );
     } else {
-      const same = cat.algorithms.find((a) => canonical(a.spec) === canonical(algo));
+      const same = cat.algorithms.find((a) => canonicalJson(a.spec) === canonicalJson(algo));
       if (same) patch.algorithm = same.name;
       else
         notice(
@@ -369,7 +365,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
         onChange: (f) => {
           const cat = catalog();
           if (!cat) return;
-          const preset = cat.problems.find((p) => p.id !== CUSTOM_PROBLEM && canonical(p.fitness) === canonical(f));
+          const preset = cat.problems.find((p) => p.id !== CUSTOM_PROBLEM && canonicalJson(p.fitness) === canonicalJson(f));
           if (preset) {
             shownFitness = preset.fitness;
             dispatch({ type: 'evolve-form', patch: { problem: preset.id } });
@@ -424,7 +420,8 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
       const state = currentState(kind === 'controller');
       if (!state || (kind === 'controller' && !state.genome)) return null;
       const fig = state.config.figure;
-      const problem = catalog()?.problems.find((p) => canonical(p.fitness) === canonical(state.config.fitness))?.name ?? 'custom fitness';
+      const problem =
+        catalog()?.problems.find((p) => canonicalJson(p.fitness) === canonicalJson(state.config.fitness))?.name ?? 'custom fitness';
       const algo = 'preset' in state.algorithm ? state.algorithm.preset : state.algorithm.algorithm;
       const name = kind === 'figure' ? fig.name : `${fig.name} · ${problem} · ${algo} seed ${state.seed}`;
       return {

@@ -54,17 +54,13 @@
  * - `runJobs(…, signal)`: aborting stops the running jobs (they keep what they found)
  *   and skips the rest; every job still resolves, with `stopped: true`.
  */
+import type { AlgorithmJson, RunSpec } from '../config/run';
 import type { WorkerEndpoint } from './endpoint';
 import { WorkerPool } from './pool';
 import { WorkerFailure, type CoreMethod, type ParamsOf, type ResultOf, type RunStatus } from './protocol';
 
-/** The core's RunSpec, as JSON. */
-export interface RunSpecJson {
-  config: unknown;
-  algorithm: { preset: string } | ({ algorithm: string } & Record<string, unknown>);
-  budget: number;
-  seed: number;
-}
+/** A run as the coordinator passes it on: the configuration is the core's business. */
+export type RunSpecJson = RunSpec<unknown, AlgorithmJson>;
 
 export interface RunJob {
   id: string;

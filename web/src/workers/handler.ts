@@ -16,6 +16,9 @@ import {
   type ResultOf,
   type RunStatus,
 } from './protocol';
+import { canonicalJson } from '../config/canonical';
+
+export { canonicalJson };
 
 type SearchRunInstance = InstanceType<SearchModule['SearchRun']>;
 type DemeRunInstance = InstanceType<SearchModule['DemeRun']>;
@@ -36,17 +39,6 @@ export function presetFigureName(presetsJson: string, configJson: string): strin
   } catch {
     return null;
   }
-}
-
-/** JSON with object keys sorted, so key order does not matter in comparisons. */
-export function canonicalJson(value: unknown): string {
-  return (
-    JSON.stringify(value, (_key, v: unknown) =>
-      v && typeof v === 'object' && !Array.isArray(v)
-        ? Object.fromEntries(Object.entries(v as Record<string, unknown>).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)))
-        : v,
-    ) ?? 'undefined'
-  );
 }
 
 export type CoreLoader = (wasmUrl?: string) => CoreModule | Promise<CoreModule>;
