@@ -6,7 +6,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../web/src/wasm/node';
-import type { CoreModule } from '../../web/src/wasm/core';
+import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
 import { f64Bits, fnv1aF64 } from '../support/fnv';
 
 interface GoldenCase {
@@ -24,7 +24,14 @@ const golden = JSON.parse(readFileSync(fileURLToPath(new URL('../golden/determin
   cases: GoldenCase[];
 };
 
-let core: CoreModule;
+const searchGolden = JSON.parse(readFileSync(fileURLToPath(new URL('../golden/search.json', import.meta.url)), 'utf8')) as {
+  physicsVersion: number;
+  budget: number;
+  seed: number;
+  runs: { preset: string; bestFitnessBits: string; bestGenomeHash: string; curveHash: string }[];
+};
+
+let core: CoreModule & SearchModule;
 let presets: {
   figures: { id: string; figure: unknown }[];
   problems: { id: string; fitness: unknown }[];
@@ -32,7 +39,7 @@ let presets: {
 };
 
 beforeAll(() => {
-  core = loadCoreNode();
+  core = loadCoreNode() as CoreModule & SearchModule;
   presets = JSON.parse(core.presets_json());
 });
 
@@ -61,6 +68,23 @@ describe('determinism goldens (same file as cargo test)', () => {
       expect(f64Bits(batch[stride] ?? NaN)).toBe(c.fitnessBits);
     } finally {
       instance.free();
+    }
+  });
+});
+
+describe('search goldens (same file as cargo test): every preset, a short run on the default problem', () => {
+  it.each(searchGolden.runs.map((r) => [r.preset, r] as const))('%s', (_, r) => {
+    const config = JSON.parse(core.default_config_json());
+    const run = new core.SearchRun(
+      JSON.stringify({ config, algorithm: { preset: r.preset }, budget: searchGolden.budget, seed: searchGolden.seed }),
+    );
+    try {
+      while (!run.done()) run.step(searchGolden.budget);
+      expect(f64Bits(run.best_fitness())).toBe(r.bestFitnessBits);
+      expect(fnv1aF64(run.best_genome())).toBe(r.bestGenomeHash);
+      expect(fnv1aF64(run.curve_from(0))).toBe(r.curveHash);
+    } finally {
+      run.free();
     }
   });
 });

@@ -1,14 +1,17 @@
 //! Determinism goldens: fitness bits and trace hashes for fixed figures, problems and
-//! genomes, committed under `tests/golden/` at the repository top. The vitest suite
-//! (`tests/wasm/golden.test.ts`) checks the same file against the WASM build.
+//! genomes (`determinism.json`), and a short run of every algorithm preset on the default
+//! problem (`search.json`), committed under `tests/golden/` at the repository top. The
+//! vitest suite (`tests/wasm/golden.test.ts`) checks the same files against the WASM build.
 //!
 //! After an intended change of results: bump `PHYSICS_VERSION`, then regenerate with
 //! `UPDATE_GOLDEN=1 cargo test --release --test golden`.
 
+use evomotion_core::experiment::{Algorithm, Run, RunSpec};
 use evomotion_core::figure::presets;
 use evomotion_core::fitness::problems;
 use evomotion_core::physics::PhysicsSettings;
 use evomotion_core::scenario::{fnv1a_f64, Config, Scenario};
+use evomotion_core::search::preset_names;
 use evomotion_core::PHYSICS_VERSION;
 use serde_json::{json, Value};
 use std::path::PathBuf;
@@ -86,6 +89,54 @@ fn results_match_the_committed_goldens() {
     let fit: Value =
         serde_json::from_str(&std::fs::read_to_string(golden_dir().join("fitness.json")).unwrap()).unwrap();
     assert_eq!(fit["star_jump_random_seed1"], now["cases"][0]["fitness"]);
+}
+
+/// Budget and seed of the search goldens: enough generations for every algorithm to select,
+/// recombine and (CMA-ES) decompose its covariance at least once.
+pub const SEARCH_BUDGET: usize = 800;
+const SEARCH_SEED: u64 = 3;
+
+fn search_goldens() -> Value {
+    let rows: Vec<Value> = preset_names()
+        .iter()
+        .map(|name| {
+            let spec = RunSpec {
+                config: Config::default_problem(),
+                algorithm: Algorithm::Preset { preset: name.to_string() },
+                budget: SEARCH_BUDGET,
+                seed: SEARCH_SEED,
+            };
+            let mut run = Run::new(&spec).unwrap();
+            run.step(SEARCH_BUDGET);
+            let d = run.driver();
+            json!({
+                "preset": name,
+                "bestFitnessBits": format!("{:016x}", d.best_fitness().to_bits()),
+                "bestGenomeHash": format!("{:016x}", fnv1a_f64(d.best_genome().unwrap_or(&[]))),
+                "curveHash": format!("{:016x}", fnv1a_f64(d.curve())),
+            })
+        })
+        .collect();
+    json!({ "physicsVersion": PHYSICS_VERSION, "budget": SEARCH_BUDGET, "seed": SEARCH_SEED, "runs": rows })
+}
+
+#[test]
+fn searches_match_the_committed_goldens() {
+    let path = golden_dir().join("search.json");
+    let now = search_goldens();
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
+        return;
+    }
+    let committed: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/search.json")).unwrap();
+    for (c, n) in committed["runs"].as_array().unwrap().iter().zip(now["runs"].as_array().unwrap()) {
+        assert_eq!(
+            c, n,
+            "a search's results changed: if intended, bump PHYSICS_VERSION and regenerate (UPDATE_GOLDEN=1)"
+        );
+    }
+    assert_eq!(committed, now);
 }
 
 #[test]

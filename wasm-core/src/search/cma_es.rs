@@ -15,9 +15,7 @@
 //! a restart from a fresh initial genome (same λ) when σ·max√C_ii < [`TOL_X`], the
 //! condition number exceeds [`MAX_CONDITION`] or the state is not finite.
 //!
-//! The symmetric eigen-solver is Householder tridiagonalisation followed by the implicit
-//! QL algorithm (`tred2`/`tql2` of EISPACK, as in JAMA): plain `f64` arithmetic and libm
-//! `sqrt`/`hypot`, so it is deterministic natively and in WebAssembly.
+//! The covariance matrix is decomposed by [`crate::math::eigen::symmetric_eigen`].
 
 // Index loops mirror the formulas and EISPACK's code; negated comparisons are deliberate
 // (they are true for NaN, which must count as failure).
@@ -25,6 +23,7 @@
 
 use super::select::{random_genome, rank_order};
 use super::{Batch, Operators, Search};
+use crate::math::eigen::symmetric_eigen;
 use crate::rng::Rng;
 
 /// Initial step size in normalised coordinates (the box is [0, 1] per gene) **\[default\]**.
@@ -298,11 +297,44 @@ impl Search for CmaEs {
     }
 
     fn tell(&mut self, rng: &mut Rng, ops: &dyn Operators, batch: &Batch, fitness: &[f64]) {
+        let order = rank_order(fitness);
+        let steps = self.recombine(batch, &order);
+        let ps_norm = self.update_step_path(&steps.zw);
+        let hs = self.update_covariance_path(ps_norm, &steps.yw);
+        self.update_covariance(hs, &steps.ys);
+        self.update_step_size(ps_norm, fitness, &order);
+        self.generation += 1;
+
+        let n = self.n;
+        let mut healthy = self.sigma.is_finite()
+            && self.sigma > 0.0
+            && self.mean.iter().chain(&self.ps).chain(&self.pc).all(|v| v.is_finite());
+        if healthy && self.generation - self.eigen_generation >= self.eigen_gap {
+            healthy = self.update_eigen();
+        }
+        let max_std = (0..n).map(|i| self.c[i * n + i]).fold(0.0, f64::max);
+        if !healthy || self.sigma * libm::sqrt(max_std) < TOL_X {
+            self.restart(rng, ops);
+        }
+    }
+}
+
+/// The μ best steps of a generation (normalised, each capped in Mahalanobis length) and
+/// their weighted sums, in the sampling space (`yw`) and whitened (`zw`).
+struct Steps {
+    ys: Vec<Vec<f64>>,
+    yw: Vec<f64>,
+    zw: Vec<f64>,
+}
+
+impl CmaEs {
+    /// Selection and recombination (tutorial eqs. 41–42): the steps y of the μ best
+    /// repaired points, ⟨y⟩_w, and the mean moved by σ⟨y⟩_w (kept in the box).
+    fn recombine(&mut self, batch: &Batch, order: &[usize]) -> Steps {
         let n = self.n;
         let nf = n as f64;
         let mu = self.weights.len();
-        let order = rank_order(fitness);
-        // Steps of the μ best (repaired) points, and their whitened versions.
+        // Length cap of a step (injection paper, eq. 3), so repairs cannot blow up the paths.
         let cap = libm::sqrt(nf) + 2.0 * nf / (nf + 2.0);
         let mut ys = vec![vec![0.0; n]; mu];
         let mut yw = vec![0.0; n];
@@ -328,21 +360,37 @@ impl Search for CmaEs {
         for i in 0..n {
             self.mean[i] = (self.mean[i] + self.sigma * yw[i]).clamp(0.0, 1.0);
         }
-        // Step-size path and cumulative step-size adaptation.
+        Steps { ys, yw, zw }
+    }
+
+    /// The step-size evolution path p_σ (tutorial eq. 43); returns ‖p_σ‖.
+    fn update_step_path(&mut self, zw: &[f64]) -> f64 {
         let a = libm::sqrt(self.cs * (2.0 - self.cs) * self.mueff);
-        for i in 0..n {
-            self.ps[i] = (1.0 - self.cs) * self.ps[i] + a * zw[i];
+        for (p, z) in self.ps.iter_mut().zip(zw) {
+            *p = (1.0 - self.cs) * *p + a * z;
         }
-        let ps_norm = libm::sqrt(self.ps.iter().map(|v| v * v).sum());
+        libm::sqrt(self.ps.iter().map(|v| v * v).sum())
+    }
+
+    /// The covariance evolution path p_c with the stall indicator h_σ (tutorial eq. 45);
+    /// returns h_σ as 1 or 0.
+    fn update_covariance_path(&mut self, ps_norm: f64, yw: &[f64]) -> f64 {
+        let nf = self.n as f64;
         let decay = 1.0 - libm::pow(1.0 - self.cs, 2.0 * (self.generation + 1) as f64);
         let hsig = ps_norm / libm::sqrt(decay) / self.chi_n < 1.4 + 2.0 / (nf + 1.0);
         let hs = if hsig { 1.0 } else { 0.0 };
         let a = hs * libm::sqrt(self.cc * (2.0 - self.cc) * self.mueff);
-        for i in 0..n {
-            self.pc[i] = (1.0 - self.cc) * self.pc[i] + a * yw[i];
+        for (p, y) in self.pc.iter_mut().zip(yw) {
+            *p = (1.0 - self.cc) * *p + a * y;
         }
-        // Covariance: rank-one plus rank-μ update of the upper triangle (mirrored before
-        // each decomposition), row by row so the inner loops run over contiguous memory.
+        hs
+    }
+
+    /// Covariance matrix adaptation (tutorial eq. 47): rank-one plus rank-μ update of the
+    /// upper triangle (mirrored before each decomposition), row by row so the inner loops
+    /// run over contiguous memory.
+    fn update_covariance(&mut self, hs: f64, ys: &[Vec<f64>]) {
+        let n = self.n;
         let old = 1.0 - self.c1 - self.cmu + (1.0 - hs) * self.c1 * self.cc * (2.0 - self.cc);
         for i in 0..n {
             let row = &mut self.c[i * n + i..(i + 1) * n];
@@ -357,6 +405,11 @@ impl Search for CmaEs {
                 }
             }
         }
+    }
+
+    /// Step-size control (tutorial eq. 44, the exponent capped at 1), then the robustness
+    /// rules: widen on flat fitness, keep σ·max(D) within the box.
+    fn update_step_size(&mut self, ps_norm: f64, fitness: &[f64], order: &[usize]) {
         self.sigma *= libm::exp(((self.cs / self.damps) * (ps_norm / self.chi_n - 1.0)).min(1.0));
         // Flat fitness: most of the generation ties with the best; widen the search.
         let tie = order[(7 * self.lambda).div_ceil(10).clamp(1, self.lambda) - 1];
@@ -367,235 +420,7 @@ impl Search for CmaEs {
         if self.sigma * max_d > 1.0 {
             self.sigma = 1.0 / max_d;
         }
-        self.generation += 1;
-
-        let mut healthy = self.sigma.is_finite()
-            && self.sigma > 0.0
-            && self.mean.iter().chain(&self.ps).chain(&self.pc).all(|v| v.is_finite());
-        if healthy && self.generation - self.eigen_generation >= self.eigen_gap {
-            healthy = self.update_eigen();
-        }
-        let max_std = (0..n).map(|i| self.c[i * n + i]).fold(0.0, f64::max);
-        if !healthy || self.sigma * libm::sqrt(max_std) < TOL_X {
-            self.restart(rng, ops);
-        }
     }
-}
-
-/// Eigen-decomposition of the symmetric `n × n` row-major matrix `a`: eigenvalues in
-/// ascending order and the matching orthonormal eigenvectors as the *columns* of a
-/// row-major matrix. `None` if `a` has a non-finite entry or QL does not converge.
-pub fn symmetric_eigen(a: &[f64], n: usize) -> Option<(Vec<f64>, Vec<f64>)> {
-    if a.len() != n * n || a.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    if n == 0 {
-        return Some((Vec::new(), Vec::new()));
-    }
-    // `a` is symmetric, so it is its own transpose: tred2/tql2 work on Vᵀ (see `at`).
-    let mut v = a.to_vec();
-    let mut d = vec![0.0; n];
-    let mut e = vec![0.0; n];
-    tred2(n, &mut v, &mut d, &mut e);
-    if !tql2(n, &mut v, &mut d, &mut e) {
-        return None;
-    }
-    // Sort ascending, moving the eigenvector columns along.
-    let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|&i, &j| d[i].partial_cmp(&d[j]).unwrap_or(core::cmp::Ordering::Equal));
-    let values: Vec<f64> = idx.iter().map(|&i| d[i]).collect();
-    let mut vectors = vec![0.0; n * n];
-    for (col, &src) in idx.iter().enumerate() {
-        for r in 0..n {
-            vectors[r * n + col] = v[src * n + r];
-        }
-    }
-    if values.iter().chain(&vectors).any(|x| !x.is_finite()) {
-        return None;
-    }
-    Some((values, vectors))
-}
-
-/// Householder reduction to tridiagonal form (EISPACK tred2, via JAMA). On return `v`
-/// holds the orthogonal transformation, `d` the diagonal and `e[1..]` the off-diagonal.
-fn tred2(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
-    // Element (i, j) of V lives at j·n + i: the storage holds Vᵀ, so the inner loops
-    // (which walk down columns of V) run along contiguous memory.
-    let at = |i: usize, j: usize| j * n + i;
-    for j in 0..n {
-        d[j] = v[at(n - 1, j)];
-    }
-    for i in (1..n).rev() {
-        let mut scale = 0.0;
-        let mut h = 0.0;
-        for k in 0..i {
-            scale += d[k].abs();
-        }
-        if scale == 0.0 {
-            e[i] = d[i - 1];
-            for j in 0..i {
-                d[j] = v[at(i - 1, j)];
-                v[at(i, j)] = 0.0;
-                v[at(j, i)] = 0.0;
-            }
-        } else {
-            for k in 0..i {
-                d[k] /= scale;
-                h += d[k] * d[k];
-            }
-            let mut f = d[i - 1];
-            let mut g = libm::sqrt(h);
-            if f > 0.0 {
-                g = -g;
-            }
-            e[i] = scale * g;
-            h -= f * g;
-            d[i - 1] = f - g;
-            for x in e.iter_mut().take(i) {
-                *x = 0.0;
-            }
-            for j in 0..i {
-                f = d[j];
-                v[at(j, i)] = f;
-                g = e[j] + v[at(j, j)] * f;
-                for k in j + 1..i {
-                    g += v[at(k, j)] * d[k];
-                    e[k] += v[at(k, j)] * f;
-                }
-                e[j] = g;
-            }
-            f = 0.0;
-            for j in 0..i {
-                e[j] /= h;
-                f += e[j] * d[j];
-            }
-            let hh = f / (h + h);
-            for j in 0..i {
-                e[j] -= hh * d[j];
-            }
-            for j in 0..i {
-                f = d[j];
-                g = e[j];
-                for k in j..i {
-                    v[at(k, j)] -= f * e[k] + g * d[k];
-                }
-                d[j] = v[at(i - 1, j)];
-                v[at(i, j)] = 0.0;
-            }
-        }
-        d[i] = h;
-    }
-    // Accumulate transformations.
-    for i in 0..n - 1 {
-        v[at(n - 1, i)] = v[at(i, i)];
-        v[at(i, i)] = 1.0;
-        let h = d[i + 1];
-        if h != 0.0 {
-            for k in 0..=i {
-                d[k] = v[at(k, i + 1)] / h;
-            }
-            for j in 0..=i {
-                let mut g = 0.0;
-                for k in 0..=i {
-                    g += v[at(k, i + 1)] * v[at(k, j)];
-                }
-                for k in 0..=i {
-                    v[at(k, j)] -= g * d[k];
-                }
-            }
-        }
-        for k in 0..=i {
-            v[at(k, i + 1)] = 0.0;
-        }
-    }
-    for j in 0..n {
-        d[j] = v[at(n - 1, j)];
-        v[at(n - 1, j)] = 0.0;
-    }
-    v[at(n - 1, n - 1)] = 1.0;
-    e[0] = 0.0;
-}
-
-/// Symmetric tridiagonal QL with implicit shifts (EISPACK tql2, via JAMA). False if an
-/// eigenvalue needs more than 64 iterations (not seen on finite input).
-fn tql2(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) -> bool {
-    // As in `tred2`, `v` holds Vᵀ.
-    for i in 1..n {
-        e[i - 1] = e[i];
-    }
-    e[n - 1] = 0.0;
-    let mut f = 0.0;
-    let mut tst1: f64 = 0.0;
-    let eps = f64::EPSILON;
-    for l in 0..n {
-        tst1 = tst1.max(d[l].abs() + e[l].abs());
-        let mut m = l;
-        while m < n - 1 && e[m].abs() > eps * tst1 {
-            m += 1;
-        }
-        if m > l {
-            let mut iter = 0;
-            loop {
-                iter += 1;
-                if iter > 64 {
-                    return false;
-                }
-                // Implicit shift.
-                let mut g = d[l];
-                let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = libm::hypot(p, 1.0);
-                if p < 0.0 {
-                    r = -r;
-                }
-                d[l] = e[l] / (p + r);
-                d[l + 1] = e[l] * (p + r);
-                let dl1 = d[l + 1];
-                let mut h = g - d[l];
-                for x in d.iter_mut().take(n).skip(l + 2) {
-                    *x -= h;
-                }
-                f += h;
-                // Implicit QL transformation.
-                p = d[m];
-                let mut c = 1.0;
-                let mut c2 = c;
-                let mut c3 = c;
-                let el1 = e[l + 1];
-                let mut s = 0.0;
-                let mut s2 = 0.0;
-                for i in (l..m).rev() {
-                    c3 = c2;
-                    c2 = c;
-                    s2 = s;
-                    g = c * e[i];
-                    h = c * p;
-                    r = libm::hypot(p, e[i]);
-                    e[i + 1] = s * r;
-                    s = e[i] / r;
-                    c = p / r;
-                    p = c * d[i] - s * g;
-                    d[i + 1] = h + s * (c * g + s * d[i]);
-                    // Accumulate the transformation: columns i and i + 1 of V are rows of
-                    // the stored Vᵀ.
-                    let (head, tail) = v.split_at_mut((i + 1) * n);
-                    for (vi, vi1) in head[i * n..].iter_mut().zip(&mut tail[..n]) {
-                        let t = *vi1;
-                        *vi1 = s * *vi + c * t;
-                        *vi = c * *vi - s * t;
-                    }
-                }
-                p = -s * s2 * c3 * el1 * e[l] / dl1;
-                e[l] = s * p;
-                d[l] = c * p;
-                if !(e[l].abs() > eps * tst1) {
-                    break;
-                }
-            }
-        }
-        d[l] += f;
-        e[l] = 0.0;
-    }
-    true
 }
 
 #[cfg(test)]
@@ -603,64 +428,6 @@ mod tests {
     use super::*;
     use crate::search::test_ops::Cube;
     use crate::search::Driver;
-
-    fn random_symmetric(n: usize, seed: u64) -> Vec<f64> {
-        let mut rng = Rng::new(seed);
-        let mut a = vec![0.0; n * n];
-        for i in 0..n {
-            for j in i..n {
-                let x = rng.normal();
-                a[i * n + j] = x;
-                a[j * n + i] = x;
-            }
-        }
-        a
-    }
-
-    fn check_decomposition(a: &[f64], n: usize, tol: f64) {
-        let (vals, vecs) = symmetric_eigen(a, n).expect("decomposes");
-        assert!(vals.windows(2).all(|w| w[0] <= w[1]), "ascending");
-        let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-        for i in 0..n {
-            for j in 0..n {
-                // A·v_j = λ_j·v_j, and VᵀV = I.
-                let av: f64 = (0..n).map(|k| a[i * n + k] * vecs[k * n + j]).sum();
-                assert!((av - vals[j] * vecs[i * n + j]).abs() < tol * scale, "A v != λ v at ({i},{j})");
-                let dot: f64 = (0..n).map(|k| vecs[k * n + i] * vecs[k * n + j]).sum();
-                let want = if i == j { 1.0 } else { 0.0 };
-                assert!((dot - want).abs() < tol, "not orthonormal at ({i},{j}): {dot}");
-            }
-        }
-    }
-
-    #[test]
-    fn eigen_solver_on_random_and_degenerate_matrices() {
-        for (n, seed) in [(1, 0), (2, 1), (7, 2), (40, 3)] {
-            check_decomposition(&random_symmetric(n, seed), n, 1e-10);
-        }
-        // Diagonal with repeated eigenvalues, zero matrix, rank one.
-        let mut diag = vec![0.0; 25];
-        for (i, v) in [3.0, 1.0, 3.0, -2.0, 1.0].iter().enumerate() {
-            diag[i * 5 + i] = *v;
-        }
-        check_decomposition(&diag, 5, 1e-12);
-        let (vals, _) = symmetric_eigen(&diag, 5).unwrap();
-        assert_eq!(vals, vec![-2.0, 1.0, 1.0, 3.0, 3.0]);
-        check_decomposition(&[0.0; 16], 4, 1e-12);
-        let u = [1.0, 2.0, -1.0, 0.5];
-        let r1: Vec<f64> = (0..16).map(|k| u[k / 4] * u[k % 4]).collect();
-        check_decomposition(&r1, 4, 1e-12);
-        let (vals, _) = symmetric_eigen(&r1, 4).unwrap();
-        assert!((vals[3] - 6.25).abs() < 1e-12 && vals[0].abs() < 1e-12);
-        assert!(symmetric_eigen(&[f64::NAN], 1).is_none());
-    }
-
-    #[test]
-    fn eigen_solver_at_genome_size() {
-        // The BSR genome of Mr. Star-Man has 290 genes.
-        let n = 290;
-        check_decomposition(&random_symmetric(n, 9), n, 1e-9);
-    }
 
     #[test]
     fn default_parameters_follow_the_tutorial() {

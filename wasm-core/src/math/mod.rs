@@ -1,5 +1,8 @@
-//! Small 2D vector type and angle helpers. All trigonometry goes through `libm` so that
+//! Small 2D vector type and angle helpers (and, in [`eigen`], a symmetric eigen-solver).
+//! All trigonometry goes through `libm` so that
 //! native and WebAssembly builds produce bit-identical results.
+
+pub mod eigen;
 
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
