@@ -47,7 +47,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
     let world0 = scenario.initial_world();
     let dt = scenario.config.physics.dt;
     let g = scenario.config.physics.gravity.max(9.81);
-    let weight = world0.mass * g;
+    let weight = world0.body.mass * g;
     let window = ((PUSH_WINDOW / dt).round() as usize).max(1);
     let mut forces = vec![0.0; window];
     let (mut pushing_run, mut air_run, mut step) = (0usize, 0usize, 0usize);
@@ -85,7 +85,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
             stats.landing_impulse = stats.landing_impulse.max(total / weight);
         }
         step += 1;
-        if w.sweeps > 0 {
+        if w.state.sweeps > 0 {
             stats.unsettled_steps += 1;
         }
         if touching {
@@ -93,7 +93,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
                 stats.flights += 1;
             }
             air_run = 0;
-            pushing_run = if w.vel.y > 0.0 && !arrival { pushing_run + 1 } else { 0 };
+            pushing_run = if w.state.vel.y > 0.0 && !arrival { pushing_run + 1 } else { 0 };
             if pushing_run >= window {
                 let mean = forces.iter().sum::<f64>() / window as f64;
                 stats.push_force = stats.push_force.max(mean / weight);
@@ -122,7 +122,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
 /// `after`: the speed it left with, against the kinematic bound in the pose its contact
 /// solve used, on the nodes that pushed in it.
 fn takeoff(pose: &World, after: &World, stats: &mut MotionStats) {
-    let speed = after.vel.y;
+    let speed = after.state.vel.y;
     if speed <= 0.0 {
         return;
     }

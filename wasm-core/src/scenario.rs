@@ -126,7 +126,7 @@ impl Scenario {
         config.fitness.validate().map_err(ConfigError::Fitness)?;
         let layout = GenomeLayout::new(&config.figure, &topology);
         let world0 = World::new(&config.figure, &topology, &config.physics);
-        let senses = Senses::new(&topology.joints, config.figure.extent(), world0.mass * config.physics.gravity);
+        let senses = Senses::new(&topology.joints, config.figure.extent(), world0.body.mass * config.physics.gravity);
         Ok(Scenario { ops: GenomeOps::new(layout.clone()), layout, topology, senses, world0, config })
     }
 
@@ -189,7 +189,7 @@ impl Scenario {
         let mut until_tick = per_tick;
         for _ in 0..steps {
             world.servo(controller.active_targets(), controller.active_approach());
-            let prev_x = world.com.x;
+            let prev_x = world.state.com.x;
             if let Err(reason) = world.step() {
                 invalid = Some(reason);
                 break;
@@ -243,9 +243,9 @@ impl Scenario {
                 let mut w = world.clone();
                 w.refresh();
                 frames.push(Frame {
-                    time: w.time,
+                    time: w.state.time,
                     rule: controller.active,
-                    com: [w.com.x, w.com.y],
+                    com: [w.state.com.x, w.state.com.y],
                     nodes: (0..w.node_count())
                         .map(|i| {
                             let p = w.node(i);

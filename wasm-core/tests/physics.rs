@@ -65,18 +65,18 @@ fn flight_conserves_momentum_while_the_joints_move() {
     let mut w = world(settings);
     w.translate(Vec2::new(0.0, 50.0));
     w.set_motion(Vec2::new(1.5, 20.0), 3.0);
-    let (vx, l0) = (w.vel.x, w.ang_mom);
+    let (vx, l0) = (w.state.vel.x, w.state.ang_mom);
     let f = presets::star_man();
     let mut history = vec![nodes(&w)];
-    let mut phis = vec![w.phi];
+    let mut phis = vec![w.state.phi];
     for step in 0..1000 {
         let rates = wiggle(&w, step as f64 * dt);
         w.set_rates(&rates);
         w.step().unwrap();
-        assert_eq!(w.vel.x, vx, "horizontal momentum is conserved exactly");
-        assert_eq!(w.ang_mom, l0, "angular momentum is conserved exactly");
+        assert_eq!(w.state.vel.x, vx, "horizontal momentum is conserved exactly");
+        assert_eq!(w.state.ang_mom, l0, "angular momentum is conserved exactly");
         history.push(nodes(&w));
-        phis.push(w.phi);
+        phis.push(w.state.phi);
     }
     // The reference rod's spin varies as the shape changes (the joints really move) ...
     let spins: Vec<f64> = phis.windows(2).map(|p| (p[1] - p[0]) / dt).collect();
@@ -97,7 +97,7 @@ fn free_flight_follows_the_parabola() {
     let (dt, g) = (settings.dt, settings.gravity);
     let mut w = world(settings);
     w.translate(Vec2::new(0.0, 200.0));
-    let (v0, p0) = (Vec2::new(2.0, 12.0), w.com);
+    let (v0, p0) = (Vec2::new(2.0, 12.0), w.state.com);
     w.set_motion(v0, 0.0);
     let steps = 1000;
     for step in 0..steps {
@@ -107,9 +107,9 @@ fn free_flight_follows_the_parabola() {
     let t = steps as f64 * dt;
     let analytic = p0 + v0 * t + Vec2::new(0.0, -0.5 * g * t * t);
     // Semi-implicit Euler lags the parabola by g·dt·t/2 at most.
-    assert!((w.com.x - analytic.x).abs() < 1e-9, "x {} vs {}", w.com.x, analytic.x);
-    assert!((w.com.y - analytic.y).abs() < 0.5 * g * dt * t + 1e-9, "y {} vs {}", w.com.y, analytic.y);
-    assert!((w.vel.y - (v0.y - g * t)).abs() < 1e-9);
+    assert!((w.state.com.x - analytic.x).abs() < 1e-9, "x {} vs {}", w.state.com.x, analytic.x);
+    assert!((w.state.com.y - analytic.y).abs() < 0.5 * g * dt * t + 1e-9, "y {} vs {}", w.state.com.y, analytic.y);
+    assert!((w.state.vel.y - (v0.y - g * t)).abs() < 1e-9);
 }
 
 fn lowest(w: &World) -> f64 {
@@ -136,7 +136,7 @@ fn a_passive_drop_does_not_bounce_and_never_gains_energy() {
                 let e = w.energy();
                 // Never above any earlier energy, but for what lifting the figure by a
                 // micrometre costs: the split-impulse correction of the curvature of a step.
-                let margin = 1e-6 * w.mass * 9.81 + 1e-12 * energy.abs();
+                let margin = 1e-6 * w.body.mass * 9.81 + 1e-12 * energy.abs();
                 assert!(e <= energy + margin, "{id} dt {dt} step {step}: energy rose {energy} → {e}");
                 energy = energy.min(e);
                 landed |= w.touching();
@@ -150,13 +150,13 @@ fn a_passive_drop_does_not_bounce_and_never_gains_energy() {
             assert!(rebound < 1e-3, "{id} dt {dt}: rebounded {rebound} m after touching down");
             assert!(deepest > -1e-4, "{id} dt {dt}: sank {deepest} m into the ground");
             assert!(
-                w.vel.length() < 1e-6 && w.omega.abs() < 1e-6,
+                w.state.vel.length() < 1e-6 && w.scratch.omega.abs() < 1e-6,
                 "{id} dt {dt}: still moving {:?} {}",
-                w.vel,
-                w.omega
+                w.state.vel,
+                w.scratch.omega
             );
             assert!(
-                (w.ground_force() - w.mass * 9.81).abs() < 1e-4 * w.mass * 9.81,
+                (w.ground_force() - w.body.mass * 9.81).abs() < 1e-4 * w.body.mass * 9.81,
                 "{id}: the ground carries {} N",
                 w.ground_force()
             );
@@ -171,14 +171,14 @@ fn a_resting_figure_neither_sinks_nor_creeps() {
         let topo = figure.validate().unwrap();
         let mut w = World::new(&figure, &topo, &settings);
         w.hold();
-        let x0 = w.com.x;
+        let x0 = w.state.com.x;
         for _ in 0..(20.0 / settings.dt) as usize {
             w.step().unwrap();
         }
         w.refresh();
         assert!(lowest(&w) > -1e-6, "{id}: sank to {}", lowest(&w));
-        assert!((w.com.x - x0).abs() < 1e-6, "{id}: crept {} m in 20 s", w.com.x - x0);
-        assert!(w.vel.length() < 1e-6, "{id}: moving at {:?}", w.vel);
+        assert!((w.state.com.x - x0).abs() < 1e-6, "{id}: crept {} m in 20 s", w.state.com.x - x0);
+        assert!(w.state.vel.length() < 1e-6, "{id}: moving at {:?}", w.state.vel);
     }
 }
 
@@ -196,22 +196,22 @@ fn friction_decelerates_a_sliding_figure_at_mu_g() {
         for _ in 0..500 {
             w.step().unwrap();
         }
-        w.set_motion(Vec2::new(1.5, w.vel.y), w.ang_mom);
+        w.set_motion(Vec2::new(1.5, w.state.vel.y), w.state.ang_mom);
         for _ in 0..10 {
             w.step().unwrap();
         }
-        let (v1, t1) = (w.vel.x, w.time);
-        while w.vel.x > 0.3 {
+        let (v1, t1) = (w.state.vel.x, w.state.time);
+        while w.state.vel.x > 0.3 {
             w.step().unwrap();
         }
-        let decel = (v1 - w.vel.x) / (w.time - t1);
+        let decel = (v1 - w.state.vel.x) / (w.state.time - t1);
         assert!(
             (decel - mu * 9.81).abs() < 0.05 * mu * 9.81,
             "{} μ {mu}: deceleration {decel} m/s², expected {}",
             figure.name,
             mu * 9.81
         );
-        assert!(w.time - t1 > 10.0 * dt);
+        assert!(w.state.time - t1 > 10.0 * dt);
     }
 }
 
@@ -282,14 +282,14 @@ fn rotation_of_a_shape_cycle(figure: &evomotion_core::figure::Figure, dt: f64, p
             - 0.6 * room * libm::sin(r as f64 * 1.57)
     };
     let steps = libm::round(cycles as f64 * period / dt) as usize;
-    let phi0 = w.phi;
+    let phi0 = w.state.phi;
     for k in 0..steps {
         let (t0, t1) = (k as f64 * dt, (k + 1) as f64 * dt);
         let rates: Vec<f64> = (0..w.rod_count()).map(|r| (path(r, t1) - path(r, t0)) / dt).collect();
         w.set_rates(&rates);
         w.step().unwrap();
     }
-    w.phi - phi0
+    w.state.phi - phi0
 }
 
 #[test]
@@ -359,13 +359,13 @@ fn every_accepted_figure_stands_still_validly_with_its_joints_held() {
         assert!(e.invalid.is_none(), "{what}: {:?}", e.invalid);
         let mut w = s.initial_world().clone();
         w.hold();
-        let (x0, extent) = (w.com.x, w.extent());
+        let (x0, extent) = (w.state.com.x, w.extent());
         for _ in 0..2000 {
             w.step().unwrap_or_else(|e| panic!("{what}: {e:?}"));
         }
         w.refresh();
         assert!(lowest(&w) > -1e-6 * extent, "{what}: sank to {}", lowest(&w));
-        assert!((w.com.x - x0).abs() < 1e-6 * extent, "{what}: crept {}", w.com.x - x0);
+        assert!((w.state.com.x - x0).abs() < 1e-6 * extent, "{what}: crept {}", w.state.com.x - x0);
     }
     // Outside the range, validation says why.
     for (figure, word) in [

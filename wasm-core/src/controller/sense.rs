@@ -47,7 +47,7 @@ impl Senses {
         for (i, o) in forces.iter_mut().enumerate() {
             *o = (world.window_force(i) * self.inv_force).min(1.0);
         }
-        rest[0] = clamp(world.com.y * self.inv_height, 0.0, 1.0);
-        rest[1] = clamp((world.vel.y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);
+        rest[0] = clamp(world.state.com.y * self.inv_height, 0.0, 1.0);
+        rest[1] = clamp((world.state.vel.y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);
     }
 }

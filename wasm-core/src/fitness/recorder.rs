@@ -37,12 +37,12 @@ impl Recorder {
     pub fn new(world: &World) -> Recorder {
         let lowest = (0..world.node_count()).map(|i| world.node(i).y).fold(f64::INFINITY, f64::min);
         Recorder {
-            max_height: world.com.y,
-            start_x: world.com.x,
-            final_x: world.com.x,
+            max_height: world.state.com.y,
+            start_x: world.state.com.x,
+            final_x: world.state.com.x,
             max_clearance: lowest,
-            start_phi: world.phi,
-            final_phi: world.phi,
+            start_phi: world.state.phi,
+            final_phi: world.state.phi,
             ..Default::default()
         }
     }
@@ -62,9 +62,9 @@ impl Recorder {
         no_touch: &[usize],
     ) {
         let dt = world.settings.dt;
-        let dx = world.com.x - prev_x;
-        if world.com.y > self.max_height {
-            self.max_height = world.com.y;
+        let dx = world.state.com.x - prev_x;
+        if world.state.com.y > self.max_height {
+            self.max_height = world.state.com.y;
         }
         if lowest > self.max_clearance {
             self.max_clearance = lowest;
@@ -83,8 +83,8 @@ impl Recorder {
                 }
             }
         }
-        self.final_x = world.com.x;
-        self.final_phi = world.phi;
+        self.final_x = world.state.com.x;
+        self.final_phi = world.state.phi;
         self.duration += dt;
     }
 }

@@ -57,7 +57,22 @@ const MAX_PASSES: u32 = 24;
 /// Passes in which every contact that asks for another mode gets it at once.
 const ALL_AT_ONCE_PASSES: u32 = 4;
 
+/// Velocity of a point at offset `r` from the centre of mass that moves with shape velocity
+/// `s`, for body velocities `u` = (vₓ, v_y, ω): (vₓ − ω r_y + sₓ, v_y + ω rₓ + s_y). The one
+/// place this formula is written; the contact rows, the join test and
+/// [`World::node_velocity`](super::World::node_velocity) use it.
+#[inline(always)]
+pub fn point_velocity(u: [f64; 3], r: Vec2, s: Vec2) -> Vec2 {
+    Vec2::new(u[0] - u[2] * r.y + s.x, u[1] + u[2] * r.x + s.y)
+}
+
 impl Contact {
+    /// This contact's node velocity for body velocities `u`.
+    #[inline(always)]
+    pub fn velocity(&self, u: [f64; 3]) -> Vec2 {
+        point_velocity(u, self.r, self.s)
+    }
+
     /// A node at height `y` (m) with offset `r` from the centre of mass and shape velocity
     /// `s`; `normal` and `tangent` (N·s) are the warm start, the node's impulses of the last
     /// step.
@@ -173,8 +188,8 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
             } else {
                 STICK
             }
-        } else if u[1] + u[2] * ct.r.x + ct.s.y < -ct.y.max(0.0) * inv_dt {
-            landing_mode(u[0] - u[2] * ct.r.y + ct.s.x, slack)
+        } else if ct.velocity(u).y < -ct.y.max(0.0) * inv_dt {
+            landing_mode(ct.velocity(u).x, slack)
         } else {
             APART
         };
@@ -312,15 +327,14 @@ pub fn solve(contacts: &mut [Contact], body: &Body, mut u: [f64; 3]) -> ([f64; 3
         sweep += 1;
         let mut largest: f64 = 0.0;
         for ct in contacts.iter_mut() {
-            let (rx, ry) = (ct.r.x, ct.r.y);
             // Normal row: v_y ≥ −max(y, 0)/dt.
             let floor = -ct.y.max(0.0) * inv_dt;
-            let vn = u[1] + u[2] * rx + ct.s.y;
+            let vn = ct.velocity(u).y;
             let next = (ct.normal - (vn - floor) * ct.mass_n).max(0.0);
             let dn = next - ct.normal;
             ct.normal = next;
             // Tangent row: stop the slip within the cone μ λₙ.
-            let vt = u[0] - u[2] * ry + ct.s.x;
+            let vt = ct.velocity(u).x;
             let bound = body.mu * next;
             let next_t = clamp(ct.tangent - vt * ct.mass_t, -bound, bound);
             let dt_ = next_t - ct.tangent;

@@ -21,13 +21,10 @@ pub fn approach_fraction(dt: f64, tau: f64) -> f64 {
     -libm::expm1(-dt / tau)
 }
 
-/// A figure in the world: constant body data, the dynamic state, and scratch values
-/// derived every step.
+/// Constant body data, set once from the figure (Box2D keeps the same split: what never
+/// changes, what the next step starts from, and what each step derives).
 #[derive(Clone, Debug)]
-pub struct World {
-    /// Physics parameters.
-    pub settings: PhysicsSettings,
-    // --- constant body data ---
+pub struct BodyData {
     rods: usize,
     order: [u8; SLOTS],  // rods in tree order, reference first
     joints: [u8; SLOTS], // the rods other than the reference, in index order
@@ -46,7 +43,11 @@ pub struct World {
     extent: f64,
     depth_limit: f64, // m below ground
     speed_limit: f64, // m/s
-    // --- state ---
+}
+
+/// The dynamic state: everything the next step starts from.
+#[derive(Clone, Debug)]
+pub struct State {
     /// Simulated time, s.
     pub time: f64,
     theta: [f64; SLOTS],    // joint angle per rod relative to its parent (reference: 0)
@@ -67,7 +68,11 @@ pub struct World {
     window_time: f64,              // s since the force window opened
     /// Contact solver sweeps in the last step (0 in flight).
     pub sweeps: u32,
-    // --- derived each step ---
+}
+
+/// Values derived from the state every step (kinematics of the shape, the contacts).
+#[derive(Clone, Debug)]
+pub struct Scratch {
     abs_dir: [Vec2; SLOTS],
     beta_dot: [f64; SLOTS],
     q: [Vec2; SLOTS],   // node positions relative to the reference rod's base node
@@ -87,6 +92,19 @@ pub struct World {
     contact_count: usize,
 }
 
+/// A figure in the world: its settings, constant body data, dynamic state, and scratch.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// Physics parameters.
+    pub settings: PhysicsSettings,
+    /// Constant body data.
+    pub body: BodyData,
+    /// The dynamic state.
+    pub state: State,
+    /// Derived every step.
+    pub scratch: Scratch,
+}
+
 impl World {
     /// A world holding `figure` (already validated into `topo`) at rest in its initial,
     /// standing pose.
@@ -95,141 +113,148 @@ impl World {
         let reference = figure.reference;
         let mut w = World {
             settings: settings.clone(),
-            rods: n,
-            order: [0; SLOTS],
-            joints: [0; SLOTS],
-            parent: [0; SLOTS],
-            base: [0; SLOTS],
-            tip: [0; SLOTS],
-            length: [0.0; SLOTS],
-            half_length: [0.0; SLOTS],
-            rod_mass: [0.0; SLOTS],
-            rod_inertia: [0.0; SLOTS],
-            rod_inertia_sum: 0.0,
-            mass: 0.0,
-            reference,
-            limits: [(0.0, 0.0); SLOTS],
-            extent: 0.0,
-            depth_limit: 0.0,
-            speed_limit: 0.0,
-            time: 0.0,
-            theta: [0.0; SLOTS],
-            rel_dir: [Vec2::new(1.0, 0.0); SLOTS],
-            phi: figure.rods[reference].angle,
-            ref_dir: Vec2::from_angle(figure.rods[reference].angle),
-            com: Vec2::ZERO,
-            vel: Vec2::ZERO,
-            ang_mom: 0.0,
-            rates: [0.0; SLOTS],
-            normal_impulse: [0.0; SLOTS],
-            tangent_impulse: [0.0; SLOTS],
-            window_impulse: [0.0; SLOTS],
-            window_time: 0.0,
-            sweeps: 0,
-            abs_dir: [Vec2::ZERO; SLOTS],
-            beta_dot: [0.0; SLOTS],
-            q: [Vec2::ZERO; SLOTS],
-            w: [Vec2::ZERO; SLOTS],
-            acc: [Vec2::ZERO; SLOTS],
-            shape_com: Vec2::ZERO,
-            shape_com_vel: Vec2::ZERO,
-            inertia: 0.0,
-            shape_mom: 0.0,
-            inertia_rate: 0.0,
-            shape_mom_rate: 0.0,
-            omega: 0.0,
-            contacts: [Contact::default(); SLOTS],
-            contact_count: 0,
+            body: BodyData {
+                rods: n,
+                order: [0; SLOTS],
+                joints: [0; SLOTS],
+                parent: [0; SLOTS],
+                base: [0; SLOTS],
+                tip: [0; SLOTS],
+                length: [0.0; SLOTS],
+                half_length: [0.0; SLOTS],
+                rod_mass: [0.0; SLOTS],
+                rod_inertia: [0.0; SLOTS],
+                rod_inertia_sum: 0.0,
+                mass: 0.0,
+                reference,
+                limits: [(0.0, 0.0); SLOTS],
+                extent: 0.0,
+                depth_limit: 0.0,
+                speed_limit: 0.0,
+            },
+            state: State {
+                time: 0.0,
+                theta: [0.0; SLOTS],
+                rel_dir: [Vec2::new(1.0, 0.0); SLOTS],
+                phi: figure.rods[reference].angle,
+                ref_dir: Vec2::from_angle(figure.rods[reference].angle),
+                com: Vec2::ZERO,
+                vel: Vec2::ZERO,
+                ang_mom: 0.0,
+                rates: [0.0; SLOTS],
+                normal_impulse: [0.0; SLOTS],
+                tangent_impulse: [0.0; SLOTS],
+                window_impulse: [0.0; SLOTS],
+                window_time: 0.0,
+                sweeps: 0,
+            },
+            scratch: Scratch {
+                abs_dir: [Vec2::ZERO; SLOTS],
+                beta_dot: [0.0; SLOTS],
+                q: [Vec2::ZERO; SLOTS],
+                w: [Vec2::ZERO; SLOTS],
+                acc: [Vec2::ZERO; SLOTS],
+                shape_com: Vec2::ZERO,
+                shape_com_vel: Vec2::ZERO,
+                inertia: 0.0,
+                shape_mom: 0.0,
+                inertia_rate: 0.0,
+                shape_mom_rate: 0.0,
+                omega: 0.0,
+                contacts: [Contact::default(); SLOTS],
+                contact_count: 0,
+            },
         };
         debug_assert_eq!(topo.order[0], reference, "the kinematics walks the tree from the reference rod");
         for (k, &r) in topo.order.iter().enumerate() {
-            w.order[k] = r as u8;
+            w.body.order[k] = r as u8;
         }
         let mut j = 0;
         for r in 0..n {
             if r != reference {
-                w.joints[j & MASK] = r as u8;
+                w.body.joints[j & MASK] = r as u8;
                 j += 1;
             }
         }
         for (i, rod) in figure.rods.iter().enumerate() {
-            w.parent[i] = topo.parent[i] as u8;
-            w.base[i] = topo.base[i] as u8;
-            w.tip[i] = topo.tip[i] as u8;
-            w.length[i] = rod.length;
-            w.half_length[i] = 0.5 * rod.length;
-            w.rod_mass[i] = rod.mass;
-            w.rod_inertia[i] = rod.mass * rod.length * rod.length / 12.0;
-            w.limits[i] = (rod.min, rod.max);
+            w.body.parent[i] = topo.parent[i] as u8;
+            w.body.base[i] = topo.base[i] as u8;
+            w.body.tip[i] = topo.tip[i] as u8;
+            w.body.length[i] = rod.length;
+            w.body.half_length[i] = 0.5 * rod.length;
+            w.body.rod_mass[i] = rod.mass;
+            w.body.rod_inertia[i] = rod.mass * rod.length * rod.length / 12.0;
+            w.body.limits[i] = (rod.min, rod.max);
             if i != reference {
-                w.theta[i] = rod.angle;
-                w.rel_dir[i] = Vec2::from_angle(rod.angle);
+                w.state.theta[i] = rod.angle;
+                w.state.rel_dir[i] = Vec2::from_angle(rod.angle);
             }
         }
-        w.mass = w.rod_mass[..n].iter().sum();
+        w.body.mass = w.body.rod_mass[..n].iter().sum();
         // Guards scale with the figure: depth with its size, speed with how fast its far
         // end moves at ω_max plus the speed of a fall through its own height.
-        w.extent = figure.extent();
-        w.depth_limit = settings.depth_guard * w.extent;
+        w.body.extent = figure.extent();
+        w.body.depth_limit = settings.depth_guard * w.body.extent;
         let g = settings.gravity.max(9.81);
-        w.speed_limit = settings.speed_guard * (settings.omega_max * w.extent + libm::sqrt(2.0 * g * w.extent));
-        w.rod_inertia_sum = w.rod_inertia[..n].iter().sum();
+        w.body.speed_limit =
+            settings.speed_guard * (settings.omega_max * w.body.extent + libm::sqrt(2.0 * g * w.body.extent));
+        w.body.rod_inertia_sum = w.body.rod_inertia[..n].iter().sum();
         // Place the centre of mass where the standing pose puts it.
         let nodes = figure.initial_nodes(topo);
         w.kinematics();
         let b = topo.base[reference];
-        w.com = nodes[b] - w.q[b] + w.shape_com;
+        w.state.com = nodes[b] - w.scratch.q[b] + w.scratch.shape_com;
         w
     }
 
     /// Number of rods.
     pub fn rod_count(&self) -> usize {
-        self.rods
+        self.body.rods
     }
 
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
-        self.rods + 1
+        self.body.rods + 1
     }
 
     /// Joint angle of each rod relative to its parent, rad (reference rod: 0).
     pub fn theta(&self) -> &[f64] {
-        &self.theta[..self.rods]
+        &self.state.theta[..self.body.rods]
     }
 
     /// Joint limits of each rod, rad.
     pub fn limits(&self) -> &[(f64, f64)] {
-        &self.limits[..self.rods]
+        &self.body.limits[..self.body.rods]
     }
 
     /// Joint rates of the current step, rad/s, per rod.
     pub fn rates(&self) -> &[f64] {
-        &self.rates[..self.rods]
+        &self.state.rates[..self.body.rods]
     }
 
     /// Σ |θ̇| over the rods in rod order, rad/s (the reference rod adds nothing).
     #[inline]
     pub fn rate_sum(&self) -> f64 {
         let mut e = 0.0;
-        for r in 0..self.rods {
-            e += self.rates[r & MASK].abs();
+        for r in 0..self.body.rods {
+            e += self.state.rates[r & MASK].abs();
         }
         e
     }
 
     /// Normal ground impulse on each node over the last step, N·s (force × dt).
     pub fn normal_impulse(&self) -> &[f64] {
-        &self.normal_impulse[..self.rods + 1]
+        &self.state.normal_impulse[..self.body.rods + 1]
     }
 
     /// Friction impulse on each node over the last step, N·s.
     pub fn tangent_impulse(&self) -> &[f64] {
-        &self.tangent_impulse[..self.rods + 1]
+        &self.state.tangent_impulse[..self.body.rods + 1]
     }
 
     /// Summed normal ground force on the figure over the last step, N.
     pub fn ground_force(&self) -> f64 {
-        self.normal_impulse[..self.rods + 1].iter().sum::<f64>() / self.settings.dt
+        self.state.normal_impulse[..self.body.rods + 1].iter().sum::<f64>() / self.settings.dt
     }
 
     /// Normal ground force on node `i` averaged since [`open_force_window`](Self::open_force_window),
@@ -237,8 +262,8 @@ impl World {
     /// of one step, so that a landing impulse reads the same at any step.
     #[inline]
     pub fn window_force(&self, i: usize) -> f64 {
-        if self.window_time > 0.0 {
-            self.window_impulse[i & MASK] / self.window_time
+        if self.state.window_time > 0.0 {
+            self.state.window_impulse[i & MASK] / self.state.window_time
         } else {
             0.0
         }
@@ -247,27 +272,28 @@ impl World {
     /// Start a new averaging window for [`window_force`](Self::window_force).
     #[inline]
     pub fn open_force_window(&mut self) {
-        self.window_impulse = [0.0; SLOTS];
-        self.window_time = 0.0;
+        self.state.window_impulse = [0.0; SLOTS];
+        self.state.window_time = 0.0;
     }
 
     /// The figure's extent (longest path through the tree), m.
     pub fn extent(&self) -> f64 {
-        self.extent
+        self.body.extent
     }
 
     /// World position of node `i`, m (valid after construction, [`step`](Self::step)
     /// gives the positions at the start of the step it took; see [`refresh`](Self::refresh)).
     #[inline]
     pub fn node(&self, i: usize) -> Vec2 {
-        self.com + self.q[i & MASK] - self.shape_com
+        self.state.com + self.scratch.q[i & MASK] - self.scratch.shape_com
     }
 
     /// World velocity of node `i` over the last step, m/s.
     #[inline]
     pub fn node_velocity(&self, i: usize) -> Vec2 {
-        let r = self.q[i & MASK] - self.shape_com;
-        self.vel + r.perp() * self.omega + self.w[i & MASK] - self.shape_com_vel
+        let r = self.scratch.q[i & MASK] - self.scratch.shape_com;
+        let u = [self.state.vel.x, self.state.vel.y, self.scratch.omega];
+        contact::point_velocity(u, r, self.scratch.w[i & MASK] - self.scratch.shape_com_vel)
     }
 
     /// Joint rates the servo applies this step. The servo law θ̇ = (θ⁰ − θ)/τ is
@@ -283,16 +309,16 @@ impl World {
         let cap = self.settings.omega_max;
         let alpha = self.settings.alpha_max;
         let change = alpha * dt;
-        let targets = &targets[..self.rods];
-        for j in 0..self.rods - 1 {
-            let r = self.joints[j & MASK] as usize;
+        let targets = &targets[..self.body.rods];
+        for j in 0..self.body.rods - 1 {
+            let r = self.body.joints[j & MASK] as usize;
             let target = targets[r];
             let r = r & MASK;
-            let theta = self.theta[r];
-            let last = self.rates[r];
+            let theta = self.state.theta[r];
+            let last = self.state.rates[r];
             let rate = clamp((target - theta) * approach * inv_dt, -cap, cap);
             let mut rate = clamp(rate, last - change, last + change);
-            let (lo, hi) = self.limits[r];
+            let (lo, hi) = self.body.limits[r];
             // Stepping down by α_max·dt per step from rate v covers v (v + α_max·dt) / 2α_max
             // before it stops; no faster than the rate for which that is the distance left.
             if rate > 0.0 {
@@ -307,19 +333,19 @@ impl World {
                 }
             }
             let next = clamp(theta + rate * dt, lo, hi);
-            self.rates[r] = (next - theta) * inv_dt;
+            self.state.rates[r] = (next - theta) * inv_dt;
         }
     }
 
     /// Hold every joint still (a passive figure).
     pub fn hold(&mut self) {
-        self.rates = [0.0; SLOTS];
+        self.state.rates = [0.0; SLOTS];
     }
 
     /// Set the joint rates directly (rad/s per rod); tests use this to drive the shape.
     pub fn set_rates(&mut self, rates: &[f64]) {
-        for (r, &v) in rates.iter().enumerate().take(self.rods) {
-            self.rates[r] = if r == self.reference { 0.0 } else { v };
+        for (r, &v) in rates.iter().enumerate().take(self.body.rods) {
+            self.state.rates[r] = if r == self.body.reference { 0.0 } else { v };
         }
     }
 
@@ -329,39 +355,39 @@ impl World {
     /// derivatives of inertia and shape momentum that the second-order flight rotation uses.
     #[inline(always)]
     fn kinematics(&mut self) {
-        let r0 = self.reference & MASK;
-        self.abs_dir[r0] = self.ref_dir;
-        self.beta_dot[r0] = 0.0;
-        let b0 = self.base[r0] as usize & MASK;
-        self.q[b0] = Vec2::ZERO;
-        self.w[b0] = Vec2::ZERO;
-        self.acc[b0] = Vec2::ZERO;
+        let r0 = self.body.reference & MASK;
+        self.scratch.abs_dir[r0] = self.state.ref_dir;
+        self.scratch.beta_dot[r0] = 0.0;
+        let b0 = self.body.base[r0] as usize & MASK;
+        self.scratch.q[b0] = Vec2::ZERO;
+        self.scratch.w[b0] = Vec2::ZERO;
+        self.scratch.acc[b0] = Vec2::ZERO;
         // Tree walk: positions, shape velocities and accelerations of the nodes, and
         // mass-weighted sums over the rod centres (m·c, m·ċ, m·c̈, m·c×ċ, m·c×c̈, m·c·ċ,
         // m·|c|²) for the parallel-axis terms. The reference rod comes first in the order and
         // does not turn against itself.
         let (mut mc, mut mcv, mut mca) = (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO);
         let (mut m_cross, mut m_cross_a, mut m_dot, mut m_sq, mut spin) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for k in 0..self.rods {
-            let r = self.order[k & MASK] as usize & MASK;
+        for k in 0..self.body.rods {
+            let r = self.body.order[k & MASK] as usize & MASK;
             if k > 0 {
-                let p = self.parent[r] as usize & MASK;
-                let (u, c) = (self.abs_dir[p], self.rel_dir[r]);
-                self.abs_dir[r] = Vec2::new(u.x * c.x - u.y * c.y, u.x * c.y + u.y * c.x);
-                self.beta_dot[r] = self.beta_dot[p] + self.rates[r];
+                let p = self.body.parent[r] as usize & MASK;
+                let (u, c) = (self.scratch.abs_dir[p], self.state.rel_dir[r]);
+                self.scratch.abs_dir[r] = Vec2::new(u.x * c.x - u.y * c.y, u.x * c.y + u.y * c.x);
+                self.scratch.beta_dot[r] = self.scratch.beta_dot[p] + self.state.rates[r];
             }
-            let u = self.abs_dir[r];
-            let beta_dot = self.beta_dot[r];
-            let (b, t) = (self.base[r] as usize & MASK, self.tip[r] as usize & MASK);
-            let (qb, wb, ab) = (self.q[b], self.w[b], self.acc[b]);
-            let half = u * self.half_length[r];
+            let u = self.scratch.abs_dir[r];
+            let beta_dot = self.scratch.beta_dot[r];
+            let (b, t) = (self.body.base[r] as usize & MASK, self.body.tip[r] as usize & MASK);
+            let (qb, wb, ab) = (self.scratch.q[b], self.scratch.w[b], self.scratch.acc[b]);
+            let half = u * self.body.half_length[r];
             let half_v = half.perp() * beta_dot;
             let half_a = half * (-beta_dot * beta_dot);
-            self.q[t] = qb + half + half;
-            self.w[t] = wb + half_v + half_v;
-            self.acc[t] = ab + half_a + half_a;
+            self.scratch.q[t] = qb + half + half;
+            self.scratch.w[t] = wb + half_v + half_v;
+            self.scratch.acc[t] = ab + half_a + half_a;
             let (c, cv, ca) = (qb + half, wb + half_v, ab + half_a);
-            let m = self.rod_mass[r];
+            let m = self.body.rod_mass[r];
             mc += c * m;
             mcv += cv * m;
             mca += ca * m;
@@ -369,19 +395,19 @@ impl World {
             m_cross_a += m * c.cross(ca);
             m_dot += m * c.dot(cv);
             m_sq += m * c.length_squared();
-            spin += self.rod_inertia[r] * beta_dot;
+            spin += self.body.rod_inertia[r] * beta_dot;
         }
-        let inv_m = 1.0 / self.mass;
+        let inv_m = 1.0 / self.body.mass;
         let c = mc * inv_m;
         let cv = mcv * inv_m;
         let ca = mca * inv_m;
-        self.shape_com = c;
-        self.shape_com_vel = cv;
+        self.scratch.shape_com = c;
+        self.scratch.shape_com_vel = cv;
         // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross and dot terms.
-        self.inertia = self.rod_inertia_sum + m_sq - self.mass * c.length_squared();
-        self.shape_mom = spin + m_cross - self.mass * c.cross(cv);
-        self.inertia_rate = 2.0 * (m_dot - self.mass * c.dot(cv));
-        self.shape_mom_rate = m_cross_a - self.mass * c.cross(ca);
+        self.scratch.inertia = self.body.rod_inertia_sum + m_sq - self.body.mass * c.length_squared();
+        self.scratch.shape_mom = spin + m_cross - self.body.mass * c.cross(cv);
+        self.scratch.inertia_rate = 2.0 * (m_dot - self.body.mass * c.dot(cv));
+        self.scratch.shape_mom_rate = m_cross_a - self.body.mass * c.cross(ca);
     }
 
     /// Advance one step of `settings.dt` with the joint rates set by [`servo`](Self::servo),
@@ -398,64 +424,65 @@ impl World {
     pub fn step(&mut self) -> Result<(), Invalid> {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
-        self.sweeps = 0;
+        self.state.sweeps = 0;
         self.kinematics();
-        let omega0 = (self.ang_mom - self.shape_mom) / self.inertia;
-        let free = [self.vel.x, self.vel.y - g * dt, omega0];
+        let omega0 = (self.state.ang_mom - self.scratch.shape_mom) / self.scratch.inertia;
+        let free = [self.state.vel.x, self.state.vel.y - g * dt, omega0];
         // Guards on the state entering the step, and the nodes that gravity alone would
         // take into the ground (or that are in it): the first contact candidates.
-        let cap2 = self.speed_limit * self.speed_limit;
+        let cap2 = self.body.speed_limit * self.body.speed_limit;
         let mut count = 0;
         let mut in_ground = false;
         let mut listed: u32 = 0; // bit i: node i is a contact
-        for i in 0..=self.rods {
+        for i in 0..=self.body.rods {
             let i = i & MASK;
-            let r = self.q[i] - self.shape_com;
-            let s = self.w[i] - self.shape_com_vel;
-            let y = self.com.y + r.y;
-            let v = Vec2::new(self.vel.x - omega0 * r.y + s.x, self.vel.y + omega0 * r.x + s.y);
+            let r = self.scratch.q[i] - self.scratch.shape_com;
+            let s = self.scratch.w[i] - self.scratch.shape_com_vel;
+            let y = self.state.com.y + r.y;
+            let v = Vec2::new(self.state.vel.x - omega0 * r.y + s.x, self.state.vel.y + omega0 * r.x + s.y);
             if v.length_squared() > cap2 {
                 return Err(Invalid::TooFast);
             }
             if y <= 0.0 || y + dt * (free[1] + omega0 * r.x + s.y) < 0.0 {
-                if y < -self.depth_limit {
+                if y < -self.body.depth_limit {
                     return Err(Invalid::TooDeep);
                 }
                 in_ground |= y < 0.0;
-                self.contacts[count & MASK] = Contact::new(i, r, s, y, self.normal_impulse[i], self.tangent_impulse[i]);
+                self.scratch.contacts[count & MASK] =
+                    Contact::new(i, r, s, y, self.state.normal_impulse[i], self.state.tangent_impulse[i]);
                 listed |= 1 << i;
                 count += 1;
             }
         }
         let mut u = free;
         let mut shift = [0.0; 3];
-        self.normal_impulse = [0.0; SLOTS];
-        self.tangent_impulse = [0.0; SLOTS];
+        self.state.normal_impulse = [0.0; SLOTS];
+        self.state.tangent_impulse = [0.0; SLOTS];
         if count > 0 {
             let body = self.contact_body();
             loop {
-                let contacts = &mut self.contacts[..count];
+                let contacts = &mut self.scratch.contacts[..count];
                 let (solved, settled) = contact::solve_modes(contacts, &body, free);
                 u = solved;
                 if !settled {
                     // The modes kept changing: projected Gauss–Seidel finishes from there.
                     let (solved, sweeps) = contact::solve(contacts, &body, free);
                     u = solved;
-                    self.sweeps += sweeps;
+                    self.state.sweeps += sweeps;
                 }
                 // A node the contact impulses swing into the ground joins, and the solve
                 // repeats from the impulses found (each node joins at most once).
                 let before = count;
-                for i in 0..=self.rods {
+                for i in 0..=self.body.rods {
                     let i = i & MASK;
                     if listed & (1 << i) != 0 {
                         continue;
                     }
-                    let r = self.q[i] - self.shape_com;
-                    let s = self.w[i] - self.shape_com_vel;
-                    let y = self.com.y + r.y;
-                    if y + dt * (u[1] + u[2] * r.x + s.y) < 0.0 {
-                        self.contacts[count & MASK] = Contact::new(i, r, s, y, 0.0, 0.0);
+                    let r = self.scratch.q[i] - self.scratch.shape_com;
+                    let s = self.scratch.w[i] - self.scratch.shape_com_vel;
+                    let y = self.state.com.y + r.y;
+                    if y + dt * contact::point_velocity(u, r, s).y < 0.0 {
+                        self.scratch.contacts[count & MASK] = Contact::new(i, r, s, y, 0.0, 0.0);
                         listed |= 1 << i;
                         count += 1;
                     }
@@ -465,44 +492,48 @@ impl World {
                 }
             }
             if in_ground {
-                shift = contact::separate(&self.contacts[..count], &body);
+                shift = contact::separate(&self.scratch.contacts[..count], &body);
             }
-            for ct in &self.contacts[..count] {
+            for ct in &self.scratch.contacts[..count] {
                 let i = ct.node & MASK;
-                self.normal_impulse[i] = ct.normal;
-                self.tangent_impulse[i] = ct.tangent;
-                self.window_impulse[i] += ct.normal;
+                self.state.normal_impulse[i] = ct.normal;
+                self.state.tangent_impulse[i] = ct.tangent;
+                self.state.window_impulse[i] += ct.normal;
             }
         }
-        self.contact_count = count;
-        self.window_time += dt;
+        self.scratch.contact_count = count;
+        self.state.window_time += dt;
         // Semi-implicit update: the new velocities move the positions.
-        self.vel = Vec2::new(u[0], u[1]);
-        self.omega = u[2];
+        self.state.vel = Vec2::new(u[0], u[1]);
+        self.scratch.omega = u[2];
         let turn = if count > 0 {
             // The contact changed L; in flight it is untouched, so it is conserved exactly,
             // not up to rounding.
-            self.ang_mom = self.inertia * u[2] + self.shape_mom;
+            self.state.ang_mom = self.scratch.inertia * u[2] + self.scratch.shape_mom;
             (u[2] + shift[2]) * dt
         } else {
             // In flight ω = (L − h)/I changes with the shape within the step: its Taylor term.
-            let omega_rate = -(self.shape_mom_rate + u[2] * self.inertia_rate) / self.inertia;
+            let omega_rate = -(self.scratch.shape_mom_rate + u[2] * self.scratch.inertia_rate) / self.scratch.inertia;
             (u[2] + 0.5 * omega_rate * dt) * dt
         };
-        self.com += Vec2::new(u[0] + shift[0], u[1] + shift[1]) * dt;
-        self.phi += turn;
-        self.ref_dir = rotate(self.ref_dir, turn);
-        for j in 0..self.rods - 1 {
-            let r = self.joints[j & MASK] as usize & MASK;
-            let d = self.rates[r] * dt;
+        self.state.com += Vec2::new(u[0] + shift[0], u[1] + shift[1]) * dt;
+        self.state.phi += turn;
+        self.state.ref_dir = rotate(self.state.ref_dir, turn);
+        for j in 0..self.body.rods - 1 {
+            let r = self.body.joints[j & MASK] as usize & MASK;
+            let d = self.state.rates[r] * dt;
             if d != 0.0 {
-                let (lo, hi) = self.limits[r];
-                self.theta[r] = clamp(self.theta[r] + d, lo, hi);
-                self.rel_dir[r] = rotate(self.rel_dir[r], d);
+                let (lo, hi) = self.body.limits[r];
+                self.state.theta[r] = clamp(self.state.theta[r] + d, lo, hi);
+                self.state.rel_dir[r] = rotate(self.state.rel_dir[r], d);
             }
         }
-        self.time += dt;
-        if !(self.com.is_finite() && self.vel.is_finite() && self.ang_mom.is_finite() && self.omega.is_finite()) {
+        self.state.time += dt;
+        if !(self.state.com.is_finite()
+            && self.state.vel.is_finite()
+            && self.state.ang_mom.is_finite()
+            && self.scratch.omega.is_finite())
+        {
             return Err(Invalid::NonFinite);
         }
         Ok(())
@@ -515,25 +546,25 @@ impl World {
     /// gives a bound and the least is taken. Infinite without a stance.
     pub fn takeoff_bound(&self, stance: &[usize]) -> f64 {
         let mut w = self.clone();
-        let joints: Vec<usize> = (0..self.rods - 1).map(|j| self.joints[j] as usize).collect();
+        let joints: Vec<usize> = (0..self.body.rods - 1).map(|j| self.body.joints[j] as usize).collect();
         // Vertical shape velocity of each stance node per unit rate of each joint.
         let mut column = vec![vec![0.0; stance.len()]; joints.len()];
         for (k, &r) in joints.iter().enumerate() {
-            w.rates = [0.0; SLOTS];
-            w.rates[r] = 1.0;
+            w.state.rates = [0.0; SLOTS];
+            w.state.rates[r] = 1.0;
             w.kinematics();
             for (m, &p) in stance.iter().enumerate() {
-                column[k][m] = (w.w[p & MASK] - w.shape_com_vel).y;
+                column[k][m] = (w.scratch.w[p & MASK] - w.scratch.shape_com_vel).y;
             }
         }
-        let rx: Vec<f64> = stance.iter().map(|&p| (w.q[p & MASK] - w.shape_com).x).collect();
+        let rx: Vec<f64> = stance.iter().map(|&p| (w.scratch.q[p & MASK] - w.scratch.shape_com).x).collect();
         let cap = self.settings.omega_max;
         let one = |a: usize| cap * (rx[a].abs() + column.iter().map(|c| c[a].abs()).sum::<f64>());
         let mut best = f64::INFINITY;
         for a in 0..stance.len() {
             for b in a + 1..stance.len() {
                 let span = rx[b] - rx[a];
-                if span.abs() < 1e-9 * self.extent {
+                if span.abs() < 1e-9 * self.body.extent {
                     continue;
                 }
                 // v_y = −ω rₓ − s_y at both nodes: ω = −(s_b − s_a)/span, v_y = rₓ,ₐ (s_b − s_a)/span − s_a.
@@ -554,31 +585,31 @@ impl World {
     fn contact_body(&self) -> Body {
         let dt = self.settings.dt;
         Body {
-            inv_mass: 1.0 / self.mass,
-            inv_inertia: 1.0 / self.inertia,
+            inv_mass: 1.0 / self.body.mass,
+            inv_inertia: 1.0 / self.scratch.inertia,
             mu: self.settings.friction,
             dt,
-            tolerance: self.settings.contact_tolerance * self.mass * self.settings.gravity.max(9.81) * dt,
+            tolerance: self.settings.contact_tolerance * self.body.mass * self.settings.gravity.max(9.81) * dt,
             sweeps: self.settings.contact_sweeps,
-            compliance: self.settings.contact_compliance / self.mass,
+            compliance: self.settings.contact_compliance / self.body.mass,
         }
     }
 
     /// Move the whole figure by `offset` (m), keeping its velocities. For tests and tools.
     pub fn translate(&mut self, offset: Vec2) {
-        self.com += offset;
+        self.state.com += offset;
     }
 
     /// Set the centre-of-mass velocity (m/s) and the angular momentum about the centre
     /// of mass (kg·m²/s). For tests and tools.
     pub fn set_motion(&mut self, vel: Vec2, ang_mom: f64) {
-        self.vel = vel;
-        self.ang_mom = ang_mom;
+        self.state.vel = vel;
+        self.state.ang_mom = ang_mom;
     }
 
     /// True if any node pushed on the ground in the last step.
     pub fn touching(&self) -> bool {
-        self.contacts[..self.contact_count].iter().any(|c| c.normal > 0.0)
+        self.scratch.contacts[..self.scratch.contact_count].iter().any(|c| c.normal > 0.0)
     }
 
     /// Refresh the derived node positions after the last step so that [`node`](Self::node)
@@ -590,15 +621,15 @@ impl World {
     /// Total mechanical energy, J: kinetic (translation, rotation, shape) and
     /// gravitational; rigid contact stores none. Call after [`refresh`](Self::refresh).
     pub fn energy(&self) -> f64 {
-        let mut ke = 0.5 * self.mass * self.vel.length_squared();
-        let omega = (self.ang_mom - self.shape_mom) / self.inertia;
-        for r in 0..self.rods {
-            let (b, t) = (self.base[r] as usize, self.tip[r] as usize);
-            let rc = (self.q[b] + self.q[t]) * 0.5 - self.shape_com;
-            let vc = rc.perp() * omega + (self.w[b] + self.w[t]) * 0.5 - self.shape_com_vel;
-            let spin = omega + self.beta_dot[r];
-            ke += 0.5 * self.rod_mass[r] * vc.length_squared() + 0.5 * self.rod_inertia[r] * spin * spin;
+        let mut ke = 0.5 * self.body.mass * self.state.vel.length_squared();
+        let omega = (self.state.ang_mom - self.scratch.shape_mom) / self.scratch.inertia;
+        for r in 0..self.body.rods {
+            let (b, t) = (self.body.base[r] as usize, self.body.tip[r] as usize);
+            let rc = (self.scratch.q[b] + self.scratch.q[t]) * 0.5 - self.scratch.shape_com;
+            let vc = rc.perp() * omega + (self.scratch.w[b] + self.scratch.w[t]) * 0.5 - self.scratch.shape_com_vel;
+            let spin = omega + self.scratch.beta_dot[r];
+            ke += 0.5 * self.body.rod_mass[r] * vc.length_squared() + 0.5 * self.body.rod_inertia[r] * spin * spin;
         }
-        ke + self.mass * self.settings.gravity * self.com.y
+        ke + self.body.mass * self.settings.gravity * self.state.com.y
     }
 }
