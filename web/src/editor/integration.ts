@@ -16,6 +16,7 @@ import type { Action, AppState } from '../app/state';
 import { checkWithCore, type CoreForCheck } from '../config/run';
 import { parseFigure, parseFitness, parseSharedState, SCHEMA_VERSION, type Figure, type Fitness, type SharedState } from '../config/schema';
 import { mountShareBox, type ShareBox } from '../config/share-box';
+import { hasSharePayload } from '../config/share';
 import { resolveStartup, saveLastState, type KeyValueStorage, type Notice } from '../config/startup';
 import { mountGallery, type GalleryView } from '../gallery/gallery-view';
 import type { GalleryDraft, GalleryEntry } from '../gallery/store';
@@ -514,7 +515,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
     }
   }
 
-  // ----- startup: the link, or the last state after a bad link -----
+  // ----- startup: the link, else the last state (a plain reload keeps the user's work) -----
   const startup = resolveStartup(deps.url ?? location.href, storage, core);
   const linkFailed = startup.notices.some((n) => n.level === 'error');
   for (const n of startup.notices) if (n.level !== 'info') notice(levelOf(n), n.text);
@@ -524,9 +525,42 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
       'info',
       startup.state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.',
     );
-  } else if (startup.state && linkFailed) {
+  } else if (startup.state) {
     open(startup.state, 'from your last session');
   }
+  if (!deps.url) forgetLinkInAddressBar();
+
+  /**
+   * Once a link is opened (or refused), the address bar drops it, so a later reload
+   * restores the user's own last state instead of the old link over their edits.
+   */
+  function forgetLinkInAddressBar(): void {
+    if (hasSharePayload(location.href)) history.replaceState(history.state, '', location.href.split('#')[0]);
+  }
+
+  // A link pasted into the address bar of an open tab changes only the fragment.
+  window.addEventListener('hashchange', () => {
+    if (!hasSharePayload(location.href)) return;
+    const pasted = resolveStartup(location.href, null, core);
+    forgetLinkInAddressBar();
+    for (const n of pasted.notices)
+      if (n.level !== 'info') notice(levelOf(n), n.text.replace(/ You are seeing .*$/, ' Your current state is kept.'));
+    if (pasted.state && pasted.source === 'link') {
+      open(pasted.state, 'from the link');
+      notice(
+        'info',
+        pasted.state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.',
+      );
+    }
+  });
+
+  // Leaving during a run asks first (the run's progress lives only in this tab).
+  window.addEventListener('beforeunload', (event) => {
+    const s = getState();
+    const evolving = s.evolve.run?.status === 'running' || s.evolve.run?.status === 'paused';
+    const comparing = s.compare.status === 'running' || s.compare.status === 'stopping';
+    if (evolving || comparing) event.preventDefault();
+  });
   document.body.dataset.linkStatus = startup.source === 'link' ? 'opened' : linkFailed ? 'refused' : 'none';
 
   // ----- every state change -----

@@ -1,0 +1,97 @@
+/**
+ * Nothing is lost: a reload brings back the Evolve form, an edited figure and a composed
+ * fitness; an opened link leaves the address bar (a later reload keeps the user's edits);
+ * a link pasted into an open tab opens; leaving during a run asks first.
+ */
+import { expect, test, type Page } from '@playwright/test';
+import { openApp, startRun } from './helpers';
+
+const share = (page: Page) =>
+  page.evaluate(() => (window as unknown as { __evomotionShare: { link(): string | null } }).__evomotionShare.link());
+
+async function saved(page: Page): Promise<void> {
+  // The state is saved 400 ms after the last change.
+  await page.waitForTimeout(700);
+  await page.waitForFunction(() => (localStorage.getItem('evomotion.lastState.v1') ?? '').length > 0);
+}
+
+test('a reload keeps the form, the edited figure and the fitness', async ({ page }) => {
+  await openApp(page);
+  await page.selectOption('#evolve-algorithm', 'SSGA-1');
+  await page.locator('#evolve-seed').fill('77');
+  await page.locator('#evolve-seed').blur();
+  await page.getByRole('tab', { name: 'Editor' }).click();
+  await page.getByLabel('Figure name').fill('My star');
+  await page.getByLabel('Figure name').blur();
+  await page.getByLabel('Term to add').selectOption('airtime');
+  await page.getByRole('button', { name: 'Add term' }).click();
+  await page.getByLabel('Weight of term 2').fill('0.5');
+  await page.getByLabel('Weight of term 2').blur();
+  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest centre-of-mass height (m) + 0.5 × time in the air (s)');
+  await saved(page);
+
+  await page.reload();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  await expect(page.locator('#evolve-algorithm')).toHaveValue('SSGA-1');
+  await expect(page.locator('#evolve-seed')).toHaveValue('77');
+  await expect(page.locator('#evolve-figure')).toHaveValue('custom-figure');
+  await expect(page.locator('#evolve-figure option:checked')).toContainText('My star');
+  await expect(page.locator('#evolve-problem')).toHaveValue('custom-fitness');
+  await page.getByRole('tab', { name: 'Editor' }).click();
+  await expect(page.getByLabel('Figure name')).toHaveValue('My star');
+  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest centre-of-mass height (m) + 0.5 × time in the air (s)');
+});
+
+test('an opened link leaves the address bar; a pasted link opens in the open tab', async ({ browser }) => {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  await openApp(page);
+  await page.locator('#evolve-seed').fill('31');
+  await page.locator('#evolve-seed').blur();
+  await saved(page);
+  const link = (await share(page))!;
+  expect(link).toContain('#share=');
+
+  // Opened from a link: the fragment goes; the user edits; a reload keeps the edit.
+  const fresh = await context.newPage();
+  await fresh.goto(link);
+  await expect(fresh.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  await expect(fresh.locator('#evolve-seed')).toHaveValue('31');
+  await expect.poll(() => fresh.url()).not.toContain('#share=');
+  await fresh.locator('#evolve-seed').fill('32');
+  await fresh.locator('#evolve-seed').blur();
+  await saved(fresh);
+  await fresh.reload();
+  await expect(fresh.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  await expect(fresh.locator('#evolve-seed')).toHaveValue('32');
+
+  // A link pasted into the address bar of the open tab (only the fragment changes).
+  const fragment = link.slice(link.indexOf('#'));
+  await fresh.evaluate((f) => {
+    location.hash = f;
+  }, fragment);
+  await expect(fresh.locator('#evolve-seed')).toHaveValue('31');
+  await expect(fresh.locator('#notices')).toContainText('Opened the configuration from the link');
+  await expect.poll(() => fresh.url()).not.toContain('#share=');
+  // A damaged pasted link is refused and the state stays.
+  await fresh.evaluate(
+    (f) => {
+      location.hash = f;
+    },
+    fragment.slice(0, fragment.length - 20),
+  );
+  await expect(fresh.locator('#notices')).toContainText('Your current state is kept');
+  await expect(fresh.locator('#evolve-seed')).toHaveValue('31');
+  await context.close();
+});
+
+test('leaving during a run asks first', async ({ page }) => {
+  await openApp(page, '?workers=1');
+  await startRun(page, { budget: 40_000 });
+  await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'running');
+  const dialog = page.waitForEvent('dialog');
+  await page.close({ runBeforeUnload: true });
+  const d = await dialog;
+  expect(d.type()).toBe('beforeunload');
+  await d.accept();
+});
