@@ -85,6 +85,30 @@ test('an opened link leaves the address bar; a pasted link opens in the open tab
   await context.close();
 });
 
+test('re-sharing an opened controller keeps it', async ({ browser }) => {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  await openApp(page, '?workers=1');
+  await startRun(page, { budget: 200, seed: 4 });
+  await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 60_000 });
+  await expect(page.getByTestId('share-box')).toHaveAttribute('data-ready', 'true');
+  const withController = (p: Page) =>
+    p.evaluate(() =>
+      (window as unknown as { __evomotionShare: { state(g: boolean): { genome?: number[] } } }).__evomotionShare.state(true),
+    );
+  const original = (await withController(page)).genome;
+  expect(original?.length).toBeGreaterThan(0);
+  const link = (await share(page))!;
+
+  const fresh = await context.newPage();
+  await fresh.goto(link);
+  await expect(fresh.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  await expect(fresh.locator('#notices')).toContainText('Opened the configuration and controller from the link');
+  expect((await withController(fresh)).genome).toEqual(original);
+  await expect.poll(async () => (await share(fresh)) === link).toBe(true);
+  await context.close();
+});
+
 test('leaving during a run asks first', async ({ page }) => {
   await openApp(page, '?workers=1');
   await startRun(page, { budget: 40_000 });

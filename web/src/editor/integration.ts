@@ -153,6 +153,13 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
         return null;
       }
       draft = { v: SCHEMA_VERSION, physicsVersion, config, algorithm: { preset: f.algorithm }, budget: f.budget, seed: f.seed };
+      // No run of this configuration, but Watch replays a controller for it (one opened
+      // from a link or the gallery): re-sharing keeps that controller.
+      const watched = state.watch.source;
+      if (withGenome && watched && watched.genome.length > 0 && canonicalJson(watched.config) === canonicalJson(config)) {
+        draft.genome = Array.from(watched.genome);
+        draft.fitness = Number.isFinite(watched.fitness) ? watched.fitness : null;
+      }
     }
     const parsed = parseSharedState(draft);
     return parsed.ok ? parsed.value : null;
@@ -578,7 +585,8 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
       state.evolve.form !== prev.evolve.form ||
       run?.id !== was?.id ||
       run?.status !== was?.status ||
-      run?.best !== was?.best;
+      run?.best !== was?.best ||
+      state.watch.source !== prev.watch.source;
     if (changed) {
       shareBox?.update();
       gallery?.update();
