@@ -1,17 +1,20 @@
-//! The physics on the motions the search produces (docs/physics.md §7): the committed best
-//! controllers of `tests/golden/evolved.json` (Mr. Star-Man, jump and walk, five
-//! algorithms, evolved on the default physics) re-simulated at dt/10 and with every contact
-//! parameter scaled by ¼ and 4, with their push-off forces and take-off speeds.
-//!
-//! Regenerate the fixture after a change of results:
-//! `cargo run --release --example convergence -- 4000 2.5 ../tests/golden/evolved.json`.
+//! The physics on the motions the search produces (docs/physics.md §7): the best controller
+//! of every algorithm preset of the committed studies (`results/star-man-jump`,
+//! `results/star-man-walk`: Mr. Star-Man, 40,000 evaluations per run, 10 runs per preset),
+//! re-simulated at dt/10 and with every contact parameter scaled by ¼ and 4, with their
+//! push-off forces and take-off speeds. A study made with another physics version (one
+//! still to be re-run) is replaced by the controllers of `tests/golden/evolved.json`
+//! (regenerate: `cargo run --release --example convergence -- 4000 2.5 ../tests/golden/evolved.json`).
 
+use base64::engine::general_purpose::URL_SAFE_NO_PAD;
+use base64::Engine;
 use evomotion_core::audit::{audit, Audit};
 use evomotion_core::fitness::problems;
 use evomotion_core::physics::PhysicsSettings;
 use evomotion_core::scenario::Config;
 use evomotion_core::PHYSICS_VERSION;
 use serde_json::Value;
+use std::path::{Path, PathBuf};
 
 struct Case {
     label: String,
@@ -19,30 +22,84 @@ struct Case {
     audit: Audit,
 }
 
-fn cases() -> Vec<Case> {
-    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/golden/evolved.json");
+fn top() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A genome as studies store it: base64url (no padding) of its little-endian f64 bits.
+fn decode_genome(text: &str) -> Vec<f64> {
+    let bytes = URL_SAFE_NO_PAD.decode(text).expect("a base64url genome");
+    bytes.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect()
+}
+
+/// (label, config, genome, recorded fitness) of the best run of every preset of the study in
+/// `dir`, or `None` if the study was made with another physics version.
+fn study_bests(dir: &Path, problem: &str) -> Option<Vec<(String, Config, Vec<f64>, f64)>> {
+    let study: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("study.json")).ok()?).ok()?;
+    if study["physicsVersion"] != PHYSICS_VERSION {
+        return None;
+    }
+    let config: Config = serde_json::from_value(study["config"].clone()).expect("the study's configuration");
+    let finals = std::fs::read_to_string(dir.join("finals.csv")).expect("finals.csv");
+    let mut lines = finals.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("finals.csv has no {name}"));
+    let (preset, seed, best, genome) = (col("preset"), col("seed"), col("best"), col("genome"));
+    let mut bests: std::collections::BTreeMap<String, (f64, String, String)> = Default::default();
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let fitness: f64 = f[best].parse().unwrap();
+        let entry = bests.entry(f[preset].to_string()).or_insert((f64::NEG_INFINITY, String::new(), String::new()));
+        if fitness > entry.0 {
+            *entry = (fitness, f[seed].to_string(), f[genome].to_string());
+        }
+    }
+    Some(
+        bests
+            .into_iter()
+            .map(|(p, (fitness, seed, g))| {
+                (format!("{problem} {p} seed {seed}"), config.clone(), decode_genome(&g), fitness)
+            })
+            .collect(),
+    )
+}
+
+/// The fixture's controllers of `problem` (evolved for a few thousand evaluations).
+fn fixture(problem: &str) -> Vec<(String, Config, Vec<f64>, f64)> {
+    let path = top().join("tests/golden/evolved.json");
     let fixture: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert_eq!(fixture["physicsVersion"], PHYSICS_VERSION, "the fixture is of another physics version: regenerate it");
+    let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
+    let config =
+        Config { figure: evomotion_core::figure::presets::star_man(), physics: PhysicsSettings::default(), fitness };
     fixture["controllers"]
         .as_array()
         .unwrap()
         .iter()
+        .filter(|c| c["problem"] == problem)
         .map(|c| {
-            let problem = c["problem"].as_str().unwrap().to_string();
-            let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
-            let config = Config {
-                figure: evomotion_core::figure::presets::star_man(),
-                physics: PhysicsSettings::default(),
-                fitness,
-            };
+            let label = format!("{problem} {} seed {} (fixture)", c["preset"].as_str().unwrap(), c["seed"]);
             let genome: Vec<f64> = serde_json::from_value(c["genome"].clone()).unwrap();
-            let audit = audit(&config, &genome, 10).unwrap();
-            let label = format!("{problem} {} seed {}", c["preset"].as_str().unwrap(), c["seed"]);
-            // The stored genome replays its recorded fitness bit for bit.
-            assert_eq!(audit.stats.fitness.to_bits(), c["fitness"].as_f64().unwrap().to_bits(), "{label}");
-            Case { label, problem, audit }
+            (label, config.clone(), genome, c["fitness"].as_f64().unwrap())
         })
         .collect()
+}
+
+fn cases() -> Vec<Case> {
+    let mut cases = vec![];
+    for problem in ["jump", "walk"] {
+        let controllers = study_bests(&top().join(format!("results/star-man-{problem}")), problem).unwrap_or_else(|| {
+            println!("results/star-man-{problem} is of another physics version: the fixture's {problem} controllers instead");
+            fixture(problem)
+        });
+        for (label, config, genome, fitness) in controllers {
+            let audit = audit(&config, &genome, 10).unwrap();
+            // The stored genome replays its recorded fitness bit for bit.
+            assert_eq!(audit.stats.fitness.to_bits(), fitness.to_bits(), "{label}");
+            cases.push(Case { label, problem: problem.to_string(), audit });
+        }
+    }
+    cases
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
