@@ -26,15 +26,23 @@ fn top() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// A controller to audit: label, configuration, genome and the fitness it was recorded with.
+struct Controller {
+    label: String,
+    config: Config,
+    genome: Vec<f64>,
+    fitness: f64,
+}
+
 /// A genome as studies store it: base64url (no padding) of its little-endian f64 bits.
 fn decode_genome(text: &str) -> Vec<f64> {
     let bytes = URL_SAFE_NO_PAD.decode(text).expect("a base64url genome");
     bytes.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect()
 }
 
-/// (label, config, genome, recorded fitness) of the best run of every preset of the study in
-/// `dir`, or `None` if the study was made with another physics version.
-fn study_bests(dir: &Path, problem: &str) -> Option<Vec<(String, Config, Vec<f64>, f64)>> {
+/// The best run of every preset of the study in `dir`, or `None` if the study was made with
+/// another physics version.
+fn study_bests(dir: &Path, problem: &str) -> Option<Vec<Controller>> {
     let study: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("study.json")).ok()?).ok()?;
     if study["physicsVersion"] != PHYSICS_VERSION {
         return None;
@@ -65,7 +73,7 @@ fn study_bests(dir: &Path, problem: &str) -> Option<Vec<(String, Config, Vec<f64
 }
 
 /// The fixture's controllers of `problem` (evolved for a few thousand evaluations).
-fn fixture(problem: &str) -> Vec<(String, Config, Vec<f64>, f64)> {
+fn fixture(problem: &str) -> Vec<Controller> {
     let path = top().join("tests/golden/evolved.json");
     let fixture: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert_eq!(fixture["physicsVersion"], PHYSICS_VERSION, "the fixture is of another physics version: regenerate it");
@@ -80,7 +88,7 @@ fn fixture(problem: &str) -> Vec<(String, Config, Vec<f64>, f64)> {
         .map(|c| {
             let label = format!("{problem} {} seed {} (fixture)", c["preset"].as_str().unwrap(), c["seed"]);
             let genome: Vec<f64> = serde_json::from_value(c["genome"].clone()).unwrap();
-            (label, config.clone(), genome, c["fitness"].as_f64().unwrap())
+            Controller { label, config: config.clone(), genome, fitness: c["fitness"].as_f64().unwrap() }
         })
         .collect()
 }
@@ -92,11 +100,11 @@ fn cases() -> Vec<Case> {
             println!("results/star-man-{problem} is of another physics version: the fixture's {problem} controllers instead");
             fixture(problem)
         });
-        for (label, config, genome, fitness) in controllers {
-            let audit = audit(&config, &genome, 10).unwrap();
+        for c in controllers {
+            let audit = audit(&c.config, &c.genome, 10).unwrap();
             // The stored genome replays its recorded fitness bit for bit.
-            assert_eq!(audit.stats.fitness.to_bits(), fitness.to_bits(), "{label}");
-            cases.push(Case { label, problem: problem.to_string(), audit });
+            assert_eq!(audit.stats.fitness.to_bits(), c.fitness.to_bits(), "{}", c.label);
+            cases.push(Case { label: c.label, problem: problem.to_string(), audit });
         }
     }
     cases
