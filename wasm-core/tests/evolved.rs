@@ -65,8 +65,11 @@ fn study_bests(dir: &Path, problem: &str) -> Option<Vec<Controller>> {
     Some(
         bests
             .into_iter()
-            .map(|(p, (fitness, seed, g))| {
-                (format!("{problem} {p} seed {seed}"), config.clone(), decode_genome(&g), fitness)
+            .map(|(p, (fitness, seed, g))| Controller {
+                label: format!("{problem} {p} seed {seed}"),
+                config: config.clone(),
+                genome: decode_genome(&g),
+                fitness,
             })
             .collect(),
     )
