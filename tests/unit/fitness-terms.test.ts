@@ -30,7 +30,7 @@ describe('fitness terms', () => {
   it('says the fitness in words', () => {
     const walk = DEFAULT_PROBLEMS[1]!.fitness as Fitness;
     expect(describeFitness(walk)).toBe(
-      '1 × distance travelled to the right (m) + -0.5 × seconds a must-not-touch node spends on the ground',
+      '1 × distance travelled to the right (m) − 0.5 × seconds a must-not-touch node spends on the ground',
     );
     expect(explainFitness(walk)).toBe(
       'Higher is better: reward distance travelled to the right (m), penalise seconds a must-not-touch node spends on the ground (× 0.5).',

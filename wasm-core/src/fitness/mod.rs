@@ -187,37 +187,54 @@ impl Fitness {
 
     /// The fitness in words, e.g. "1 × max height of the centre of mass (m)".
     pub fn describe(&self) -> String {
-        self.terms
-            .iter()
-            .map(|t| {
-                let what = match &t.term {
-                    Term::MaxHeight => "highest centre-of-mass height (m)".to_string(),
-                    Term::Distance { direction } => format!(
-                        "distance travelled {} (m)",
-                        if *direction >= 0.0 { "to the right" } else { "to the left" }
-                    ),
-                    Term::Clearance => "highest clearance of the lowest node (m)".to_string(),
-                    Term::Airtime => "time in the air (s)".to_string(),
-                    Term::Leap => "distance covered while airborne (m)".to_string(),
-                    Term::Rotation { direction, upright_only, .. } => format!(
-                        "{} turns of the reference rod{}",
-                        if *direction >= 0.0 { "counter-clockwise" } else { "clockwise" },
-                        if *upright_only { ", if it ends upright" } else { "" }
-                    ),
-                    Term::MeanSpeed => "mean horizontal speed (m/s)".to_string(),
-                    Term::Effort => "joint effort ∫Σ|θ̇|dt (rad)".to_string(),
-                    Term::NoTouch => "seconds a must-not-touch node spends on the ground".to_string(),
-                };
-                format!("{} × {}", t.weight, what)
-            })
-            .collect::<Vec<_>>()
-            .join(" + ")
+        let mut out = String::new();
+        for (i, t) in self.terms.iter().enumerate() {
+            let what = match &t.term {
+                Term::MaxHeight => "highest centre-of-mass height (m)".to_string(),
+                Term::Distance { direction } => {
+                    format!("distance travelled {} (m)", if *direction >= 0.0 { "to the right" } else { "to the left" })
+                }
+                Term::Clearance => "highest clearance of the lowest node (m)".to_string(),
+                Term::Airtime => "time in the air (s)".to_string(),
+                Term::Leap => "distance covered while airborne (m)".to_string(),
+                Term::Rotation { direction, upright_only, .. } => format!(
+                    "{} turns of the reference rod{}",
+                    if *direction >= 0.0 { "counter-clockwise" } else { "clockwise" },
+                    if *upright_only { ", if it ends upright" } else { "" }
+                ),
+                Term::MeanSpeed => "mean horizontal speed (m/s)".to_string(),
+                Term::Effort => "joint effort ∫Σ|θ̇|dt (rad)".to_string(),
+                Term::NoTouch => "seconds a must-not-touch node spends on the ground".to_string(),
+            };
+            // Signs are words between the terms: "a − 0.5 × b", never "a + -0.5 × b".
+            let sign = match (i, t.weight < 0.0) {
+                (0, false) => "",
+                (0, true) => "−",
+                (_, false) => " + ",
+                (_, true) => " − ",
+            };
+            out.push_str(&format!("{sign}{} × {what}", t.weight.abs()));
+        }
+        out
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn description_writes_signs_between_terms() {
+        let f = |terms: Vec<(f64, Term)>| Fitness {
+            terms: terms.into_iter().map(|(weight, term)| WeightedTerm { weight, term }).collect(),
+        };
+        let walk = f(vec![(1.0, Term::Distance { direction: 1.0 }), (-0.5, Term::NoTouch)]);
+        assert_eq!(
+            walk.describe(),
+            "1 × distance travelled to the right (m) − 0.5 × seconds a must-not-touch node spends on the ground"
+        );
+        assert_eq!(f(vec![(-2.0, Term::Effort)]).describe(), "−2 × joint effort ∫Σ|θ̇|dt (rad)");
+    }
 
     #[test]
     fn term_json_is_camel_case_and_strict() {

@@ -249,7 +249,12 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
     lastReplay = { fitness: here, recorded: recorded ?? null };
     document.body.dataset.sharedFitness = String(here);
     if (recorded === undefined || recorded === null) {
-      notice('info', `The shared controller scores ${fmt(here)} here.`);
+      notice(
+        'info',
+        Number.isFinite(here)
+          ? `The shared controller scores ${fmt(here)} here.`
+          : 'The shared controller is invalid here (the physics refused the motion).',
+      );
     } else if (Object.is(recorded, here)) {
       notice('info', `The shared controller scores ${fmt(here)} here — exactly as when it was shared.`);
     } else {
@@ -643,8 +648,9 @@ function levelOf(n: Notice): 'info' | 'warn' | 'error' {
   return n.level === 'warning' ? 'warn' : n.level;
 }
 
+/** A fitness for a sentence; a non-finite one is an invalid evaluation, called so everywhere. */
 function fmt(x: number): string {
-  return Number.isFinite(x) ? short(x, 4) : String(x);
+  return Number.isFinite(x) ? short(x, 4) : 'invalid (the physics refused the motion)';
 }
 
 function safeLocalStorage(): KeyValueStorage | null {

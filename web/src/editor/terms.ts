@@ -115,12 +115,19 @@ export function describeTerm(t: FitnessTerm): string {
       what = 'seconds a must-not-touch node spends on the ground';
       break;
   }
-  return `${formatWeight(t.weight)} × ${what}`;
+  return `${formatWeight(Math.abs(t.weight))} × ${what}`;
 }
 
 /** The whole fitness in words: "1 × highest centre-of-mass height (m) + …". */
 export function describeFitness(f: Fitness): string {
-  return f.terms.map(describeTerm).join(' + ');
+  // Signs are words between the terms: "a − 0.5 × b", never "a + -0.5 × b" (as the core writes it).
+  return f.terms
+    .map((t, i) => {
+      const negative = t.weight < 0;
+      const sign = i === 0 ? (negative ? '−' : '') : negative ? ' − ' : ' + ';
+      return `${sign}${describeTerm(t)}`;
+    })
+    .join('');
 }
 
 /** A friendlier reading for people: "maximise …", "penalise …". */
