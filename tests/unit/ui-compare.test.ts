@@ -1,7 +1,7 @@
 /** The Compare view's numbers and exports: mean curves, summaries, tests, SVG and CSV. */
 import { describe, expect, it } from 'vitest';
 import type { CompareRun } from '../../web/src/app/compare';
-import { meanCurves, pairwiseTests, rankSummaries, runsByPreset, STATS, summarizePresets } from '../../web/src/app/summary';
+import { fewRunsWarning, meanCurves, pairwiseTests, rankSummaries, runsByPreset, STATS, summarizePresets } from '../../web/src/app/summary';
 import { comparisonCsv, csvRows } from '../../web/src/plot/csv';
 import { boxPlotSvg, comparisonFigureSvg, escapeXml, logTicks, meanChartSvg, niceTicks, shortCount } from '../../web/src/plot/svg';
 
@@ -112,5 +112,14 @@ describe('exports', () => {
     expect(shortCount(1500)).toBe('1.5k');
     expect(shortCount(2_000_000)).toBe('2M');
     expect(shortCount(12)).toBe('12');
+  });
+});
+
+describe('few runs', () => {
+  it('warns when a preset has fewer than 5 runs, with the least exact p its test could give', () => {
+    expect(fewRunsWarning([{ runs: 10 }, { runs: 10 }])).toBe('');
+    expect(fewRunsWarning([{ runs: 10 }, { runs: 3 }])).toContain('3 runs per preset is too few');
+    expect(fewRunsWarning([{ runs: 3 }])).toContain('exact p of 0.10');
+    expect(fewRunsWarning([{ runs: 4 }])).toContain('exact p of 0.029');
   });
 });

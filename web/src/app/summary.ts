@@ -164,3 +164,19 @@ export function pairwiseTests(summaries: PresetSummary[], stats: StatsLib): Pair
   }
   return out;
 }
+
+/**
+ * With few runs the rank test cannot find a difference: with n runs on each side the
+ * smallest two-sided p is 2 / C(2n, n) (0.1 at n = 3, 0.029 at 4, 0.008 at 5).
+ */
+export function fewRunsWarning(presets: readonly { runs: number }[]): string {
+  const least = Math.min(...presets.map((p) => p.runs));
+  if (!(least < 5)) return '';
+  return ` Careful: ${least} run${least === 1 ? '' : 's'} per preset is too few for this test (with ${least} against ${least}, even runs that do not overlap at all have an exact p of ${(2 / binomial(2 * least, least)).toPrecision(2)}); run at least 10.`;
+}
+
+function binomial(n: number, k: number): number {
+  let c = 1;
+  for (let i = 1; i <= k; i++) c = (c * (n - k + i)) / i;
+  return c;
+}

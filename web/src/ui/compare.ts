@@ -9,6 +9,7 @@ import { compareTotals, type CompareForm, type CompareState } from '../app/compa
 import * as fmt from '../app/format';
 import type { AppState } from '../app/state';
 import {
+  fewRunsWarning,
   meanCurves,
   pairwiseTests,
   rankSummaries,
@@ -352,7 +353,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
         h(
           'caption',
           { class: 'muted small' },
-          'Green: the row’s preset is significantly better (p < 0.05) · red: significantly worse · grey: no significant difference. Uncorrected for multiple comparisons.',
+          `Green: the row’s preset is significantly better (p < 0.05) · red: significantly worse · grey: no significant difference. Uncorrected for multiple comparisons.${fewRunsWarning(ranked)}`,
         ),
       );
     }
