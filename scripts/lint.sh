@@ -19,7 +19,7 @@ if [ "${1:-}" = "--write" ]; then
   exit "$failed"
 fi
 
-check "biome (TypeScript, CSS, HTML: format and lint)" npx --no-install biome check .
+check "biome (TypeScript, CSS, HTML: format and lint)" npx --no-install biome check --error-on-warnings .
 for c in "${CRATES[@]}"; do
   check "rustfmt $c" bash -c "cd '$c' && cargo fmt --check"
   check "clippy $c" bash -c "cd '$c' && cargo clippy --release --locked --all-targets --quiet -- -D warnings"

@@ -27,17 +27,22 @@ export function splitPreset(name: string): [string, number] {
 
 const SHADES = [62, 72, 52, 80, 44];
 
-/** A CSS colour for a preset (stable: the same name always gets the same colour). */
-export function presetColor(name: string): string {
+/**
+ * A CSS colour for a preset (stable: the same name always gets the same colour). The page
+ * draws on a dark background; `on: 'light'` gives the same hue and saturation, darkened so
+ * that it reads on white (the report figure), so a preset looks alike in both.
+ */
+export function presetColor(name: string, opts: { on?: 'dark' | 'light' } = {}): string {
   const [family, member] = splitPreset(name);
   const hs = FAMILY_HUE[family];
+  const shade = (l: number): number => (opts.on === 'light' ? Math.round(l * 0.62) : l);
   if (!hs) {
     let h = 0;
     for (let i = 0; i < name.length; i++) h = (h * 31 + name.charCodeAt(i)) % 360;
-    return `hsl(${h} 70% 62%)`;
+    return `hsl(${h} 70% ${shade(62)}%)`;
   }
   const light = SHADES[(member - 1) % SHADES.length]!;
-  return `hsl(${hs[0]} ${hs[1]}% ${light}%)`;
+  return `hsl(${hs[0]} ${hs[1]}% ${shade(light)}%)`;
 }
 
 /** The same colour with an alpha, for bands and fills. */

@@ -9,6 +9,7 @@
  * input, so equal inputs give byte-identical files.
  */
 
+import { presetColor } from '../plot/colors';
 import type { Summary } from '../stats/index';
 
 /** A preset's final-fitness statistics as the figure shows them. */
@@ -37,28 +38,8 @@ export interface ComparisonData {
 }
 
 /** 20 distinguishable colours (Tableau 20, dark shades first). */
-export const PALETTE = [
-  '#1f77b4',
-  '#ff7f0e',
-  '#2ca02c',
-  '#d62728',
-  '#9467bd',
-  '#8c564b',
-  '#e377c2',
-  '#7f7f7f',
-  '#bcbd22',
-  '#17becf',
-  '#0b3d91',
-  '#b35806',
-  '#1b7837',
-  '#7f0000',
-  '#542788',
-  '#4d2600',
-  '#c51b7d',
-  '#333333',
-  '#6b6b00',
-  '#0a6c74',
-];
+/** A preset's colour in the report: the page's colour for it, darkened for white paper. */
+const colorOf = (preset: string): string => presetColor(preset, { on: 'light' });
 
 const esc = (s: string): string => s.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;');
 const r2 = (v: number): string => (Math.round(v * 100) / 100).toString();
@@ -171,8 +152,8 @@ export function renderComparisonSvg(data: ComparisonData): string {
   // Bands, then lines, clipped to the plot.
   out.push(`<defs><clipPath id="plot"><rect x="${chart.x}" y="${chart.y}" width="${chart.w}" height="${chart.h}"/></clipPath></defs>`);
   out.push(`<g clip-path="url(#plot)">`);
-  series.forEach((s, i) => {
-    const color = PALETTE[i % PALETTE.length]!;
+  series.forEach((s) => {
+    const color = colorOf(s.preset);
     const pts: string[] = [];
     const back: string[] = [];
     s.evaluations.forEach((e, j) => {
@@ -187,7 +168,7 @@ export function renderComparisonSvg(data: ComparisonData): string {
       out.push(`<polygon points="${[...pts, ...back.reverse()].join(' ')}" fill="${color}" fill-opacity="0.07" stroke="none"/>`);
   });
   series.forEach((s, i) => {
-    const color = PALETTE[i % PALETTE.length]!;
+    const color = colorOf(s.preset);
     let d = '';
     let pen = false;
     s.evaluations.forEach((e, j) => {
@@ -210,7 +191,7 @@ export function renderComparisonSvg(data: ComparisonData): string {
   out.push(`<text x="${lx}" y="${chart.y - 8}" font-weight="bold">preset (final mean)</text>`);
   order.forEach((i, row) => {
     const s = series[i]!;
-    const color = PALETTE[i % PALETTE.length]!;
+    const color = colorOf(s.preset);
     const y = chart.y + 14 + row * Math.min(26, chart.h / Math.max(k, 1));
     const dash = i >= 10 ? ' stroke-dasharray="7 3"' : '';
     out.push(`<line x1="${lx}" x2="${lx + 30}" y1="${r2(y - 4)}" y2="${r2(y - 4)}" stroke="${color}" stroke-width="3"${dash}/>`);
@@ -243,7 +224,7 @@ export function renderComparisonSvg(data: ComparisonData): string {
       String(s.invalid),
     ];
     cells.forEach((c, j) => {
-      const color = j === 0 ? ` fill="${PALETTE[i % PALETTE.length]}" font-weight="bold"` : '';
+      const color = j === 0 ? ` fill="${colorOf(series[i]!.preset)}" font-weight="bold"` : '';
       out.push(`<text x="${colX[j]}" y="${y}"${color}>${esc(c)}</text>`);
     });
   });
