@@ -170,8 +170,12 @@ test('live validation points at the offending rod; undo and redo', async ({ page
   await expect(canvas).toHaveAttribute('data-rods', '4');
   await expect(page.getByTestId('figure-problems')).toContainText('is not connected to the reference rod 0');
 
-  // Set a rod's length and mass by number; an impossible value is refused with a message.
+  // Clicking a listed problem selects its rod and keeps the keyboard in the editor: undo works.
+  await page.getByTestId('figure-problems').getByRole('button').first().click();
   await page.keyboard.press('Control+z');
+  await expect(canvas).toHaveAttribute('data-rods', '5');
+
+  // Set a rod's length and mass by number; an impossible value is refused with a message.
   await page.locator('[data-tool=move]').click();
   const r0a = await nodeAt(page, 0);
   const r0b = await nodeAt(page, 1);

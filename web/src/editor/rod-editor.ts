@@ -625,6 +625,9 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
           onclick: () => {
             selection = target;
             render();
+            // The list is rebuilt by render, taking the clicked button away: keep the
+            // keyboard (undo, delete) in the editor rather than on the page body.
+            canvas.focus({ preventScroll: true });
           },
         });
         return h('li', {}, item);
