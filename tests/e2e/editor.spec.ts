@@ -186,6 +186,9 @@ test('live validation points at the offending rod; undo and redo', async ({ page
   await page.locator('[data-field=mass]').fill('-2');
   await page.locator('[data-field=mass]').press('Enter');
   await expect(page.getByTestId('figure-verdict')).toContainText('A mass is 0.01–1000 kg');
+  // The refused value is shown as refused, next to what the rod keeps.
+  await expect(page.locator('[data-field=mass]')).toHaveAttribute('aria-invalid', 'true');
+  await expect(page.locator('.em-field-error').filter({ hasText: 'Refused' })).toContainText('It stays');
   await page.locator('[data-field=mass]').fill('2.5');
   await page.locator('[data-field=mass]').press('Enter');
   const fig = await page.evaluate(() =>

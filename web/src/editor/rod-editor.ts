@@ -461,20 +461,24 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   function field(
     labelText: string,
     value: string,
-    onCommit: (v: number) => void,
+    onCommit: (v: number) => string | undefined,
     attrs: Record<string, string> = {},
     disabled = false,
   ): HTMLElement {
+    // A refused value stays visible, marked as refused, next to what the figure keeps.
     const input = h('input', { class: 'em-input', type: 'number', value, disabled, 'aria-label': labelText, ...attrs });
     const err = h('span', { class: 'em-field-error', role: 'alert' });
     input.addEventListener('change', () => {
       const n = readNumber(input);
       if (n === null) {
         err.textContent = 'Enter a number.';
+        input.setAttribute('aria-invalid', 'true');
         return;
       }
-      err.textContent = '';
-      onCommit(n);
+      const refused = onCommit(n);
+      err.textContent = refused ? `Refused: ${refused} It stays ${value}.` : '';
+      if (refused) input.setAttribute('aria-invalid', 'true');
+      else input.removeAttribute('aria-invalid');
     });
     input.addEventListener('keydown', (ev) => ev.stopPropagation());
     return h('label', { class: 'em-field' }, h('span', { text: labelText }), input, err);
@@ -516,8 +520,9 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
           'Length (m)',
           short(fr?.length ?? 0, 4),
           (v) => {
-            if (!(v >= LENGTH.min && v <= LENGTH.max)) return void showFieldError(`A rod is ${LENGTH.min}–${LENGTH.max} m long.`);
+            if (!(v >= LENGTH.min && v <= LENGTH.max)) return showFieldError(`A rod is ${LENGTH.min}–${LENGTH.max} m long.`);
             commit(placeStanding(setLength(cur(), i, v)));
+            return undefined;
           },
           { min: String(LENGTH.min), max: String(LENGTH.max), step: '0.05', 'data-field': 'length' },
         ),
@@ -525,8 +530,9 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
           'Mass (kg)',
           short(r.mass, 4),
           (v) => {
-            if (!(v >= MASS.min && v <= MASS.max)) return void showFieldError(`A mass is ${MASS.min}–${MASS.max} kg.`);
+            if (!(v >= MASS.min && v <= MASS.max)) return showFieldError(`A mass is ${MASS.min}–${MASS.max} kg.`);
             commit(setRod(cur(), i, { mass: v }));
+            return undefined;
           },
           { min: String(MASS.min), max: String(MASS.max), step: '0.1', 'data-field': 'mass' },
         ),
@@ -539,14 +545,20 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
         field(
           'Joint min (°)',
           toDegrees(r.min),
-          (v) => commit(setRod(cur(), i, { min: v / DEG })),
+          (v) => {
+            commit(setRod(cur(), i, { min: v / DEG }));
+            return undefined;
+          },
           { step: '5', 'data-field': 'min' },
           isRef,
         ),
         field(
           'Joint max (°)',
           toDegrees(r.max),
-          (v) => commit(setRod(cur(), i, { max: v / DEG })),
+          (v) => {
+            commit(setRod(cur(), i, { max: v / DEG }));
+            return undefined;
+          },
           { step: '5', 'data-field': 'max' },
           isRef,
         ),
@@ -600,9 +612,11 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     );
   }
 
-  function showFieldError(message: string): void {
+  /** Shows why a value was refused in the verdict line; returns the message for the field. */
+  function showFieldError(message: string): string {
     verdict.textContent = message;
     verdict.dataset.state = 'bad';
+    return message;
   }
 
   function renderCheck(): void {
