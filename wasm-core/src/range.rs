@@ -20,6 +20,16 @@ pub struct Range {
 }
 
 impl Range {
+    /// A range of real numbers.
+    pub const fn real(name: &'static str, min: f64, max: f64, unit: &'static str) -> Range {
+        Range { name, min, max, integer: false, unit }
+    }
+
+    /// A range of whole numbers.
+    pub const fn count(name: &'static str, min: f64, max: f64, unit: &'static str) -> Range {
+        Range { name, min, max, integer: true, unit }
+    }
+
     /// Whether `v` lies in the range (NaN never does).
     pub fn contains(&self, v: f64) -> bool {
         v >= self.min && v <= self.max && (!self.integer || v.fract() == 0.0)

@@ -12,26 +12,22 @@ pub enum PhysicsModel {
     KinematicShape,
 }
 
-const fn range(name: &'static str, min: f64, max: f64, unit: &'static str) -> Range {
-    Range { name, min, max, integer: false, unit }
-}
-
 /// Every numeric physics parameter's accepted range. [`PhysicsSettings::validate`] checks
 /// these, and the app's schema is generated from them (`catalogue`). The bounds keep an
 /// evaluation finite in time (dt, duration) and the model inside what it was tested on.
 pub const PHYSICS_RANGES: [Range; 12] = [
-    range("dt", 1e-5, 0.02, "s"),
-    range("duration", 0.01, 120.0, "s"),
-    range("controlInterval", 1e-5, 1.0, "s"),
-    range("gravity", 0.0, 100.0, "m/s²"),
-    range("omegaMax", 0.01, 100.0, "rad/s"),
-    range("alphaMax", 0.1, 1e5, "rad/s²"),
-    range("friction", 0.0, 10.0, ""),
-    range("contactTolerance", 1e-12, 0.1, ""),
-    Range { name: "contactSweeps", min: 1.0, max: 1000.0, integer: true, unit: "sweeps" },
-    range("contactCompliance", 1e-12, 1e-3, ""),
-    range("depthGuard", 1e-4, 10.0, "figure extents"),
-    range("speedGuard", 1e-3, 1e3, "characteristic speeds"),
+    Range::real("dt", 1e-5, 0.02, "s"),
+    Range::real("duration", 0.01, 120.0, "s"),
+    Range::real("controlInterval", 1e-5, 1.0, "s"),
+    Range::real("gravity", 0.0, 100.0, "m/s²"),
+    Range::real("omegaMax", 0.01, 100.0, "rad/s"),
+    Range::real("alphaMax", 0.1, 1e5, "rad/s²"),
+    Range::real("friction", 0.0, 10.0, ""),
+    Range::real("contactTolerance", 1e-12, 0.1, ""),
+    Range::count("contactSweeps", 1.0, 1000.0, "sweeps"),
+    Range::real("contactCompliance", 1e-12, 1e-3, ""),
+    Range::real("depthGuard", 1e-4, 10.0, "figure extents"),
+    Range::real("speedGuard", 1e-3, 1e3, "characteristic speeds"),
 ];
 
 /// Physics parameters. Units are SI.

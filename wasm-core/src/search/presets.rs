@@ -78,7 +78,26 @@ impl AlgorithmId {
 
     /// The parameters this algorithm accepts (camelCase names, as in JSON).
     pub fn parameters(self) -> &'static [&'static str] {
-        accepted(self)
+        match self {
+            AlgorithmId::Rgt => &[],
+            AlgorithmId::Gga => &["population", "mutationRate", "crossoverRate"],
+            AlgorithmId::Ssga => &["population", "mutationRate", "crossoverRate", "selectionPressure"],
+            AlgorithmId::Dga => &[
+                "population",
+                "mutationRate",
+                "crossoverRate",
+                "demes",
+                "migrationRate",
+                "migrationInterval",
+                "selectionPressure",
+            ],
+            AlgorithmId::Ep1 => &["population", "mutationRate"],
+            AlgorithmId::Ep2 => &["population", "mutationRate", "selectionPressure"],
+            AlgorithmId::Shc => &["population", "mutationRate"],
+            AlgorithmId::Sphc => &["population", "mutationRate", "reseedInterval"],
+            AlgorithmId::Pga => &["mutationRate", "crossoverRate", "gridWidth", "gridHeight"],
+            AlgorithmId::Cmaes => &["population", "sigma0"],
+        }
     }
 
     /// The id as written in configurations ("rgt", "gga", …, "cmaes").
@@ -146,57 +165,26 @@ pub struct AlgorithmSpec {
 /// it one generation alone would take minutes of evaluation.
 pub const MAX_POPULATION: usize = 10_000;
 
-const fn count_range(name: &'static str, min: f64, max: f64) -> Range {
-    Range { name, min, max, integer: true, unit: "" }
-}
-const fn real_range(name: &'static str, min: f64, max: f64) -> Range {
-    Range { name, min, max, integer: false, unit: "" }
-}
-
 /// Every algorithm parameter's accepted range; [`AlgorithmSpec::build`] checks these and
 /// the app's schema is generated from them (`catalogue`). An algorithm may narrow a range
 /// further: SHC keeps a population of 1, CMA-ES needs λ ≥ 2.
 pub const PARAMETER_RANGES: [Range; 11] = [
-    count_range("population", 1.0, MAX_POPULATION as f64),
-    real_range("mutationRate", 0.0, 1.0),
-    real_range("crossoverRate", 0.0, 1.0),
-    count_range("demes", 1.0, 256.0),
-    real_range("migrationRate", 0.0, 1.0),
-    count_range("migrationInterval", 1.0, 1e6),
-    count_range("reseedInterval", 1.0, 1e7),
-    real_range("selectionPressure", 1.0, 2.0),
-    count_range("gridWidth", 3.0, 1000.0),
-    count_range("gridHeight", 3.0, 1000.0),
+    Range::count("population", 1.0, MAX_POPULATION as f64, ""),
+    Range::real("mutationRate", 0.0, 1.0, ""),
+    Range::real("crossoverRate", 0.0, 1.0, ""),
+    Range::count("demes", 1.0, 256.0, ""),
+    Range::real("migrationRate", 0.0, 1.0, ""),
+    Range::count("migrationInterval", 1.0, 1e6, ""),
+    Range::count("reseedInterval", 1.0, 1e7, ""),
+    Range::real("selectionPressure", 1.0, 2.0, ""),
+    Range::count("gridWidth", 3.0, 1000.0, ""),
+    Range::count("gridHeight", 3.0, 1000.0, ""),
     // σ₀ is a step in normalised coordinates: positive; 10 is ten times the whole box.
-    real_range("sigma0", 1e-9, 10.0),
+    Range::real("sigma0", 1e-9, 10.0, ""),
 ];
 
 fn parameter_range(name: &str) -> &'static Range {
     PARAMETER_RANGES.iter().find(|r| r.name == name).expect("every parameter has a range")
-}
-
-/// Parameters each algorithm accepts (camelCase names, as in JSON).
-fn accepted(id: AlgorithmId) -> &'static [&'static str] {
-    match id {
-        AlgorithmId::Rgt => &[],
-        AlgorithmId::Gga => &["population", "mutationRate", "crossoverRate"],
-        AlgorithmId::Ssga => &["population", "mutationRate", "crossoverRate", "selectionPressure"],
-        AlgorithmId::Dga => &[
-            "population",
-            "mutationRate",
-            "crossoverRate",
-            "demes",
-            "migrationRate",
-            "migrationInterval",
-            "selectionPressure",
-        ],
-        AlgorithmId::Ep1 => &["population", "mutationRate"],
-        AlgorithmId::Ep2 => &["population", "mutationRate", "selectionPressure"],
-        AlgorithmId::Shc => &["population", "mutationRate"],
-        AlgorithmId::Sphc => &["population", "mutationRate", "reseedInterval"],
-        AlgorithmId::Pga => &["mutationRate", "crossoverRate", "gridWidth", "gridHeight"],
-        AlgorithmId::Cmaes => &["population", "sigma0"],
-    }
 }
 
 impl AlgorithmSpec {
@@ -255,7 +243,7 @@ impl AlgorithmSpec {
         if dim == 0 {
             return Err(err("the genome has no genes".into()));
         }
-        let ok = accepted(self.algorithm);
+        let ok = self.algorithm.parameters();
         for name in self.present() {
             if !ok.contains(&name) {
                 let takes = if ok.is_empty() { "no parameters".to_string() } else { ok.join(", ") };
@@ -278,15 +266,16 @@ impl AlgorithmSpec {
             |name: &str, v: Option<usize>, default: usize, min: usize| count(name, Some(v.unwrap_or(default)), min);
         let rate = |name: &str, v: Option<f64>| -> Result<f64, String> {
             let v = v.ok_or_else(|| err(format!("{name} is required")))?;
-            if !(0.0..=1.0).contains(&v) {
-                return Err(err(format!("{name} must be a probability in [0, 1] (got {v})")));
+            let r = parameter_range(name);
+            if !r.contains(v) {
+                return Err(err(format!("{name} must be a probability in [{}, {}] (got {v})", r.min, r.max)));
             }
             Ok(v)
         };
         let pressure = || -> Result<f64, String> {
             let s = self.selection_pressure.unwrap_or(DEFAULT_SELECTION_PRESSURE);
             let r = parameter_range("selectionPressure");
-            if !(r.min..=r.max).contains(&s) {
+            if !r.contains(s) {
                 return Err(err(format!("selectionPressure must be in [{}, {}] (got {s})", r.min, r.max)));
             }
             Ok(s)
