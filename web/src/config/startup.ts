@@ -59,6 +59,26 @@ export function loadLastState(storage: KeyValueStorage | null | undefined): Shar
 }
 
 /**
+ * Decodes and checks the link in `url`: its state with notices (a physics-version
+ * difference, then that it was opened), or the problem with it. With `core`, the core's
+ * validation runs too (a link the schema accepts but the core refuses, e.g. a figure with
+ * a cycle, is a bad link as well).
+ */
+export function checkLink(url: string, core?: CoreForCheck): { state: SharedState; notices: Notice[] } | { problem: string } {
+  const decoded = decodeShareUrl(url);
+  if (!decoded.ok) return { problem: decoded.error };
+  const notices: Notice[] = [];
+  if (core) {
+    const checked = checkWithCore(decoded.value, core);
+    if (!checked.ok) return { problem: `The link is invalid: ${sentence(checked.error)}` };
+    const physics = physicsVersionNotice(decoded.value.physicsVersion, core.physics_version());
+    if (physics) notices.push({ level: 'warning', text: physics });
+  }
+  notices.push({ level: 'info', text: 'Opened the configuration from the link.' });
+  return { state: decoded.value, notices };
+}
+
+/**
  * Decides the startup state from the page URL. With `core`, the core's validation runs
  * too (a link the schema accepts but the core refuses, e.g. a figure with a cycle, is a
  * bad link as well) and a physics-version difference gives a notice.
@@ -75,16 +95,9 @@ export function resolveStartup(url: string, storage: KeyValueStorage | null | un
     return { state: usable, source: usable ? 'last' : 'default', notices };
   };
   if (!hasSharePayload(url)) return fallback();
-  const decoded = decodeShareUrl(url);
-  if (!decoded.ok) return fallback(decoded.error);
-  if (core) {
-    const checked = checkWithCore(decoded.value, core);
-    if (!checked.ok) return fallback(`The link is invalid: ${sentence(checked.error)}`);
-    const physics = physicsVersionNotice(decoded.value.physicsVersion, core.physics_version());
-    if (physics) notices.push({ level: 'warning', text: physics });
-  }
-  notices.push({ level: 'info', text: 'Opened the configuration from the link.' });
-  return { state: decoded.value, source: 'link', notices };
+  const link = checkLink(url, core);
+  if ('problem' in link) return fallback(link.problem);
+  return { state: link.state, source: 'link', notices: [...notices, ...link.notices] };
 }
 
 /** Ends a core message with a full stop. */

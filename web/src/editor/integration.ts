@@ -12,12 +12,13 @@
  * state change.
  */
 import { configFor, MAX_UI_BUDGET, type Catalog, type ConfigJson, type FigurePreset, type ProblemPreset } from '../app/catalog';
+import { isActive } from '../app/evolve';
 import type { Action, AppState } from '../app/state';
 import { checkWithCore, type CoreForCheck } from '../config/run';
 import { parseFigure, parseFitness, parseSharedState, SCHEMA_VERSION, type Figure, type Fitness, type SharedState } from '../config/schema';
 import { mountShareBox, type ShareBox } from '../config/share-box';
 import { hasSharePayload } from '../config/share';
-import { resolveStartup, saveLastState, type KeyValueStorage, type Notice } from '../config/startup';
+import { checkLink, resolveStartup, saveLastState, type KeyValueStorage, type Notice } from '../config/startup';
 import { mountGallery, type GalleryView } from '../gallery/gallery-view';
 import type { GalleryDraft, GalleryEntry } from '../gallery/store';
 import { figureThumbnail } from '../gallery/thumbnail';
@@ -530,17 +531,20 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
   // ----- startup: the link, else the last state (a plain reload keeps the user's work) -----
   const startup = resolveStartup(deps.url ?? location.href, storage, core);
   const linkFailed = startup.notices.some((n) => n.level === 'error');
-  for (const n of startup.notices) if (n.level !== 'info') notice(levelOf(n), n.text);
   if (startup.state && startup.source === 'link') {
-    open(startup.state, 'from the link');
-    notice(
-      'info',
-      startup.state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.',
-    );
-  } else if (startup.state) {
-    open(startup.state, 'from your last session');
+    openLink(startup.state, startup.notices);
+  } else {
+    for (const n of startup.notices) if (n.level !== 'info') notice(levelOf(n), n.text);
+    if (startup.state) open(startup.state, 'from your last session');
   }
   if (!deps.url) forgetLinkInAddressBar();
+
+  /** Opens a checked link's state with its notices (its own "opened" one worded here). */
+  function openLink(state: SharedState, notices: readonly Notice[]): void {
+    for (const n of notices) if (n.level !== 'info') notice(levelOf(n), n.text);
+    open(state, 'from the link');
+    notice('info', state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.');
+  }
 
   /**
    * Once a link is opened (or refused), the address bar drops it, so a later reload
@@ -553,25 +557,16 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
   // A link pasted into the address bar of an open tab changes only the fragment.
   window.addEventListener('hashchange', () => {
     if (!hasSharePayload(location.href)) return;
-    const pasted = resolveStartup(location.href, null, core);
+    const pasted = checkLink(location.href, core);
     forgetLinkInAddressBar();
-    for (const n of pasted.notices)
-      if (n.level !== 'info') notice(levelOf(n), n.text.replace(/ You are seeing .*$/, ' Your current state is kept.'));
-    if (pasted.state && pasted.source === 'link') {
-      open(pasted.state, 'from the link');
-      notice(
-        'info',
-        pasted.state.genome ? 'Opened the configuration and controller from the link.' : 'Opened the configuration from the link.',
-      );
-    }
+    if ('problem' in pasted) notice('error', `${pasted.problem} Your current state is kept.`);
+    else openLink(pasted.state, pasted.notices);
   });
 
   // Leaving during a run asks first (the run's progress lives only in this tab).
   window.addEventListener('beforeunload', (event) => {
     const s = getState();
-    const evolving = s.evolve.run?.status === 'running' || s.evolve.run?.status === 'paused';
-    const comparing = s.compare.status === 'running' || s.compare.status === 'stopping';
-    if (evolving || comparing) event.preventDefault();
+    if (isActive(s.evolve.run) || s.compare.status === 'running' || s.compare.status === 'stopping') event.preventDefault();
   });
   document.body.dataset.linkStatus = startup.source === 'link' ? 'opened' : linkFailed ? 'refused' : 'none';
 
