@@ -6,6 +6,7 @@
 import { mkdirSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { SCHEMA_VERSION } from '../../web/src/config/schema';
+import { lastStateSaved } from './helpers';
 
 const ARTIFACTS = 'test-artifacts';
 mkdirSync(ARTIFACTS, { recursive: true });
@@ -206,8 +207,7 @@ test('bad links give a clear message, keep the last state, and never run their c
   // A last state: seed 77 in the form (saved to localStorage).
   await page.locator('#evolve-seed').fill('77');
   await page.locator('#evolve-seed').blur();
-  await page.waitForFunction(() => (localStorage.getItem('evomotion.lastState.v1') ?? '').length > 0);
-  await page.waitForTimeout(600);
+  await lastStateSaved(page);
   const link = await page.getByTestId('share-url').inputValue();
 
   const hostileName = '<img src=x onerror="window.__pwned=1">';

@@ -36,6 +36,12 @@ export async function openApp(page: Page, query = ''): Promise<void> {
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
 }
 
+/** Waits until the app has saved its last state (it saves 400 ms after the last change). */
+export async function lastStateSaved(page: Page): Promise<void> {
+  await page.waitForTimeout(700);
+  await page.waitForFunction(() => (localStorage.getItem('evomotion.lastState.v1') ?? '').length > 0);
+}
+
 /** Collects page errors and console errors, to assert there were none. */
 export function collectErrors(page: Page): string[] {
   const errors: string[] = [];

@@ -4,16 +4,10 @@
  * a link pasted into an open tab opens; leaving during a run asks first.
  */
 import { expect, test, type Page } from '@playwright/test';
-import { openApp, startRun } from './helpers';
+import { lastStateSaved as saved, openApp, startRun } from './helpers';
 
 const share = (page: Page) =>
   page.evaluate(() => (window as unknown as { __evomotionShare: { link(): string | null } }).__evomotionShare.link());
-
-async function saved(page: Page): Promise<void> {
-  // The state is saved 400 ms after the last change.
-  await page.waitForTimeout(700);
-  await page.waitForFunction(() => (localStorage.getItem('evomotion.lastState.v1') ?? '').length > 0);
-}
 
 test('a reload keeps the form, the edited figure and the fitness', async ({ page }) => {
   await openApp(page);
