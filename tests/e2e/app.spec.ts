@@ -123,3 +123,22 @@ test('a worker script that fails to load is explained in plain words', async ({ 
   await expect(error).toContainText('background workers could not be started');
   await page.screenshot({ path: `${ARTIFACTS}/error-worker-404.png`, fullPage: true });
 });
+
+test('a newcomer is told what the app does; the study’s jump is one click away; hiding the intro sticks', async ({ page }) => {
+  await page.goto('./');
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  const intro = page.locator('#intro');
+  await expect(intro).toBeVisible();
+  await expect(intro).toContainText('Press Start');
+  await expect(page.locator('#evolve-problem')).toHaveValue('clearance');
+  await page.locator('#intro-study').click();
+  await expect(page.locator('#evolve-problem')).toHaveValue('jump');
+  await expect(page.locator('#evolve-problem option:checked')).toHaveText("Jump (the study's)");
+  await expect(page.locator('#evolve-budget')).toHaveValue('40000');
+  await page.locator('#intro-hide').click();
+  await expect(intro).toBeHidden();
+  await expect(page.locator('#evolve-start')).toBeFocused();
+  await page.reload();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  await expect(intro).toBeHidden();
+});

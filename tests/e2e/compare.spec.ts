@@ -51,7 +51,7 @@ test('a comparison runs its jobs on the workers and shows chart, box plot, table
   // The numbers are the core's: each preset's mean final fitness equals Node's runs (seeds 0–2).
   const d = await debug(page);
   for (const p of presets) {
-    const mean = [0, 1, 2].map((s) => nodeRun(p, budget, s).best).reduce((a, b) => a + b, 0) / runs;
+    const mean = [0, 1, 2].map((s) => nodeRun(p, budget, s, 'star-man', 'jump').best).reduce((a, b) => a + b, 0) / runs;
     expect(d.compare.means[p]).toBeCloseTo(mean, 12);
   }
 

@@ -79,7 +79,7 @@ test('build a figure by mouse, evolve it, share the link, and the fresh page get
   await page.getByLabel('Term to add').selectOption('airtime');
   await page.getByRole('button', { name: 'Add term' }).click();
   await page.getByLabel('Weight of term 2').fill('0.5');
-  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest centre-of-mass height (m) + 0.5 × time in the air (s)');
+  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest clearance of the lowest node (m) + 0.5 × time in the air (s)');
 
   // The Evolve form now uses the drawn figure and the composed fitness; evolve briefly.
   await page.getByRole('tab', { name: 'Evolve' }).click();

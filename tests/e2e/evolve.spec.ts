@@ -14,7 +14,7 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
   await expect(progress).toHaveAttribute('data-status', 'idle');
   await expect(page.locator('#evolve-figure option')).toHaveCount(5);
   await expect(page.locator('#evolve-algorithm option')).toHaveCount(21);
-  await expect(page.locator('#evolve-problem-hint')).toHaveText('1 × highest centre-of-mass height (m)');
+  await expect(page.locator('#evolve-problem-hint')).toHaveText('1 × highest clearance of the lowest node (m)');
 
   await startRun(page, { algorithm: 'SPHC-1', budget: 6000, seed: 3 });
   await expect(progress).toHaveAttribute('data-status', 'running');
@@ -72,7 +72,7 @@ test('Watch: the best controller replayed with play/pause, speed, scrubber, rule
   await expect(watch).toHaveAttribute('data-state', 'valid');
   // The replay is the search's best: its trace scores the same fitness, in words too.
   expect(Number(await watch.getAttribute('data-fitness'))).toBe(best);
-  await expect(page.locator('#watch-fitness')).toContainText('1 × highest centre-of-mass height (m)');
+  await expect(page.locator('#watch-fitness')).toContainText('1 × highest clearance of the lowest node (m)');
   await expect(page.locator('#watch-rules tbody tr')).toHaveCount(10);
   await expect(page.locator('#watch-gauges .gauge')).toHaveCount(12);
 

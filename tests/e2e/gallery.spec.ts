@@ -45,7 +45,7 @@ test('save a figure and a controller, reload, find them, open one, export, impor
   await ready(page, './?tab=gallery');
   await expect(gallery).toHaveAttribute('data-count', '2');
   await expect(page.locator('.em-gal-card[data-kind=figure] .em-gal-name')).toHaveText('Lamp');
-  await expect(page.locator('.em-gal-card[data-kind=controller] .em-gal-name')).toHaveText('Lamp · Jump · SPHC-1 seed 0');
+  await expect(page.locator('.em-gal-card[data-kind=controller] .em-gal-name')).toHaveText('Lamp · Clearance · EP2-1 seed 0');
   await page.screenshot({ path: `${ARTIFACTS}/gallery.png`, fullPage: true });
 
   // Opening the controller replays it, with the saved fitness.
@@ -112,6 +112,11 @@ test('the replay exports as a PNG frame and a WebM video', async ({ page }) => {
   const video = readFileSync(webmPath);
   expect(video.subarray(0, 4).toString('hex')).toBe('1a45dfa3'); // EBML: a WebM/Matroska file
   expect(video.length).toBeGreaterThan(10_000);
+  // The header carries the duration (EBML element 0x4489, an 8-byte float in ms), so a
+  // player shows the length and can seek without reading the whole file first.
+  const at = video.subarray(0, 4096).indexOf(Buffer.from([0x44, 0x89, 0x88]));
+  expect(at, 'a Duration element in the header').toBeGreaterThan(0);
+  expect(video.readDoubleBE(at + 3)).toBeGreaterThan(1000);
   await expect(page.locator('.notice').filter({ hasText: 'saved as a WebM video' })).toBeVisible();
   await expect(page.locator('#watch-loop')).toBeChecked(); // the replay settings are restored
 });

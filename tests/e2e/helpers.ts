@@ -3,6 +3,7 @@ import { mkdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { expect, type Page } from '@playwright/test';
 import * as core from '../../wasm-core/pkg/evomotion_core.js';
+import { DEFAULT_FORM } from '../../web/src/app/evolve';
 
 export const ARTIFACTS = 'test-artifacts';
 mkdirSync(ARTIFACTS, { recursive: true });
@@ -85,8 +86,8 @@ export function nodeRun(
   preset: string,
   budget: number,
   seed: number,
-  figure = 'star-man',
-  problem = 'jump',
+  figure = DEFAULT_FORM.figure,
+  problem = DEFAULT_FORM.problem,
 ): { best: number; genome: number[]; curve: number[] } {
   const c = nodeCore();
   const presets = JSON.parse(c.presets_json()) as {

@@ -21,7 +21,7 @@ test('a reload keeps the form, the edited figure and the fitness', async ({ page
   await page.getByRole('button', { name: 'Add term' }).click();
   await page.getByLabel('Weight of term 2').fill('0.5');
   await page.getByLabel('Weight of term 2').blur();
-  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest centre-of-mass height (m) + 0.5 × time in the air (s)');
+  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest clearance of the lowest node (m) + 0.5 × time in the air (s)');
   await saved(page);
 
   await page.reload();
@@ -33,7 +33,7 @@ test('a reload keeps the form, the edited figure and the fitness', async ({ page
   await expect(page.locator('#evolve-problem')).toHaveValue('custom-fitness');
   await page.getByRole('tab', { name: 'Editor' }).click();
   await expect(page.getByLabel('Figure name')).toHaveValue('My star');
-  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest centre-of-mass height (m) + 0.5 × time in the air (s)');
+  await expect(page.getByTestId('fitness-words')).toHaveText('1 × highest clearance of the lowest node (m) + 0.5 × time in the air (s)');
 });
 
 test('an opened link leaves the address bar; a pasted link opens in the open tab', async ({ browser }) => {

@@ -10,6 +10,8 @@ import { createLens, type Lens } from '../../web/src/render/lens';
 import { rulesOf } from '../../web/src/app/controller';
 import { initialState, update, type Action, type AppState } from '../../web/src/app/state';
 import { createSession } from '../../web/src/ui/session';
+import { createTraces, PAGE_TRACE_STEPS, type Traces } from '../../web/src/ui/traces';
+import { WorkerPool } from '../../web/src/workers/pool';
 import { Coordinator } from '../../web/src/workers/coordinator';
 import { fakeEndpoint } from '../support/fakes';
 import { goldenFitness } from '../support/golden';
@@ -17,9 +19,14 @@ import { trackWorkers } from '../../web/src/ui/engine';
 import type { JobResult, SearchService } from '../../web/src/app/jobs';
 
 let lens: Lens;
+let traces: Traces;
 beforeAll(() => {
   loadCoreNode();
   lens = createLens(pkg);
+  traces = createTraces({
+    lens: () => lens,
+    startWorker: () => WorkerPool.start({ size: 1, createEndpoint: () => fakeEndpoint(() => loadCoreNode()) }),
+  });
 });
 
 const until = async (cond: () => boolean, ms = 20_000): Promise<void> => {
@@ -88,8 +95,8 @@ describe('session on the real coordinator', () => {
     try {
       dispatch({ type: 'catalog', catalog: lens.catalog });
       dispatch({ type: 'ready' });
-      const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens });
-      dispatch({ type: 'evolve-form', patch: { algorithm: 'SPHC-1', budget: 300, seed: 2, parallelism: 'sliced' } });
+      const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens, traces: () => traces });
+      dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'SPHC-1', budget: 300, seed: 2, parallelism: 'sliced' } });
       session.startEvolve();
       expect(state.evolve.run?.status).toBe('running');
       await until(() => state.evolve.run?.status === 'done');
@@ -124,8 +131,8 @@ describe('session on the real coordinator', () => {
     await coordinator.start();
     try {
       dispatch({ type: 'catalog', catalog: lens.catalog });
-      const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens });
-      dispatch({ type: 'evolve-form', patch: { algorithm: 'SHC', budget: 100_000, seed: 0, parallelism: 'whole' } });
+      const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens, traces: () => traces });
+      dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'SHC', budget: 100_000, seed: 0, parallelism: 'whole' } });
       session.startEvolve();
       await until(() => (state.evolve.run?.evaluations ?? 0) > 50);
       session.stopEvolve();
@@ -167,8 +174,8 @@ describe('session on the real coordinator', () => {
     try {
       expect(state.workers.map((w) => w.state)).toEqual(['ready', 'ready']);
       dispatch({ type: 'catalog', catalog: lens.catalog });
-      const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens });
-      dispatch({ type: 'evolve-form', patch: { algorithm: 'SPHC-1', budget: 600, seed: 5, parallelism: 'whole' } });
+      const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens, traces: () => traces });
+      dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'SPHC-1', budget: 600, seed: 5, parallelism: 'whole' } });
       session.startEvolve();
       await until(() => (state.evolve.run?.evaluations ?? 0) > 20);
       // Whole runs go to the first free worker: crash both to be sure to hit it.
@@ -211,8 +218,8 @@ describe('session on the real coordinator', () => {
     };
     const search = { runSearch: () => handle, runJobs: async () => [] } as unknown as SearchService;
     dispatch({ type: 'catalog', catalog: lens.catalog });
-    const session = createSession({ getState: () => state, dispatch, search: () => search, lens: () => lens });
-    dispatch({ type: 'evolve-form', patch: { budget: 1000 } });
+    const session = createSession({ getState: () => state, dispatch, search: () => search, lens: () => lens, traces: () => traces });
+    dispatch({ type: 'evolve-form', patch: { problem: 'jump', budget: 1000 } });
     session.startEvolve();
     const g = lens.randomGenome(config, 9);
     const f = lens.trace(config, g).fitness;
@@ -234,4 +241,73 @@ describe('session on the real coordinator', () => {
     await until(() => state.evolve.run?.status === 'done');
     expect(state.watch.source?.label).toContain('after all 1,000 evaluations');
   });
+});
+
+describe('replays too long for the page', () => {
+  // 20 s at 0.1 ms: 200,000 steps, twice what the page traces itself.
+  const heavy = (): ReturnType<typeof JSON.parse> => {
+    const config = JSON.parse(pkg.default_config_json());
+    config.physics = { ...config.physics, dt: 0.0001, duration: 20 };
+    return config;
+  };
+
+  it('are traced on the trace worker in pieces, with progress, bit for bit as on the page', async () => {
+    let state: AppState = initialState;
+    const progress: number[] = [];
+    const dispatch = (a: Action): void => {
+      if (a.type === 'watch-pending') progress.push(a.progress);
+      state = update(state, a);
+    };
+    dispatch({ type: 'catalog', catalog: lens.catalog });
+    const session = createSession({ getState: () => state, dispatch, search: () => null, lens: () => lens, traces: () => traces });
+    const config = heavy();
+    expect(lens.facts(config).steps).toBeGreaterThan(PAGE_TRACE_STEPS);
+    const genome = lens.randomGenome(config, 4);
+    const loaded = session.watch({ origin: 'test', label: 'heavy', genome, config, fitness: Number.NaN, noTouch: [] });
+    expect(state.watch.pending?.label).toBe('heavy');
+    const trace = await loaded;
+    expect(state.watch.pending).toBeNull();
+    expect(progress[0]).toBe(0);
+    expect(progress.at(-1)).toBe(1);
+    expect(progress.length).toBeGreaterThan(2);
+    const onPage = lens.trace(config, genome);
+    expect(trace).not.toBeNull();
+    expect(Array.from(trace!.frames)).toEqual(Array.from(onPage.frames));
+    expect(trace!.fitness).toBe(onPage.fitness);
+    expect(state.watch.source?.fitness).toBe(onPage.fitness);
+  }, 60_000);
+
+  it('cancelled, they leave Watch as it was', async () => {
+    let state: AppState = initialState;
+    const dispatch = (a: Action): void => {
+      state = update(state, a);
+    };
+    dispatch({ type: 'catalog', catalog: lens.catalog });
+    const session = createSession({ getState: () => state, dispatch, search: () => null, lens: () => lens, traces: () => traces });
+    const light = JSON.parse(pkg.default_config_json());
+    await session.watch({
+      origin: 'first',
+      label: 'first',
+      genome: lens.randomGenome(light, 1),
+      config: light,
+      fitness: Number.NaN,
+      noTouch: [],
+    });
+    const before = state.watch;
+    const config = heavy();
+    const loaded = session.watch({
+      origin: 'test',
+      label: 'heavy',
+      genome: lens.randomGenome(config, 4),
+      config,
+      fitness: Number.NaN,
+      noTouch: [],
+    });
+    expect(state.watch.pending).not.toBeNull();
+    session.cancelTrace();
+    expect(await loaded).toBeNull();
+    expect(state.watch.pending).toBeNull();
+    expect(state.watch.source).toBe(before.source);
+    expect(state.watch.trace).toBe(before.trace);
+  }, 60_000);
 });

@@ -8,7 +8,7 @@
 //!   fitness, termCount]`, then `termCount` term values, then `frameCount` frames of
 //!   `frameStride` values: `[time, rule, comX, comY, x₀, y₀, x₁, y₁, …, S₀, S₁, …]`.
 
-use crate::scenario::{Evaluation, Scenario};
+use crate::scenario::{Evaluation, Frame, Scenario, Simulation};
 use crate::{figure, fitness, physics};
 use wasm_bindgen::prelude::*;
 
@@ -180,6 +180,21 @@ impl Core {
         Ok(self.scenario.trace_flat(genome))
     }
 
+    /// Start a replay trace of one genome that is computed in pieces
+    /// ([`Tracer::advance`]), so that a long one can show progress and be cancelled.
+    pub fn tracer(&self, genome: &[f64]) -> Result<Tracer, JsError> {
+        self.check_len(genome.len())?;
+        let scenario = self.scenario.clone();
+        let mut frames = Vec::new();
+        let simulation = scenario.start(genome, |w, c, sense| frames.push(Frame::of(w, c, sense)));
+        Ok(Tracer { scenario, simulation, frames })
+    }
+
+    /// Simulation steps of one evaluation (duration / dt): what a trace costs.
+    pub fn steps(&self) -> usize {
+        self.scenario.config.physics.steps()
+    }
+
     /// Audit one genome's motion (see [`crate::audit`]): re-simulated at dt/`refine` and
     /// with the contact parameters scaled by ¼ and 4, with push-off forces, landing
     /// impulses, flights and take-off speeds. JSON `{stats, variants}`.
@@ -191,6 +206,38 @@ impl Core {
         let audit =
             crate::audit::audit(&self.scenario.config, genome, refine).map_err(|e| JsError::new(&e.to_string()))?;
         serde_json::to_string(&audit).map_err(|e| JsError::new(&e.to_string()))
+    }
+}
+
+/// A replay trace in progress (made by [`Core::tracer`]); its result equals
+/// [`Core::trace`] of the same genome, bit for bit.
+#[wasm_bindgen]
+pub struct Tracer {
+    scenario: Scenario,
+    simulation: Simulation,
+    frames: Vec<Frame>,
+}
+
+#[wasm_bindgen]
+impl Tracer {
+    /// Simulate up to `max_steps` more steps; true when the motion is over.
+    pub fn advance(&mut self, max_steps: usize) -> bool {
+        let frames = &mut self.frames;
+        self.simulation.advance(&self.scenario, max_steps, |w, c, sense| frames.push(Frame::of(w, c, sense)), |_| {})
+    }
+
+    /// Fraction of the steps simulated, 0–1 (1 also when the motion ended early as invalid).
+    pub fn progress(&self) -> f64 {
+        if self.simulation.done(&self.scenario) {
+            1.0
+        } else {
+            self.simulation.steps_done() as f64 / self.scenario.config.physics.steps().max(1) as f64
+        }
+    }
+
+    /// The trace of the motion so far, in the layout of [`Core::trace`].
+    pub fn result(&self) -> Vec<f64> {
+        self.scenario.encode_trace(&self.simulation.finish(&self.scenario), &self.frames)
     }
 }
 

@@ -10,7 +10,7 @@
 use crate::experiment::MAX_BUDGET;
 use crate::figure::{MAX_RODS, ROD_LENGTH, ROD_MASS};
 use crate::fitness::{Term, MAX_TERMS};
-use crate::physics::settings::{PhysicsSettings, PHYSICS_RANGES};
+use crate::physics::settings::{PhysicsSettings, MAX_STEPS, PHYSICS_RANGES};
 use crate::search::presets::{
     default_comparison, preset, preset_names, study_preset_names, AlgorithmId, MAX_POPULATION, PARAMETER_RANGES,
 };
@@ -36,7 +36,7 @@ pub fn catalogue() -> Value {
             "maxBudget": MAX_BUDGET,
             "maxPopulation": MAX_POPULATION,
         },
-        "physics": { "defaults": PhysicsSettings::default(), "ranges": PHYSICS_RANGES },
+        "physics": { "defaults": PhysicsSettings::default(), "ranges": PHYSICS_RANGES, "maxSteps": MAX_STEPS },
         "algorithms": algorithms,
         "algorithmParameters": PARAMETER_RANGES,
         "presets": presets,

@@ -153,74 +153,22 @@ impl Scenario {
         g
     }
 
-    /// Simulate `genome`; `on_tick` sees the world and controller at t = 0 and after every
-    /// control tick, `on_step` the world after every step.
+    /// Start simulating `genome`; `on_tick` sees the world and controller at t = 0.
+    pub fn start(&self, genome: &[f64], on_tick: impl FnMut(&World, &Controller, &[f64])) -> Simulation {
+        Simulation::new(self, genome, on_tick)
+    }
+
+    /// Simulate `genome` to the end; `on_tick` sees the world and controller at t = 0 and
+    /// after every control tick, `on_step` the world after every step.
     fn simulate(
         &self,
         genome: &[f64],
         mut on_tick: impl FnMut(&World, &Controller, &[f64]),
-        mut on_step: impl FnMut(&World),
+        on_step: impl FnMut(&World),
     ) -> Evaluation {
-        let fitness = &self.config.fitness;
-        let mut values = Vec::with_capacity(fitness.terms.len());
-        let mut controller = match Controller::new(&self.layout, genome) {
-            Ok(c) => c,
-            Err(reason) => {
-                values.resize(fitness.terms.len(), 0.0);
-                return Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(reason), terms: values };
-            }
-        };
-        controller.prepare(self.config.physics.dt);
-        let mut world = self.world0.clone();
-        let mut rec = Recorder::new(&world);
-        // What only some terms need is gathered only for them.
-        let uses = |term: fn(&Term) -> bool| fitness.terms.iter().any(|t| term(&t.term));
-        let no_touch: &[usize] = if uses(|t| matches!(t, Term::NoTouch)) { &self.config.figure.no_touch } else { &[] };
-        let need_effort = uses(|t| matches!(t, Term::Effort));
-        let need_airborne = uses(|t| matches!(t, Term::Airtime | Term::Leap));
-        let need_lowest = uses(|t| matches!(t, Term::Clearance));
-        let mut sense = vec![0.0; self.layout.senses];
-        self.senses.measure(&world, &mut sense);
-        world.open_force_window();
-        on_tick(&world, &controller, &sense);
-        let steps = self.config.physics.steps();
-        let per_tick = self.config.physics.steps_per_tick();
-        let mut invalid = None;
-        let mut until_tick = per_tick;
-        for _ in 0..steps {
-            world.servo(controller.active_targets(), controller.active_approach());
-            let prev_x = world.state.com.x;
-            if let Err(reason) = world.step() {
-                invalid = Some(reason);
-                break;
-            }
-            // Lowest node (only when a term needs it) at the positions the step used.
-            let lowest = if need_lowest {
-                (0..world.node_count()).map(|i| world.node(i).y).fold(f64::INFINITY, f64::min)
-            } else {
-                0.0
-            };
-            let airborne = need_airborne && !world.touching();
-            let rate_sum = if need_effort { world.rate_sum() } else { 0.0 };
-            rec.record(&world, prev_x, lowest, airborne, rate_sum, no_touch);
-            on_step(&world);
-            until_tick -= 1;
-            if until_tick == 0 {
-                until_tick = per_tick;
-                self.senses.measure(&world, &mut sense);
-                world.open_force_window();
-                controller.select(&sense);
-                on_tick(&world, &controller, &sense);
-            }
-        }
-        let score = fitness.score(&rec, &mut values);
-        match invalid {
-            Some(reason) => Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(reason), terms: values },
-            None if !score.is_finite() => {
-                Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(Invalid::NonFinite), terms: values }
-            }
-            None => Evaluation { fitness: score, invalid: None, terms: values },
-        }
+        let mut sim = Simulation::new(self, genome, &mut on_tick);
+        sim.advance(self, usize::MAX, on_tick, on_step);
+        sim.finish(self)
     }
 
     /// Evaluate `genome` (its length must equal `layout.len()`; otherwise it is invalid
@@ -237,26 +185,7 @@ impl Scenario {
     /// Evaluate and return replay frames at t = 0 and every control tick.
     pub fn trace(&self, genome: &[f64]) -> (Evaluation, Vec<Frame>) {
         let mut frames = Vec::new();
-        let eval = self.simulate(
-            genome,
-            |world, controller, sense| {
-                let mut w = world.clone();
-                w.refresh();
-                frames.push(Frame {
-                    time: w.state.time,
-                    rule: controller.active,
-                    com: [w.state.com.x, w.state.com.y],
-                    nodes: (0..w.node_count())
-                        .map(|i| {
-                            let p = w.node(i);
-                            [p.x, p.y]
-                        })
-                        .collect(),
-                    sense: sense.to_vec(),
-                });
-            },
-            |_| {},
-        );
+        let eval = self.simulate(genome, |w, c, sense| frames.push(Frame::of(w, c, sense)), |_| {});
         (eval, frames)
     }
 
@@ -265,6 +194,11 @@ impl Scenario {
     /// then per frame `[time, rule, comX, comY, x₀, y₀, …, S₀, S₁, …]`.
     pub fn trace_flat(&self, genome: &[f64]) -> Vec<f64> {
         let (eval, frames) = self.trace(genome);
+        self.encode_trace(&eval, &frames)
+    }
+
+    /// The flat form of an evaluation and its frames (see [`trace_flat`](Self::trace_flat)).
+    pub fn encode_trace(&self, eval: &Evaluation, frames: &[Frame]) -> Vec<f64> {
         let nodes = self.config.figure.node_count();
         let senses = self.layout.senses;
         let stride = 4 + 2 * nodes + senses;
@@ -280,7 +214,7 @@ impl Scenario {
             eval.terms.len() as f64,
         ]);
         out.extend_from_slice(&eval.terms);
-        for f in &frames {
+        for f in frames {
             out.extend_from_slice(&[f.time, f.rule as f64, f.com[0], f.com[1]]);
             for p in &f.nodes {
                 out.extend_from_slice(p);
@@ -288,6 +222,156 @@ impl Scenario {
             out.extend_from_slice(&f.sense);
         }
         out
+    }
+}
+
+impl Frame {
+    /// The frame of `world` (positions refreshed to its time) under `controller`.
+    pub fn of(world: &World, controller: &Controller, sense: &[f64]) -> Frame {
+        let mut w = world.clone();
+        w.refresh();
+        Frame {
+            time: w.state.time,
+            rule: controller.active,
+            com: [w.state.com.x, w.state.com.y],
+            nodes: (0..w.node_count())
+                .map(|i| {
+                    let p = w.node(i);
+                    [p.x, p.y]
+                })
+                .collect(),
+            sense: sense.to_vec(),
+        }
+    }
+}
+
+/// One genome's simulation in progress. It advances any number of steps at a time, so a
+/// long replay can be computed in pieces with progress, and ends in an [`Evaluation`].
+/// Made by [`Scenario::start`]; every call takes the scenario that made it.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    world: World,
+    /// None when the genome was refused (the evaluation is then already over).
+    controller: Option<Controller>,
+    rec: Recorder,
+    sense: Vec<f64>,
+    steps_done: usize,
+    until_tick: usize,
+    invalid: Option<Invalid>,
+    no_touch: bool,
+    need_effort: bool,
+    need_airborne: bool,
+    need_lowest: bool,
+}
+
+impl Simulation {
+    fn new(scenario: &Scenario, genome: &[f64], mut on_tick: impl FnMut(&World, &Controller, &[f64])) -> Simulation {
+        let fitness = &scenario.config.fitness;
+        let mut world = scenario.world0.clone();
+        let mut sense = vec![0.0; scenario.layout.senses];
+        let (controller, invalid) = match Controller::new(&scenario.layout, genome) {
+            Ok(mut controller) => {
+                controller.prepare(scenario.config.physics.dt);
+                scenario.senses.measure(&world, &mut sense);
+                world.open_force_window();
+                on_tick(&world, &controller, &sense);
+                (Some(controller), None)
+            }
+            Err(reason) => (None, Some(reason)),
+        };
+        // What only some terms need is gathered only for them.
+        let uses = |term: fn(&Term) -> bool| fitness.terms.iter().any(|t| term(&t.term));
+        Simulation {
+            rec: Recorder::new(&world),
+            world,
+            controller,
+            sense,
+            steps_done: 0,
+            until_tick: scenario.config.physics.steps_per_tick(),
+            invalid,
+            no_touch: uses(|t| matches!(t, Term::NoTouch)),
+            need_effort: uses(|t| matches!(t, Term::Effort)),
+            need_airborne: uses(|t| matches!(t, Term::Airtime | Term::Leap)),
+            need_lowest: uses(|t| matches!(t, Term::Clearance)),
+        }
+    }
+
+    /// Steps simulated so far.
+    pub fn steps_done(&self) -> usize {
+        self.steps_done
+    }
+
+    /// True when the motion is over: every step taken, or ended as invalid.
+    pub fn done(&self, scenario: &Scenario) -> bool {
+        self.invalid.is_some() || self.steps_done >= scenario.config.physics.steps()
+    }
+
+    /// Simulate up to `max_steps` more steps; `on_tick` sees every control tick, `on_step`
+    /// every step. Returns [`done`](Self::done).
+    pub fn advance(
+        &mut self,
+        scenario: &Scenario,
+        max_steps: usize,
+        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
+        mut on_step: impl FnMut(&World),
+    ) -> bool {
+        let steps = scenario.config.physics.steps();
+        let per_tick = scenario.config.physics.steps_per_tick();
+        let no_touch: &[usize] = if self.no_touch { &scenario.config.figure.no_touch } else { &[] };
+        let Some(controller) = self.controller.as_mut() else {
+            return true;
+        };
+        if self.invalid.is_some() {
+            return true;
+        }
+        let world = &mut self.world;
+        let end = steps.min(self.steps_done.saturating_add(max_steps));
+        while self.steps_done < end {
+            self.steps_done += 1;
+            world.servo(controller.active_targets(), controller.active_approach());
+            let prev_x = world.state.com.x;
+            if let Err(reason) = world.step() {
+                self.invalid = Some(reason);
+                break;
+            }
+            // Lowest node (only when a term needs it) at the positions the step used.
+            let lowest = if self.need_lowest {
+                (0..world.node_count()).map(|i| world.node(i).y).fold(f64::INFINITY, f64::min)
+            } else {
+                0.0
+            };
+            let airborne = self.need_airborne && !world.touching();
+            let rate_sum = if self.need_effort { world.rate_sum() } else { 0.0 };
+            self.rec.record(world, prev_x, lowest, airborne, rate_sum, no_touch);
+            on_step(world);
+            self.until_tick -= 1;
+            if self.until_tick == 0 {
+                self.until_tick = per_tick;
+                scenario.senses.measure(world, &mut self.sense);
+                world.open_force_window();
+                controller.select(&self.sense);
+                on_tick(world, controller, &self.sense);
+            }
+        }
+        self.done(scenario)
+    }
+
+    /// The evaluation of the motion so far (call when [`done`](Self::done)).
+    pub fn finish(&self, scenario: &Scenario) -> Evaluation {
+        let fitness = &scenario.config.fitness;
+        let mut values = Vec::with_capacity(fitness.terms.len());
+        if self.controller.is_none() {
+            values.resize(fitness.terms.len(), 0.0);
+            return Evaluation { fitness: f64::NEG_INFINITY, invalid: self.invalid, terms: values };
+        }
+        let score = fitness.score(&self.rec, &mut values);
+        match self.invalid {
+            Some(reason) => Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(reason), terms: values },
+            None if !score.is_finite() => {
+                Evaluation { fitness: f64::NEG_INFINITY, invalid: Some(Invalid::NonFinite), terms: values }
+            }
+            None => Evaluation { fitness: score, invalid: None, terms: values },
+        }
     }
 }
 

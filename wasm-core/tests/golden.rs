@@ -151,3 +151,28 @@ fn evaluation_is_repeatable_and_order_independent() {
         assert_eq!(s.trace(g).0, s.evaluate(g));
     }
 }
+
+#[test]
+fn a_trace_computed_in_pieces_equals_the_trace_at_once() {
+    for (figure, problem) in [("star-man", "jump"), ("lamp", "walk"), ("biped", "somersault")] {
+        let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
+        let figure = presets::all().into_iter().find(|f| f.0 == figure).unwrap().1;
+        let scenario = Scenario::new(Config { figure, physics: PhysicsSettings::default(), fitness }).unwrap();
+        for seed in 0..4 {
+            let genome = scenario.random_genome(seed);
+            let mut frames = Vec::new();
+            let mut sim = scenario.start(&genome, |w, c, s| frames.push(evomotion_core::scenario::Frame::of(w, c, s)));
+            // Pieces that do not line up with control ticks.
+            while !sim.advance(
+                &scenario,
+                37,
+                |w, c, s| frames.push(evomotion_core::scenario::Frame::of(w, c, s)),
+                |_| {},
+            ) {}
+            let pieces = scenario.encode_trace(&sim.finish(&scenario), &frames);
+            let whole = scenario.trace_flat(&genome);
+            assert_eq!(fnv1a_f64(&pieces), fnv1a_f64(&whole), "{problem} seed {seed}");
+            assert_eq!(pieces.len(), whole.len());
+        }
+    }
+}

@@ -17,6 +17,7 @@ import { createView, watchInputLatency } from './ui/view';
 import { loadCoreBrowser } from './wasm/browser';
 import { Coordinator } from './workers/coordinator';
 import { startCoreWebWorker } from './workers/endpoint';
+import { createTraces } from './ui/traces';
 import { defaultPoolSize, PoolStartError, WorkerPool } from './workers/pool';
 import { WorkerFailure, type FailureInfo } from './workers/protocol';
 import { CoreLoadError } from './wasm/core';
@@ -29,11 +30,14 @@ let state: AppState = params.tab ? { ...initialState, tab: params.tab } : initia
 let coordinator: Coordinator | null = null;
 let lens: Lens | null = null;
 
+// Replays too long for the page are traced on a worker of their own, started when first needed.
+const traces = createTraces({ lens: () => lens, startWorker: () => WorkerPool.start({ size: 1, createEndpoint: startCoreWebWorker }) });
 const session = createSession({
   getState: () => state,
   dispatch: (a) => dispatch(a),
   search: () => coordinator,
   lens: () => lens,
+  traces: () => traces,
 });
 const view = createView({
   dispatch: (a) => dispatch(a),

@@ -95,6 +95,10 @@ impl Default for PhysicsSettings {
     }
 }
 
+/// Most simulation steps one evaluation may take (duration / dt): a trace of this many
+/// steps runs for seconds even natively, and on the page it goes to a worker.
+pub const MAX_STEPS: usize = 10_000_000;
+
 impl PhysicsSettings {
     /// Number of physics steps per simulated run.
     pub fn steps(&self) -> usize {
@@ -139,7 +143,7 @@ impl PhysicsSettings {
                 self.control_interval, self.dt
             ));
         }
-        if self.steps() > 10_000_000 {
+        if self.steps() > MAX_STEPS {
             return Err(format!(
                 "physics: {} steps per evaluation is too many; raise dt or shorten the duration",
                 self.steps()

@@ -49,14 +49,24 @@ export interface EvolveState {
   started: number;
 }
 
+/**
+ * What a first run does. Clearance (every node as high off the ground as possible) with EP2-1
+ * has the best so far leave the ground — every node 10 cm up or more — within 2,000
+ * evaluations for each of seeds 0–9 (tests/wasm/first-run.test.ts), a few seconds in the
+ * browser. The study's jump with SPHC-1 first finds the figure raising its arms: only 2 of
+ * those seeds leave the ground by 5,000.
+ */
 export const DEFAULT_FORM: EvolveForm = {
   figure: 'star-man',
-  problem: 'jump',
-  algorithm: 'SPHC-1',
+  problem: 'clearance',
+  algorithm: 'EP2-1',
   seed: 0,
-  budget: 40_000,
+  budget: 10_000,
   parallelism: 'auto',
 };
+
+/** The study's own set-up: Mr. Star-Man's jump with its budget of 40,000 evaluations. */
+export const STUDY_FORM: Partial<EvolveForm> & { budget: number } = { figure: 'star-man', problem: 'jump', budget: 40_000 };
 
 export const initialEvolve: EvolveState = { form: DEFAULT_FORM, run: null, started: 0 };
 

@@ -35,6 +35,8 @@ export interface WatchState {
   /** Replay time (s of simulated time). */
   time: number;
   loop: boolean;
+  /** A replay being computed off the page (too long to compute here), with its progress 0–1. */
+  pending: { label: string; progress: number } | null;
 }
 
 export const initialWatch: WatchState = {
@@ -46,6 +48,7 @@ export const initialWatch: WatchState = {
   speed: 1,
   time: 0,
   loop: true,
+  pending: null,
 };
 
 export type WatchAction =
@@ -56,7 +59,9 @@ export type WatchAction =
   | { type: 'watch-speed'; speed: number }
   | { type: 'watch-seek'; time: number }
   | { type: 'watch-loop'; loop: boolean }
-  | { type: 'watch-tick'; dt: number };
+  | { type: 'watch-tick'; dt: number }
+  | { type: 'watch-pending'; label: string; progress: number }
+  | { type: 'watch-pending-end' };
 
 const clampTime = (state: WatchState, t: number): number => Math.min(Math.max(0, Number.isFinite(t) ? t : 0), state.trace?.duration ?? 0);
 
@@ -80,6 +85,7 @@ export function updateWatch(state: WatchState, action: WatchAction): WatchState 
         error: action.error,
         fitnessText: action.fitnessText,
         playing: action.trace ? (action.autoplay ?? state.playing) : false,
+        pending: null,
       };
       return { ...next, time: sameOrigin ? clampTime(next, state.time) : 0 };
     }
@@ -98,6 +104,10 @@ export function updateWatch(state: WatchState, action: WatchAction): WatchState 
       return { ...state, time: clampTime(state, action.time) };
     case 'watch-loop':
       return { ...state, loop: action.loop };
+    case 'watch-pending':
+      return { ...state, pending: { label: action.label, progress: Math.min(Math.max(action.progress, 0), 1) } };
+    case 'watch-pending-end':
+      return state.pending ? { ...state, pending: null } : state;
     case 'watch-tick': {
       if (!state.playing || !state.trace) return state;
       const duration = state.trace.duration;

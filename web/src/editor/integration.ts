@@ -217,7 +217,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
         fitness: fitness as unknown as Record<string, unknown>,
       };
       const genome = Float64Array.from(shared.genome);
-      deps.session.watch(
+      const replay = deps.session.watch(
         {
           origin: 'link',
           label: `${figure.name} · controller ${how}`,
@@ -228,25 +228,17 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
         },
         true,
       );
-      reportReplay(config, genome, shared.fitness, shared.physicsVersion);
       dispatch({ type: 'tab', tab: 'watch' });
+      // The replay is the evaluation: its fitness is what the controller scores here (a long
+      // one is computed off the page, so this may come later, or not at all if cancelled).
+      void replay.then((trace) => {
+        if (trace) reportReplay(trace.fitness, shared.fitness, shared.physicsVersion);
+      });
     }
   }
 
-  /** Evaluates the shared controller here and says whether it scores as recorded. */
-  function reportReplay(config: ConfigJson, genome: Float64Array, recorded: number | null | undefined, madeWith: number): void {
-    let here: number;
-    try {
-      const c = new core.Core(JSON.stringify(config));
-      try {
-        here = c.evaluate(genome)[0]!;
-      } finally {
-        c.free();
-      }
-    } catch (error) {
-      notice('error', `The shared controller could not be evaluated: ${error instanceof Error ? error.message : String(error)}`);
-      return;
-    }
+  /** Says whether the shared controller scores here as recorded. */
+  function reportReplay(here: number, recorded: number | null | undefined, madeWith: number): void {
     lastReplay = { fitness: here, recorded: recorded ?? null };
     document.body.dataset.sharedFitness = String(here);
     if (recorded === undefined || recorded === null) {

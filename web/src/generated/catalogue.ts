@@ -222,6 +222,7 @@ export const CATALOGUE = {
       "omegaMax": 10.0,
       "speedGuard": 4.0
     },
+    "maxSteps": 10000000,
     "ranges": [
       {
         "integer": false,

@@ -1,7 +1,10 @@
 /**
  * Exporting what the canvas shows: the current frame as PNG, and a replay as a WebM
- * video (MediaRecorder on `canvas.captureStream()`).
+ * video (MediaRecorder on `canvas.captureStream()`, its duration written in by
+ * fix-webm-duration).
  */
+
+import fixWebmDuration from 'fix-webm-duration';
 
 /** Saves a Blob as a file through a temporary link. */
 export function downloadBlob(blob: Blob, filename: string): void {
@@ -100,6 +103,7 @@ export async function recordWebm(canvas: HTMLCanvasElement, play: () => Promise<
     ),
   );
   recorder.start(250);
+  const started = performance.now();
   try {
     const aborted = new Promise<void>((resolve) => options.signal?.addEventListener('abort', () => resolve(), { once: true }));
     await Promise.race([play(), aborted, failed]);
@@ -110,9 +114,12 @@ export async function recordWebm(canvas: HTMLCanvasElement, play: () => Promise<
     });
   }
   await Promise.race([stopped, failed]);
+  const durationMs = performance.now() - started;
   const blob = new Blob(chunks, { type: type.split(';')[0] });
   if (blob.size === 0) throw new RecordingError('The recording is empty (nothing was drawn while recording).');
-  return blob;
+  // MediaRecorder streams its WebM without a duration, so players cannot seek or show the
+  // length until they have read it all; write the duration into the file's header.
+  return fixWebmDuration(blob, durationMs, { logger: false });
 }
 
 export async function exportWebm(

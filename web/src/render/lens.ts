@@ -3,9 +3,10 @@
  * the fitness in words, figures' initial poses, and replay traces.
  *
  * Searches never run here — they run in the worker pool. A replay trace is one
- * simulation (about half a millisecond for the default 5 s), and computing it on the
- * page means the Watch view answers at once even while every worker is busy with a
- * search. Core objects are cached per configuration.
+ * simulation (about a millisecond for the default 5 s), and computing it on the page
+ * means the Watch view answers at once even while every worker is busy with a search;
+ * a trace too long for that goes to a worker of its own (web/src/ui/traces.ts). Core
+ * objects are cached per configuration.
  */
 import type * as Pkg from '@core/evomotion_core.js';
 import { parseCatalog, type Catalog, type ConfigJson } from '../app/catalog';
@@ -32,6 +33,8 @@ export interface ConfigFacts {
   rods: Uint32Array;
   genomeLen: number;
   noTouch: number[];
+  /** Simulation steps of one evaluation: what a trace costs. */
+  steps: number;
 }
 
 export interface Lens {
@@ -69,6 +72,7 @@ export function createLens(mod: LensModule, maxCached = 8): Lens {
         rods: core.rod_nodes(),
         genomeLen: core.genome_len(),
         noTouch,
+        steps: core.steps(),
       },
     };
     cores.set(key, e);

@@ -5,7 +5,7 @@
  */
 import { configFor, MAX_UI_BUDGET, parseWhole, type Catalog } from '../app/catalog';
 import { curveValues } from '../app/curve';
-import { activeRate, elapsedSeconds, isActive, type EvolveForm, type RunStatus } from '../app/evolve';
+import { activeRate, elapsedSeconds, isActive, STUDY_FORM, type EvolveForm, type RunStatus } from '../app/evolve';
 import * as fmt from '../app/format';
 import type { Parallelism } from '../app/jobs';
 import { createLiveChart, type LiveChart } from '../plot/live';
@@ -15,6 +15,24 @@ import { comTrail, contactsOf, poseAt, traceExtent, type Trace } from '../render
 import { byId, checkWholeField, fillSelect, setAttr, setText } from './dom';
 import type { Part } from './shell';
 import type { ViewDeps } from './view';
+
+/** localStorage key: the user hid the introduction. */
+const INTRO_HIDDEN = 'evomotion.introHidden.v1';
+
+const readFlag = (key: string): boolean => {
+  try {
+    return localStorage.getItem(key) === '1';
+  } catch {
+    return false; // storage blocked: show it
+  }
+};
+const writeFlag = (key: string): void => {
+  try {
+    localStorage.setItem(key, '1');
+  } catch {
+    /* storage blocked: hidden until reload */
+  }
+};
 
 export function createEvolveView(deps: ViewDeps): Part {
   const { dispatch, session } = deps;
@@ -62,6 +80,20 @@ export function createEvolveView(deps: ViewDeps): Part {
     setText(formError, text);
     start.disabled = !!text || start.dataset.busy === 'true';
   };
+
+  // The introduction: hidden for good once the user hides it.
+  const intro = byId('intro');
+  intro.hidden = readFlag(INTRO_HIDDEN);
+  byId('intro-hide').addEventListener('click', () => {
+    intro.hidden = true;
+    writeFlag(INTRO_HIDDEN);
+    byId<HTMLButtonElement>('evolve-start').focus();
+  });
+  byId('intro-study').addEventListener('click', () => {
+    patch(STUDY_FORM);
+    budget.value = String(STUDY_FORM.budget);
+    problem.focus();
+  });
 
   form.addEventListener('submit', (e) => {
     e.preventDefault();
@@ -138,7 +170,11 @@ export function createEvolveView(deps: ViewDeps): Part {
     );
     fillSelect(
       problem,
-      catalog.problems.map((x) => ({ value: x.id, label: x.name, title: x.description })),
+      catalog.problems.map((x) => ({
+        value: x.id,
+        label: x.id === STUDY_FORM.problem ? `${x.name} (the study's)` : x.name,
+        title: x.description,
+      })),
       f.problem,
     );
     fillSelect(

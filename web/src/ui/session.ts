@@ -11,6 +11,8 @@ import type { JobResult, RunHandle, SearchService } from '../app/jobs';
 import type { Action, AppState } from '../app/state';
 import type { WatchSource } from '../app/watch';
 import type { Lens } from '../render/lens';
+import type { Trace } from '../render/trace';
+import { TraceCancelled, type TraceJob, type Traces } from './traces';
 
 export interface Session {
   startEvolve(): void;
@@ -21,8 +23,10 @@ export interface Session {
   watchBest(): void;
   /** Replays random_genome(seed) of the Evolve form's configuration. */
   watchRandom(seed?: number): void;
-  /** Replays any genome on any configuration (tests, the gallery). */
-  watch(source: WatchSource, autoplay?: boolean): void;
+  /** Replays any genome on any configuration (tests, the gallery); resolves with its trace. */
+  watch(source: WatchSource, autoplay?: boolean): Promise<Trace | null>;
+  /** Cancels a replay being computed off the page; Watch keeps what it showed before. */
+  cancelTrace(): void;
   startCompare(): void;
   stopCompare(): void;
 }
@@ -32,6 +36,7 @@ export function createSession(deps: {
   dispatch: (a: Action) => void;
   search: () => SearchService | null;
   lens: () => Lens | null;
+  traces: () => Traces;
   now?: () => number;
 }): Session {
   const { getState, dispatch } = deps;
@@ -43,21 +48,72 @@ export function createSession(deps: {
 
   const noTouchOf = (config: ConfigJson): number[] => (Array.isArray(config.figure.noTouch) ? (config.figure.noTouch as number[]) : []);
 
-  const load = (source: WatchSource, autoplay?: boolean): void => {
+  // A trace too long for the page runs in the trace worker: one at a time. A newer best
+  // of the run being traced waits for it (so some best is always shown); anything else
+  // cancels it.
+  let tracing: { job: TraceJob; origin: string } | null = null;
+  let queued: { source: WatchSource; autoplay?: boolean; resolve: (t: Trace | null) => void } | null = null;
+
+  const loaded = (source: WatchSource, autoplay: boolean | undefined, trace: Trace | null, failure: unknown): Trace | null => {
     const lens = deps.lens();
-    if (!lens) return;
-    let trace = null;
-    let error: string | null = null;
-    let fitnessText = '';
-    try {
-      fitnessText = lens.facts(source.config).fitnessText;
-      trace = lens.trace(source.config, source.genome);
-      if (!trace.valid) error = lens.invalidReason(trace.reasonCode);
-    } catch (e) {
-      error = e instanceof Error ? e.message : String(e);
-    }
-    dispatch({ type: 'watch-load', source, trace, error, fitnessText, autoplay });
+    let error = failure === null ? null : failure instanceof Error ? failure.message : String(failure);
+    if (trace && !trace.valid && lens) error = lens.invalidReason(trace.reasonCode);
+    const fitnessText = lens?.factsOrNull(source.config)?.fitnessText ?? '';
+    // A controller no search scored (NaN) scores what its trace says.
+    const scored = Number.isNaN(source.fitness) && trace ? { ...source, fitness: trace.fitness } : source;
+    dispatch({ type: 'watch-load', source: scored, trace, error, fitnessText, autoplay });
+    return trace;
   };
+
+  const traceInWorker = (source: WatchSource, autoplay: boolean | undefined): Promise<Trace | null> => {
+    const traces = deps.traces();
+    const job = traces.inWorker(source.config, source.genome, (progress) =>
+      dispatch({ type: 'watch-pending', label: source.label, progress }),
+    );
+    tracing = { job, origin: source.origin };
+    dispatch({ type: 'watch-pending', label: source.label, progress: 0 });
+    const settle = (trace: Trace | null, failure: unknown): Trace | null => {
+      if (tracing?.job === job) tracing = null;
+      const result = failure instanceof TraceCancelled ? null : loaded(source, autoplay, trace, failure);
+      if (failure instanceof TraceCancelled && !tracing) dispatch({ type: 'watch-pending-end' });
+      const waiting = queued;
+      queued = null;
+      if (waiting && !tracing) void traceInWorker(waiting.source, waiting.autoplay).then(waiting.resolve);
+      return result;
+    };
+    return job.result.then(
+      (trace) => settle(trace, null),
+      (error: unknown) => settle(null, error),
+    );
+  };
+
+  /** Loads `source` into Watch; resolves with its trace (null if it failed or was cancelled). */
+  const load = (source: WatchSource, autoplay?: boolean): Promise<Trace | null> => {
+    const lens = deps.lens();
+    if (!lens) return Promise.resolve(null);
+    if (deps.traces().heavy(source.config)) {
+      if (tracing && tracing.origin === source.origin) {
+        queued?.resolve(null);
+        return new Promise((resolve) => {
+          queued = { source, autoplay, resolve };
+        });
+      }
+      cancelTrace();
+      return traceInWorker(source, autoplay);
+    }
+    cancelTrace();
+    try {
+      return Promise.resolve(loaded(source, autoplay, lens.trace(source.config, source.genome), null));
+    } catch (e) {
+      return Promise.resolve(loaded(source, autoplay, null, e));
+    }
+  };
+
+  function cancelTrace(): void {
+    queued?.resolve(null);
+    queued = null;
+    tracing?.job.cancel();
+  }
 
   const sourceOfBest = (best: BestSoFar, final: boolean): WatchSource | null => {
     const run = getState().evolve.run;
@@ -85,7 +141,7 @@ export function createSession(deps: {
       const src = sourceOfBest(run.best, true);
       const w = getState().watch;
       // Follow the run in Watch unless the user is replaying something else.
-      if (src && (!w.source || w.source.origin === id || w.source.origin.startsWith('run-'))) load(src, true);
+      if (src && (!w.source || w.source.origin === id || w.source.origin.startsWith('run-'))) void load(src, true);
     }
     if (r.stopped) notice('info', `Run stopped after ${count(r.evaluations)} evaluations; its best controller is kept.`);
   };
@@ -117,7 +173,7 @@ export function createSession(deps: {
         dispatch({ type: 'evolve-best', id, best });
         const src = sourceOfBest(best, false);
         const w = getState().watch;
-        if (src && (!w.source || w.source.origin === id)) load(src, w.source ? undefined : true);
+        if (src && (!w.source || w.source.origin === id)) void load(src, w.source ? undefined : true);
       });
       h.result.then(
         (r) => {
@@ -152,7 +208,7 @@ export function createSession(deps: {
       const run = getState().evolve.run;
       if (run?.best) {
         const src = sourceOfBest(run.best, run.status === 'done');
-        if (src) load(src, true);
+        if (src) void load(src, true);
       }
       dispatch({ type: 'tab', tab: 'watch' });
     },
@@ -165,20 +221,23 @@ export function createSession(deps: {
       const config = configFor(state.catalog, f.figure, f.problem);
       const genome = lens.randomGenome(config, s);
       const figure = state.catalog.figures.find((x) => x.id === f.figure)?.name ?? f.figure;
-      let fitness = -Infinity;
-      try {
-        fitness = lens.trace(config, genome).fitness;
-      } catch {
-        /* shown by load() */
-      }
-      load(
-        { origin: `random-${s}`, label: `${figure} · random controller, seed ${s}`, genome, config, fitness, noTouch: noTouchOf(config) },
+      // The search did not score this one: its fitness is the trace's own.
+      void load(
+        {
+          origin: `random-${s}`,
+          label: `${figure} · random controller, seed ${s}`,
+          genome,
+          config,
+          fitness: Number.NaN,
+          noTouch: noTouchOf(config),
+        },
         true,
       );
     },
     watch(source, autoplay = true) {
-      load(source, autoplay);
+      return load(source, autoplay);
     },
+    cancelTrace,
     startCompare() {
       const state = getState();
       const search = deps.search();

@@ -42,6 +42,7 @@ export function createWatchView(deps: ViewDeps): Part {
   loop.addEventListener('change', () => dispatch({ type: 'watch-loop', loop: loop.checked }));
   follow.addEventListener('change', () => draw(deps.getState()));
   byId('watch-random').addEventListener('click', () => session.watchRandom());
+  byId('watch-pending-cancel').addEventListener('click', () => session.cancelTrace());
   // Space toggles play while the Watch view is shown (not while typing in a field).
   document.addEventListener('keydown', (e) => {
     if (e.key !== ' ' || deps.getState().tab !== 'watch') return;
@@ -272,6 +273,16 @@ export function createWatchView(deps: ViewDeps): Part {
         play.disabled = !w.trace;
         scrub.disabled = !w.trace;
         scrub.max = String(w.trace?.duration ?? 5);
+      }
+      if (w.pending !== pw?.pending) {
+        const box = byId('watch-pending');
+        box.hidden = !w.pending;
+        if (w.pending) {
+          const percent = Math.floor(w.pending.progress * 100);
+          setText(byId('watch-pending-text'), `Computing the replay of ${w.pending.label}: ${percent} %`);
+          setAttr(byId('watch-pending-bar'), 'aria-valuenow', String(percent));
+          byId('watch-pending-fill').style.width = `${percent}%`;
+        }
       }
       if (w.playing !== pw?.playing) {
         play.classList.toggle('playing', w.playing);

@@ -22,6 +22,7 @@ export { canonicalJson };
 
 type SearchRunInstance = InstanceType<SearchModule['SearchRun']>;
 type DemeRunInstance = InstanceType<SearchModule['DemeRun']>;
+type TracerInstance = ReturnType<CoreInstance['tracer']>;
 
 /**
  * The figure's own `name` if it has one, else the name of the preset whose figure the
@@ -63,6 +64,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
   const runs = new Map<string, SearchRunInstance>();
   const cores = new Map<string, CoreInstance>();
   const demeRuns = new Map<string, DemeRunInstance>();
+  const tracers = new Map<string, TracerInstance>();
   /** Runs whose batch from `runBatch` is handed out and not yet reported. */
   const pending = new Set<string>();
   /** Best fitness of each run (`[fitness, index]` of each deme group) last reported. */
@@ -249,6 +251,28 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
         out.best = best;
       }
       return out;
+    },
+    traceOpen({ key, configJson, genome }) {
+      if (!mod) throw new StageError({ stage: 'request', message: 'the core is not loaded (send init first)' });
+      const c = new mod.Core(configJson);
+      try {
+        replace(tracers, key, c.tracer(genome));
+        return { steps: c.steps() };
+      } finally {
+        c.free();
+      }
+    },
+    traceStep({ key, maxSteps }) {
+      const tracer = keyed(tracers, key, 'trace');
+      const done = tracer.advance(Math.max(1, Math.min(maxSteps, 0xffffffff)));
+      return { progress: tracer.progress(), done };
+    },
+    traceClose({ key, keep }) {
+      const tracer = keyed(tracers, key, 'trace');
+      const trace = keep ? tracer.result() : new Float64Array(0);
+      tracer.free();
+      tracers.delete(key);
+      return { trace };
     },
     demeClose({ key }) {
       const group = keyed(demeRuns, key, 'deme group');

@@ -79,6 +79,14 @@ export interface CoreMethods {
   demeEpoch: { params: { key: string; inbound: Float64Array }; result: DemeEpochResult };
   /** The group's best `[fitness, globalIndex (−1: none), genes…]`; frees it. */
   demeClose: { params: { key: string }; result: { best: Float64Array } };
+
+  // --- Replay traces too long to compute on the page, in pieces (web/src/ui/traces.ts).
+  /** Start tracing `genome` under a configuration; `steps` is the whole motion's. */
+  traceOpen: { params: { key: string; configJson: string; genome: Float64Array }; result: { steps: number } };
+  /** Simulate up to `maxSteps` more steps of trace `key`. */
+  traceStep: { params: { key: string; maxSteps: number }; result: { progress: number; done: boolean } };
+  /** The trace (the layout of `Core.trace`; empty unless `keep`); frees it. */
+  traceClose: { params: { key: string; keep: boolean }; result: { trace: Float64Array } };
 }
 
 /** A run just opened. */
@@ -187,6 +195,9 @@ export const CORE_METHODS: readonly CoreMethod[] = [
   'demeOpen',
   'demeEpoch',
   'demeClose',
+  'traceOpen',
+  'traceStep',
+  'traceClose',
 ];
 
 export function isCoreMethod(value: unknown): value is CoreMethod {
