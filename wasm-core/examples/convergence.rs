@@ -4,9 +4,11 @@
 //! force, landing impulse, take-off speed against the kinematic bound).
 //!
 //! Run: `cargo run --release --example convergence [-- budget [steps in ms, comma-separated]
-//! [fixture.json]]` (defaults: 4000 evaluations; 5, 2.5 and 1 ms). With a fixture path, the
-//! controllers evolved at the default step are written there (tests/golden/evolved.json,
-//! which tests/evolved.rs audits).
+//! [fixture.json or -] [seeds] [check]]` (defaults: 4000 evaluations; 5, 2.5 and 1 ms; seeds
+//! 0–2; no check). A check (`double`, `half`: the step ×2 or ½; `perturbed`: gravity ×1.01 and
+//! friction ×0.97) scores each controller by the lower of its fitness and the check's.
+//! With a fixture path, the controllers evolved at the default step are written there
+//! (tests/golden/evolved.json, which tests/evolved.rs audits).
 
 use evomotion_core::audit::{audit, Audit};
 use evomotion_core::fitness::problems;
@@ -15,7 +17,6 @@ use evomotion_core::scenario::{Config, Scenario};
 use evomotion_core::search::{presets, run_preset};
 
 const PRESETS: [&str; 5] = ["SPHC-1", "EP2-1", "SHC", "SSGA-1", "GGA-1"];
-const SEEDS: [u64; 3] = [0, 1, 2];
 
 fn config(problem: &str, dt: f64) -> Config {
     let fitness = problems::all().into_iter().find(|p| p.0 == problem).unwrap().2;
@@ -40,6 +41,27 @@ fn main() {
     let budget: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(4000);
     let steps: Vec<f64> =
         args.get(2).map(|s| s.split(',').filter_map(|x| x.parse().ok()).collect()).unwrap_or(vec![5.0, 2.5, 1.0]);
+    let seeds: u64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(3);
+    // Optionally score every controller by the lower of its fitness and that of a second
+    // simulation under changed physics (an experiment on robust scoring, not the product's).
+    let check: Option<fn(&Config) -> Config> = match args.get(5).map(String::as_str) {
+        None | Some("none") => None,
+        Some("double") => {
+            Some(|c| Config { physics: PhysicsSettings { dt: c.physics.dt * 2.0, ..c.physics.clone() }, ..c.clone() })
+        }
+        Some("half") => {
+            Some(|c| Config { physics: PhysicsSettings { dt: c.physics.dt / 2.0, ..c.physics.clone() }, ..c.clone() })
+        }
+        Some("perturbed") => Some(|c| Config {
+            physics: PhysicsSettings {
+                gravity: c.physics.gravity * 1.01,
+                friction: c.physics.friction * 0.97,
+                ..c.physics.clone()
+            },
+            ..c.clone()
+        }),
+        Some(other) => panic!("unknown check {other:?}: none, double, half or perturbed"),
+    };
     for ms in steps {
         let dt = ms * 1e-3;
         println!("## dt = {ms} ms: best controllers after {budget} evaluations, audited at dt/10");
@@ -47,7 +69,7 @@ fn main() {
         println!("|---|---|---|---|---|---|---|---|---|---|---|");
         let jobs: Vec<(&str, &str, u64)> = ["jump", "walk"]
             .iter()
-            .flat_map(|p| PRESETS.iter().flat_map(move |a| SEEDS.iter().map(move |s| (*p, *a, *s))))
+            .flat_map(|p| PRESETS.iter().flat_map(move |a| (0..seeds).map(move |s| (*p, *a, s))))
             .collect();
         let results: Vec<(usize, Audit, Vec<f64>)> = std::thread::scope(|scope| {
             let handles: Vec<_> = (0..2)
@@ -59,7 +81,12 @@ fn main() {
                             let c = config(problem, dt);
                             let s = Scenario::new(c.clone()).unwrap();
                             let spec = presets::preset(preset).unwrap();
-                            let r = run_preset(&spec, s.ops(), &mut |g| s.evaluate(g).fitness, budget, seed).unwrap();
+                            let check = check.as_ref().map(|f| Scenario::new(f(&c)).unwrap());
+                            let fitness = |g: &[f64]| {
+                                let f = s.evaluate(g).fitness;
+                                check.as_ref().map_or(f, |cs| f.min(cs.evaluate(g).fitness))
+                            };
+                            let r = run_preset(&spec, s.ops(), &mut |g| fitness(g), budget, seed).unwrap();
                             out.push((k, audit(&c, &r.best_genome, 10).unwrap(), r.best_genome));
                         }
                         out
@@ -70,7 +97,7 @@ fn main() {
             all.sort_by_key(|r| r.0);
             all
         });
-        let (mut fine, mut spread) = (vec![], vec![]);
+        let (mut fine, mut spread, mut by_problem) = (vec![], vec![], vec![vec![], vec![]]);
         for (k, a, _) in &results {
             let (problem, preset, seed) = jobs[*k];
             let f = a.variant("dt/10").unwrap();
@@ -88,6 +115,7 @@ fn main() {
                 st.takeoff_bound
             );
             fine.push(f.change);
+            by_problem[usize::from(problem == "walk")].push(f.change);
             spread.push(a.contact_spread());
         }
         let n = fine.len() as f64;
@@ -101,8 +129,16 @@ fn main() {
             100.0 * median(&mut spread),
             100.0 * under5
         );
+        for (problem, changes) in ["jump", "walk"].iter().zip(&mut by_problem) {
+            let under3 = changes.iter().filter(|&&c| c < 0.03).count() as f64 / changes.len() as f64;
+            println!(
+                "  {problem}: dt/10 median change {:.2}%, {:.0}% under 3%",
+                100.0 * median(changes),
+                100.0 * under3
+            );
+        }
         println!();
-        if let Some(path) = args.get(3).filter(|_| dt == PhysicsSettings::default().dt) {
+        if let Some(path) = args.get(3).filter(|p| *p != "-").filter(|_| dt == PhysicsSettings::default().dt) {
             let controllers: Vec<_> = results
                 .iter()
                 .map(|(k, a, g)| {
