@@ -1,11 +1,11 @@
 /**
- * Accessibility and phone width: axe-core over every view at desktop and phone width (no
- * serious or critical violations), every tab reachable at 390 px, the figure near the top,
+ * Accessibility and phone width: axe-core over every view at desktop and phone width, after
+ * a run (no serious or critical violations), every tab reachable at 390 px, the figure near the top,
  * one h1 and a skip link that moves focus to the content.
  */
 import AxeBuilder from '@axe-core/playwright';
 import { expect, type Page, test } from '@playwright/test';
-import { openApp } from './helpers';
+import { openApp, startRun } from './helpers';
 
 const TABS = ['evolve', 'watch', 'compare', 'editor', 'gallery'] as const;
 
@@ -24,6 +24,9 @@ for (const size of [
     test.setTimeout(120_000);
     await page.setViewportSize({ width: size.width, height: size.height });
     await openApp(page);
+    // With content: a finished run's chart and best, its replay in Watch.
+    await startRun(page, { budget: 300 });
+    await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 60_000 });
     for (const tab of TABS) {
       await page.locator(`#tab-${tab}`).click();
       await expect(page.locator(`#view-${tab}`)).toBeVisible();

@@ -258,3 +258,63 @@ test('bad links give a clear message, keep the last state, and never run their c
     await p.close();
   }
 });
+
+test('zoom and pan with the wheel, a background drag, a two-finger pinch and keys; 0 fits again', async ({ page }) => {
+  await ready(page);
+  await page.getByRole('tab', { name: 'Editor' }).click();
+  const canvas = page.getByTestId('rod-canvas');
+  await expect(canvas).toBeVisible();
+  const span = async () => {
+    const [a, b] = [await nodeAt(page, 0), await nodeAt(page, 1)];
+    return Math.hypot(b.x - a.x, b.y - a.y);
+  };
+  const fitted = await span();
+  const anchor = await nodeAt(page, 0);
+
+  // The wheel zooms about the pointer: the node under it stays put.
+  await page.mouse.move(anchor.x, anchor.y);
+  await page.mouse.wheel(0, -200);
+  await expect.poll(span).toBeGreaterThan(fitted * 1.4);
+  const still = await nodeAt(page, 0);
+  expect(Math.hypot(still.x - anchor.x, still.y - anchor.y)).toBeLessThan(1);
+
+  // Dragging the background pans; nothing is selected or moved.
+  const box = (await canvas.boundingBox())!;
+  const empty = { x: box.x + 12, y: box.y + 12 };
+  const before = await nodeAt(page, 0);
+  await drag(page, empty, { x: empty.x + 60, y: empty.y + 30 });
+  const after = await nodeAt(page, 0);
+  expect(after.x - before.x).toBeCloseTo(60, 0);
+  expect(after.y - before.y).toBeCloseTo(30, 0);
+  await expect(canvas).toHaveAttribute('data-rods', '5');
+
+  // Keys on the focused canvas: − zooms out, arrows pan, 0 fits the figure again.
+  await canvas.focus();
+  const zoomed = await span();
+  await page.keyboard.press('-');
+  await expect.poll(span).toBeLessThan(zoomed * 0.9);
+  const left = await nodeAt(page, 0);
+  await page.keyboard.press('ArrowLeft');
+  expect((await nodeAt(page, 0)).x).toBeGreaterThan(left.x + 20);
+  await page.keyboard.press('0');
+  await expect.poll(span).toBeCloseTo(fitted, 3);
+
+  // Two fingers spreading apart zoom in (touch through the DevTools protocol).
+  const cdp = await page.context().newCDPSession(page);
+  const mid = { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+  const touch = (type: 'touchStart' | 'touchMove' | 'touchEnd', d: number) =>
+    cdp.send('Input.dispatchTouchEvent', {
+      type,
+      touchPoints:
+        type === 'touchEnd'
+          ? []
+          : [
+              { x: mid.x - d, y: mid.y, id: 1 },
+              { x: mid.x + d, y: mid.y, id: 2 },
+            ],
+    });
+  await touch('touchStart', 40);
+  for (const d of [50, 60, 70, 80]) await touch('touchMove', d);
+  await touch('touchEnd', 80);
+  await expect.poll(span).toBeGreaterThan(fitted * 1.5);
+});

@@ -18,6 +18,7 @@ import { drawBackdrop, fitCanvas } from '../render/figure';
 import { checkFigure, offenders, type FigureCheck, type ValidateFigure } from './check';
 import { DEG, h, readNumber, short, toDegrees } from './dom';
 import { History } from './history';
+import { applyView, pinch, VIEW_KEYS, wheelFactor, zoomAt } from './view';
 import { hitTest, type Hit } from './hit';
 import {
   addRod,
@@ -100,6 +101,8 @@ const COLORS = {
   com: '#f97316',
 };
 
+const VIEW_HELP = ' Wheel or pinch to zoom, drag the background to pan (+, −, arrows, 0 to fit).';
+
 const TOOL_HELP: Record<Tool, string> = {
   move: 'Drag a node to move it; click a rod or node to edit it.',
   add: 'Drag from a node to an empty spot to add a rod there, or onto another node to join the two.',
@@ -111,6 +114,7 @@ type Selection = { kind: 'rod' | 'node'; index: number } | null;
 type Drag =
   | { kind: 'move'; node: number; start: Point; moved: boolean; before: Snapshot }
   | { kind: 'add'; from: number; to: Point; over: number | null }
+  | { kind: 'pan'; last: Point }
   | null;
 
 /** One undo step: the drawing and the figure made from it (kept, so undo restores exact numbers). */
@@ -244,7 +248,7 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     return { x, y };
   };
   const screenNodes = (doc: EditorDoc): Point[] => doc.nodes.map(screenOf);
-  const pointerPos = (ev: PointerEvent): Point => {
+  const pointerPos = (ev: MouseEvent): Point => {
     const rect = canvas.getBoundingClientRect();
     return { x: ev.clientX - rect.left, y: ev.clientY - rect.top };
   };
@@ -657,7 +661,7 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     undoBtn.disabled = !history.canUndo;
     redoBtn.disabled = !history.canRedo;
     if (document.activeElement !== nameInput) nameInput.value = doc.name;
-    help.textContent = TOOL_HELP[tool];
+    help.textContent = TOOL_HELP[tool] + VIEW_HELP;
     root.dataset.activeTool = tool;
     root.dataset.valid = String(check.ok);
     renderProps();
@@ -678,10 +682,30 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   }
 
   // ----- pointer and keys -----
+  // Pointers on the canvas (for a two-finger pinch) and the pinch in progress.
+  const pointers = new Map<number, Point>();
+  const startPan = (ev: PointerEvent, p: Point): void => {
+    drag = { kind: 'pan', last: p };
+    canvas.setPointerCapture?.(ev.pointerId);
+    canvas.style.cursor = 'grabbing';
+  };
   canvas.addEventListener('pointerdown', (ev) => {
+    const p = pointerPos(ev);
+    pointers.set(ev.pointerId, p);
+    if (pointers.size === 2) {
+      // A second finger: the gesture is a pinch; a node drag in progress is undone.
+      if (drag?.kind === 'move') history.replace(drag.before);
+      drag = null;
+      render();
+      return;
+    }
+    if (ev.button === 1) {
+      ev.preventDefault();
+      startPan(ev, p);
+      return;
+    }
     if (ev.button !== 0) return;
     canvas.focus();
-    const p = pointerPos(ev);
     const doc = cur();
     const hit = hitTest(p, screenNodes(doc), doc.rods);
     if (tool === 'delete') {
@@ -708,12 +732,30 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     if (hit?.kind === 'node') {
       drag = { kind: 'move', node: hit.index, start: p, moved: false, before: history.value };
       canvas.setPointerCapture?.(ev.pointerId);
+    } else if (!hit) {
+      startPan(ev, p);
     }
     render();
   });
 
   canvas.addEventListener('pointermove', (ev) => {
     const p = pointerPos(ev);
+    const before = pointers.get(ev.pointerId);
+    if (before) pointers.set(ev.pointerId, p);
+    if (pointers.size === 2 && before) {
+      const [other] = [...pointers].filter(([id]) => id !== ev.pointerId);
+      if (other) {
+        cam = pinch(cam, before, other[1], p, other[1]);
+        draw();
+      }
+      return;
+    }
+    if (drag?.kind === 'pan') {
+      cam = { ...cam, originX: cam.originX + p.x - drag.last.x, originY: cam.originY + p.y - drag.last.y };
+      drag.last = p;
+      draw();
+      return;
+    }
     const doc = cur();
     if (drag?.kind === 'move') {
       if (!drag.moved && Math.hypot(p.x - drag.start.x, p.y - drag.start.y) < 3) return;
@@ -738,10 +780,15 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   });
 
   const endDrag = (ev: PointerEvent): void => {
+    pointers.delete(ev.pointerId);
     const d = drag;
     drag = null;
     if (!d) return;
     canvas.releasePointerCapture?.(ev.pointerId);
+    if (d.kind === 'pan') {
+      canvas.style.cursor = 'default';
+      return;
+    }
     if (d.kind === 'move') {
       if (d.moved) commit(placeStanding(cur()), d.before);
       else render();
@@ -765,11 +812,23 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   };
   canvas.addEventListener('pointerup', endDrag);
   canvas.addEventListener('pointercancel', (ev) => {
+    pointers.delete(ev.pointerId);
     if (drag?.kind === 'move') history.replace(drag.before);
     drag = null;
     canvas.releasePointerCapture?.(ev.pointerId);
     render();
   });
+  canvas.addEventListener(
+    'wheel',
+    (ev) => {
+      ev.preventDefault();
+      // A trackpad pinch arrives as a wheel with Ctrl held, in smaller steps.
+      const delta = ev.deltaMode === 1 ? ev.deltaY * 40 : ev.deltaY;
+      cam = zoomAt(cam, pointerPos(ev), wheelFactor(ev.ctrlKey ? delta * 4 : delta));
+      draw();
+    },
+    { passive: false },
+  );
   canvas.addEventListener('pointerleave', () => {
     if (hover) {
       hover = null;
@@ -791,6 +850,12 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     } else if ((ev.key === 'Delete' || ev.key === 'Backspace') && selection) {
       ev.preventDefault();
       removeSelection();
+    } else if (!mod && !ev.altKey && VIEW_KEYS[ev.key] && target === canvas) {
+      ev.preventDefault();
+      const next = applyView(cam, VIEW_KEYS[ev.key]!, { x: size.width / 2, y: size.height / 2 });
+      if (next) cam = next;
+      else fit();
+      draw();
     } else if (ev.key === 'Escape') {
       if (drag?.kind === 'move') history.replace(drag.before);
       drag = null;
