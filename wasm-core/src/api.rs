@@ -301,6 +301,11 @@ impl SearchRun {
         self.run.driver().best_genome().map(|g| g.to_vec()).unwrap_or_default()
     }
 
+    /// Which evaluation found the best (1-based), 0 while nothing valid was found.
+    pub fn best_at(&self) -> usize {
+        self.run.driver().best_at()
+    }
+
     /// Best-so-far after each evaluation from `start` on (incremental live charts).
     pub fn curve_from(&self, start: u32) -> Vec<f64> {
         let curve = self.run.driver().curve();

@@ -18,8 +18,10 @@ use serde_json::{json, Value};
 
 /// The catalogue document.
 pub fn catalogue() -> Value {
-    let algorithms: Vec<Value> =
-        AlgorithmId::ALL.iter().map(|id| json!({ "id": id.as_str(), "parameters": id.parameters() })).collect();
+    let algorithms: Vec<Value> = AlgorithmId::ALL
+        .iter()
+        .map(|id| json!({ "id": id.as_str(), "parameters": id.parameters(), "parallelism": id.parallelism() }))
+        .collect();
     let presets: Vec<Value> = preset_names()
         .iter()
         .map(|name| json!({ "name": name, "algorithm": preset(name).map(|s| s.algorithm.as_str()) }))

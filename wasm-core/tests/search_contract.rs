@@ -153,6 +153,9 @@ fn curve_is_the_running_maximum_of_the_evaluations() {
         let g = d.best_genome().expect("a valid genome").to_vec();
         assert_eq!(sphere(&g).to_bits(), d.best_fitness().to_bits(), "{name}: best genome does not score best");
         assert!(d.best_fitness() > curve[0], "{name}: no progress at all in 1500 evaluations");
+        // The best is the first evaluation that reached the final best.
+        let first = seen.iter().position(|&f| f == d.best_fitness()).unwrap() + 1;
+        assert_eq!(d.best_at(), first, "{name}: best_at");
     }
 }
 

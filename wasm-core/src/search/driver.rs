@@ -75,6 +75,8 @@ pub struct Driver {
     curve: Vec<f64>,
     best_fitness: f64,
     best_genome: Vec<f64>,
+    /// Evaluations done when the best was found (it was the `best_at`-th), 0 before.
+    best_at: usize,
     invalid: usize,
     /// The batch handed out by `next_batch` and not yet reported.
     pending: Option<Batch>,
@@ -96,6 +98,7 @@ impl Driver {
             curve: Vec::with_capacity(budget),
             best_fitness: f64::NEG_INFINITY,
             best_genome: Vec::new(),
+            best_at: 0,
             invalid: 0,
             pending: None,
             pending_cut: false,
@@ -147,6 +150,7 @@ impl Driver {
                 self.best_fitness = f;
                 self.best_genome.clear();
                 self.best_genome.extend_from_slice(batch.row(i));
+                self.best_at = self.curve.len() + 1;
             }
             self.curve.push(self.best_fitness);
         }
@@ -204,6 +208,12 @@ impl Driver {
     /// Best fitness so far (−∞ while no evaluation was valid).
     pub fn best_fitness(&self) -> f64 {
         self.best_fitness
+    }
+
+    /// Which evaluation found the best (1-based: the evaluations done when it was found);
+    /// 0 while nothing valid was found.
+    pub fn best_at(&self) -> usize {
+        self.best_at
     }
 
     /// Best genome so far, if any evaluation was valid.

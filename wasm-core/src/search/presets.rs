@@ -100,6 +100,23 @@ impl AlgorithmId {
         }
     }
 
+    /// How a run of this algorithm spreads over workers: `"sliced"` when every batch is a
+    /// generation of independent evaluations worth cutting up, `"demes"` for islands (each
+    /// worker holds some), `"whole"` for steady-state searches whose batches are one or two
+    /// evaluations (a run per worker). Results never depend on it.
+    pub fn parallelism(self) -> &'static str {
+        match self {
+            AlgorithmId::Dga => "demes",
+            AlgorithmId::Rgt
+            | AlgorithmId::Gga
+            | AlgorithmId::Ep1
+            | AlgorithmId::Sphc
+            | AlgorithmId::Pga
+            | AlgorithmId::Cmaes => "sliced",
+            AlgorithmId::Ssga | AlgorithmId::Ep2 | AlgorithmId::Shc => "whole",
+        }
+    }
+
     /// The id as written in configurations ("rgt", "gga", …, "cmaes").
     pub fn as_str(self) -> &'static str {
         match self {

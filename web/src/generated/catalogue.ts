@@ -83,10 +83,12 @@ export const CATALOGUE = {
   "algorithms": [
     {
       "id": "rgt",
+      "parallelism": "sliced",
       "parameters": []
     },
     {
       "id": "gga",
+      "parallelism": "sliced",
       "parameters": [
         "population",
         "mutationRate",
@@ -95,6 +97,7 @@ export const CATALOGUE = {
     },
     {
       "id": "ssga",
+      "parallelism": "whole",
       "parameters": [
         "population",
         "mutationRate",
@@ -104,6 +107,7 @@ export const CATALOGUE = {
     },
     {
       "id": "dga",
+      "parallelism": "demes",
       "parameters": [
         "population",
         "mutationRate",
@@ -116,6 +120,7 @@ export const CATALOGUE = {
     },
     {
       "id": "ep1",
+      "parallelism": "sliced",
       "parameters": [
         "population",
         "mutationRate"
@@ -123,6 +128,7 @@ export const CATALOGUE = {
     },
     {
       "id": "ep2",
+      "parallelism": "whole",
       "parameters": [
         "population",
         "mutationRate",
@@ -131,6 +137,7 @@ export const CATALOGUE = {
     },
     {
       "id": "shc",
+      "parallelism": "whole",
       "parameters": [
         "population",
         "mutationRate"
@@ -138,6 +145,7 @@ export const CATALOGUE = {
     },
     {
       "id": "sphc",
+      "parallelism": "sliced",
       "parameters": [
         "population",
         "mutationRate",
@@ -146,6 +154,7 @@ export const CATALOGUE = {
     },
     {
       "id": "pga",
+      "parallelism": "sliced",
       "parameters": [
         "mutationRate",
         "crossoverRate",
@@ -155,6 +164,7 @@ export const CATALOGUE = {
     },
     {
       "id": "cmaes",
+      "parallelism": "sliced",
       "parameters": [
         "population",
         "sigma0"

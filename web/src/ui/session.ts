@@ -12,6 +12,7 @@ import type { Action, AppState } from '../app/state';
 import type { WatchSource } from '../app/watch';
 import type { Lens } from '../render/lens';
 import type { Trace } from '../render/trace';
+import { parallelismOf } from '../workers/coordinator';
 import { TraceCancelled, type TraceJob, type Traces } from './traces';
 
 export interface Session {
@@ -164,7 +165,8 @@ export function createSession(deps: {
       }
       dispatch({ type: 'evolve-started', id, spec, at: now() });
       // 'auto', or islands for a non-island algorithm: the coordinator's choice by algorithm.
-      const mode = f.parallelism === 'auto' || (f.parallelism === 'demes' && !f.algorithm.startsWith('DGA')) ? undefined : f.parallelism;
+      const mode =
+        f.parallelism === 'auto' || (f.parallelism === 'demes' && parallelismOf(f.algorithm) !== 'demes') ? undefined : f.parallelism;
       const h = search.runSearch({ id, spec }, mode);
       handle = h;
       h.onProgress((progress) => dispatch({ type: 'evolve-progress', progress }));

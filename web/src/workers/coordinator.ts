@@ -54,6 +54,7 @@
  * - `runJobs(…, signal)`: aborting stops the running jobs (they keep what they found)
  *   and skips the rest; every job still resolves, with `stopped: true`.
  */
+import { CATALOGUE } from '../generated/catalogue';
 import type { AlgorithmJson, RunSpec } from '../config/run';
 import type { WorkerEndpoint } from './endpoint';
 import { WorkerPool } from './pool';
@@ -129,13 +130,18 @@ export interface CoordinatorOptions {
   onWorkerReplaced?: (index: number, reason: string) => void;
 }
 
-/** The parallelism `runSearch` uses when none is given, from the algorithm. */
+/** The parallelism `runSearch` uses when none is given: the algorithm's, as the core's catalogue says. */
 export function defaultParallelism(spec: RunSpecJson): Parallelism {
   const a = spec.algorithm as { preset?: unknown; algorithm?: unknown };
-  const name = String(a.preset ?? a.algorithm ?? '').toLowerCase();
-  if (name.startsWith('dga')) return 'demes';
-  if (/^(gga|ep1|sphc|pga|cma|rgt)/.test(name)) return 'sliced';
-  return 'whole';
+  return parallelismOf(typeof a.preset === 'string' ? a.preset : null, typeof a.algorithm === 'string' ? a.algorithm : null);
+}
+
+/** How a preset's (or an algorithm id's) runs spread over workers; 'whole' when unknown. */
+export function parallelismOf(preset: string | null, algorithm: string | null = null): Parallelism {
+  // Preset names are case-insensitive, as in the core.
+  const wanted = preset?.toUpperCase();
+  const id = preset !== null ? CATALOGUE.presets.find((p) => p.name === wanted)?.algorithm : algorithm;
+  return CATALOGUE.algorithms.find((x) => x.id === id)?.parallelism ?? 'whole';
 }
 
 /**
@@ -229,12 +235,8 @@ class Sink {
    * reaches `fitness`, looking back from `upTo`); kept when strictly better (or as good and
    * found earlier), passed on at the next flush. Values redone after a crash repeat.
    */
-  improve(fitness: number, genome: Float64Array, upTo: number, evaluations?: number): void {
+  improve(fitness: number, genome: Float64Array, evaluations: number): void {
     if (!(fitness > -Infinity) || genome.length === 0) return;
-    if (evaluations === undefined) {
-      evaluations = Math.min(upTo, this.known);
-      while (evaluations > 1 && this.curve[evaluations - 2] === fitness) evaluations--;
-    }
     const b = this.best;
     if (b && !(fitness > b.fitness || (fitness === b.fitness && evaluations < b.evaluations))) return;
     this.best = { genome, fitness, evaluations };
@@ -558,7 +560,7 @@ export class Coordinator {
             const done = status.evaluations - evaluations;
             sink.accept(evaluations, status.curve);
             evaluations = status.evaluations;
-            if (status.bestGenome) sink.improve(status.bestFitness, status.bestGenome, evaluations);
+            if (status.bestGenome) sink.improve(status.bestFitness, status.bestGenome, status.bestAt ?? evaluations);
             const ms = now() - t0;
             // Aim at ~stepMs per step; grow at most 2× a step (smooth early progress).
             if (done > 0) chunk = Math.max(1, Math.min(2 * chunk, 1_000_000, Math.round((done * this.stepMs) / Math.max(ms, 1))));
@@ -629,7 +631,7 @@ export class Coordinator {
           log.set(fitness, logged);
           sink.accept(logged, next.curve);
           logged = next.evaluations;
-          if (next.bestGenome) sink.improve(next.bestFitness, next.bestGenome, logged);
+          if (next.bestGenome) sink.improve(next.bestFitness, next.bestGenome, next.bestAt ?? logged);
           status = next;
           genes = next.genes.length > 0 ? next.genes : null;
           fitness = null;
@@ -726,7 +728,7 @@ export class Coordinator {
             }
             sink.accept(start, curve.subarray(start, prefix));
             for (const r of epoch) if (r.best) live = betterBest(live, r.best);
-            if (live.index >= 0 && live.index < prefix) sink.improve(live.fitness, live.genome, prefix, live.index + 1);
+            if (live.index >= 0 && live.index < prefix) sink.improve(live.fitness, live.genome, live.index + 1);
             inbound = joinMigrants(
               epoch.map((r) => r.migrants),
               stride,
@@ -742,7 +744,7 @@ export class Coordinator {
         const bests = await Promise.all(slots.map((s) => this.call(s, 'demeClose', { key })));
         best = { fitness: -Infinity, index: -1, genome: new Float64Array(0) };
         for (const { best: b } of bests) best = betterBest(best, b);
-        if (best.index >= 0) sink.improve(best.fitness, best.genome, known, best.index + 1);
+        if (best.index >= 0) sink.improve(best.fitness, best.genome, best.index + 1);
         return best;
       });
       sink.flush({ evaluations: known, bestFitness: result.fitness, invalid }, true);

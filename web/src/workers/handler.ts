@@ -97,6 +97,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
     if (status.bestFitness > (reported.get(key) ?? -Infinity)) {
       reported.set(key, status.bestFitness);
       status.bestGenome = run.best_genome();
+      status.bestAt = run.best_at();
     }
     return status;
   };

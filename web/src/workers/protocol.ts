@@ -107,6 +107,8 @@ export interface RunStatus {
   curve: Float64Array;
   /** The best genome, only when the best fitness improved since this run's last status. */
   bestGenome?: Float64Array;
+  /** With `bestGenome`: which evaluation found it (1-based, `SearchRun.best_at`). */
+  bestAt?: number;
 }
 
 export interface RunFinal {
