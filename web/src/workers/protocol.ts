@@ -43,7 +43,7 @@ export interface CoreMethods {
   /** `randomGenome(seed)` then `evaluate` in one round trip. */
   evaluateRandom: { params: { seed: number }; result: EvaluationResult };
 
-  // --- Search runs (used by the coordinator, web/src/workers/coordinator.ts). A worker
+  // --- Search runs (used by the coordinator, web/src/workers/coordinator/). A worker
   // keeps any number of runs, cores and deme groups by `key`; each lives until closed.
 
   /**

@@ -1,0 +1,162 @@
+/**
+ * What every run mode shares: pause and stop ({@link Control}), the listeners and the
+ * best-so-far curve of a job ({@link Sink}), and what a worker failure means.
+ */
+import { WorkerFailure, type RunStatus } from '../protocol';
+import { checkpointsOf, type BestReport, type JobProgress, type JobResult } from './jobs';
+
+/** Pause / stop state of one job. */
+export class Control {
+  paused = false;
+  stopped = false;
+  private wake: (() => void)[] = [];
+
+  pause(): void {
+    if (!this.stopped) this.paused = true;
+  }
+  resume(): void {
+    this.paused = false;
+    this.flush();
+  }
+  stop(): void {
+    this.stopped = true;
+    this.paused = false;
+    this.flush();
+  }
+  /** Resolves when not paused (immediately if running or stopped). */
+  gate(): Promise<void> {
+    if (!this.paused) return Promise.resolve();
+    return new Promise((resolve) => this.wake.push(resolve));
+  }
+  private flush(): void {
+    const w = this.wake;
+    this.wake = [];
+    for (const f of w) f();
+  }
+}
+
+/** Listeners and the best-so-far curve of one job; dedups values redone after a crash. */
+export class Sink {
+  readonly curve: Float64Array;
+  /** Values known so far (a prefix of the curve). */
+  known = 0;
+  /** Values already passed to curve listeners. */
+  private emitted = 0;
+  private lastFlush = 0;
+  private lastProgress = 0;
+  readonly curveCbs: ((start: number, values: Float64Array) => void)[] = [];
+  readonly progressCbs: ((p: JobProgress) => void)[] = [];
+  readonly bestCbs: ((best: BestReport) => void)[] = [];
+  /** The best so far, and whether listeners have heard it. */
+  private best: BestReport | null = null;
+  private bestHeard = true;
+  /** When the job got its worker(s) (not when it was queued). */
+  private started = now();
+
+  constructor(
+    readonly id: string,
+    readonly budget: number,
+    private readonly intervalMs: number,
+  ) {
+    this.curve = new Float64Array(Math.max(0, budget));
+  }
+
+  /** The job got its worker(s): its time and rate count from now. */
+  begin(): void {
+    this.started = now();
+  }
+
+  /** Best-so-far values for evaluations `from …` (may repeat known ones after a crash). */
+  accept(from: number, values: Float64Array): void {
+    const end = Math.min(from + values.length, this.budget);
+    if (end <= from) return;
+    this.curve.set(values.subarray(0, end - from), from);
+    if (end > this.known) this.known = end;
+  }
+
+  /**
+   * The best so far, found after `evaluations` (by default: where the known curve first
+   * reaches `fitness`, looking back from `upTo`); kept when strictly better (or as good and
+   * found earlier), passed on at the next flush. Values redone after a crash repeat.
+   */
+  improve(fitness: number, genome: Float64Array, evaluations: number): void {
+    if (!(fitness > -Infinity) || genome.length === 0) return;
+    const b = this.best;
+    if (b && !(fitness > b.fitness || (fitness === b.fitness && evaluations < b.evaluations))) return;
+    this.best = { genome, fitness, evaluations };
+    this.bestHeard = false;
+  }
+
+  /** Passes new curve values, the best and progress to the listeners (throttled unless `force`). */
+  flush(progress: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'>, force = false): void {
+    const t = now();
+    if (!force && t - this.lastFlush < this.intervalMs) return;
+    this.lastFlush = t;
+    if (this.known > this.emitted) {
+      const values = this.curve.slice(this.emitted, this.known);
+      const start = this.emitted;
+      this.emitted = this.known;
+      for (const cb of this.curveCbs) cb(start, values);
+    }
+    if (!this.bestHeard && this.best) {
+      this.bestHeard = true;
+      for (const cb of this.bestCbs) cb(this.best);
+    }
+    if (force || t - this.lastProgress >= this.intervalMs) {
+      this.lastProgress = t;
+      const seconds = (t - this.started) / 1000;
+      const p: JobProgress = {
+        id: this.id,
+        budget: this.budget,
+        ...progress,
+        evalsPerSecond: seconds > 0 ? progress.evaluations / seconds : 0,
+      };
+      for (const cb of this.progressCbs) cb(p);
+    }
+  }
+
+  result(
+    final: { bestFitness: number; bestGenome: Float64Array; invalid: number; evaluations: number },
+    stopped: boolean,
+    every?: number,
+  ): JobResult {
+    // A run redone after a crash may have stopped before the first attempt got as far.
+    this.known = Math.min(this.known, final.evaluations);
+    const curve = this.curve.slice(0, this.known);
+    const r: JobResult = {
+      id: this.id,
+      curve,
+      bestFitness: final.bestFitness,
+      bestGenome: final.bestGenome,
+      invalid: final.invalid,
+      evaluations: this.known,
+      stopped,
+      elapsedMs: now() - this.started,
+    };
+    if (every && every >= 1) r.checkpoints = checkpointsOf(curve, every);
+    return r;
+  }
+}
+
+export const now = (): number => (typeof performance !== 'undefined' ? performance.now() : Date.now());
+
+/** A failure that means the worker is gone (its state with it), not a bad request. */
+export function isCrash(error: unknown): boolean {
+  if (error instanceof WorkerFailure) return error.stage === 'worker' || error.stage === 'timeout';
+  return error instanceof Error && /worker pool has been terminated|no worker is available|failed to start/.test(error.message);
+}
+
+export class StoppedError extends Error {
+  constructor() {
+    super('the coordinator was closed');
+    this.name = 'StoppedError';
+  }
+}
+
+export function progressOf(s: RunStatus): Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'> {
+  return { evaluations: s.evaluations, bestFitness: s.bestFitness, invalid: s.invalid };
+}
+
+let keySeq = 0;
+/** A key for a run's state on a worker, unique in this page or process. */
+export const nextKey = (): number => ++keySeq;

@@ -1,0 +1,47 @@
+/** Whole runs: one `SearchRun` on one worker, stepped ~`stepMs` of evaluations per message. */
+import type { RunStatus } from '../protocol';
+import { isCrash, nextKey, now, progressOf, type Control, type Sink } from './control';
+import type { JobResult, RunJob } from './jobs';
+import type { Workers } from './workers';
+
+export async function runWhole(w: Workers, job: RunJob, ctl: Control, sink: Sink): Promise<JobResult> {
+  const empty = { bestFitness: -Infinity, bestGenome: new Float64Array(0), invalid: 0, evaluations: 0 };
+  if (ctl.stopped) return sink.result(empty, true, job.checkpointEvery);
+  const slot = await w.acquire();
+  sink.begin();
+  try {
+    if (ctl.stopped) return sink.result(empty, true, job.checkpointEvery);
+    const specJson = JSON.stringify(job.spec);
+    return await w.withRetries([slot], async () => {
+      const key = `run:${job.id}:${nextKey()}`;
+      await w.call(slot, 'runOpen', { key, specJson });
+      let evaluations = 0;
+      let chunk = 8;
+      let status: RunStatus | null = null;
+      try {
+        while (!status?.done) {
+          await ctl.gate();
+          if (ctl.stopped) break;
+          const t0 = now();
+          status = await w.call(slot, 'runStep', { key, maxEvaluations: chunk, curveFrom: evaluations });
+          const done = status.evaluations - evaluations;
+          sink.accept(evaluations, status.curve);
+          evaluations = status.evaluations;
+          if (status.bestGenome) sink.improve(status.bestFitness, status.bestGenome, status.bestAt ?? evaluations);
+          const ms = now() - t0;
+          // Aim at ~stepMs per step; grow at most 2× a step (smooth early progress).
+          if (done > 0) chunk = Math.max(1, Math.min(2 * chunk, 1_000_000, Math.round((done * w.stepMs) / Math.max(ms, 1))));
+          sink.flush(progressOf(status));
+        }
+      } catch (error) {
+        if (!isCrash(error)) void w.call(slot, 'runClose', { key }).catch(() => {});
+        throw error;
+      }
+      const final = await w.call(slot, 'runClose', { key });
+      sink.flush({ evaluations, bestFitness: final.bestFitness, invalid: final.invalid }, true);
+      return sink.result(final, !status?.done, job.checkpointEvery);
+    });
+  } finally {
+    w.release(slot);
+  }
+}
