@@ -13,6 +13,11 @@ export function fitness(v: number | null | undefined, digits = 4): string {
   return v.toFixed(digits);
 }
 
+/** A fitness in a sentence: up to 4 decimals, or why there is none ("invalid (…)"). */
+export function fitnessInWords(x: number): string {
+  return Number.isFinite(x) ? String(Math.round(x * 1e4) / 1e4) : 'invalid (the physics refused the motion)';
+}
+
 /** Evaluations per second, rounded sensibly. */
 export function rate(perSecond: number): string {
   if (!Number.isFinite(perSecond) || perSecond <= 0) return '—';

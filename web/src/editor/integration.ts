@@ -1,8 +1,9 @@
 /**
- * Wires the editing and sharing parts into the app: the Editor tab (rod and fitness editors), the
- * Gallery tab, the share box ("Copy link") under the Evolve view's progress card, PNG and
- * WebM export in the Watch view, opening a shared link (or the last state after a bad
- * one), and keeping the last state in localStorage.
+ * Wires the editing and sharing parts into the app: the Editor tab (rod and fitness
+ * editors), opening a shared link (or the last state), and keeping the last state in
+ * localStorage; and mounts the Share card (config/share-card.ts), the Gallery tab
+ * (gallery/tab.ts) and the Watch view's PNG and WebM export (media/watch-export.ts),
+ * which see the app's state through the functions given to them.
  *
  * It talks to the rest of the app only through its public actions (`catalog`,
  * `evolve-form`, `tab`, `notice`, `watch-*`) and the session's `watch`: an edited figure
@@ -13,19 +14,18 @@
  */
 import { configFor, MAX_UI_BUDGET, type Catalog, type ConfigJson, type FigurePreset, type ProblemPreset } from '../app/catalog';
 import { isActive } from '../app/evolve';
+import { fitnessInWords } from '../app/format';
 import type { Action, AppState } from '../app/state';
-import { checkWithCore, type CoreForCheck } from '../config/run';
+import type { CoreForCheck } from '../config/run';
 import { parseFigure, parseFitness, parseSharedState, SCHEMA_VERSION, type Figure, type Fitness, type SharedState } from '../config/schema';
-import { mountShareBox, type ShareBox } from '../config/share-box';
+import { mountShareCard } from '../config/share-card';
 import { hasSharePayload } from '../config/share';
 import { checkLink, resolveStartup, saveLastState, type KeyValueStorage, type Notice } from '../config/startup';
-import { mountGallery, type GalleryView } from '../gallery/gallery-view';
-import type { GalleryDraft, GalleryEntry } from '../gallery/store';
-import { figureThumbnail } from '../gallery/thumbnail';
-import { exportPng, exportWebm, RecordingError } from '../media/export';
+import { mountGalleryTab } from '../gallery/tab';
+import { mountWatchExport } from '../media/watch-export';
 import type { Lens } from '../render/lens';
 import type { Session } from '../ui/session';
-import { h, short } from './dom';
+import { h } from './dom';
 import { mountFitnessEditor, type FitnessEditor } from './fitness-editor';
 import { mountRodEditor, type RodEditor } from './rod-editor';
 import { describeFitness } from './terms';
@@ -245,15 +245,15 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
       notice(
         'info',
         Number.isFinite(here)
-          ? `The shared controller scores ${fmt(here)} here.`
+          ? `The shared controller scores ${fitnessInWords(here)} here.`
           : 'The shared controller is invalid here (the physics refused the motion).',
       );
     } else if (Object.is(recorded, here)) {
-      notice('info', `The shared controller scores ${fmt(here)} here — exactly as when it was shared.`);
+      notice('info', `The shared controller scores ${fitnessInWords(here)} here — exactly as when it was shared.`);
     } else {
       notice(
         'warn',
-        `The shared controller scores ${fmt(here)} here, but scored ${fmt(recorded)} when it was shared${madeWith !== physicsVersion ? ` (with physics version ${madeWith}; this app runs ${physicsVersion})` : ''}.`,
+        `The shared controller scores ${fitnessInWords(here)} here, but scored ${fitnessInWords(recorded)} when it was shared${madeWith !== physicsVersion ? ` (with physics version ${madeWith}; this app runs ${physicsVersion})` : ''}.`,
       );
     }
   }
@@ -389,136 +389,21 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
   }
 
   // ----- share box (Evolve view) -----
-  let shareBox: ShareBox | null = null;
-  const progress = byIdOrNull('evolve-progress');
-  if (progress?.parentElement) {
-    const card = h(
-      'section',
-      { class: 'card em-share-card', id: 'share-card', 'aria-labelledby': 'share-title' },
-      h(
-        'div',
-        { class: 'card-head' },
-        h('h2', { id: 'share-title', text: 'Share' }),
-        h('span', { class: 'muted small', text: 'figure, fitness, physics, algorithm, seed, budget and the best controller, in one link' }),
-      ),
-    );
-    progress.insertAdjacentElement('afterend', card);
-    shareBox = mountShareBox(card, {
-      getState: () => currentState(true),
-      describe: (s) => {
-        const parts = [
-          `${s.config.figure.name}`,
-          describeFitness(s.config.fitness),
-          `${'preset' in s.algorithm ? s.algorithm.preset : s.algorithm.algorithm}, seed ${s.seed}, budget ${s.budget.toLocaleString('en')}`,
-        ];
-        if (s.genome) parts.push(`best controller (fitness ${fmt(s.fitness ?? Number.NaN)})`);
-        return parts.join(' · ');
-      },
-    });
-  }
+  const shareBox = mountShareCard(() => currentState(true));
 
   // ----- gallery tab -----
-  let gallery: GalleryView | null = null;
-  const galleryMount = byIdOrNull('gallery-mount');
-  if (galleryMount) {
-    galleryMount.replaceChildren();
-    const draftFor = (kind: 'figure' | 'controller'): GalleryDraft | null => {
-      const state = currentState(kind === 'controller');
-      if (!state || (kind === 'controller' && !state.genome)) return null;
-      const fig = state.config.figure;
-      const problem =
-        catalog()?.problems.find((p) => canonicalJson(p.fitness) === canonicalJson(state.config.fitness))?.name ?? 'custom fitness';
-      const algo = 'preset' in state.algorithm ? state.algorithm.preset : state.algorithm.algorithm;
-      const name = kind === 'figure' ? fig.name : `${fig.name} · ${problem} · ${algo} seed ${state.seed}`;
-      return {
-        kind,
-        name: name.slice(0, 80).replace(/[<>]/g, ''),
-        state: kind === 'figure' ? { ...state, genome: undefined, fitness: undefined } : state,
-        fitness: kind === 'controller' ? (state.fitness ?? null) : null,
-        thumbnail: figureThumbnail(fig),
-      };
-    };
-    gallery = mountGallery(galleryMount, {
-      onOpen: (entry: GalleryEntry) => {
-        const checked = checkWithCore(entry.state, core);
-        if (!checked.ok) {
-          notice('error', `“${entry.name}” cannot be opened: ${checked.error}.`);
-          return;
-        }
-        open(entry.state, 'from the gallery');
-        notice('info', `Opened “${entry.name}” from the gallery.`);
-        if (!entry.state.genome) dispatch({ type: 'tab', tab: 'evolve' });
-      },
-      source: {
-        figure: () => draftFor('figure'),
-        controller: () => draftFor('controller'),
-        available: () => ({ figure: currentState(false) !== null, controller: !!matchingRun(getState())?.best }),
-      },
-    });
-  }
+  const gallery = mountGalleryTab({
+    catalog,
+    currentState,
+    hasBest: () => !!matchingRun(getState())?.best,
+    open,
+    notice,
+    dispatch,
+    core,
+  });
 
   // ----- PNG and WebM export (Watch view) -----
-  let recording: { resolve: () => void; started: boolean } | null = null;
-  const transport = document.querySelector('#watch .transport');
-  const watchCanvas = byIdOrNull<HTMLCanvasElement>('watch-canvas');
-  let mediaButtons: HTMLButtonElement[] = [];
-  if (transport && watchCanvas) {
-    const title = (): string => getState().watch.source?.label ?? 'evomotion';
-    const png = h('button', {
-      class: 'btn small',
-      type: 'button',
-      text: 'PNG',
-      title: 'Save the current frame as a PNG image',
-      'data-action': 'export-png',
-      onclick: () =>
-        void exportPng(watchCanvas, title()).catch((e: unknown) => notice('error', `The frame could not be saved: ${String(e)}`)),
-    });
-    const webm = h('button', {
-      class: 'btn small',
-      type: 'button',
-      text: 'WebM',
-      title: 'Record the whole replay as a WebM video (plays it once at 1×)',
-      'data-action': 'export-webm',
-      onclick: () => void recordReplay(webm),
-    });
-    mediaButtons = [png, webm];
-    transport.append(h('span', { class: 'em-media', role: 'group', 'aria-label': 'Export' }, png, webm));
-  }
-
-  async function recordReplay(button: HTMLButtonElement): Promise<void> {
-    const w = getState().watch;
-    if (!watchCanvas || !w.trace || recording) return;
-    const loop = w.loop;
-    const speed = w.speed;
-    button.disabled = true;
-    button.textContent = 'Recording…';
-    try {
-      await exportWebm(
-        watchCanvas,
-        () =>
-          new Promise<void>((resolve) => {
-            const rec = { resolve, started: false };
-            recording = rec;
-            dispatch({ type: 'watch-loop', loop: false });
-            dispatch({ type: 'watch-speed', speed: 1 });
-            dispatch({ type: 'watch-pause' });
-            dispatch({ type: 'watch-seek', time: 0 });
-            rec.started = true;
-            dispatch({ type: 'watch-play' });
-          }),
-        w.source?.label ?? 'evomotion-replay',
-      );
-      notice('info', 'The replay was saved as a WebM video.');
-    } catch (error) {
-      notice('error', error instanceof RecordingError ? error.message : `The video could not be recorded: ${String(error)}`);
-    } finally {
-      recording = null;
-      dispatch({ type: 'watch-loop', loop });
-      dispatch({ type: 'watch-speed', speed });
-      button.disabled = false;
-      button.textContent = 'WebM';
-    }
-  }
+  const media = mountWatchExport({ getState, dispatch, notice });
 
   // ----- startup: the link, else the last state (a plain reload keeps the user's work) -----
   const startup = resolveStartup(deps.url ?? location.href, storage, core);
@@ -585,11 +470,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
       followForm(state);
       scheduleSave();
     }
-    // The replay played through once (it stops at the end with loop off): the video is done.
-    if (recording?.started && !state.watch.playing) recording.resolve();
-    mediaButtons.forEach((b) => {
-      if (!recording) b.disabled = !state.watch.trace;
-    });
+    media?.render(state);
     if (state.tab === 'editor' && prev?.tab !== 'editor') rodEditor?.refresh();
     prev = state;
   }
@@ -633,11 +514,6 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
 
 function levelOf(n: Notice): 'info' | 'warn' | 'error' {
   return n.level === 'warning' ? 'warn' : n.level;
-}
-
-/** A fitness for a sentence; a non-finite one is an invalid evaluation, called so everywhere. */
-function fmt(x: number): string {
-  return Number.isFinite(x) ? short(x, 4) : 'invalid (the physics refused the motion)';
 }
 
 function safeLocalStorage(): KeyValueStorage | null {

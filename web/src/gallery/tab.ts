@@ -1,0 +1,65 @@
+/**
+ * The Gallery tab: saved figures and controllers of the current state, opened back through
+ * the same checks as a link.
+ */
+import type { Catalog } from '../app/catalog';
+import type { Action } from '../app/state';
+import { canonicalJson } from '../config/canonical';
+import { checkWithCore, type CoreForCheck } from '../config/run';
+import type { SharedState } from '../config/schema';
+import { mountGallery, type GalleryView } from './gallery-view';
+import type { GalleryDraft, GalleryEntry } from './store';
+import { figureThumbnail } from './thumbnail';
+
+export interface GalleryTabDeps {
+  catalog(): Catalog | null;
+  /** The app's state as a link would carry it (with the best controller if `withGenome`). */
+  currentState(withGenome: boolean): SharedState | null;
+  /** True when the current run has a best controller to save. */
+  hasBest(): boolean;
+  /** Opens a saved state as a link would be opened. */
+  open(state: SharedState, how: string): void;
+  notice(level: 'info' | 'warn' | 'error', text: string): void;
+  dispatch(action: Action): void;
+  core: CoreForCheck;
+}
+
+/** Mounts the gallery into `#gallery-mount`; null when the page has none. */
+export function mountGalleryTab(deps: GalleryTabDeps): GalleryView | null {
+  const mount = document.getElementById('gallery-mount');
+  if (!mount) return null;
+  mount.replaceChildren();
+  const draftFor = (kind: 'figure' | 'controller'): GalleryDraft | null => {
+    const state = deps.currentState(kind === 'controller');
+    if (!state || (kind === 'controller' && !state.genome)) return null;
+    const fig = state.config.figure;
+    const problem =
+      deps.catalog()?.problems.find((p) => canonicalJson(p.fitness) === canonicalJson(state.config.fitness))?.name ?? 'custom fitness';
+    const algo = 'preset' in state.algorithm ? state.algorithm.preset : state.algorithm.algorithm;
+    const name = kind === 'figure' ? fig.name : `${fig.name} · ${problem} · ${algo} seed ${state.seed}`;
+    return {
+      kind,
+      name: name.slice(0, 80).replace(/[<>]/g, ''),
+      state: kind === 'figure' ? { ...state, genome: undefined, fitness: undefined } : state,
+      fitness: kind === 'controller' ? (state.fitness ?? null) : null,
+      thumbnail: figureThumbnail(fig),
+    };
+  };
+  return mountGallery(mount, {
+    onOpen: (entry: GalleryEntry) => {
+      const checked = checkWithCore(entry.state, deps.core);
+      if (!checked.ok) {
+        deps.notice('error', `“${entry.name}” cannot be opened: ${checked.error}.`);
+        return;
+      }
+      deps.open(entry.state, 'from the gallery');
+      deps.notice('info', `Opened “${entry.name}” from the gallery.`);
+      if (!entry.state.genome) deps.dispatch({ type: 'tab', tab: 'evolve' });
+    },
+    source: {
+      figure: () => draftFor('figure'),
+      controller: () => draftFor('controller'),
+      available: () => ({ figure: deps.currentState(false) !== null, controller: deps.hasBest() }),
+    },
+  });
+}

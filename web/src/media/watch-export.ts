@@ -1,0 +1,87 @@
+/**
+ * The Watch view's export buttons: the current frame as PNG, the whole replay as a WebM
+ * video (played once at 1×, then the replay settings are put back).
+ */
+import type { Action, AppState } from '../app/state';
+import { h } from '../editor/dom';
+import { exportPng, exportWebm, RecordingError } from './export';
+
+export interface WatchExportDeps {
+  getState(): AppState;
+  dispatch(action: Action): void;
+  notice(level: 'info' | 'warn' | 'error', text: string): void;
+}
+
+export interface WatchExport {
+  /** Call on every state change: ends a recording when the replay has played through. */
+  render(state: AppState): void;
+}
+
+/** Adds the buttons to the Watch view's transport bar; null when the page has none. */
+export function mountWatchExport(deps: WatchExportDeps): WatchExport | null {
+  const { getState, dispatch, notice } = deps;
+  const transport = document.querySelector('#watch .transport');
+  const canvas = document.getElementById('watch-canvas') as HTMLCanvasElement | null;
+  if (!transport || !canvas) return null;
+  let recording: { resolve: () => void; started: boolean } | null = null;
+  const title = (): string => getState().watch.source?.label ?? 'evomotion';
+  const png = h('button', {
+    class: 'btn small',
+    type: 'button',
+    text: 'PNG',
+    title: 'Save the current frame as a PNG image',
+    'data-action': 'export-png',
+    onclick: () => void exportPng(canvas, title()).catch((e: unknown) => notice('error', `The frame could not be saved: ${String(e)}`)),
+  });
+  const webm = h('button', {
+    class: 'btn small',
+    type: 'button',
+    text: 'WebM',
+    title: 'Record the whole replay as a WebM video (plays it once at 1×)',
+    'data-action': 'export-webm',
+    onclick: () => void record(),
+  });
+  transport.append(h('span', { class: 'em-media', role: 'group', 'aria-label': 'Export' }, png, webm));
+
+  async function record(): Promise<void> {
+    const w = getState().watch;
+    if (!w.trace || recording) return;
+    const { loop, speed } = w;
+    webm.disabled = true;
+    webm.textContent = 'Recording…';
+    try {
+      await exportWebm(
+        canvas!,
+        () =>
+          new Promise<void>((resolve) => {
+            const rec = { resolve, started: false };
+            recording = rec;
+            dispatch({ type: 'watch-loop', loop: false });
+            dispatch({ type: 'watch-speed', speed: 1 });
+            dispatch({ type: 'watch-pause' });
+            dispatch({ type: 'watch-seek', time: 0 });
+            rec.started = true;
+            dispatch({ type: 'watch-play' });
+          }),
+        w.source?.label ?? 'evomotion-replay',
+      );
+      notice('info', 'The replay was saved as a WebM video.');
+    } catch (error) {
+      notice('error', error instanceof RecordingError ? error.message : `The video could not be recorded: ${String(error)}`);
+    } finally {
+      recording = null;
+      dispatch({ type: 'watch-loop', loop });
+      dispatch({ type: 'watch-speed', speed });
+      webm.disabled = false;
+      webm.textContent = 'WebM';
+    }
+  }
+
+  return {
+    render(state) {
+      // The replay played through once (it stops at the end with loop off): the video is done.
+      if (recording?.started && !state.watch.playing) recording.resolve();
+      if (!recording) for (const b of [png, webm]) b.disabled = !state.watch.trace;
+    },
+  };
+}
