@@ -18,7 +18,8 @@ import { drawBackdrop, fitCanvas } from '../render/figure';
 import { checkFigure, offenders, type FigureCheck, type ValidateFigure } from './check';
 import { DEG, h, readNumber, short, toDegrees } from './dom';
 import { History } from './history';
-import { applyView, pinch, VIEW_KEYS, wheelFactor, zoomAt } from './view';
+import { commandFor } from './keys';
+import { applyView, pinch, wheelFactor, zoomAt } from './view';
 import { hitTest, type Hit } from './hit';
 import {
   addRod,
@@ -839,28 +840,38 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
   root.addEventListener('keydown', (ev) => {
     const target = ev.target as HTMLElement | null;
     if (target && (target.tagName === 'INPUT' || target.tagName === 'SELECT' || target.tagName === 'TEXTAREA')) return;
-    const mod = ev.ctrlKey || ev.metaKey;
-    if (mod && ev.key.toLowerCase() === 'z') {
-      ev.preventDefault();
-      if (ev.shiftKey) api.redo();
-      else api.undo();
-    } else if (mod && ev.key.toLowerCase() === 'y') {
-      ev.preventDefault();
-      api.redo();
-    } else if ((ev.key === 'Delete' || ev.key === 'Backspace') && selection) {
-      ev.preventDefault();
-      removeSelection();
-    } else if (!mod && !ev.altKey && VIEW_KEYS[ev.key] && target === canvas) {
-      ev.preventDefault();
-      const next = applyView(cam, VIEW_KEYS[ev.key]!, { x: size.width / 2, y: size.height / 2 });
-      if (next) cam = next;
-      else fit();
-      draw();
-    } else if (ev.key === 'Escape') {
-      if (drag?.kind === 'move') history.replace(drag.before);
-      drag = null;
-      selection = null;
-      render();
+    const command = commandFor(ev);
+    if (!command) return;
+    switch (command.kind) {
+      case 'undo':
+        ev.preventDefault();
+        api.undo();
+        break;
+      case 'redo':
+        ev.preventDefault();
+        api.redo();
+        break;
+      case 'delete':
+        if (!selection) return;
+        ev.preventDefault();
+        removeSelection();
+        break;
+      case 'view': {
+        // Only on the canvas: elsewhere the arrows and + − keep their usual meaning.
+        if (target !== canvas) return;
+        ev.preventDefault();
+        const next = applyView(cam, command.view, { x: size.width / 2, y: size.height / 2 });
+        if (next) cam = next;
+        else fit();
+        draw();
+        break;
+      }
+      case 'cancel':
+        if (drag?.kind === 'move') history.replace(drag.before);
+        drag = null;
+        selection = null;
+        render();
+        break;
     }
   });
 
