@@ -53,16 +53,16 @@ test('the heaviest legal link opens without blocking the page, with progress and
   const pending = fresh.locator('#watch-pending');
   await expect(pending).toBeVisible({ timeout: 10_000 });
   await expect(fresh.locator('#watch-pending-text')).toContainText('Computing the replay');
-  // Progress moves while the page stays responsive: a click on another tab answers.
+  // Progress moves; Cancel (at once, before a fast machine has finished) keeps Watch as it was.
   await expect
     .poll(async () => Number(await fresh.locator('#watch-pending-bar').getAttribute('aria-valuenow')), { timeout: 60_000 })
     .toBeGreaterThan(0);
-  await fresh.getByRole('tab', { name: 'Editor' }).click();
-  await expect(fresh.locator('#view-editor')).toBeVisible();
-  await fresh.getByRole('tab', { name: 'Watch' }).click();
   await fresh.locator('#watch-pending-cancel').click();
   await expect(pending).toBeHidden();
   await expect(fresh.locator('#watch')).toHaveAttribute('data-state', 'empty');
+  // The page answered throughout: a click on another tab still does.
+  await fresh.getByRole('tab', { name: 'Editor' }).click();
+  await expect(fresh.locator('#view-editor')).toBeVisible();
   // The observer is real here (an unsupported one would see nothing and pass anything).
   expect(await fresh.evaluate(() => PerformanceObserver.supportedEntryTypes.includes('longtask'))).toBe(true);
   const tasks = await longTasks(fresh);
