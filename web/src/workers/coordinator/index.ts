@@ -85,14 +85,7 @@ export class Coordinator {
   private readonly onWorkerReplaced: ((index: number, reason: string) => void) | undefined;
   private closed = false;
   /** The workers as the run modes use them. */
-  private readonly workers: Workers = {
-    stepMs: 100,
-    acquire: () => this.acquire(),
-    grabFree: () => this.grabFree(),
-    release: (slot) => this.release(slot),
-    call: (slot, method, params) => this.call(slot, method, params),
-    withRetries: (slots, body) => this.withRetries(slots, body),
-  };
+  private readonly workers: Workers;
 
   constructor(
     private readonly makeEndpoint: () => WorkerEndpoint,
@@ -101,7 +94,14 @@ export class Coordinator {
   ) {
     if (!Number.isInteger(size) || size < 1) throw new RangeError(`coordinator size must be a positive integer, got ${size}`);
     this.stepMs = options.stepMs ?? 100;
-    this.workers = { ...this.workers, stepMs: this.stepMs };
+    this.workers = {
+      stepMs: this.stepMs,
+      acquire: () => this.acquire(),
+      grabFree: () => this.grabFree(),
+      release: (slot) => this.release(slot),
+      call: (slot, method, params) => this.call(slot, method, params),
+      withRetries: (slots, body) => this.withRetries(slots, body),
+    };
     this.maxRetries = options.maxRetries ?? 3;
     this.initTimeoutMs = options.initTimeoutMs ?? 30_000;
     this.onWorkerReplaced = options.onWorkerReplaced;
