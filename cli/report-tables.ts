@@ -3,9 +3,10 @@
  *   tsx cli/report-tables.ts results/star-man-jump
  * Ranking with final-fitness statistics, p-values against RGT and against the best
  * preset, the study's three findings checked on the pooled families, and the best
- * parameter set of each algorithm (as the study's Figure 10 shows).
+ * parameter set of each algorithm (as the study's Figure 10 shows). When the directory holds
+ * an audit (`npm run audit`), also the ranking by the fitness re-simulated at the finer step.
  */
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { mannWhitneyU, mean, median } from '../web/src/stats/index';
 import { parseRecords, type StudySummary } from './study';
@@ -53,7 +54,7 @@ if (pooled('EP').length && pooled('GA').length) {
 const algo = (name: string): string => name.replace(/-\d+$/, '');
 const algos = [...new Set(names.map(algo))];
 const bestOf = algos.map((a) => summary.ranking.find((n) => algo(n) === a)!);
-console.log('\n| algorithm | best preset | mean | beats RGT (p) |');
+console.log('\n| algorithm | best preset | mean | mean above RGT\'s (p) |');
 console.log('|---|---|---:|---:|');
 for (const b of [...bestOf].sort((x, y) => summary.ranking.indexOf(x) - summary.ranking.indexOf(y))) {
   const s = summary.presets.find((x) => x.preset === b)!;
@@ -69,3 +70,29 @@ const notAbove = names.filter((n) => n !== 'RGT' && !(summary.presets.find((x) =
 const notSig = names.filter((n) => n !== 'RGT' && !(pOf(n, 'RGT') < 0.05));
 console.log(`\npresets whose mean is not above RGT's: ${notAbove.join(', ') || 'none'}`);
 console.log(`presets not significantly different from RGT (p ≥ 0.05): ${notSig.join(', ') || 'none'}`);
+
+// The same presets ranked by their best controllers re-simulated at the audit's finer step.
+const auditPath = join(dir, 'audit.json');
+if (existsSync(auditPath)) {
+  interface AuditRun {
+    preset: string;
+    best: number;
+    audit: { variants: { name: string; fitness: number; change: number }[] };
+  }
+  const audit = JSON.parse(readFileSync(auditPath, 'utf8')) as { refine: number; runs: AuditRun[] };
+  const fine = `dt/${audit.refine}`;
+  const rows = names.map((name) => {
+    const runs = audit.runs.filter((r) => r.preset === name);
+    const atFine = runs.map((r) => r.audit.variants.find((v) => v.name === fine)!.fitness);
+    const moved = runs.filter((r) => r.audit.variants.find((v) => v.name === fine)!.change >= 0.03).length;
+    return { name, atFine, coarse: mean(runs.map((r) => r.best)), moved };
+  });
+  rows.sort((a, b) => mean(b.atFine) - mean(a.atFine));
+  console.log(`\n| rank | preset | mean at ${fine} | median at ${fine} | best at ${fine} | mean as run | runs changing ≥ 3% |`);
+  console.log('|---:|---|---:|---:|---:|---:|---:|');
+  rows.forEach((r, i) =>
+    console.log(
+      `| ${i + 1} | ${r.name} | ${f(mean(r.atFine))} | ${f(median(r.atFine))} | ${f(Math.max(...r.atFine))} | ${f(r.coarse)} | ${r.moved} |`,
+    ),
+  );
+}
