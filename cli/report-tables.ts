@@ -54,7 +54,7 @@ if (pooled('EP').length && pooled('GA').length) {
 const algo = (name: string): string => name.replace(/-\d+$/, '');
 const algos = [...new Set(names.map(algo))];
 const bestOf = algos.map((a) => summary.ranking.find((n) => algo(n) === a)!);
-console.log('\n| algorithm | best preset | mean | mean above RGT\'s (p) |');
+console.log("\n| algorithm | best preset | mean | mean above RGT's (p) |");
 console.log('|---|---|---:|---:|');
 for (const b of [...bestOf].sort((x, y) => summary.ranking.indexOf(x) - summary.ranking.indexOf(y))) {
   const s = summary.presets.find((x) => x.preset === b)!;
@@ -90,9 +90,9 @@ if (existsSync(auditPath)) {
   rows.sort((a, b) => mean(b.atFine) - mean(a.atFine));
   console.log(`\n| rank | preset | mean at ${fine} | median at ${fine} | best at ${fine} | mean as run | runs changing ≥ 3% |`);
   console.log('|---:|---|---:|---:|---:|---:|---:|');
-  rows.forEach((r, i) =>
+  for (const [i, r] of rows.entries()) {
     console.log(
       `| ${i + 1} | ${r.name} | ${f(mean(r.atFine))} | ${f(median(r.atFine))} | ${f(Math.max(...r.atFine))} | ${f(r.coarse)} | ${r.moved} |`,
-    ),
-  );
+    );
+  }
 }

@@ -103,6 +103,8 @@ describe('coordinator on worker_threads: independent of the number of workers', 
     expect(defaultParallelism(spec('GGA-1', 1, 0))).toBe('sliced');
     expect(defaultParallelism(spec('EP1-2', 1, 0))).toBe('sliced');
     expect(defaultParallelism(spec('SSGA-1', 1, 0))).toBe('whole');
+    expect(defaultParallelism(spec('SPHC-1', 1, 0))).toBe('lineages');
+    expect(defaultParallelism(spec('RGT', 1, 0))).toBe('lineages');
     expect(defaultParallelism({ ...spec('x', 1, 0), algorithm: { algorithm: 'ep2', population: 5 } })).toBe('whole');
   });
 
@@ -134,6 +136,9 @@ describe('coordinator on worker_threads: independent of the number of workers', 
     ['GGA-1', 'sliced', 530],
     ['EP1-1', 'sliced', 410],
     ['SPHC-1', 'sliced', 333],
+    // Crosses SPHC-1's first reseed (generation 100) and ends in a round the budget cuts.
+    ['SPHC-1', 'lineages', 1234],
+    ['RGT', 'lineages', 333],
     ['CMA-ES', 'sliced', 200],
     ['DGA-1', 'demes', 901],
     ['DGA-2', 'demes', 455],
@@ -193,6 +198,8 @@ describe('a crashed worker is replaced and its work redone', () => {
     ['SSGA-1', 'whole', 'runStep', 0, 2],
     ['GGA-1', 'sliced', 'runBatch', 0, 3], // the holder
     ['GGA-1', 'sliced', 'evaluateRows', 1, 3], // a slice
+    ['SPHC-1', 'lineages', 'runClimb', 1, 3], // a replica while climbing
+    ['SPHC-1', 'lineages', 'runSync', 0, 2], // the reporting replica while others sync
     ['DGA-1', 'demes', 'demeEpoch', 1, 3],
   ] as [string, Parallelism, string, number, number][])(
     '%s %s: %s on worker %i crashes → same result',

@@ -255,6 +255,7 @@ pub fn algorithm_presets_json() -> String {
 #[wasm_bindgen]
 pub struct SearchRun {
     run: crate::experiment::Run,
+    climbed_rounds: u32,
 }
 
 #[wasm_bindgen]
@@ -263,7 +264,9 @@ impl SearchRun {
     /// budget, seed}`; throws a clear message if anything is invalid.
     #[wasm_bindgen(constructor)]
     pub fn new(run_json: &str) -> Result<SearchRun, JsError> {
-        crate::experiment::Run::from_json(run_json).map(|run| SearchRun { run }).map_err(|e| JsError::new(&e))
+        crate::experiment::Run::from_json(run_json)
+            .map(|run| SearchRun { run, climbed_rounds: 0 })
+            .map_err(|e| JsError::new(&e))
     }
 
     /// Evaluate up to `max_evaluations` more candidates; returns how many were done.
@@ -325,6 +328,49 @@ impl SearchRun {
     /// Genes per genome.
     pub fn genome_len(&self) -> usize {
         self.run.scenario().layout.len()
+    }
+
+    /// Feed `fitness` (every evaluation from here on, in order) as if evaluated here: the
+    /// run is then where the one that produced them was (replacing a lost worker).
+    pub fn replay(&mut self, fitness: &[f64]) -> Result<(), JsError> {
+        self.run.replay(fitness).map_err(|e| JsError::new(&e))
+    }
+
+    /// Lineage-independent rounds ahead (0: this algorithm cannot be climbed).
+    pub fn independent_rounds(&self) -> u32 {
+        self.run.driver().independent_rounds().min(u32::MAX as usize) as u32
+    }
+
+    /// Evaluate shard `shard` of `shards`'s rows of up to `max_rounds` lineage-independent
+    /// rounds ahead, without moving the run; their fitness, round after round. Every shard
+    /// of the run climbs the same rounds ([`climbed_rounds`](Self::climbed_rounds)).
+    pub fn climb(&mut self, shard: u32, shards: u32, max_rounds: u32) -> Result<Vec<f64>, JsError> {
+        let climb =
+            self.run.climb(shard as usize, shards as usize, max_rounds as usize).map_err(|e| JsError::new(&e))?;
+        self.climbed_rounds = climb.rounds as u32;
+        Ok(climb.fitness)
+    }
+
+    /// Rounds of the last [`climb`](Self::climb).
+    pub fn climbed_rounds(&self) -> u32 {
+        self.climbed_rounds
+    }
+
+    /// Move the run over `rounds` climbed rounds with every shard's fitness: `flat` is the
+    /// shards' climb results laid end to end, `lengths` their lengths. Returns the rounds'
+    /// fitness in evaluation order.
+    pub fn replay_climbed(&mut self, rounds: u32, flat: &[f64], lengths: &[u32]) -> Result<Vec<f64>, JsError> {
+        let mut parts = Vec::with_capacity(lengths.len());
+        let mut at = 0usize;
+        for &n in lengths {
+            let end = at + n as usize;
+            parts.push(flat.get(at..end).ok_or_else(|| JsError::new("replay: lengths exceed the values"))?);
+            at = end;
+        }
+        if at != flat.len() {
+            return Err(JsError::new("replay: lengths do not cover the values"));
+        }
+        self.run.replay_climbed(rounds as usize, &parts).map_err(|e| JsError::new(&e))
     }
 }
 

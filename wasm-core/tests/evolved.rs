@@ -138,7 +138,11 @@ fn evolved_motions_are_physically_honest() {
         let of_problem: Vec<&Case> = cases.iter().filter(|c| c.problem == problem).collect();
         let fine: Vec<f64> = of_problem.iter().map(|c| c.audit.variant("dt/10").unwrap().change).collect();
         let m = median(fine.clone());
-        println!("{problem}, dt/10: median change {:.3}%, {:.0}% under 3%", 100.0 * m, 100.0 * share_under(&fine, 0.03));
+        println!(
+            "{problem}, dt/10: median change {:.3}%, {:.0}% under 3%",
+            100.0 * m,
+            100.0 * share_under(&fine, 0.03)
+        );
         for (c, f) in of_problem.iter().zip(&fine).filter(|(_, &f)| f >= 0.03) {
             println!("  {}: {:.2}% at dt/10", c.label, 100.0 * f);
         }

@@ -207,6 +207,116 @@ fn results_do_not_depend_on_how_batches_are_split() {
     }
 }
 
+/// A run whose lineage-independent rounds are climbed by `shards` shards (each its own
+/// driver, as on its own worker), in looks-ahead of random lengths, replayed with every
+/// shard's fitness; and, once the search has no independent rounds ahead, driven batch by
+/// batch.
+fn climbed(name: &str, objective: fn(&[f64]) -> f64, budget: usize, seed: u64, shards: usize) -> Vec<Driver> {
+    let mut replicas: Vec<Driver> = (0..shards).map(|_| driver(name, budget, seed)).collect();
+    let mut lengths = Rng::new(777 + shards as u64);
+    while !replicas[0].is_done() {
+        let ahead = replicas[0].independent_rounds();
+        if ahead == 0 {
+            for d in &mut replicas {
+                let batch = d.next_batch(&OPS).unwrap().clone();
+                d.report(&OPS, &batch.rows().map(objective).collect::<Vec<_>>()).unwrap();
+            }
+            continue;
+        }
+        let max_rounds = 1 + lengths.below(ahead.min(40));
+        let climbs: Vec<_> = replicas
+            .iter_mut()
+            .enumerate()
+            .map(|(s, d)| d.climb(&OPS, s, shards, max_rounds, &mut |g| objective(g)).unwrap())
+            .collect();
+        assert!(climbs.iter().all(|c| c.rounds == climbs[0].rounds), "{name}: the shards climbed different rounds");
+        let parts: Vec<&[f64]> = climbs.iter().map(|c| c.fitness.as_slice()).collect();
+        for d in &mut replicas {
+            d.replay_climbed(&OPS, climbs[0].rounds, &parts).unwrap_or_else(|e| {
+                panic!(
+                    "{name} on {shards} shards at {} evaluations, {} rounds of max {max_rounds}: {e}",
+                    d.evaluations(),
+                    climbs[0].rounds
+                )
+            });
+        }
+    }
+    replicas
+}
+
+#[test]
+fn climbing_independent_rounds_on_shards_equals_the_driver_bit_for_bit() {
+    let mut climbable = Vec::new();
+    for name in preset_names() {
+        if driver(name, 10, 0).independent_rounds() == 0 {
+            continue;
+        }
+        climbable.push(name.to_string());
+        for objective in [sphere as fn(&[f64]) -> f64, holed] {
+            let budget = 2345;
+            let mut reference = driver(name, budget, 9);
+            reference.run_each(&OPS, &mut |g| objective(g));
+            for shards in [1, 2, 3, 7] {
+                for d in climbed(name, objective, budget, 9, shards) {
+                    assert_eq!(bits(d.curve()), bits(reference.curve()), "{name} on {shards} shards");
+                    assert_eq!(d.best_genome(), reference.best_genome(), "{name} on {shards} shards");
+                    assert_eq!(d.best_at(), reference.best_at(), "{name} on {shards} shards");
+                    assert_eq!(d.invalid(), reference.invalid(), "{name} on {shards} shards");
+                }
+            }
+        }
+    }
+    // The hill climbers between reseeds and random generate-and-test; nothing else.
+    assert_eq!(climbable, ["RGT", "SPHC-1", "SPHC-2", "SPHC-3", "SPHC-4", "SPHC-5"]);
+}
+
+#[test]
+fn a_replay_that_does_not_fit_its_climb_is_refused() {
+    let mut d = driver("SPHC-1", 500, 1);
+    let climb = d.climb(&OPS, 0, 2, 5, &mut |g| sphere(g)).unwrap();
+    // Shard 1's values missing, or too many: refused, and nothing was reported.
+    assert!(d.replay_climbed(&OPS, climb.rounds, &[&climb.fitness, &[]]).is_err());
+    let mut d = driver("SPHC-1", 500, 1);
+    let climb = d.climb(&OPS, 0, 1, 5, &mut |g| sphere(g)).unwrap();
+    let mut more = climb.fitness.clone();
+    more.push(0.0);
+    assert!(d.replay_climbed(&OPS, climb.rounds, &[&more]).is_err());
+    // Operators whose draws depend on the genome's values break the lineages: the replay
+    // says so instead of going on with other rows than those evaluated.
+    struct Greedy;
+    impl Operators for Greedy {
+        fn dim(&self) -> usize {
+            OPS.dim()
+        }
+        fn init(&self, rng: &mut Rng, g: &mut [f64]) {
+            OPS.init(rng, g)
+        }
+        fn mutate(&self, rng: &mut Rng, g: &mut [f64]) {
+            OPS.mutate(rng, g);
+            if g[0] > 0.5 {
+                OPS.mutate(rng, g);
+            }
+        }
+        fn crossover(&self, rng: &mut Rng, a: &mut [f64], b: &mut [f64]) {
+            OPS.crossover(rng, a, b)
+        }
+        fn bounds(&self, gene: usize) -> (f64, f64) {
+            OPS.bounds(gene)
+        }
+        fn repair(&self, g: &mut [f64]) {
+            OPS.repair(g)
+        }
+    }
+    let mut shards: Vec<Driver> = (0..2).map(|_| driver("SPHC-1", 500, 1)).collect();
+    let climbs: Vec<_> =
+        shards.iter_mut().enumerate().map(|(s, d)| d.climb(&Greedy, s, 2, 30, &mut |g| sphere(g)).unwrap()).collect();
+    let parts: Vec<&[f64]> = climbs.iter().map(|c| c.fitness.as_slice()).collect();
+    let refused = shards.iter_mut().filter_map(|d| d.replay_climbed(&Greedy, climbs[0].rounds, &parts).err()).count();
+    assert!(refused > 0, "a replay over broken lineages went through");
+    // An algorithm that couples its rows every round cannot be climbed.
+    assert!(driver("GGA-1", 500, 1).climb(&OPS, 0, 1, 5, &mut |g| sphere(g)).is_err());
+}
+
 #[test]
 fn invalid_evaluations_are_counted_and_never_best() {
     for name in preset_names() {

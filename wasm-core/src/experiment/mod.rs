@@ -4,7 +4,7 @@
 pub mod demes;
 
 use crate::scenario::{Config, Scenario};
-use crate::search::driver::Driver;
+use crate::search::driver::{Climb, Driver};
 use crate::search::presets::{preset, preset_names, AlgorithmSpec};
 use crate::search::Operators;
 use serde::{Deserialize, Serialize};
@@ -115,6 +115,28 @@ impl Run {
         let ops = self.scenario.ops().clone();
         self.driver.report(&ops, fitness)
     }
+
+    /// Feed `fitness` (evaluations from here on, in order) as if evaluated here
+    /// ([`Driver::replay`]): a run rebuilt where another one stopped.
+    pub fn replay(&mut self, fitness: &[f64]) -> Result<(), String> {
+        let ops = self.scenario.ops().clone();
+        self.driver.replay(&ops, fitness)
+    }
+
+    /// Evaluate shard `shard` of `shards`'s rows over up to `max_rounds` lineage-independent
+    /// rounds ahead, without moving the run ([`Driver::climb`]).
+    pub fn climb(&mut self, shard: usize, shards: usize, max_rounds: usize) -> Result<Climb, String> {
+        let ops = self.scenario.ops().clone();
+        let scenario = &self.scenario;
+        self.driver.climb(&ops, shard, shards, max_rounds, &mut |g| scenario.evaluate(g).fitness)
+    }
+
+    /// Move the run over a climb's rounds with every shard's fitness
+    /// ([`Driver::replay_climbed`]); returns the rounds' fitness in evaluation order.
+    pub fn replay_climbed(&mut self, rounds: usize, parts: &[&[f64]]) -> Result<Vec<f64>, String> {
+        let ops = self.scenario.ops().clone();
+        self.driver.replay_climbed(&ops, rounds, parts)
+    }
 }
 
 #[cfg(test)]
@@ -145,6 +167,39 @@ mod tests {
         }
         assert_eq!(whole.driver().curve(), outside.driver().curve());
         assert_eq!(whole.driver().curve().len(), 450);
+    }
+
+    #[test]
+    fn climbing_on_two_shards_equals_stepping_here() {
+        // SPHC-1 reseeds every 100 generations: 1,000 evaluations cross a reseed and end in
+        // a cut round. Motions of 0.25 s keep the test quick.
+        let mut spec = spec("SPHC-1", 1_234);
+        spec.config.physics.duration = 0.25;
+        let mut whole = Run::new(&spec).unwrap();
+        whole.step(usize::MAX);
+        let mut shards = [Run::new(&spec).unwrap(), Run::new(&spec).unwrap()];
+        let mut ordered = Vec::new();
+        let mut max_rounds = 7;
+        while !shards[0].driver().is_done() {
+            let climbs: Vec<Climb> = (0..2).map(|s| shards[s].climb(s, 2, max_rounds).unwrap()).collect();
+            let parts: Vec<&[f64]> = climbs.iter().map(|c| c.fitness.as_slice()).collect();
+            for (s, shard) in shards.iter_mut().enumerate() {
+                let fitness = shard.replay_climbed(climbs[0].rounds, &parts).unwrap();
+                assert_eq!(fitness.len(), parts.iter().map(|p| p.len()).sum::<usize>());
+                if s == 0 {
+                    ordered.extend(fitness);
+                }
+            }
+            max_rounds = 3 * max_rounds + 1;
+        }
+        for shard in &shards {
+            assert_eq!(shard.driver().curve(), whole.driver().curve());
+            assert_eq!(shard.driver().best_genome(), whole.driver().best_genome());
+        }
+        // The fitness in evaluation order replays the run on a fresh one.
+        let mut fresh = Run::new(&spec).unwrap();
+        fresh.replay(&ordered).unwrap();
+        assert_eq!(fresh.driver().curve(), whole.driver().curve());
     }
 
     #[test]

@@ -66,6 +66,42 @@ pub fn checkpoints(curve: &[f64], every: usize) -> Vec<Checkpoint> {
     out
 }
 
+/// The rows that shard `shard` of `shards` evaluates in a [`Driver::climb`] of a round
+/// asked with `asked` rows and cut to `rows` by the budget: a contiguous share of the
+/// asked rows (a row's lineage stays on one shard), the shards in order.
+pub fn shard_rows(asked: usize, rows: usize, shard: usize, shards: usize) -> core::ops::Range<usize> {
+    (asked * shard / shards).min(rows)..(asked * (shard + 1) / shards).min(rows)
+}
+
+/// What [`Driver::climb`] evaluated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Climb {
+    /// Rounds looked ahead (the same on every shard of the same climb).
+    pub rounds: usize,
+    /// Fitness of the shard's rows, round after round (−∞ = invalid).
+    pub fitness: Vec<f64>,
+}
+
+/// A climb remembered until its replay, to check that the replay asks the same rows.
+#[derive(Clone, Copy, Debug)]
+struct Climbed {
+    shard: usize,
+    shards: usize,
+    rounds: usize,
+    hash: u64,
+}
+
+/// FNV-1a over the bits of `values`, continuing from `hash`.
+fn hash_rows(mut hash: u64, values: &[f64]) -> u64 {
+    for v in values {
+        for b in v.to_bits().to_le_bytes() {
+            hash = (hash ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    hash
+}
+const HASH_START: u64 = 0xcbf2_9ce4_8422_2325;
+
 /// Runs one [`Search`] against an evaluation budget.
 pub struct Driver {
     search: Box<dyn Search>,
@@ -82,6 +118,10 @@ pub struct Driver {
     pending: Option<Batch>,
     /// True when `pending` was cut short by the budget (it is then never told).
     pending_cut: bool,
+    /// Rows `pending` had as the search asked it, before any cut.
+    pending_asked: usize,
+    /// The last climb, until it is replayed.
+    climbed: Option<Climbed>,
 }
 
 impl Driver {
@@ -102,6 +142,8 @@ impl Driver {
             invalid: 0,
             pending: None,
             pending_cut: false,
+            pending_asked: 0,
+            climbed: None,
         }
     }
 
@@ -123,6 +165,7 @@ impl Driver {
             assert_eq!(batch.dim, self.dim, "search produced rows of {} genes, driver expects {}", batch.dim, self.dim);
             assert!(!batch.is_empty(), "search produced an empty batch");
             assert_eq!(batch.genes.len(), batch.len() * batch.dim, "ragged batch");
+            self.pending_asked = batch.len();
             self.pending_cut = batch.len() > remaining;
             if self.pending_cut {
                 batch.truncate(remaining);
@@ -178,6 +221,134 @@ impl Driver {
             let fitness: Vec<f64> = batch.rows().map(&mut *evaluate).collect();
             self.report(ops, &fitness).expect("one value per row by construction");
         }
+    }
+
+    /// Feed `fitness` (every evaluation from here on, in order) batch by batch, as if it
+    /// had been evaluated here: the driver is then exactly where the run that produced it
+    /// was. The values must end at a batch boundary.
+    pub fn replay(&mut self, ops: &dyn Operators, fitness: &[f64]) -> Result<(), String> {
+        let mut at = 0;
+        while at < fitness.len() {
+            let Some(batch) = self.next_batch(ops) else { break };
+            let rows = batch.len();
+            if at + rows > fitness.len() {
+                break;
+            }
+            self.report(ops, &fitness[at..at + rows])?;
+            at += rows;
+        }
+        if at != fitness.len() {
+            return Err(format!("replay: {} values do not end at a batch boundary (stopped at {at})", fitness.len()));
+        }
+        Ok(())
+    }
+
+    /// The search's lineage-independent rounds ahead ([`Search::independent_rounds`]; 0
+    /// once the budget is spent).
+    pub fn independent_rounds(&self) -> usize {
+        if self.is_done() {
+            0
+        } else {
+            self.search.independent_rounds()
+        }
+    }
+
+    /// Look ahead over up to `max_rounds` of the search's lineage-independent rounds
+    /// ([`Search::independent_rounds`]) and evaluate only this shard's rows of each
+    /// ([`shard_rows`] of the round, as the budget cuts it), on a copy of the search that
+    /// is told −∞ for the other rows. The driver itself does not move: bring it there with
+    /// [`replay_climbed`](Self::replay_climbed) and every shard's fitness. Every shard of
+    /// a run, climbing from the same point with the same `max_rounds`, looks ahead over
+    /// the same rows, so the run is the same whatever the number of shards.
+    pub fn climb(
+        &mut self,
+        ops: &dyn Operators,
+        shard: usize,
+        shards: usize,
+        max_rounds: usize,
+        evaluate: &mut dyn FnMut(&[f64]) -> f64,
+    ) -> Result<Climb, String> {
+        if self.pending.is_some() {
+            return Err("climb: a batch is handed out and not reported".into());
+        }
+        if shard >= shards {
+            return Err(format!("climb: shard {shard} of {shards}"));
+        }
+        let ahead = self.search.independent_rounds().min(max_rounds);
+        if ahead == 0 {
+            return Err("climb: this algorithm couples its rows every round; it cannot be climbed".into());
+        }
+        let mut search = self.search.clone_box();
+        let mut rng = self.rng.clone();
+        let mut remaining = self.budget - self.curve.len();
+        let (mut rounds, mut fitness, mut hash) = (0, Vec::new(), HASH_START);
+        while rounds < ahead && remaining > 0 {
+            let mut batch = search.ask(&mut rng, ops);
+            let asked = batch.len();
+            let cut = batch.len() > remaining;
+            if cut {
+                batch.truncate(remaining);
+            }
+            let mut told = vec![f64::NEG_INFINITY; batch.len()];
+            for i in shard_rows(asked, batch.len(), shard, shards) {
+                let f = evaluate(batch.row(i));
+                told[i] = if f.is_finite() { f } else { f64::NEG_INFINITY };
+                fitness.push(told[i]);
+                hash = hash_rows(hash, batch.row(i));
+            }
+            remaining -= batch.len();
+            rounds += 1;
+            if !cut {
+                search.tell(&mut rng, ops, &batch, &told);
+            }
+        }
+        self.climbed = Some(Climbed { shard, shards, rounds, hash });
+        Ok(Climb { rounds, fitness })
+    }
+
+    /// Replay the `rounds` rounds of a climb with `parts[s]`, shard s's
+    /// [`Climb::fitness`], for every shard: the driver then stands where the run would
+    /// after evaluating those rounds here. Returns their fitness in evaluation order.
+    /// Fails if the parts do not fit the rounds, or if this driver's own climb evaluated
+    /// other rows than the replay asks (an operator whose draws depend on genome values).
+    pub fn replay_climbed(&mut self, ops: &dyn Operators, rounds: usize, parts: &[&[f64]]) -> Result<Vec<f64>, String> {
+        if self.pending.is_some() {
+            return Err("replay: a batch is handed out and not reported".into());
+        }
+        let shards = parts.len();
+        let own = self.climbed.take().filter(|c| c.shards == shards && c.rounds == rounds);
+        let mut cursor = vec![0usize; shards];
+        let mut ordered = Vec::new();
+        let mut hash = HASH_START;
+        for round in 0..rounds {
+            if self.next_batch(ops).is_none() {
+                return Err(format!("replay: the budget ended at round {round} of {rounds}"));
+            }
+            let (batch, asked) = (self.pending.as_ref().expect("just asked"), self.pending_asked);
+            let rows = batch.len();
+            let mut fitness = Vec::with_capacity(rows);
+            for (s, part) in parts.iter().enumerate() {
+                let share = shard_rows(asked, rows, s, shards);
+                let (a, b) = (cursor[s], cursor[s] + share.len());
+                let values = part.get(a..b).ok_or_else(|| format!("replay: shard {s} sent too few values"))?;
+                fitness.extend_from_slice(values);
+                cursor[s] = b;
+                if own.is_some_and(|c| c.shard == s) {
+                    for i in share {
+                        hash = hash_rows(hash, batch.row(i));
+                    }
+                }
+            }
+            self.report(ops, &fitness)?;
+            ordered.extend_from_slice(&fitness);
+        }
+        if let Some(s) = (0..shards).find(|&s| cursor[s] != parts[s].len()) {
+            return Err(format!("replay: shard {s} sent {} values for {} rows", parts[s].len(), cursor[s]));
+        }
+        if own.is_some_and(|c| c.hash != hash) {
+            return Err("replay: the rows differ from those climbed (the lineages are not independent)".into());
+        }
+        Ok(ordered)
     }
 
     /// True when the budget is spent.
@@ -261,6 +432,7 @@ mod tests {
     use super::*;
 
     /// Asks for batches of `size` numbered rows and records what it is told.
+    #[derive(Clone)]
     struct Counter {
         size: usize,
         next: f64,

@@ -50,7 +50,7 @@ pub mod shc;
 pub mod sphc;
 pub mod ssga;
 
-pub use driver::{checkpoints, Checkpoint, Driver, RunResult};
+pub use driver::{checkpoints, shard_rows, Checkpoint, Climb, Driver, RunResult};
 pub use presets::{preset, preset_names, AlgorithmId, AlgorithmSpec};
 
 /// Genome operators a search uses. The BSR controller genome implements this
@@ -123,7 +123,7 @@ impl Batch {
 /// randomness comes from the `rng` argument (or from streams derived from the seed given
 /// to [`Search::start`]), so a run is a pure function of configuration and seed. The last
 /// batch of a run may be cut short by the budget; it is then never told.
-pub trait Search {
+pub trait Search: SearchClone {
     /// The next candidates to evaluate (a whole generation, or one or two).
     fn ask(&mut self, rng: &mut Rng, ops: &dyn Operators) -> Batch;
     /// Their fitness, in the same order; invalid evaluations arrive as −∞.
@@ -132,6 +132,35 @@ pub trait Search {
     /// their own random streams (dga: one per deme, `Rng::stream(seed, deme)`) derive
     /// them here; the default does nothing.
     fn start(&mut self, _seed: u64) {}
+    /// How many of the next ask/tell rounds are *lineage-independent*: every one asks the
+    /// same number of rows, row i of a round descends only from row i of the rounds before
+    /// (or is fresh), and what a round asks — its rows' number and the random draws —
+    /// depends on the fitness told only through each row's own lineage. The last of these
+    /// rounds may couple the rows in its `tell` (SPHC reseeds there). Over such rounds a
+    /// worker can evaluate only its share of the rows, telling −∞ for the others, and be
+    /// put back in step afterwards by replaying the rounds with every row's fitness
+    /// ([`Driver::climb`]). SPHC's hill climbers between reseeds and RG&T's independent
+    /// samples have them; the default, 0, says every round couples all rows.
+    ///
+    /// Relies on the operators drawing a number of random values that does not depend
+    /// on the genome's values (true of every [`Operators`] here); [`Driver::replay_climbed`]
+    /// checks the owned rows it replays against those it climbed.
+    fn independent_rounds(&self) -> usize {
+        0
+    }
+}
+
+/// A copy of a boxed search (for [`Driver::climb`]'s look-ahead); every `Search + Clone`
+/// has it.
+pub trait SearchClone {
+    /// A boxed copy of this search in its current state.
+    fn clone_box(&self) -> Box<dyn Search>;
+}
+
+impl<T: Search + Clone + 'static> SearchClone for T {
+    fn clone_box(&self) -> Box<dyn Search> {
+        Box::new(self.clone())
+    }
 }
 
 /// Run the algorithm `spec` on `ops` for exactly `budget` evaluations of `evaluate`

@@ -100,19 +100,18 @@ impl AlgorithmId {
         }
     }
 
-    /// How a run of this algorithm spreads over workers: `"sliced"` when every batch is a
-    /// generation of independent evaluations worth cutting up, `"demes"` for islands (each
-    /// worker holds some), `"whole"` for steady-state searches whose batches are one or two
-    /// evaluations (a run per worker). Results never depend on it.
+    /// How a run of this algorithm spreads over workers: `"lineages"` when its rows are
+    /// independent lineages over many rounds (each worker climbs its share between
+    /// couplings, [`Search::independent_rounds`](super::Search::independent_rounds)),
+    /// `"sliced"` when every batch is a generation of independent evaluations worth cutting
+    /// up, `"demes"` for islands (each worker holds some), `"whole"` for steady-state
+    /// searches whose batches are one or two evaluations (a run per worker). Results never
+    /// depend on it.
     pub fn parallelism(self) -> &'static str {
         match self {
             AlgorithmId::Dga => "demes",
-            AlgorithmId::Rgt
-            | AlgorithmId::Gga
-            | AlgorithmId::Ep1
-            | AlgorithmId::Sphc
-            | AlgorithmId::Pga
-            | AlgorithmId::Cmaes => "sliced",
+            AlgorithmId::Rgt | AlgorithmId::Sphc => "lineages",
+            AlgorithmId::Gga | AlgorithmId::Ep1 | AlgorithmId::Pga | AlgorithmId::Cmaes => "sliced",
             AlgorithmId::Ssga | AlgorithmId::Ep2 | AlgorithmId::Shc => "whole",
         }
     }

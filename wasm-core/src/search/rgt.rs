@@ -33,4 +33,9 @@ impl Search for Rgt {
     }
 
     fn tell(&mut self, _rng: &mut Rng, _ops: &dyn Operators, _batch: &Batch, _fitness: &[f64]) {}
+
+    /// Every sample is fresh and nothing is learned: no round ever couples the rows.
+    fn independent_rounds(&self) -> usize {
+        usize::MAX
+    }
 }

@@ -103,6 +103,17 @@ impl Search for Sphc {
         batch
     }
 
+    /// Each climber is its own lineage until the next reseeding (which is in the last
+    /// round counted): the initial round and then up to `reseed_interval` generations.
+    fn independent_rounds(&self) -> usize {
+        let r = self.params.reseed_interval;
+        if self.genomes.is_empty() {
+            1 + r
+        } else {
+            r - self.generation % r
+        }
+    }
+
     fn tell(&mut self, _rng: &mut Rng, _ops: &dyn Operators, batch: &Batch, fitness: &[f64]) {
         if self.genomes.is_empty() {
             self.genomes = batch.rows().map(<[f64]>::to_vec).collect();

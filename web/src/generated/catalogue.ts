@@ -83,7 +83,7 @@ export const CATALOGUE = {
   "algorithms": [
     {
       "id": "rgt",
-      "parallelism": "sliced",
+      "parallelism": "lineages",
       "parameters": []
     },
     {
@@ -145,7 +145,7 @@ export const CATALOGUE = {
     },
     {
       "id": "sphc",
-      "parallelism": "sliced",
+      "parallelism": "lineages",
       "parameters": [
         "population",
         "mutationRate",

@@ -164,9 +164,12 @@ export function createSession(deps: {
         return;
       }
       dispatch({ type: 'evolve-started', id, spec, at: now() });
-      // 'auto', or islands for a non-island algorithm: the coordinator's choice by algorithm.
+      // 'auto', or a mode that only some algorithms have (islands, lineages) for another: the coordinator's choice.
       const mode =
-        f.parallelism === 'auto' || (f.parallelism === 'demes' && parallelismOf(f.algorithm) !== 'demes') ? undefined : f.parallelism;
+        f.parallelism === 'auto' ||
+        ((f.parallelism === 'demes' || f.parallelism === 'lineages') && parallelismOf(f.algorithm) !== f.parallelism)
+          ? undefined
+          : f.parallelism;
       const h = search.runSearch({ id, spec }, mode);
       handle = h;
       h.onProgress((progress) => dispatch({ type: 'evolve-progress', progress }));

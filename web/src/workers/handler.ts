@@ -155,19 +155,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       const m = requireSearch();
       const run = new m.SearchRun(specJson);
       try {
-        if (replay && replay.length > 0) {
-          let at = 0;
-          const dim = run.genome_len();
-          while (at < replay.length) {
-            const rows = run.next_batch().length / dim;
-            if (rows === 0 || at + rows > replay.length) break;
-            run.report(replay.subarray(at, at + rows));
-            at += rows;
-          }
-          if (at !== replay.length) {
-            throw new Error(`replay: ${replay.length} values do not end at a batch boundary (stopped at ${at})`);
-          }
-        }
+        if (replay && replay.length > 0) run.replay(replay);
       } catch (error) {
         run.free();
         throw error;
@@ -197,6 +185,16 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
         pending.add(key);
       }
       return { ...statusOf(key, run, curveFrom), genes };
+    },
+    runClimb({ key, shard, shards, maxRounds }) {
+      const run = keyed(runs, key, 'run');
+      const fitness = run.climb(shard, shards, Math.max(1, Math.min(maxRounds, 0xffffffff)));
+      return { rounds: run.climbed_rounds(), fitness };
+    },
+    runSync({ key, rounds, parts, lengths, curveFrom }) {
+      const run = keyed(runs, key, 'run');
+      const fitness = run.replay_climbed(rounds, parts, lengths);
+      return { ...statusOf(key, run, curveFrom), fitness };
     },
     runClose({ key }) {
       const run = keyed(runs, key, 'run');

@@ -62,6 +62,24 @@ export interface CoreMethods {
     params: { key: string; fitness?: Float64Array; curveFrom: number };
     result: RunStatus & { genes: Float64Array };
   };
+  /**
+   * Lineage runs: evaluate shard `shard` of `shards`'s rows of up to `maxRounds` of the
+   * run's lineage-independent rounds ahead (SPHC's climbers between reseeds), without
+   * moving the run. Every shard climbing from the same point climbs the same `rounds`.
+   */
+  runClimb: {
+    params: { key: string; shard: number; shards: number; maxRounds: number };
+    result: { rounds: number; fitness: Float64Array };
+  };
+  /**
+   * Move the run over the `rounds` climbed with every shard's fitness (`parts`: the
+   * shards' `fitness` end to end, `lengths` theirs); the status, with the rounds' fitness
+   * in evaluation order.
+   */
+  runSync: {
+    params: { key: string; rounds: number; parts: Float64Array; lengths: Uint32Array; curveFrom: number };
+    result: RunStatus & { fitness: Float64Array };
+  };
   /** The run's best genome and final counts; frees the run. */
   runClose: { params: { key: string }; result: RunFinal };
   /** Build a core for a configuration, to evaluate rows of other workers' batches. */
@@ -190,6 +208,8 @@ export const CORE_METHODS: readonly CoreMethod[] = [
   'runOpen',
   'runStep',
   'runBatch',
+  'runClimb',
+  'runSync',
   'runClose',
   'coreOpen',
   'evaluateRows',

@@ -29,7 +29,13 @@
  *     (steady-state algorithms: ssga, ep2, shc; batches of 1–2 do not pay to split).
  *   - `'sliced'`: one worker holds the `SearchRun`; each batch (a generation) is cut into
  *     contiguous row slices, one per worker, evaluated there (`evaluateRows`), and the
- *     fitness collected by row index is reported back (gga, ep1, sphc, pga, cmaes, rgt).
+ *     fitness collected by row index is reported back (gga, ep1, pga, cmaes).
+ *   - `'lineages'`: every worker holds a replica of the run and evaluates its share of the
+ *     rows over the run's lineage-independent rounds (sphc between reseeds, rgt), ~`stepMs`
+ *     at a time; then every replica replays those rounds with all the shares (`runClimb`,
+ *     `runSync`; the core's `Driver::climb`).
+ *   With a single worker, `'sliced'` and `'lineages'` run as `'whole'` (the same result,
+ *   without the exchanges).
  *   - `'demes'`: dga with demes spread over the workers (deme d on worker d mod k); each
  *     worker runs one epoch of its demes per message; the coordinator routes the migrants
  *     at every epoch boundary (every deme's migrants, in deme order, go to every worker,
@@ -46,7 +52,7 @@
  *   run's holder is rebuilt by replaying the fitness values so far, a slice is evaluated
  *   again, a deme run restarts. After `maxRetries` crashes of one job it fails.
  * - Messages: a whole run steps ~`stepMs` (100 ms) of evaluations per round trip, a
- *   sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
+ *   lineage run climbs ~`stepMs` per exchange, a sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
  *   Progress, curve and best callbacks fire at most every ~`stepMs` (and at the end). A
  *   worker sends the best genome only with a step reply after the best improved.
  * - `onBest` hears strictly better bests only (the last one is the result's best, genome
@@ -68,6 +74,7 @@ import {
   type RunHandle,
   type RunJob,
 } from './jobs';
+import { runLineages } from './lineages';
 import { runSliced } from './sliced';
 import { runWhole } from './whole';
 import type { Slot, Workers } from './workers';
@@ -135,12 +142,15 @@ export class Coordinator {
     const ctl = new Control();
     const sink = new Sink(job.id, job.spec.budget, this.stepMs);
     this.controls.add(ctl);
+    const mode = this.slots.length === 1 && (parallelism === 'sliced' || parallelism === 'lineages') ? 'whole' : parallelism;
     const run =
-      parallelism === 'demes'
+      mode === 'demes'
         ? runDemes(this.workers, job, ctl, sink)
-        : parallelism === 'sliced'
+        : mode === 'sliced'
           ? runSliced(this.workers, job, ctl, sink)
-          : runWhole(this.workers, job, ctl, sink);
+          : mode === 'lineages'
+            ? runLineages(this.workers, job, ctl, sink)
+            : runWhole(this.workers, job, ctl, sink);
     const result = run.finally(() => this.controls.delete(ctl));
     return {
       pause: () => ctl.pause(),

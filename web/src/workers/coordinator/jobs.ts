@@ -41,7 +41,7 @@ export interface JobResult {
   elapsedMs: number;
 }
 
-export type Parallelism = 'whole' | 'sliced' | 'demes';
+export type Parallelism = 'whole' | 'sliced' | 'lineages' | 'demes';
 
 /** A run's best controller so far. */
 export interface BestReport {

@@ -1,0 +1,95 @@
+/**
+ * Lineage runs: every worker holds a replica of the `SearchRun`. Over the run's
+ * lineage-independent rounds (SPHC's hill climbers between reseeds, RG&T's samples) each
+ * worker evaluates its contiguous share of every round's rows (`runClimb`), then every
+ * replica replays those rounds with all the shares (`runSync`) and is in step again. One
+ * exchange per ~`stepMs` of work instead of one per generation; the core checks that the
+ * rows replayed are those climbed. Replica 0 reports the status.
+ */
+import type { RunStatus } from '../protocol';
+import { nextKey, now, progressOf, type Control, type Sink } from './control';
+import type { JobResult, RunJob } from './jobs';
+import type { Slot, Workers } from './workers';
+
+export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: Sink): Promise<JobResult> {
+  const first = await w.acquire();
+  const slots = [first, ...w.grabFree()];
+  sink.begin();
+  const id = nextKey();
+  const specJson = JSON.stringify(job.spec);
+  // Every fitness value so far, in evaluation order: rebuilds the replicas after a crash.
+  const log = new Float64Array(Math.max(0, job.spec.budget));
+  let logged = 0;
+  let status: RunStatus | null = null;
+  let maxRounds = 1;
+
+  try {
+    const final = await w.withRetries(slots, async (attempt) => {
+      // Each attempt opens fresh replicas at the log's end (a replica may have synced a
+      // segment that another, lost, did not).
+      const key = `run:${job.id}:${id}:${attempt}`;
+      const open = (s: Slot): Promise<unknown> =>
+        s.opened.has(key)
+          ? Promise.resolve()
+          : w
+              .call(s, 'runOpen', logged > 0 ? { key, specJson, replay: log.slice(0, logged) } : { key, specJson })
+              .then(() => s.opened.add(key));
+      try {
+        while (true) {
+          await ctl.gate();
+          if (ctl.stopped || status?.done) break;
+          await Promise.all(slots.map(open));
+          const t0 = now();
+          const k = slots.length;
+          const climbs = await Promise.all(slots.map((s, shard) => w.call(s, 'runClimb', { key, shard, shards: k, maxRounds })));
+          const rounds = climbs[0]!.rounds;
+          if (climbs.some((c) => c.rounds !== rounds))
+            throw new Error(`lineages: the replicas climbed ${climbs.map((c) => c.rounds).join(', ')} rounds`);
+          const lengths = Uint32Array.from(climbs, (c) => c.fitness.length);
+          const parts = new Float64Array(lengths.reduce((a, b) => a + b, 0));
+          let at = 0;
+          for (const c of climbs) {
+            parts.set(c.fitness, at);
+            at += c.fitness.length;
+          }
+          // Only replica 0 sends the curve; the others' curves are the same.
+          const synced = await Promise.all(
+            slots.map((s, i) =>
+              w.call(s, 'runSync', {
+                key,
+                rounds,
+                parts: parts.slice(),
+                lengths: lengths.slice(),
+                curveFrom: i === 0 ? logged : job.spec.budget,
+              }),
+            ),
+          );
+          const next = synced[0]!;
+          log.set(next.fitness, logged);
+          sink.accept(logged, next.curve);
+          logged = next.evaluations;
+          if (next.bestGenome) sink.improve(next.bestFitness, next.bestGenome, next.bestAt ?? logged);
+          status = next;
+          sink.flush(progressOf(next));
+          // Aim at ~stepMs per exchange; grow at most 2× at a time.
+          const ms = now() - t0;
+          maxRounds = Math.max(1, Math.min(2 * maxRounds, 1_000_000, Math.round((rounds * w.stepMs) / Math.max(ms, 1))));
+        }
+        const closing = slots.slice(1).map((s) => w.call(s, 'runClose', { key }).catch(() => {}));
+        const result = await w.call(slots[0]!, 'runClose', { key });
+        await Promise.all(closing);
+        return result;
+      } catch (error) {
+        // The surviving replicas of this attempt are not used again.
+        for (const s of slots) if (s.opened.has(key)) void w.call(s, 'runClose', { key }).catch(() => {});
+        throw error;
+      } finally {
+        for (const s of slots) s.opened.delete(key);
+      }
+    });
+    sink.flush({ evaluations: logged, bestFitness: final.bestFitness, invalid: final.invalid }, true);
+    return sink.result(final, !(status as RunStatus | null)?.done, job.checkpointEvery);
+  } finally {
+    for (const s of slots) w.release(s);
+  }
+}
