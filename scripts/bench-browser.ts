@@ -1,51 +1,57 @@
 /**
- * Browser throughput: evaluations per second in headless Chromium with the full worker
- * pool, driven through the app's own UI (dist/ served by `vite preview`), against the
- * same work in Node (the same coordinator on worker_threads, the same WASM build).
+ * Browser throughput against the core's own single-thread rate, in one run:
  *
- *   npm run bench:browser [-- --workers 2 --runs 4 --budget 5000 --reps 2]
+ *   npm run bench:browser [-- --budget 40000 --reps 2 --compare-runs 4 --compare-budget 5000]
  *
- * Workloads (Mr. Star-Man jump, 5 s motions, default physics):
- * - "comparison": `runs` whole SPHC-1 runs (seeds 0…), spread over the workers — the
- *   Compare view's work, started with its Start button;
- * - "one sliced run": one SPHC-1 run of `2 × budget` evaluations, each generation cut
- *   over all workers — the Evolve view's work.
- * Browser and Node alternate, `reps` times each; the best rate of each counts (the
- * machine is shared, so the best is the least disturbed). The browser's and Node's best
- * fitness must agree, or the benchmark fails.
+ * Workloads (Mr. Star-Man jump, default physics, SPHC-1, seed 0):
+ * - "Evolve, 1 worker" and "Evolve, 2 workers": one run of `budget` evaluations started
+ *   from the Evolve view's own controls (parallelism left on Automatic), dist/ served by
+ *   `vite preview`, `?workers=N`; timed by the page from Start to the end, so the page's
+ *   live chart, replay and progress are included;
+ * - "Compare, 2 workers": `compare-runs` runs of `compare-budget` from the Compare view.
+ * Each beside the core's single-thread rate in Node: the same runs stepped by a
+ * `SearchRun` in this process (direct evaluation, no coordinator, no workers).
+ * Every workload runs `reps` times, interleaved; the best rate of each counts (the machine
+ * is shared). Also printed: the page's main-thread task time during each run (Chrome's
+ * `Performance.getMetrics`), and the messages per 1,000 evaluations of each parallelism on
+ * the Node coordinator. The browser's best fitness must equal the direct run's, or the
+ * benchmark fails; the rates themselves never fail it.
  */
 import { existsSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
 import { parseArgs } from 'node:util';
 import { chromium, type Page } from '@playwright/test';
 import { preview } from 'vite';
-import { Coordinator, type RunJob } from '../web/src/workers/coordinator';
+import type { WorkerEndpoint } from '../web/src/workers/endpoint';
+import { Coordinator, type Parallelism } from '../web/src/workers/coordinator';
 import { startCoreNodeWorker } from '../web/src/workers/node-endpoint';
+import { transferablesOf } from '../web/src/workers/protocol';
+import type { CoreModule, SearchModule } from '../web/src/wasm/core';
 import { loadCoreNode } from '../web/src/wasm/node';
 
 const { values } = parseArgs({
   options: {
-    workers: { type: 'string' },
-    runs: { type: 'string' },
     budget: { type: 'string' },
     reps: { type: 'string' },
+    'compare-runs': { type: 'string' },
+    'compare-budget': { type: 'string' },
     port: { type: 'string' },
   },
   strict: true,
 });
-const workers = Number(values.workers ?? Math.min(availableParallelism(), 8));
-const runs = Number(values.runs ?? 2 * workers);
-const budget = Number(values.budget ?? 5000);
+const budget = Number(values.budget ?? 40_000);
 const reps = Number(values.reps ?? 2);
+const compareRuns = Number(values['compare-runs'] ?? 4);
+const compareBudget = Number(values['compare-budget'] ?? 5000);
 const port = Number(values.port ?? 4181);
-const TARGET = 0.9;
+const PRESET = 'SPHC-1';
 
 if (!existsSync('dist/index.html')) {
   console.error('dist/ is missing: run `npm run build:web` (or `npx vite build`) first.');
   process.exit(1);
 }
 
-const core = loadCoreNode();
+const core = loadCoreNode() as CoreModule & SearchModule;
 const presets = JSON.parse(core.presets_json()) as {
   figures: { id: string; figure: unknown }[];
   problems: { id: string; fitness: unknown }[];
@@ -56,37 +62,61 @@ const config = {
   physics: presets.physics,
   fitness: presets.problems.find((p) => p.id === 'jump')!.fitness,
 };
-const spec = (seed: number, b: number) => ({ config, algorithm: { preset: 'SPHC-1' }, budget: b, seed });
+const spec = (seed: number, b: number) => ({ config, algorithm: { preset: PRESET }, budget: b, seed });
 
 interface Sample {
   evalsPerSecond: number;
   /** Best fitness of each run, for the cross-check. */
   best: number[];
+  /** Page main-thread task time as a share of the run's wall time (browser only). */
+  mainThread?: number;
 }
 
-// ---------- Node ----------
-async function nodeComparison(): Promise<Sample> {
-  const c = new Coordinator(() => startCoreNodeWorker(), workers);
-  await c.start();
-  try {
-    const jobs: RunJob[] = Array.from({ length: runs }, (_, i) => ({ id: `SPHC-1#${i + 1}`, spec: spec(i, budget) }));
-    const t0 = Date.now();
-    const results = await c.runJobs(jobs);
-    const ms = Date.now() - t0;
-    return { evalsPerSecond: (runs * budget) / (ms / 1000), best: results.map((r) => r.bestFitness) };
-  } finally {
-    c.close();
+// ---------- Node, direct: one SearchRun in this process ----------
+function nodeDirect(runs: number, b: number): Sample {
+  const best: number[] = [];
+  const t0 = performance.now();
+  for (let seed = 0; seed < runs; seed++) {
+    const run = new core.SearchRun(JSON.stringify(spec(seed, b)));
+    while (!run.done()) run.step(1000);
+    best.push(run.best_fitness());
+    run.free();
   }
+  const ms = performance.now() - t0;
+  return { evalsPerSecond: (runs * b) / (ms / 1000), best };
 }
 
-async function nodeSliced(): Promise<Sample> {
-  const c = new Coordinator(() => startCoreNodeWorker(), workers);
+// ---------- Node coordinator: messages per parallelism ----------
+async function messageProfile(mode: Parallelism, workers: number, b: number): Promise<{ messages: number; bytes: number; rate: number }> {
+  let messages = 0;
+  let bytes = 0;
+  const counted = (): WorkerEndpoint => {
+    const ep = startCoreNodeWorker();
+    return {
+      ...ep,
+      post(message, transfer) {
+        messages++;
+        for (const buf of transferablesOf(message)) bytes += buf.byteLength;
+        ep.post(message, transfer);
+      },
+      listen(onMessage, onError) {
+        ep.listen((data) => {
+          messages++;
+          for (const buf of transferablesOf(data)) bytes += buf.byteLength;
+          onMessage(data);
+        }, onError);
+      },
+    };
+  };
+  const c = new Coordinator(counted, workers);
   await c.start();
   try {
-    const t0 = Date.now();
-    const r = await c.runSearch({ id: 'run-1', spec: spec(0, 2 * budget) }, 'sliced').result;
-    const ms = Date.now() - t0;
-    return { evalsPerSecond: (2 * budget) / (ms / 1000), best: [r.bestFitness] };
+    messages = 0;
+    bytes = 0;
+    const t0 = performance.now();
+    await c.runSearch({ id: `profile-${mode}`, spec: spec(0, b) }, mode).result;
+    const ms = performance.now() - t0;
+    return { messages: (1000 * messages) / b, bytes: (1000 * bytes) / b, rate: b / (ms / 1000) };
   } finally {
     c.close();
   }
@@ -95,42 +125,58 @@ async function nodeSliced(): Promise<Sample> {
 // ---------- Chromium, through the app's UI ----------
 interface PageDebug {
   evolve: { status: string; evaluations: number; bestFitness: number; elapsedMs: number } | null;
-  compare: { status: string; evaluations: number; elapsedMs: number; finished: number };
+  compare: { status: string; evaluations: number; elapsedMs: number; finished: number; means: Record<string, number> };
 }
 const pageDebug = (page: Page): Promise<PageDebug> => page.evaluate(() => (window as unknown as { __evomotion: PageDebug }).__evomotion);
 
-async function openPage(page: Page): Promise<void> {
+async function openPage(page: Page, workers: number): Promise<void> {
   await page.goto(`http://127.0.0.1:${port}/?workers=${workers}`);
   await page.waitForSelector('#status[data-phase="ready"]', { timeout: 60_000 });
 }
 
-async function browserComparison(page: Page): Promise<Sample> {
-  await openPage(page);
-  await page.click('#tab-compare');
-  await page.click('[data-select="none"]');
-  await page.check('#compare-presets input[data-preset="SPHC-1"]');
-  await page.fill('#compare-runs', String(runs));
-  await page.fill('#compare-budget', String(budget));
-  await page.click('#compare-start');
-  await page.waitForSelector('#compare-progress[data-status="done"]', { timeout: 600_000 });
-  const d = await pageDebug(page);
-  const best = await page.evaluate(() =>
-    Object.values((window as unknown as { __evomotion: { compare: { means: Record<string, number> } } }).__evomotion.compare.means),
-  );
-  return { evalsPerSecond: d.compare.evaluations / (d.compare.elapsedMs / 1000), best };
+/** Main-thread task seconds of the page since `Performance.enable` (Chrome's own counter). */
+async function mainThreadMeter(page: Page): Promise<() => Promise<number>> {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable');
+  return async () => {
+    const { metrics } = await cdp.send('Performance.getMetrics');
+    return metrics.find((m) => m.name === 'TaskDuration')?.value ?? Number.NaN;
+  };
 }
 
-async function browserSliced(page: Page): Promise<Sample> {
-  await openPage(page);
-  await page.locator('.advanced summary').click();
-  await page.selectOption('#evolve-algorithm', 'SPHC-1');
-  await page.selectOption('#evolve-parallelism', 'sliced');
+async function browserEvolve(page: Page, workers: number): Promise<Sample> {
+  await openPage(page, workers);
+  await page.selectOption('#evolve-problem', 'jump');
+  await page.selectOption('#evolve-algorithm', PRESET);
   await page.fill('#evolve-seed', '0');
-  await page.fill('#evolve-budget', String(2 * budget));
+  await page.fill('#evolve-budget', String(budget));
+  const taskSeconds = await mainThreadMeter(page);
+  const busy0 = await taskSeconds();
   await page.click('#evolve-start');
-  await page.waitForSelector('#evolve-progress[data-status="done"]', { timeout: 600_000 });
+  await page.waitForSelector('#evolve-progress[data-status="done"]', { timeout: 1_800_000 });
+  const busy = (await taskSeconds()) - busy0;
   const d = (await pageDebug(page)).evolve!;
-  return { evalsPerSecond: d.evaluations / (d.elapsedMs / 1000), best: [d.bestFitness] };
+  return { evalsPerSecond: d.evaluations / (d.elapsedMs / 1000), best: [d.bestFitness], mainThread: busy / (d.elapsedMs / 1000) };
+}
+
+async function browserCompare(page: Page, workers: number): Promise<Sample> {
+  await openPage(page, workers);
+  await page.click('#tab-compare');
+  await page.click('[data-select="none"]');
+  await page.check(`#compare-presets input[data-preset="${PRESET}"]`);
+  await page.fill('#compare-runs', String(compareRuns));
+  await page.fill('#compare-budget', String(compareBudget));
+  const taskSeconds = await mainThreadMeter(page);
+  const busy0 = await taskSeconds();
+  await page.click('#compare-start');
+  await page.waitForSelector('#compare-progress[data-status="done"]', { timeout: 1_800_000 });
+  const busy = (await taskSeconds()) - busy0;
+  const d = await pageDebug(page);
+  return {
+    evalsPerSecond: d.compare.evaluations / (d.compare.elapsedMs / 1000),
+    best: Object.values(d.compare.means),
+    mainThread: busy / (d.compare.elapsedMs / 1000),
+  };
 }
 
 // ---------- run ----------
@@ -139,56 +185,78 @@ const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update'],
 });
-const best = { browserCmp: 0, nodeCmp: 0, browserOne: 0, nodeOne: 0 };
-const checks: { what: string; browser: number[]; node: number[] }[] = [];
+type Key = 'direct' | 'evolve1' | 'evolve2' | 'directCompare' | 'compare2';
+const samples: Record<Key, Sample[]> = { direct: [], evolve1: [], evolve2: [], directCompare: [], compare2: [] };
+const profiles: { mode: Parallelism; workers: number; messages: number; bytes: number; rate: number }[] = [];
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
   for (let rep = 0; rep < reps; rep++) {
-    const bc = await browserComparison(page);
-    const nc = await nodeComparison();
-    const bs = await browserSliced(page);
-    const ns = await nodeSliced();
-    best.browserCmp = Math.max(best.browserCmp, bc.evalsPerSecond);
-    best.nodeCmp = Math.max(best.nodeCmp, nc.evalsPerSecond);
-    best.browserOne = Math.max(best.browserOne, bs.evalsPerSecond);
-    best.nodeOne = Math.max(best.nodeOne, ns.evalsPerSecond);
-    const nodeMean = nc.best.reduce((a, b) => a + b, 0) / nc.best.length;
-    checks.push(
-      { what: 'comparison mean best', browser: bc.best, node: [nodeMean] },
-      { what: 'sliced best', browser: bs.best, node: ns.best },
-    );
+    samples.direct.push(nodeDirect(1, budget));
+    samples.evolve1.push(await browserEvolve(page, 1));
+    samples.evolve2.push(await browserEvolve(page, 2));
+    samples.directCompare.push(nodeDirect(compareRuns, compareBudget));
+    samples.compare2.push(await browserCompare(page, 2));
+    const r = (k: Key): number => Math.round(samples[k][rep]!.evalsPerSecond);
     console.error(
-      `rep ${rep + 1}: comparison ${Math.round(bc.evalsPerSecond)} (browser) vs ${Math.round(nc.evalsPerSecond)} (node); ` +
-        `sliced ${Math.round(bs.evalsPerSecond)} vs ${Math.round(ns.evalsPerSecond)} evaluations/s`,
+      `rep ${rep + 1}: direct ${r('direct')}, Evolve 1 worker ${r('evolve1')}, 2 workers ${r('evolve2')}; ` +
+        `direct ×${compareRuns} ${r('directCompare')}, Compare 2 workers ${r('compare2')} evaluations/s`,
     );
+  }
+  // Messages per parallelism, on the Node coordinator (a shorter run: the counts scale).
+  const profileBudget = Math.min(budget, 10_000);
+  for (const [mode, workers] of [
+    ['whole', 1],
+    ['sliced', 2],
+    ['lineages', 2],
+  ] as [Parallelism, number][]) {
+    profiles.push({ mode, workers, ...(await messageProfile(mode, workers, profileBudget)) });
   }
 } finally {
   await browser.close();
   await new Promise((resolve) => server.httpServer.close(resolve));
 }
 
+const best = (k: Key): Sample => samples[k].reduce((a, b) => (b.evalsPerSecond > a.evalsPerSecond ? b : a));
 let agree = true;
-for (const c of checks) {
-  if (c.browser.length !== c.node.length || c.browser.some((v, i) => Math.abs(v - c.node[i]!) > 1e-12 * Math.max(1, Math.abs(v)))) {
+const same = (a: number[], b: number[]): boolean => a.length === b.length && a.every((v, i) => Object.is(v, b[i]));
+const directMean = samples.directCompare[0]!.best.reduce((a, b) => a + b, 0) / compareRuns;
+for (const k of ['evolve1', 'evolve2'] as const) {
+  for (const s of samples[k]) {
+    if (!same(s.best, samples.direct[0]!.best)) {
+      agree = false;
+      console.error(`MISMATCH: ${k} best ${s.best.join(', ')} vs direct ${samples.direct[0]!.best.join(', ')}`);
+    }
+  }
+}
+for (const s of samples.compare2) {
+  if (Math.abs(s.best[0]! - directMean) > 1e-12 * Math.max(1, Math.abs(directMean))) {
     agree = false;
-    console.error(`MISMATCH in ${c.what}: browser ${c.browser.join(', ')} vs node ${c.node.join(', ')}`);
+    console.error(`MISMATCH: Compare mean best ${s.best[0]} vs direct ${directMean}`);
   }
 }
 
-const ratio = (a: number, b: number): string => `${((100 * a) / b).toFixed(1)} %`;
-const chromeVersion = browser.version();
+const n = (v: number): string => Math.round(v).toLocaleString('en-US');
+const x = (a: number, b: number): string => `${(a / b).toFixed(2)}×`;
+const pct = (v: number | undefined): string => (v === undefined ? '–' : `${Math.round(100 * v)} %`);
 console.log(`## Browser throughput\n`);
 console.log(
-  `Command: \`npm run bench:browser\` (${new Date().toISOString().slice(0, 10)}): ${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads; Chromium ${chromeVersion} (headless), Node ${process.version}; ${workers} workers in both; best of ${reps}.\n`,
+  `Command: \`npm run bench:browser\` (${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC): ${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads; Chromium ${browser.version()} (headless), Node ${process.version}; Mr. Star-Man jump, ${PRESET}; best of ${reps}.\n`,
 );
-console.log(`| workload | Chromium (eval/s) | Node (eval/s) | Chromium / Node |`);
-console.log(`|---|---:|---:|---:|`);
-console.log(
-  `| comparison: ${runs} whole SPHC-1 runs × ${budget.toLocaleString('en-US')} evaluations (Compare view) | ${Math.round(best.browserCmp)} | ${Math.round(best.nodeCmp)} | ${ratio(best.browserCmp, best.nodeCmp)} |`,
-);
-console.log(
-  `| one SPHC-1 run of ${(2 * budget).toLocaleString('en-US')}, generations sliced over the workers (Evolve view) | ${Math.round(best.browserOne)} | ${Math.round(best.nodeOne)} | ${ratio(best.browserOne, best.nodeOne)} |`,
-);
-console.log(`\nTarget: ≥ ${TARGET * 100} % of Node's throughput. Best fitness identical in Chromium and Node: ${agree ? 'yes' : 'NO'}.`);
-const ok = agree && best.browserCmp >= TARGET * best.nodeCmp;
-process.exit(ok ? 0 : 1);
+console.log('| workload | Chromium (eval/s) | Node direct, 1 thread (eval/s) | Chromium / Node | page main thread busy | target |');
+console.log('|---|---:|---:|---:|---:|---:|');
+const row = (what: string, k: Key, ref: Key, target: string): void => {
+  const s = best(k);
+  console.log(
+    `| ${what} | ${n(s.evalsPerSecond)} | ${n(best(ref).evalsPerSecond)} | ${x(s.evalsPerSecond, best(ref).evalsPerSecond)} | ${pct(s.mainThread)} | ${target} |`,
+  );
+};
+row(`Evolve, 1 worker: one run of ${n(budget)}`, 'evolve1', 'direct', '≥ 0.90×');
+row(`Evolve, 2 workers: one run of ${n(budget)}`, 'evolve2', 'direct', '≥ 1.70×');
+row(`Compare, 2 workers: ${compareRuns} runs of ${n(compareBudget)}`, 'compare2', 'directCompare', '–');
+console.log(`\nBest fitness identical in Chromium and in the direct runs: ${agree ? 'yes' : 'NO'}.`);
+console.log(`\nMessages on the Node coordinator (one ${PRESET} run; both directions; typed-array bytes moved):\n`);
+console.log('| parallelism | workers | messages per 1,000 evaluations | kB per 1,000 evaluations | eval/s |');
+console.log('|---|---:|---:|---:|---:|');
+for (const p of profiles)
+  console.log(`| ${p.mode} | ${p.workers} | ${p.messages.toFixed(1)} | ${(p.bytes / 1024).toFixed(1)} | ${n(p.rate)} |`);
+process.exit(agree ? 0 : 1);

@@ -12,6 +12,8 @@ const cases = [
   { workers: 1, parallelism: 'whole' },
   { workers: 2, parallelism: 'sliced' },
   { workers: 3, parallelism: 'sliced' },
+  { workers: 2, parallelism: 'lineages' },
+  { workers: 3, parallelism: 'lineages' },
   { workers: 2, parallelism: 'whole' },
 ] as const;
 

@@ -34,6 +34,9 @@ const writeFlag = (key: string): void => {
   }
 };
 
+
+/** Frames per second of the best-so-far preview while a run is going on. */
+const PREVIEW_RUNNING_FPS = 20;
 export function createEvolveView(deps: ViewDeps): Part {
   const { dispatch, session } = deps;
   const form = byId<HTMLFormElement>('evolve-form');
@@ -146,7 +149,15 @@ export function createEvolveView(deps: ViewDeps): Part {
 
   const loop = (t: number): void => {
     raf = 0;
-    if (!previewTrace || deps.getState().tab !== 'evolve') return;
+    const state = deps.getState();
+    if (!previewTrace || state.tab !== 'evolve') return;
+    // While a run goes on, the workers need the cores: the preview paints at most
+    // PREVIEW_RUNNING_FPS frames per second (a full repaint of the canvas each).
+    const running = state.evolve.run?.status === 'running';
+    if (running && lastFrame && t - lastFrame < 1000 / PREVIEW_RUNNING_FPS - 2) {
+      raf = requestAnimationFrame(loop);
+      return;
+    }
     const dt = lastFrame ? Math.min((t - lastFrame) / 1000, 0.1) : 0;
     lastFrame = t;
     previewT += dt;
