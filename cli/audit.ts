@@ -10,13 +10,12 @@
  */
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { parseArgs } from 'node:util';
 import { decodeGenome } from '../web/src/config/base64url';
 import { SCHEMA_VERSION, type Config } from '../web/src/config/schema';
 import { encodeShareUrl, ShareEncodeError } from '../web/src/config/share';
 import { loadCoreNode } from '../web/src/wasm/node';
 import { parseRecords, sortRecords, stableJson, STUDY_FORMAT, type RunRecord, type Study } from './study';
-import { runCommand, UsageError } from './usage';
+import { intOption, parseOptions, runCommand, UsageError } from './usage';
 
 /** One motion's audit as the core reports it (`Core.audit`). */
 export interface CoreAudit {
@@ -197,18 +196,25 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
   return `${out.join('\n')}\n`;
 }
 
+const AUDIT_HELP = `usage: npm run audit -- results/DIR [--refine N] [--quiet]
+
+  Re-simulates every run's best controller of a study at dt/N (default 4) and with each
+  contact parameter ×¼ and ×4; writes DIR/audit.csv and DIR/audit.json (with a share link
+  per run) and prints the table per preset.`;
+
 export async function main(argv: string[]): Promise<number> {
   return runCommand('audit', async () => {
-    const { values, positionals } = parseArgs({
-      args: argv,
-      options: { refine: { type: 'string' }, quiet: { type: 'boolean' } },
-      strict: true,
-      allowPositionals: true,
-    });
+    const { values, positionals } = parseOptions(
+      argv,
+      { refine: { type: 'string' }, quiet: { type: 'boolean' }, help: { type: 'boolean', short: 'h' } },
+      true,
+    );
+    if (values.help) {
+      console.log(AUDIT_HELP);
+      return 0;
+    }
     if (positionals.length !== 1) throw new UsageError('name one study directory, e.g. npm run audit -- results/star-man-jump');
-    const refine = values.refine === undefined ? 4 : Number(values.refine);
-    if (!Number.isInteger(refine) || refine < 1 || refine > 1000)
-      throw new UsageError(`--refine must be a whole number from 1 to 1000, got "${values.refine}"`);
+    const refine = intOption('refine', values.refine, 4, 1, 1000);
     const dir = resolve(positionals[0]!);
     const quiet = Boolean(values.quiet);
     const { study, rows } = auditStudy(

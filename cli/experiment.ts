@@ -18,9 +18,8 @@
  * line naming the problem and exits with code 2.
  */
 import { availableParallelism } from 'node:os';
-import { existsSync, mkdirSync, readFileSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, readFileSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { parseArgs } from 'node:util';
 import cliProgress from 'cli-progress';
 import { Coordinator, type JobProgress } from '../web/src/workers/coordinator';
 import { startCoreNodeWorker } from '../web/src/workers/node-endpoint';
@@ -48,7 +47,7 @@ import {
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
 import { CATALOGUE } from '../web/src/generated/catalogue';
-import { runCommand as run, UsageError } from './usage';
+import { intOption, parseOptions, runCommand as run, UsageError } from './usage';
 
 export { UsageError };
 
@@ -69,19 +68,15 @@ const HELP = `usage:
   --runs        runs per preset (default 10)            --evals       evaluations per run (default 40000)
   --seed-base   seed of run 0 (default 0)               --checkpoint  best-so-far every N evaluations (default 100)
   --workers     worker threads (default: the CPU count) --shard       run shard I of N (1-based) of the jobs
-  --out         output directory                        --title       a label for the plot
-  --quiet       no progress output`;
+  --out         output directory (new or empty)         --title       a label for the plot
+  --force       write into a non-empty --out             --quiet       no progress output
+  Numbers: plain, 1e4 or 40_000. Each option once.
+
+  presets:  ${CATALOGUE.presets.map((p) => p.name).join(', ')}
+  problems: ${CATALOGUE.problems.join(', ')}
+  figures:  ${CATALOGUE.figures.join(', ')}`;
 
 type CoreAll = CoreModule & SearchModule;
-
-function intOption(name: string, text: string | undefined, fallback: number, min: number, max: number): number {
-  if (text === undefined) return fallback;
-  if (!/^\s*\d+\s*$/.test(text)) throw new UsageError(`--${name} must be a whole number, got "${text}"`);
-  const v = Number(text);
-  if (v < min || v > max)
-    throw new UsageError(`--${name} must be between ${min.toLocaleString('en-US')} and ${max.toLocaleString('en-US')}, got ${text}`);
-  return v;
-}
 
 /** Line and column (1-based) of a character position. */
 function lineCol(text: string, pos: number): string {
@@ -246,32 +241,29 @@ function formatDuration(s: number): string {
 }
 
 async function runCommand(argv: string[]): Promise<number> {
-  const { values } = parseArgs({
-    args: argv,
-    options: {
-      config: { type: 'string' },
-      figure: { type: 'string' },
-      problem: { type: 'string' },
-      presets: { type: 'string' },
-      runs: { type: 'string' },
-      evals: { type: 'string' },
-      'seed-base': { type: 'string' },
-      checkpoint: { type: 'string' },
-      workers: { type: 'string' },
-      shard: { type: 'string' },
-      out: { type: 'string' },
-      title: { type: 'string' },
-      quiet: { type: 'boolean' },
-      help: { type: 'boolean', short: 'h' },
-    },
-    strict: true,
-    allowPositionals: false,
+  const { values } = parseOptions(argv, {
+    config: { type: 'string' },
+    figure: { type: 'string' },
+    problem: { type: 'string' },
+    presets: { type: 'string' },
+    runs: { type: 'string' },
+    evals: { type: 'string' },
+    'seed-base': { type: 'string' },
+    checkpoint: { type: 'string' },
+    workers: { type: 'string' },
+    shard: { type: 'string' },
+    out: { type: 'string' },
+    title: { type: 'string' },
+    quiet: { type: 'boolean' },
+    force: { type: 'boolean' },
+    help: { type: 'boolean', short: 'h' },
   });
   if (values.help) {
     console.log(HELP);
     return 0;
   }
   if (!values.out) throw new UsageError('--out DIR is required (where the results go)');
+  refuseToOverwrite(values.out, Boolean(values.force));
   const core = loadCoreNode() as CoreAll;
   const choice = await loadConfig(core, values);
   const presets = parsePresets(core, values.presets);
@@ -421,6 +413,16 @@ async function runCommand(argv: string[]): Promise<number> {
   return 0;
 }
 
+/** Nothing is written over by accident: `--out` must be new or empty, unless `--force`. */
+function refuseToOverwrite(out: string, force: boolean): void {
+  if (force || !existsSync(out)) return;
+  if (!statSync(out).isDirectory()) throw new UsageError(`--out ${out} is a file, not a directory`);
+  const held = readdirSync(out);
+  if (held.length === 0) return;
+  const shown = held.slice(0, 4).join(', ') + (held.length > 4 ? `, … (${held.length} entries)` : '');
+  throw new UsageError(`--out ${out} is not empty (${shown}); name a new directory, or add --force to write over it`);
+}
+
 function presetSeconds(presets: string[], jobs: Timing['jobs']): Record<string, number> {
   const out: Record<string, number> = {};
   for (const p of presets) out[p] = Math.round(jobs.filter((j) => j.preset === p).reduce((s, j) => s + j.seconds, 0) * 100) / 100;
@@ -509,13 +511,13 @@ export async function mergeDirs(dirs: string[], out: string, png = true): Promis
 }
 
 async function mergeCommand(argv: string[]): Promise<number> {
-  const { values, positionals } = parseArgs({
-    args: argv,
-    options: { out: { type: 'string' }, quiet: { type: 'boolean' }, 'no-png': { type: 'boolean' } },
-    strict: true,
-    allowPositionals: true,
-  });
+  const { values, positionals } = parseOptions(
+    argv,
+    { out: { type: 'string' }, quiet: { type: 'boolean' }, 'no-png': { type: 'boolean' }, force: { type: 'boolean' } },
+    true,
+  );
   if (!values.out) throw new UsageError('merge: --out DIR is required');
+  refuseToOverwrite(values.out, Boolean(values.force));
   const { study, records } = await mergeDirs(positionals, resolve(values.out), !values['no-png']);
   if (!values.quiet)
     console.error(

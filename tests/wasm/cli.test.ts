@@ -4,7 +4,7 @@
  * the unsharded study byte for byte (whatever the worker counts); a shard re-run alone
  * gives the same files again.
  */
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
@@ -52,10 +52,14 @@ describe('experiment CLI: bad input → one line, exit code 2', () => {
   const out = (): string => join(root, 'bad');
   it.each([
     [['--presets', 'SPHC-1,FOO'], /^experiment: unknown preset "FOO"; known presets: RGT, GGA-1, .*CMA-ES$/],
-    [['--evals', '0'], /^experiment: --evals must be between 1 and 100,000,000, got 0$/],
-    [['--evals', '100000001'], /--evals must be between 1 and 100,000,000/],
-    [['--evals', '12k'], /--evals must be a whole number, got "12k"/],
-    [['--runs', '0'], /--runs must be between 1/],
+    [['--evals', '0'], /^experiment: --evals must be a whole number from 1 to 100,000,000, got 0$/],
+    [['--evals', '100000001'], /--evals must be a whole number from 1 to 100,000,000, got 100000001/],
+    [['--evals', '1e9'], /--evals must be a whole number from 1 to 100,000,000, got 1e9/],
+    [['--evals', '-5'], /^experiment: --evals must be a whole number from 1 to 100,000,000, got -5$/],
+    [['--evals', '12k'], /--evals must be a whole number from 1 to 100,000,000, got "12k"/],
+    [['--evals', '2.5'], /--evals must be a whole number from 1 to 100,000,000, got "2.5"/],
+    [['--runs', '0'], /--runs must be a whole number from 1/],
+    [['--runs', '2', '--runs', '3'], /^experiment: --runs was given 2 times \("2", "3"\); give it once$/],
     [['--shard', '5/4'], /--shard must be I\/N with 1 ≤ I ≤ N/],
     [['--config', '/nonexistent/x.json'], /cannot read the config file \/nonexistent\/x.json: no such file/],
     [['--config', 'https://example.org/app/#share=v1.%%%'], /^experiment: the share link cannot be used: /],
@@ -84,6 +88,36 @@ describe('experiment CLI: bad input → one line, exit code 2', () => {
     const r = await cli(['--config', f, '--out', out()]);
     expect(r.code).toBe(2);
     expect(r.err[0]).toMatch(/^experiment: the configuration is not valid: /);
+  });
+
+  it('refuses to write into a non-empty --out unless --force, and leaves what is there', async () => {
+    const dir = join(root, 'taken');
+    mkdirSync(dir, { recursive: true });
+    writeFileSync(join(dir, 'study.json'), 'an earlier study');
+    const args = ['--config', configFile, '--presets', 'SHC', '--runs', '1', '--evals', '1e2', '--quiet', '--out', dir];
+    const r = await cli(args);
+    expect(r.code).toBe(2);
+    expect(r.err).toEqual([`experiment: --out ${dir} is not empty (study.json); name a new directory, or add --force to write over it`]);
+    expect(readFileSync(join(dir, 'study.json'), 'utf8')).toBe('an earlier study');
+    const merged = await cli(['merge', join(root, 'nothing-here'), '--out', dir]);
+    expect(merged.err[0]).toMatch(/is not empty/);
+    // With --force it runs, and `1e2` is 100 evaluations.
+    expect((await cli([...args, '--force'])).code).toBe(0);
+    expect(JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')).evals).toBe(100);
+  });
+
+  it('--help lists the presets, problems and figures', async () => {
+    const lines: string[] = [];
+    const spy = vi.spyOn(console, 'log').mockImplementation((...a: unknown[]) => void lines.push(a.join(' ')));
+    try {
+      expect(await main(['--help'])).toBe(0);
+    } finally {
+      spy.mockRestore();
+    }
+    const text = lines.join('\n');
+    expect(text).toMatch(/presets: {2}RGT, GGA-1, .*SPHC-5.*CMA-ES/);
+    expect(text).toMatch(/problems: jump, walk, clearance, somersault, leap/);
+    expect(text).toMatch(/figures: {2}star-man, /);
   });
 
   it('merge names a missing shard', async () => {
@@ -138,7 +172,7 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
     }
     const shard2 = readFileSync(join(shards[1]!, 'runs.csv'));
     // "The shard died": run it again alone; same bytes.
-    expect((await cli([...base(), '--workers', '2', '--shard', '2/3', '--out', shards[1]!])).code).toBe(0);
+    expect((await cli([...base(), '--workers', '2', '--shard', '2/3', '--out', shards[1]!, '--force'])).code).toBe(0);
     expect(readFileSync(join(shards[1]!, 'runs.csv')).equals(shard2)).toBe(true);
     const merged = join(root, 'merged');
     expect((await cli(['merge', ...shards, '--out', merged, '--quiet'])).code).toBe(0);
