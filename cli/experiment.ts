@@ -38,6 +38,7 @@ import {
   shardJobs,
   stableJson,
   summarizeStudy,
+  MIN_RUNS_FOR_TESTS,
   STUDY_FORMAT,
   type Job,
   type RunRecord,
@@ -406,6 +407,10 @@ async function runCommand(argv: string[]): Promise<number> {
     );
   } else {
     await writeStudyOutputs(out, study, records, timing);
+    if (runs < MIN_RUNS_FOR_TESTS)
+      console.error(
+        `experiment: warning: ${runs} run${runs === 1 ? '' : 's'} per preset; with fewer than ${MIN_RUNS_FOR_TESTS} the rank tests can hardly reject anything (summary.json says so too)`,
+      );
     log(
       `experiment: done in ${formatDuration(wallSeconds)} (${wallSeconds} s); wrote ${out}/{runs.csv,finals.csv,summary.json,comparison.svg,comparison.png,timing.json}`,
     );

@@ -1,98 +1,173 @@
 /**
- * Markdown tables for REPORT.md from a results directory (summary.json + finals.csv):
- *   tsx cli/report-tables.ts results/star-man-jump
- * Ranking with final-fitness statistics, p-values against RGT and against the best
- * preset, the study's three findings checked on the pooled families, and the best
- * parameter set of each algorithm (as the study's Figure 10 shows). When the directory holds
- * an audit (`npm run audit`), also the ranking by the fitness re-simulated at the finer step.
+ * Markdown tables for REPORT.md from a results directory (summary.json, runs.csv, finals.csv):
+ *   tsx cli/report-tables.ts results/star-man-jump [--targets 0.7,1.5,1.7]
+ * - the ranking with final-fitness statistics, raw and Holm-adjusted p-values and the
+ *   Vargha–Delaney A12 against RG&T and against the best preset;
+ * - the study's families pooled (presets with identical runs, such as SPHC-3 and SPHC-4,
+ *   counted once);
+ * - the best parameter set of each algorithm (as the study's Figure 10 shows);
+ * - with `--targets`, the fixed-target view: per preset and target the runs that reach it,
+ *   their median evaluations and the expected running time (ERT);
+ * - when the directory holds an audit (`npm run audit`), the ranking by the fitness
+ *   re-simulated at the finer step.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { mannWhitneyU, mean, median } from '../web/src/stats/index';
+import { checkpointCounts } from '../web/src/workers/coordinator';
+import { effectMagnitude, fixedTarget, holm, mannWhitneyU, mean, median, varghaDelaneyA } from '../web/src/stats/index';
 import { parseRecords, type StudySummary } from './study';
+import { parseOptions, runCommand, UsageError } from './usage';
 
-const dir = process.argv[2];
-if (!dir) throw new Error('usage: tsx cli/report-tables.ts RESULTS_DIR');
-const summary = JSON.parse(readFileSync(join(dir, 'summary.json'), 'utf8'), (_k, v: unknown) =>
-  v === '-Infinity' ? -Infinity : v === 'Infinity' ? Infinity : v,
-) as StudySummary;
-const records = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
-const finals = (preset: string): number[] => records.filter((r) => r.preset === preset).map((r) => r.best);
-const f = (v: number, d = 4): string => (Number.isFinite(v) ? v.toFixed(d) : String(v));
-const p = (v: number): string => (v < 0.001 ? '<0.001' : v.toFixed(3));
-const names = summary.presets.map((x) => x.preset);
-const best = summary.ranking[0]!;
-const pOf = (a: string, b: string): number => summary.mannWhitney.p[names.indexOf(a)]![names.indexOf(b)]!;
+function report(argv: string[]): void {
+  const { values, positionals } = parseOptions(argv, { targets: { type: 'string' } }, true);
+  const dir = positionals[0];
+  if (!dir || positionals.length > 1) throw new UsageError('usage: tsx cli/report-tables.ts RESULTS_DIR [--targets A,B,…]');
+  const targets = (values.targets ?? '')
+    .split(',')
+    .filter((t) => t.trim() !== '')
+    .map((t) => {
+      const v = Number(t);
+      if (!Number.isFinite(v)) throw new UsageError(`--targets: "${t}" is not a number`);
+      return v;
+    });
+  const summary = JSON.parse(readFileSync(join(dir, 'summary.json'), 'utf8'), (_k, v: unknown) =>
+    v === '-Infinity' ? -Infinity : v === 'Infinity' ? Infinity : v,
+  ) as StudySummary;
+  const study = JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as { evals: number; checkpoint: number };
+  const records = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
+  const finals = (preset: string): number[] => records.filter((r) => r.preset === preset).map((r) => r.best);
+  const f = (v: number, d = 4): string => (Number.isFinite(v) ? v.toFixed(d) : String(v));
+  const p = (v: number | null | undefined): string => (v === null || v === undefined ? '–' : v < 0.001 ? '<0.001' : v.toFixed(3));
+  const a = (v: number | null | undefined): string => (v === null || v === undefined ? '–' : v.toFixed(2));
+  const names = summary.presets.map((x) => x.preset);
+  const best = summary.ranking[0]!;
+  const at = (m: (number | null)[][], x: string, y: string): number | null => m[names.indexOf(x)]?.[names.indexOf(y)] ?? null;
+  const hasRgt = names.includes('RGT');
 
-console.log(`| rank | preset | mean | sd | median | min | max | invalid evals | p vs RGT | p vs ${best} |`);
-console.log('|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|');
-summary.ranking.forEach((name, i) => {
-  const s = summary.presets.find((x) => x.preset === name)!;
-  const vsR = name === 'RGT' || !names.includes('RGT') ? '–' : p(pOf(name, 'RGT'));
-  const vsB = name === best ? '–' : p(pOf(name, best));
+  for (const w of summary.warnings ?? []) console.log(`> **Warning:** ${w}\n`);
+  const vs = (x: string, y: string): string =>
+    x === y || !names.includes(y)
+      ? '– | – | –'
+      : `${p(at(summary.mannWhitney.p, x, y))} | ${p(at(summary.mannWhitney.holm, x, y))} | ${a(at(summary.a12, x, y))}`;
   console.log(
-    `| ${i + 1} | ${name} | ${f(s.final.mean)} | ${f(s.final.sd)} | ${f(s.final.median)} | ${f(s.final.min)} | ${f(s.final.max)} | ${s.invalid.total} | ${vsR} | ${vsB} |`,
+    `| rank | preset | mean | sd | median | min | max | invalid evals | p vs RGT | Holm | A12 vs RGT | p vs ${best} | Holm | A12 vs ${best} |`,
   );
-});
-
-const family = (name: string): string =>
-  name === 'RGT' ? 'RG&T' : /^(GGA|SSGA|DGA|PGA)/.test(name) ? 'GA' : /^(EP1|EP2|SHC|SPHC)/.test(name) ? 'EP' : 'other';
-const pooled = (fam: string): number[] => names.filter((n) => family(n) === fam).flatMap(finals);
-console.log('\n| family (pooled runs) | presets | runs | mean | median |');
-console.log('|---|---|---:|---:|---:|');
-for (const fam of ['EP', 'GA', 'RG&T', 'other']) {
-  const xs = pooled(fam);
-  if (xs.length === 0) continue;
-  console.log(`| ${fam} | ${names.filter((n) => family(n) === fam).join(', ')} | ${xs.length} | ${f(mean(xs))} | ${f(median(xs))} |`);
-}
-if (pooled('EP').length && pooled('GA').length) {
-  const t = mannWhitneyU(pooled('EP'), pooled('GA'));
-  console.log(`\nEP vs GA (pooled): U = ${t.u}, p = ${p(t.p)}`);
-}
-
-// Best parameter set per algorithm (highest mean final fitness), as in Figure 10.
-const algo = (name: string): string => name.replace(/-\d+$/, '');
-const algos = [...new Set(names.map(algo))];
-const bestOf = algos.map((a) => summary.ranking.find((n) => algo(n) === a)!);
-console.log("\n| algorithm | best preset | mean | mean above RGT's (p) |");
-console.log('|---|---|---:|---:|');
-for (const b of [...bestOf].sort((x, y) => summary.ranking.indexOf(x) - summary.ranking.indexOf(y))) {
-  const s = summary.presets.find((x) => x.preset === b)!;
-  const vsR =
-    b === 'RGT'
-      ? '–'
-      : `${s.final.mean > summary.presets.find((x) => x.preset === 'RGT')!.final.mean ? 'yes' : 'no'} (${p(pOf(b, 'RGT'))})`;
-  console.log(`| ${algo(b)} | ${b} | ${f(s.final.mean)} | ${vsR} |`);
-}
-// Every preset vs RGT.
-const rgtMean = summary.presets.find((x) => x.preset === 'RGT')?.final.mean ?? NaN;
-const notAbove = names.filter((n) => n !== 'RGT' && !(summary.presets.find((x) => x.preset === n)!.final.mean > rgtMean));
-const notSig = names.filter((n) => n !== 'RGT' && !(pOf(n, 'RGT') < 0.05));
-console.log(`\npresets whose mean is not above RGT's: ${notAbove.join(', ') || 'none'}`);
-console.log(`presets not significantly different from RGT (p ≥ 0.05): ${notSig.join(', ') || 'none'}`);
-
-// The same presets ranked by their best controllers re-simulated at the audit's finer step.
-const auditPath = join(dir, 'audit.json');
-if (existsSync(auditPath)) {
-  interface AuditRun {
-    preset: string;
-    best: number;
-    audit: { variants: { name: string; fitness: number; change: number }[] };
-  }
-  const audit = JSON.parse(readFileSync(auditPath, 'utf8')) as { refine: number; runs: AuditRun[] };
-  const fine = `dt/${audit.refine}`;
-  const rows = names.map((name) => {
-    const runs = audit.runs.filter((r) => r.preset === name);
-    const atFine = runs.map((r) => r.audit.variants.find((v) => v.name === fine)!.fitness);
-    const moved = runs.filter((r) => r.audit.variants.find((v) => v.name === fine)!.change >= 0.03).length;
-    return { name, atFine, coarse: mean(runs.map((r) => r.best)), moved };
-  });
-  rows.sort((a, b) => mean(b.atFine) - mean(a.atFine));
-  console.log(`\n| rank | preset | mean at ${fine} | median at ${fine} | best at ${fine} | mean as run | runs changing ≥ 3% |`);
-  console.log('|---:|---|---:|---:|---:|---:|---:|');
-  for (const [i, r] of rows.entries()) {
+  console.log('|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+  summary.ranking.forEach((name, i) => {
+    const s = summary.presets.find((x) => x.preset === name)!;
     console.log(
-      `| ${i + 1} | ${r.name} | ${f(mean(r.atFine))} | ${f(median(r.atFine))} | ${f(Math.max(...r.atFine))} | ${f(r.coarse)} | ${r.moved} |`,
+      `| ${i + 1} | ${name} | ${f(s.final.mean)} | ${f(s.final.sd)} | ${f(s.final.median)} | ${f(s.final.min)} | ${f(s.final.max)} | ${s.invalid.total} | ${hasRgt ? vs(name, 'RGT') : '– | – | –'} | ${vs(name, best)} |`,
+    );
+  });
+  const k = names.length;
+  console.log(
+    `\np: two-sided Mann–Whitney U; Holm: adjusted over all ${(k * (k - 1)) / 2} pairs; A12: Vargha–Delaney, P(row > column) (|A12 − 0.5| ≥ 0.06 small, 0.14 medium, 0.21 large).`,
+  );
+
+  // Families, each run counted once: a preset whose runs are bit-identical to an earlier
+  // preset's (the same parameter set under two names) is left out of the pool.
+  const same = (x: number[], y: number[]): boolean => x.length === y.length && x.every((v, i) => Object.is(v, y[i]));
+  const duplicates = names.filter((n, i) => names.slice(0, i).some((m) => same(finals(m), finals(n))));
+  const family = (name: string): string =>
+    name === 'RGT' ? 'RG&T' : /^(GGA|SSGA|DGA|PGA)/.test(name) ? 'GA' : /^(EP1|EP2|SHC|SPHC)/.test(name) ? 'EP' : 'other';
+  const members = (fam: string): string[] => names.filter((n) => family(n) === fam && !duplicates.includes(n));
+  const pooled = (fam: string): number[] => members(fam).flatMap(finals);
+  console.log('\n| family (pooled runs) | presets | runs | mean | median |');
+  console.log('|---|---|---:|---:|---:|');
+  for (const fam of ['EP', 'GA', 'RG&T', 'other']) {
+    const xs = pooled(fam);
+    if (xs.length === 0) continue;
+    console.log(`| ${fam} | ${members(fam).join(', ')} | ${xs.length} | ${f(mean(xs))} | ${f(median(xs))} |`);
+  }
+  if (duplicates.length > 0) console.log(`\n(${duplicates.join(', ')}: the same runs as an earlier preset, counted once.)`);
+  if (pooled('EP').length && pooled('GA').length) {
+    const t = mannWhitneyU(pooled('EP'), pooled('GA'));
+    const e = varghaDelaneyA(pooled('EP'), pooled('GA'));
+    console.log(`\nEP vs GA (pooled): U = ${t.u}, p = ${p(t.p)}, A12 = ${a(e)} (${effectMagnitude(e)})`);
+  }
+
+  // Best parameter set per algorithm (highest mean final fitness), as in Figure 10.
+  const algo = (name: string): string => name.replace(/-\d+$/, '');
+  const algos = [...new Set(names.map(algo))];
+  const bestOf = algos.map((x) => summary.ranking.find((n) => algo(n) === x)!);
+  console.log("\n| algorithm | best preset | mean | mean above RGT's | p vs RGT | Holm | A12 |");
+  console.log('|---|---|---:|---|---:|---:|---:|');
+  const rgtMean = summary.presets.find((x) => x.preset === 'RGT')?.final.mean ?? NaN;
+  for (const b of [...bestOf].sort((x, y) => summary.ranking.indexOf(x) - summary.ranking.indexOf(y))) {
+    const s = summary.presets.find((x) => x.preset === b)!;
+    const above = b === 'RGT' || !hasRgt ? '–' : s.final.mean > rgtMean ? 'yes' : 'no';
+    console.log(`| ${algo(b)} | ${b} | ${f(s.final.mean)} | ${above} | ${b === 'RGT' || !hasRgt ? '– | – | –' : vs(b, 'RGT')} |`);
+  }
+  if (hasRgt) {
+    const others = names.filter((n) => n !== 'RGT');
+    const notAbove = others.filter((n) => !(summary.presets.find((x) => x.preset === n)!.final.mean > rgtMean));
+    const sig = (n: string): boolean => (at(summary.mannWhitney.holm, n, 'RGT') ?? 1) < 0.05;
+    const mean_ = (n: string): number => summary.presets.find((x) => x.preset === n)!.final.mean;
+    console.log(`\npresets whose mean is not above RGT's: ${notAbove.join(', ') || 'none'}`);
+    console.log(
+      `significantly ahead of RGT after Holm (adjusted p < 0.05): ${others.filter((n) => sig(n) && mean_(n) > rgtMean).join(', ') || 'none'}`,
+    );
+    console.log(`significantly behind RGT after Holm: ${others.filter((n) => sig(n) && mean_(n) < rgtMean).join(', ') || 'none'}`);
+  }
+
+  if (targets.length > 0) {
+    const counts = checkpointCounts(study.evals, study.checkpoint);
+    console.log(
+      `\nFixed targets (from the checkpoints, every ${study.checkpoint} evaluations): runs reaching the target, median evaluations to reach it, ERT.\n`,
+    );
+    console.log(`| preset | ${targets.map((t) => `≥ ${t}: runs | median | ERT`).join(' | ')} |`);
+    console.log(`|---|${targets.map(() => '---:|---:|---:').join('|')}|`);
+    for (const name of summary.ranking) {
+      const runs = records
+        .filter((r) => r.preset === name)
+        .map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations }));
+      const cells = fixedTarget(runs, targets).map(
+        (t) =>
+          `${t.hits}/${t.runs} | ${t.medianHit === null ? '–' : t.medianHit.toLocaleString('en-US')} | ${Number.isFinite(t.ert) ? Math.round(t.ert).toLocaleString('en-US') : '∞'}`,
+      );
+      console.log(`| ${name} | ${cells.join(' | ')} |`);
+    }
+  }
+
+  // The same presets ranked by their best controllers re-simulated at the audit's finer step.
+  const auditPath = join(dir, 'audit.json');
+  if (existsSync(auditPath)) {
+    interface AuditRun {
+      preset: string;
+      best: number;
+      audit: { variants: { name: string; fitness: number; change: number }[] };
+    }
+    const audit = JSON.parse(readFileSync(auditPath, 'utf8')) as { refine: number; runs: AuditRun[] };
+    const fine = `dt/${audit.refine}`;
+    const rows = names.map((name) => {
+      const runs = audit.runs.filter((r) => r.preset === name);
+      const atFine = runs.map((r) => r.audit.variants.find((v) => v.name === fine)!.fitness);
+      const moved = runs.filter((r) => r.audit.variants.find((v) => v.name === fine)!.change >= 0.03).length;
+      return { name, atFine, coarse: mean(runs.map((r) => r.best)), moved };
+    });
+    rows.sort((x, y) => mean(y.atFine) - mean(x.atFine));
+    console.log(`\n| rank | preset | mean at ${fine} | median at ${fine} | best at ${fine} | mean as run | runs changing ≥ 3% |`);
+    console.log('|---:|---|---:|---:|---:|---:|---:|');
+    for (const [i, r] of rows.entries()) {
+      console.log(
+        `| ${i + 1} | ${r.name} | ${f(mean(r.atFine))} | ${f(median(r.atFine))} | ${f(Math.max(...r.atFine))} | ${f(r.coarse)} | ${r.moved} |`,
+      );
+    }
+    // Holm over the pairs at the finer step too: does the order survive both the step and the correction?
+    const byName = new Map(rows.map((r) => [r.name, r.atFine]));
+    const pairs: [string, string][] = [];
+    names.forEach((x, i) => {
+      for (const y of names.slice(i + 1)) pairs.push([x, y]);
+    });
+    const adjusted = holm(pairs.map(([x, y]) => mannWhitneyU(byName.get(x)!, byName.get(y)!).p));
+    const significant = pairs.filter((_, i) => adjusted[i]! < 0.05).map(([x, y]) => `${x}–${y}`);
+    console.log(
+      `\nPairs different at ${fine} after Holm: ${significant.length} of ${pairs.length}${significant.length ? ` (${significant.join(', ')})` : ''}`,
     );
   }
 }
+
+void runCommand('report-tables', async () => {
+  report(process.argv.slice(2));
+  return 0;
+}).then((code) => process.exit(code));

@@ -5,7 +5,7 @@
  * summary.json, comparison.svg). Everything here is deterministic: equal records give
  * byte-identical files, whichever shards they came from.
  */
-import { mannWhitneyU, meanCI, summarize, type Summary } from '../web/src/stats/index';
+import { holmMatrix, mannWhitneyU, meanCI, summarize, type Summary, varghaDelaneyA } from '../web/src/stats/index';
 import { renderComparisonSvg, type ComparisonData } from '../web/src/report/comparison-svg';
 import { checkpointCounts, type RunSpecJson } from '../web/src/workers/coordinator';
 
@@ -178,10 +178,19 @@ export interface StudySummary {
     p: (number | null)[][];
     /** u[i][j]: U statistic of presets[i]'s sample. */
     u: (number | null)[][];
+    /** p adjusted for the k(k − 1)/2 pairs by Holm's step-down method (symmetric). */
+    holm: (number | null)[][];
   };
+  /** a12[i][j]: Vargha–Delaney A of presets[i] over presets[j] (0.5: no effect). */
+  a12: (number | null)[][];
+  /** Caveats a reader of the numbers must see (e.g. too few runs for the tests). */
+  warnings: string[];
   /** Presets by final mean, best first. */
   ranking: string[];
 }
+
+/** Below this many runs per preset a summary carries a warning. */
+export const MIN_RUNS_FOR_TESTS = 5;
 
 /** Summary of complete records (every preset must have runs). */
 export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary {
@@ -226,6 +235,14 @@ export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary
       }
     }
   }
+  const a12 = finals.map((x, i) => finals.map((y, j) => (i === j ? null : varghaDelaneyA(x, y))));
+  const fewest = Math.min(...presets.map((x) => x.runs));
+  const warnings =
+    fewest < MIN_RUNS_FOR_TESTS
+      ? [
+          `only ${fewest} run${fewest === 1 ? '' : 's'} for some preset: with fewer than ${MIN_RUNS_FOR_TESTS} runs the rank tests can hardly reject anything, and the effect sizes are rough`,
+        ]
+      : [];
   const ranking = presets
     .map((x) => x)
     .sort((a, b) => b.final.mean - a.final.mean || study.presets.indexOf(a.preset) - study.presets.indexOf(b.preset))
@@ -239,7 +256,10 @@ export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary
       presets: study.presets,
       p,
       u,
+      holm: holmMatrix(p),
     },
+    a12,
+    warnings,
     ranking,
   };
 }
@@ -267,6 +287,7 @@ export function comparisonData(study: Study, summary: StudySummary): ComparisonD
       invalid: p.invalid.total,
     })),
     pValues: summary.mannWhitney.p.map((row) => row.map((v) => (v === null ? NaN : v))),
+    adjustedP: summary.mannWhitney.holm.map((row) => row.map((v) => (v === null ? NaN : v))),
   };
 }
 

@@ -2,10 +2,29 @@
  * Statistics against reference values. Mann–Whitney U and t quantiles: computed with
  * SciPy 1.17.1 (`scipy.stats.mannwhitneyu(x, y, alternative='two-sided',
  * method='asymptotic', use_continuity=True)` and `scipy.stats.t.ppf(0.975, df)`),
- * hard-coded here with the inputs.
+ * hard-coded here with the inputs; Holm with statsmodels 0.15.0.
  */
 import { describe, expect, it } from 'vitest';
-import { mannWhitneyU, mean, meanCI, median, normalSf, quantile, ranks, sd, summarize, tQuantile } from '../../web/src/stats/index';
+import {
+  effectMagnitude,
+  fixedTarget,
+  hittingTime,
+  holm,
+  holmMatrix,
+  mannWhitneyU,
+  mean,
+  meanCI,
+  median,
+  normalSf,
+  quantile,
+  ranks,
+  sd,
+  summarize,
+  targetEcdf,
+  tQuantile,
+  type Trajectory,
+  varghaDelaneyA,
+} from '../../web/src/stats/index';
 
 describe('Mann–Whitney U (scipy asymptotic, tie + continuity correction)', () => {
   const cases: [number[], number[], number, number][] = [
@@ -77,5 +96,75 @@ describe('summaries', () => {
 
   it('ranks average ties', () => {
     expect(Array.from(ranks([10, 20, 10, 30, 20, 20]))).toEqual([1.5, 4, 1.5, 6, 4, 4]);
+  });
+});
+
+describe('Holm adjustment (reference: statsmodels 0.15.0 multipletests(p, method="holm"), as R p.adjust)', () => {
+  it.each([
+    [
+      [0.01, 0.04, 0.03, 0.005],
+      [0.03, 0.06, 0.06, 0.02],
+    ],
+    [
+      [0.2, 0.001, 0.04, 0.04, 0.5, 0.03, 0.9],
+      [0.6000000000000001, 0.007, 0.2, 0.2, 1.0, 0.18, 1.0],
+    ],
+    [
+      [0.01, 0.02, 0.03, 0.04, 0.05],
+      [0.05, 0.08, 0.09, 0.09, 0.09],
+    ],
+  ])('%j', (p, want) => {
+    const got = Array.from(holm(p));
+    got.forEach((v, i) => expect(v).toBeCloseTo(want[i]!, 14));
+  });
+
+  it('leaves NaN out of the family, and adjusts each pair of a matrix once', () => {
+    expect(Array.from(holm([0.01, Number.NaN, 0.04]))).toEqual([0.02, Number.NaN, 0.04]);
+    const m = holmMatrix([
+      [null, 0.01, 0.04],
+      [0.01, null, 0.03],
+      [0.04, 0.03, null],
+    ]);
+    expect(m[0]![1]).toBeCloseTo(0.03, 15);
+    expect(m[1]![2]).toBeCloseTo(0.06, 15);
+    expect(m[2]![0]).toBeCloseTo(0.06, 15);
+    expect(m[1]![1]).toBeNull();
+  });
+});
+
+describe('Vargha–Delaney A12', () => {
+  it('is the Mann–Whitney U over m·n (reference: scipy 1.17.1 mannwhitneyu(x, y).statistic / (m n))', () => {
+    const x = [1.2, 3.4, 2.2, 5.0, 2.2];
+    const y = [2.2, 0.5, 1.1, 4.0];
+    expect(varghaDelaneyA(x, y)).toBeCloseTo(0.7, 15);
+    expect(varghaDelaneyA(y, x)).toBeCloseTo(0.3, 15);
+    expect(varghaDelaneyA(x, y)).toBeCloseTo(mannWhitneyU(x, y).u / (x.length * y.length), 15);
+  });
+
+  it('has the paper’s magnitudes and handles −∞ and empty samples', () => {
+    expect(varghaDelaneyA([1, 2], [1, 2])).toBe(0.5);
+    expect(varghaDelaneyA([0], [-Infinity])).toBe(1);
+    expect(varghaDelaneyA([], [1])).toBeNaN();
+    expect([0.5, 0.57, 0.35, 0.8, 0.29].map(effectMagnitude)).toEqual(['negligible', 'small', 'medium', 'large', 'large']);
+    expect(effectMagnitude(0.64)).toBe('medium');
+  });
+});
+
+describe('fixed-target analysis', () => {
+  const run = (best: number[], budget = 400): Trajectory => ({ evaluations: [100, 200, 300, 400], best, budget });
+  const runs = [run([0.5, 0.7, 1.0, 1.6]), run([0.6, 1.6, 1.7, 1.8]), run([0.5, 0.5, 0.5, 0.5])];
+
+  it('hitting times, hits, median and the expected running time', () => {
+    expect(hittingTime(runs[0]!, 1.5)).toBe(400);
+    expect(hittingTime(runs[2]!, 1.5)).toBeNull();
+    const [leave, high] = fixedTarget(runs, [0.6, 1.5]);
+    expect(leave).toEqual({ target: 0.6, hits: 2, runs: 3, medianHit: 150, ert: (200 + 100 + 400) / 2 });
+    expect(high).toEqual({ target: 1.5, hits: 2, runs: 3, medianHit: 300, ert: (400 + 200 + 400) / 2 });
+    expect(fixedTarget([runs[2]!], [1])[0]!.ert).toBe(Infinity);
+  });
+
+  it('the ECDF over (run, target) pairs', () => {
+    // Pairs: 6; hits at 200 (run 0, 0.6), 100 (run 1, 0.6), 400 (run 0, 1.5), 200 (run 1, 1.5).
+    expect(targetEcdf(runs, [0.6, 1.5], [50, 100, 200, 399, 400])).toEqual([0, 1 / 6, 3 / 6, 3 / 6, 4 / 6]);
   });
 });

@@ -69,6 +69,25 @@ describe('comparison numbers', () => {
     expect(ab.p).toBeGreaterThan(0);
     expect(ab.p).toBeLessThan(0.2);
     expect(t.find((x) => x.a === 'B')!.p).toBe(ab.p);
+    // One pair: Holm leaves its p as it is; A12 of B over A is 1 − A12 of A over B.
+    expect(ab.holm).toBe(ab.p);
+    expect(ab.a12).toBeGreaterThan(0.5);
+    expect(t.find((x) => x.a === 'B')!.a12).toBeCloseTo(1 - ab.a12, 15);
+  });
+
+  it('adjusts the p of k presets over the k(k − 1)/2 pairs by Holm', () => {
+    const three = [
+      { preset: 'A', finals: [1, 2, 3, 4, 5, 6] },
+      { preset: 'B', finals: [7, 8, 9, 10, 11, 12] },
+      { preset: 'C', finals: [1.5, 2.5, 3.5, 4.5, 5.5, 6.5] },
+    ].map((x) => ({ ...x, runs: 6, median: STATS.median(x.finals) })) as unknown as Parameters<typeof pairwiseTests>[0];
+    const t = pairwiseTests(three, STATS);
+    expect(t).toHaveLength(6);
+    const raw = ['A|B', 'A|C', 'B|C'].map((k) => t.find((x) => `${x.a}|${x.b}` === k)!.p);
+    const adjusted = Array.from(STATS.holm(raw));
+    expect(['A|B', 'A|C', 'B|C'].map((k) => t.find((x) => `${x.a}|${x.b}` === k)!.holm)).toEqual(adjusted);
+    expect(adjusted[0]).toBeCloseTo(Math.min(1, 3 * raw[0]!), 15);
+    expect(t.find((x) => x.a === 'B' && x.b === 'A')!.a12).toBe(1);
   });
 });
 

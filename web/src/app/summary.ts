@@ -9,7 +9,7 @@
  */
 import type { CompareRun, CompareState } from './compare';
 import { sampleGrid } from './curve';
-import { mannWhitneyU, mean, meanCI, median, quantile, sd } from '../stats';
+import { holm, mannWhitneyU, mean, meanCI, median, quantile, sd, varghaDelaneyA } from '../stats';
 
 export interface StatsLib {
   mean(xs: readonly number[]): number;
@@ -21,6 +21,10 @@ export interface StatsLib {
   quantile(xs: readonly number[], q: number): number;
   /** Two-sided p-value of the Mann–Whitney U test of a against b. */
   mannWhitneyP(a: readonly number[], b: readonly number[]): number;
+  /** Holm-adjusted p-values of a family of tests, in the order given. */
+  holm(p: readonly number[]): ArrayLike<number>;
+  /** Vargha–Delaney A of a over b: P(a > b) + ½ P(a = b). */
+  a12(a: readonly number[], b: readonly number[]): number;
 }
 
 /** The statistics of web/src/stats/, shared with the CLI's reports. */
@@ -31,6 +35,8 @@ export const STATS: StatsLib = {
   quantile,
   ci95: (xs) => meanCI(xs, 0.95),
   mannWhitneyP: (a, b) => mannWhitneyU(a, b).p,
+  holm,
+  a12: varghaDelaneyA,
 };
 
 export interface PresetSummary {
@@ -147,21 +153,36 @@ export function meanCurves(groups: Map<string, CompareRun[]>, budget: number, st
 export interface PairTest {
   a: string;
   b: string;
+  /** Raw two-sided p of the Mann–Whitney U test. */
   p: number;
+  /** p adjusted by Holm's method over the k(k − 1)/2 distinct pairs. */
+  holm: number;
+  /** Vargha–Delaney A of a over b (0.5: no effect). */
+  a12: number;
   /** +1 when a's median is higher, −1 when lower, 0 when equal. */
   direction: number;
 }
 
-/** Mann–Whitney U between every pair of presets (a ≠ b), on valid final fitness. */
+/**
+ * Mann–Whitney U between every pair of presets (a ≠ b), on valid final fitness, with the
+ * Holm-adjusted p (each unordered pair counted once in the family) and the A12 effect size.
+ */
 export function pairwiseTests(summaries: PresetSummary[], stats: StatsLib): PairTest[] {
   const out: PairTest[] = [];
-  for (const a of summaries) {
-    for (const b of summaries) {
-      if (a === b) continue;
-      const p = a.finals.length > 0 && b.finals.length > 0 ? stats.mannWhitneyP(a.finals, b.finals) : NaN;
-      out.push({ a: a.preset, b: b.preset, p, direction: Math.sign(a.median - b.median) || 0 });
-    }
-  }
+  const testable = (x: PresetSummary): boolean => x.finals.length > 0;
+  const pairs: [PresetSummary, PresetSummary][] = [];
+  summaries.forEach((a, i) => {
+    for (const b of summaries.slice(i + 1)) pairs.push([a, b]);
+  });
+  const raw = pairs.map(([a, b]) => (testable(a) && testable(b) ? stats.mannWhitneyP(a.finals, b.finals) : NaN));
+  const adjusted = stats.holm(raw);
+  pairs.forEach(([a, b], k) => {
+    const a12 = testable(a) && testable(b) ? stats.a12(a.finals, b.finals) : NaN;
+    const p = raw[k]!;
+    const holmP = adjusted[k]!;
+    out.push({ a: a.preset, b: b.preset, p, holm: holmP, a12, direction: Math.sign(a.median - b.median) || 0 });
+    out.push({ a: b.preset, b: a.preset, p, holm: holmP, a12: 1 - a12, direction: Math.sign(b.median - a.median) || 0 });
+  });
   return out;
 }
 

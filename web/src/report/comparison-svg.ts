@@ -2,7 +2,8 @@
  * The comparison figure as a standalone SVG string (the study's Figure 10 plus what the
  * study did not have): mean best-so-far fitness against evaluations with 95% confidence
  * bands, one line per algorithm preset, a legend, the final-fitness table (mean, sd,
- * median, min, max, invalid evaluations) and the pairwise Mann–Whitney U p-values.
+ * median, min, max, invalid evaluations) and the pairwise Mann–Whitney U p-values, raw and
+ * Holm-adjusted.
  *
  * Runtime-agnostic (a string, no DOM): the CLI writes it to comparison.svg and renders it
  * to PNG; the app can offer the same file as an export. Output is a pure function of the
@@ -35,6 +36,8 @@ export interface ComparisonData {
   series: ComparisonSeries[];
   /** Two-sided Mann–Whitney p-values of the final fitness, `p[i][j]` for series i vs j. */
   pValues: number[][];
+  /** The same adjusted for all pairs by Holm's method (below the diagonal; raw above it). */
+  adjustedP: number[][];
 }
 
 /** 20 distinguishable colours (Tableau 20, dark shades first). */
@@ -232,7 +235,7 @@ export function renderComparisonSvg(data: ComparisonData): string {
 
   // p-value matrix (rows and columns in legend order).
   out.push(
-    `<text x="${matrixLeft - 100}" y="${tableTop}" font-size="16" font-weight="bold">Mann–Whitney U, two-sided p (final fitness)</text>`,
+    `<text x="${matrixLeft - 100}" y="${tableTop}" font-size="16" font-weight="bold">Mann–Whitney U, two-sided p (final fitness): Holm-adjusted below the diagonal, raw above</text>`,
   );
   out.push(
     `<text x="${matrixLeft - 100}" y="${tableTop + 20}" font-size="11" fill="#444">green: row better than column (higher median), red: worse; shaded when p &lt; 0.05, darker when p &lt; 0.01</text>`,
@@ -251,7 +254,7 @@ export function renderComparisonSvg(data: ComparisonData): string {
       let text = '';
       if (i === j) fill = '#dddddd';
       else {
-        const p = data.pValues[i]?.[j] ?? NaN;
+        const p = (c < r ? data.adjustedP : data.pValues)[i]?.[j] ?? NaN;
         text = formatP(p);
         const better = series[i]!.final.median > series[j]!.final.median;
         if (p < 0.01) fill = better ? '#74c476' : '#fb6a4a';

@@ -261,3 +261,7 @@ export function mannWhitneyU(x: ArrayLike<number>, y: ArrayLike<number>): MannWh
   const p = Math.min(1, 2 * normalSf(z));
   return { u: u1, z, p };
 }
+
+export { holm, holmMatrix } from './holm';
+export { effectMagnitude, varghaDelaneyA } from './effect';
+export { fixedTarget, hittingTime, targetEcdf, type TargetResult, type Trajectory } from './fixed-target';

@@ -20,6 +20,7 @@ import {
   type PresetSummary,
 } from '../app/summary';
 import { presetColor } from '../plot/colors';
+import { effectMagnitude } from '../stats';
 import { createCompareChart, MAX_BANDS, type CompareChart } from '../plot/compare';
 import { comparisonCsv } from '../plot/csv';
 import { boxPlotSvg, comparisonFigureSvg } from '../plot/svg';
@@ -166,7 +167,8 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     const s = deps.getState().compare;
     const ranked = rankSummaries(derived.summaries);
     const tests = pairwiseTests(ranked, STATS);
-    const p = ranked.map((a) => ranked.map((b) => (a === b ? NaN : (tests.find((t) => t.a === a.preset && t.b === b.preset)?.p ?? NaN))));
+    const matrix = (key: 'p' | 'holm'): number[][] =>
+      ranked.map((a) => ranked.map((b) => (a === b ? NaN : (tests.find((t) => t.a === a.preset && t.b === b.preset)?.[key] ?? NaN))));
     const svg = renderComparisonSvg({
       ...titleOf(s),
       series: ranked.map((sum) => {
@@ -182,7 +184,8 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
           invalid: sum.invalidEvaluations,
         };
       }),
-      pValues: p,
+      pValues: matrix('p'),
+      adjustedP: matrix('holm'),
     });
     download(`evomotion-report-${stamp()}.svg`, new Blob([svg], { type: 'image/svg+xml' }));
   });
@@ -330,13 +333,14 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
               ...ranked.map((b) => {
                 if (a === b) return h('td', { class: 'self' }, '');
                 const t = pOf.get(`${a.preset}|${b.preset}`)!;
-                const significant = t.p < 0.05;
+                const significant = t.holm < 0.05;
                 const cls = significant ? (t.direction > 0 ? 'better' : t.direction < 0 ? 'worse' : '') : 'ns';
+                const num = (v: number): string => (Number.isFinite(v) ? v.toPrecision(3) : '—');
                 return h(
                   'td',
                   {
                     class: `mono ${cls}`,
-                    title: `${a.preset} vs ${b.preset}: p = ${Number.isFinite(t.p) ? t.p.toPrecision(3) : '—'}${
+                    title: `${a.preset} vs ${b.preset}: Holm-adjusted p = ${num(t.holm)} (raw p = ${num(t.p)}), A12 = ${num(t.a12)} (${effectMagnitude(t.a12)} effect)${
                       significant
                         ? t.direction > 0
                           ? ` — ${a.preset} is better`
@@ -344,7 +348,8 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
                         : ' — no significant difference'
                     }`,
                   },
-                  fmt.pValue(t.p),
+                  fmt.pValue(t.holm),
+                  h('small', { class: 'raw-p' }, fmt.pValue(t.p)),
                 );
               }),
             ),
@@ -353,7 +358,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
         h(
           'caption',
           { class: 'muted small' },
-          `Green: the row’s preset is significantly better (p < 0.05) · red: significantly worse · grey: no significant difference. Uncorrected for multiple comparisons.${fewRunsWarning(ranked)}`,
+          `Each cell: the Holm-adjusted p (corrected for all ${(ranked.length * (ranked.length - 1)) / 2} pairs) over the raw p; hover for the A12 effect size. Green: the row’s preset is significantly better (adjusted p < 0.05) · red: significantly worse · grey: no significant difference.${fewRunsWarning(ranked)}`,
         ),
       );
     }

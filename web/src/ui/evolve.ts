@@ -34,7 +34,6 @@ const writeFlag = (key: string): void => {
   }
 };
 
-
 /** Frames per second of the best-so-far preview while a run is going on. */
 const PREVIEW_RUNNING_FPS = 20;
 export function createEvolveView(deps: ViewDeps): Part {

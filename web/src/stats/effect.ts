@@ -1,0 +1,27 @@
+/**
+ * The Vargha–Delaney A effect size (Vargha & Delaney 2000, "A critique and improvement of
+ * the CL common language effect size statistics of McGraw and Wong"): the probability that
+ * a value drawn from `x` is larger than one drawn from `y`, ties counting one half. 0.5 is
+ * no effect; the paper's thresholds for |A − 0.5| are 0.06 (small), 0.14 (medium) and 0.21
+ * (large).
+ */
+
+/** A₁₂ of `x` over `y` (NaN when either is empty). −∞ counts as the lowest value. */
+export function varghaDelaneyA(x: ArrayLike<number>, y: ArrayLike<number>): number {
+  if (x.length === 0 || y.length === 0) return Number.NaN;
+  let wins = 0;
+  for (let i = 0; i < x.length; i++) {
+    for (let j = 0; j < y.length; j++) {
+      if (x[i]! > y[j]!) wins += 1;
+      else if (x[i] === y[j]) wins += 0.5;
+    }
+  }
+  return wins / (x.length * y.length);
+}
+
+/** The paper's words for an A₁₂: negligible, small, medium or large. */
+export function effectMagnitude(a: number): 'negligible' | 'small' | 'medium' | 'large' | 'unknown' {
+  if (Number.isNaN(a)) return 'unknown';
+  const d = Math.abs(a - 0.5);
+  return d < 0.06 ? 'negligible' : d < 0.14 ? 'small' : d < 0.21 ? 'medium' : 'large';
+}
