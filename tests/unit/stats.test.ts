@@ -115,7 +115,7 @@ describe('Holm adjustment (reference: statsmodels 0.15.0 multipletests(p, method
     ],
   ])('%j', (p, want) => {
     const got = Array.from(holm(p));
-    got.forEach((v, i) => expect(v).toBeCloseTo(want[i]!, 14));
+    for (const [i, v] of got.entries()) expect(v).toBeCloseTo(want[i]!, 14);
   });
 
   it('leaves NaN out of the family, and adjusts each pair of a matrix once', () => {

@@ -82,8 +82,28 @@ fn bits(curve: &[f64]) -> Vec<u64> {
 fn preset_list_is_complete() {
     let names = preset_names();
     let expected = [
-        "RGT", "GGA-1", "GGA-2", "SSGA-1", "SSGA-2", "DGA-1", "DGA-2", "DGA-3", "DGA-4", "EP1-1", "EP1-2", "EP2-1",
-        "EP2-2", "SHC", "SPHC-1", "SPHC-2", "SPHC-3", "SPHC-4", "SPHC-5", "PGA", "CMA-ES",
+        "RGT",
+        "GGA-1",
+        "GGA-2",
+        "SSGA-1",
+        "SSGA-2",
+        "DGA-1",
+        "DGA-2",
+        "DGA-3",
+        "DGA-4",
+        "EP1-1",
+        "EP1-2",
+        "EP2-1",
+        "EP2-2",
+        "SHC",
+        "SPHC-1",
+        "SPHC-2",
+        "SPHC-3",
+        "SPHC-4",
+        "SPHC-5",
+        "PGA",
+        "CMA-ES",
+        "sep-CMA-ES",
     ];
     assert_eq!(names, expected);
     for name in names {
@@ -515,4 +535,80 @@ fn run_preset_results_and_checkpoints() {
     bad.mutation_rate = Some(2.0);
     let err = run_preset(&bad, &OPS, &mut sphere, 10, 0).unwrap_err();
     assert!(err.contains("mutationRate"), "{err}");
+}
+
+/// Genes in [−5, 5] for the standard test functions: uniform start (CMA-ES uses only
+/// `init`, `bounds` and `repair`).
+struct Reals {
+    dim: usize,
+}
+
+impl Operators for Reals {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn init(&self, rng: &mut Rng, g: &mut [f64]) {
+        for x in g {
+            *x = rng.range(-5.0, 5.0);
+        }
+    }
+    fn mutate(&self, _rng: &mut Rng, _g: &mut [f64]) {}
+    fn crossover(&self, _rng: &mut Rng, _a: &mut [f64], _b: &mut [f64]) {}
+    fn bounds(&self, _gene: usize) -> (f64, f64) {
+        (-5.0, 5.0)
+    }
+    fn repair(&self, _g: &mut [f64]) {}
+}
+
+/// Median evaluations sep-CMA-ES needs to bring `f` below 1e-8, over 11 seeds.
+fn sep_cma_evaluations(f: fn(&[f64]) -> f64, dim: usize) -> usize {
+    let ops = Reals { dim };
+    let mut needed: Vec<usize> = (0..11)
+        .map(|seed| {
+            // σ₀ = 0.1 of the box = 1.0 in the function's units, as in the reference runs.
+            let spec = AlgorithmSpec { sigma0: Some(0.1), ..preset("sep-CMA-ES").unwrap() };
+            let mut d = Driver::new(spec.build(dim).unwrap(), dim, 60_000, seed);
+            d.run_each(&ops, &mut |g| -f(g));
+            d.curve().iter().position(|&b| b >= -1e-8).map(|i| i + 1).unwrap_or(usize::MAX)
+        })
+        .collect();
+    needed.sort();
+    needed[5]
+}
+
+#[test]
+fn sep_cma_es_needs_the_evaluations_of_the_reference_implementation() {
+    // Reference: pycma 4.6.0, `cma.CMAEvolutionStrategy(x0, 1.0, {'CMA_diagonal': True,
+    // 'CMA_active': False, 'ftarget': 1e-8})` with x0 uniform in [−5, 5]ⁿ, median of 11
+    // seeds: sphere 1,320 (n = 10) and 3,710 (n = 30); the separable ellipsoid
+    // Σ 10^(6(i−1)/(n−1)) xᵢ² 2,910 and 10,010.
+    fn sphere(x: &[f64]) -> f64 {
+        x.iter().map(|v| v * v).sum()
+    }
+    fn ellipsoid(x: &[f64]) -> f64 {
+        let n = x.len() as f64;
+        x.iter().enumerate().map(|(i, v)| libm::pow(10.0, 6.0 * i as f64 / (n - 1.0)) * v * v).sum()
+    }
+    // The step-size control is the same (CSA), so on the sphere the two agree within 15%.
+    // pycma's learning rates of the diagonal are its own, tuned variant; ours are the
+    // paper's ((n + 2)/3 times the full-matrix rates) and learn the ellipsoid a little
+    // faster: within 0.7–1.15 of pycma's evaluations.
+    let mut ellipsoid_cost = vec![];
+    for (name, f, dim, reference, band) in [
+        ("sphere", sphere as fn(&[f64]) -> f64, 10, 1320.0, (0.85, 1.15)),
+        ("sphere", sphere, 30, 3710.0, (0.85, 1.15)),
+        ("ellipsoid", ellipsoid, 10, 2910.0, (0.7, 1.15)),
+        ("ellipsoid", ellipsoid, 30, 10010.0, (0.7, 1.15)),
+    ] {
+        let ours = sep_cma_evaluations(f, dim) as f64;
+        println!("{name} n = {dim}: {ours} evaluations (pycma {reference})");
+        let ratio = ours / reference;
+        assert!(ratio > band.0 && ratio < band.1, "{name} n = {dim}: {ours} evaluations against pycma's {reference}");
+        if name == "ellipsoid" {
+            ellipsoid_cost.push(ours);
+        }
+    }
+    // Ros & Hansen's point: on a separable ill-conditioned function the cost grows linearly
+    // with n (a full-matrix CMA-ES needs about n² there): 3× the genes, at most 4× the cost.
+    assert!(ellipsoid_cost[1] / ellipsoid_cost[0] < 4.0, "ellipsoid: {ellipsoid_cost:?}");
 }

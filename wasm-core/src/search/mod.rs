@@ -6,7 +6,7 @@
 //! Algorithms (one module each, following the figures of Fukunaga, Marks & Ngo):
 //! [`rgt`] (baseline), [`gga`] (Fig. 3), [`ssga`] (Fig. 4), [`dga`] (Fig. 5),
 //! [`ep1`] (Fig. 6), [`ep2`] (Fig. 7), [`shc`] (Fig. 8), [`sphc`] (Fig. 9),
-//! [`pga`] (Fig. 2) and the modern baseline [`cma_es`]. [`presets`] names the parameter
+//! [`pga`] (Fig. 2) and the modern baselines [`cma_es`] and [`sep_cma`] (sep-CMA-ES with IPOP restarts). [`presets`] names the parameter
 //! sets of the study's Table 2; [`driver`] runs any of them against a budget;
 //! [`run_preset`] is the one-call helper for experiments.
 //!
@@ -46,6 +46,7 @@ pub mod pga;
 pub mod presets;
 pub mod rgt;
 pub mod select;
+pub mod sep_cma;
 pub mod shc;
 pub mod sphc;
 pub mod ssga;

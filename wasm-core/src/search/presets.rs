@@ -24,6 +24,7 @@ use super::gga::{Gga, GgaParams};
 use super::pga::{Pga, PgaParams};
 use super::rgt::Rgt;
 use super::select::DEFAULT_SELECTION_PRESSURE;
+use super::sep_cma::{SepCma, SepCmaParams, DEFAULT_SEP_SIGMA0};
 use super::shc::{Shc, ShcParams};
 use super::sphc::{Sphc, SphcParams};
 use super::ssga::{Ssga, SsgaParams};
@@ -59,11 +60,13 @@ pub enum AlgorithmId {
     Pga,
     /// CMA-ES (modern baseline).
     Cmaes,
+    /// sep-CMA-ES with IPOP restarts (the CMA-ES variant for many genes).
+    Sepcmaes,
 }
 
 impl AlgorithmId {
     /// Every algorithm, in the order of the study's figures.
-    pub const ALL: [AlgorithmId; 10] = [
+    pub const ALL: [AlgorithmId; 11] = [
         AlgorithmId::Rgt,
         AlgorithmId::Gga,
         AlgorithmId::Ssga,
@@ -74,6 +77,7 @@ impl AlgorithmId {
         AlgorithmId::Sphc,
         AlgorithmId::Pga,
         AlgorithmId::Cmaes,
+        AlgorithmId::Sepcmaes,
     ];
 
     /// The parameters this algorithm accepts (camelCase names, as in JSON).
@@ -96,7 +100,7 @@ impl AlgorithmId {
             AlgorithmId::Shc => &["population", "mutationRate"],
             AlgorithmId::Sphc => &["population", "mutationRate", "reseedInterval"],
             AlgorithmId::Pga => &["mutationRate", "crossoverRate", "gridWidth", "gridHeight"],
-            AlgorithmId::Cmaes => &["population", "sigma0"],
+            AlgorithmId::Cmaes | AlgorithmId::Sepcmaes => &["population", "sigma0"],
         }
     }
 
@@ -111,7 +115,9 @@ impl AlgorithmId {
         match self {
             AlgorithmId::Dga => "demes",
             AlgorithmId::Rgt | AlgorithmId::Sphc => "lineages",
-            AlgorithmId::Gga | AlgorithmId::Ep1 | AlgorithmId::Pga | AlgorithmId::Cmaes => "sliced",
+            AlgorithmId::Gga | AlgorithmId::Ep1 | AlgorithmId::Pga | AlgorithmId::Cmaes | AlgorithmId::Sepcmaes => {
+                "sliced"
+            }
             AlgorithmId::Ssga | AlgorithmId::Ep2 | AlgorithmId::Shc => "whole",
         }
     }
@@ -129,6 +135,7 @@ impl AlgorithmId {
             AlgorithmId::Sphc => "sphc",
             AlgorithmId::Pga => "pga",
             AlgorithmId::Cmaes => "cmaes",
+            AlgorithmId::Sepcmaes => "sepcmaes",
         }
     }
 }
@@ -376,16 +383,48 @@ impl AlgorithmSpec {
                 }
                 Box::new(CmaEs::new(dim, CmaParams { lambda, sigma0 }))
             }
+            AlgorithmId::Sepcmaes => {
+                let lambda = match self.population {
+                    None => None,
+                    Some(l) => Some(count("population", Some(l), 2)?),
+                };
+                let sigma0 = self.sigma0.unwrap_or(DEFAULT_SEP_SIGMA0);
+                let r = parameter_range("sigma0");
+                if !r.contains(sigma0) {
+                    return Err(err(format!("sigma0 must be a positive number up to {} (got {sigma0})", r.max)));
+                }
+                Box::new(SepCma::new(dim, SepCmaParams { lambda, sigma0 }))
+            }
         };
         Ok(search)
     }
 }
 
-/// Every preset name, in the order of Table 2, then PGA and CMA-ES.
+/// Every preset name, in the order of Table 2, then PGA, CMA-ES and sep-CMA-ES (with IPOP).
 pub fn preset_names() -> &'static [&'static str] {
     &[
-        "RGT", "GGA-1", "GGA-2", "SSGA-1", "SSGA-2", "DGA-1", "DGA-2", "DGA-3", "DGA-4", "EP1-1", "EP1-2", "EP2-1",
-        "EP2-2", "SHC", "SPHC-1", "SPHC-2", "SPHC-3", "SPHC-4", "SPHC-5", "PGA", "CMA-ES",
+        "RGT",
+        "GGA-1",
+        "GGA-2",
+        "SSGA-1",
+        "SSGA-2",
+        "DGA-1",
+        "DGA-2",
+        "DGA-3",
+        "DGA-4",
+        "EP1-1",
+        "EP1-2",
+        "EP2-1",
+        "EP2-2",
+        "SHC",
+        "SPHC-1",
+        "SPHC-2",
+        "SPHC-3",
+        "SPHC-4",
+        "SPHC-5",
+        "PGA",
+        "CMA-ES",
+        "sep-CMA-ES",
     ]
 }
 
@@ -456,6 +495,7 @@ pub fn preset(name: &str) -> Option<AlgorithmSpec> {
             ..AlgorithmSpec::new(Pga)
         },
         "CMA-ES" => AlgorithmSpec { sigma0: Some(DEFAULT_SIGMA0), ..AlgorithmSpec::new(Cmaes) },
+        "SEP-CMA-ES" => AlgorithmSpec { sigma0: Some(DEFAULT_SEP_SIGMA0), ..AlgorithmSpec::new(Sepcmaes) },
         _ => return None,
     })
 }
@@ -473,7 +513,7 @@ mod tests {
             let back: AlgorithmSpec = serde_json::from_str(&json).unwrap();
             assert_eq!(back, spec, "{name}");
         }
-        assert_eq!(preset_names().len(), 21);
+        assert_eq!(preset_names().len(), 22);
         assert_eq!(preset("sphc-3"), preset("SPHC-4"));
         assert!(preset("GGA-3").is_none());
     }

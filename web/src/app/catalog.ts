@@ -66,6 +66,7 @@ const FAMILY_NAMES: Record<string, string> = {
   sphc: 'Population hill climbing',
   pga: 'Parallel GA (torus)',
   cmaes: 'CMA-ES',
+  sepcmaes: 'sep-CMA-ES with restarts',
 };
 
 export const familyName = (algorithm: string): string => FAMILY_NAMES[algorithm] ?? algorithm.toUpperCase();

@@ -169,6 +169,14 @@ export const CATALOGUE = {
         "population",
         "sigma0"
       ]
+    },
+    {
+      "id": "sepcmaes",
+      "parallelism": "sliced",
+      "parameters": [
+        "population",
+        "sigma0"
+      ]
     }
   ],
   "defaultComparison": [
@@ -405,6 +413,10 @@ export const CATALOGUE = {
     {
       "algorithm": "cmaes",
       "name": "CMA-ES"
+    },
+    {
+      "algorithm": "sepcmaes",
+      "name": "sep-CMA-ES"
     }
   ],
   "problems": [

@@ -16,6 +16,7 @@ const FAMILY_HUE: Record<string, [number, number]> = {
   SPHC: [265, 85],
   PGA: [320, 70],
   'CMA-ES': [188, 95],
+  'sep-CMA-ES': [300, 85],
 };
 
 /** "SPHC-3" → ["SPHC", 3]; "SHC" → ["SHC", 1]. */

@@ -85,7 +85,7 @@ export function defaultParallelism(spec: RunSpecJson): Parallelism {
 export function parallelismOf(preset: string | null, algorithm: string | null = null): Parallelism {
   // Preset names are case-insensitive, as in the core.
   const wanted = preset?.toUpperCase();
-  const id = preset !== null ? CATALOGUE.presets.find((p) => p.name === wanted)?.algorithm : algorithm;
+  const id = preset !== null ? CATALOGUE.presets.find((p) => p.name.toUpperCase() === wanted)?.algorithm : algorithm;
   return CATALOGUE.algorithms.find((x) => x.id === id)?.parallelism ?? 'whole';
 }
 
