@@ -35,6 +35,7 @@ import {
   recordKey,
   runSpec,
   runsCsv,
+  shardFromScheduler,
   shardJobs,
   stableJson,
   summarizeStudy,
@@ -68,7 +69,8 @@ const HELP = `usage:
   --presets     comma-separated algorithm presets (default: the 19 of the study and CMA-ES)
   --runs        runs per preset (default 10)            --evals       evaluations per run (default 40000)
   --seed-base   seed of run 0 (default 0)               --checkpoint  best-so-far every N evaluations (default 100)
-  --workers     worker threads (default: the CPU count) --shard       run shard I of N (1-based) of the jobs
+  --workers     worker threads (default: the CPU count) --shard       run shard I of N (1-based) of the jobs, or
+                                                        auto: the Slurm array task or Kubernetes Indexed Job's
   --out         output directory (new or empty)         --title       a label for the plot
   --force       write into a non-empty --out             --quiet       no progress output
   Numbers: plain, 1e4 or 40_000. Each option once.
@@ -274,9 +276,15 @@ async function runCommand(argv: string[]): Promise<number> {
   const checkpoint = intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
   const workers = intOption('workers', values.workers, Math.max(1, availableParallelism()), 1, 256);
   let shard: Shard | null = null;
-  if (values.shard !== undefined) {
+  if (values.shard === 'auto') {
+    try {
+      shard = shardFromScheduler(process.env);
+    } catch (error) {
+      throw new UsageError(`--shard auto: ${(error as Error).message}`);
+    }
+  } else if (values.shard !== undefined) {
     shard = parseShard(values.shard);
-    if (!shard) throw new UsageError(`--shard must be I/N with 1 ≤ I ≤ N (e.g. 2/8), got "${values.shard}"`);
+    if (!shard) throw new UsageError(`--shard must be I/N with 1 ≤ I ≤ N (e.g. 2/8) or auto, got "${values.shard}"`);
   }
   const study: Study = {
     format: STUDY_FORMAT,

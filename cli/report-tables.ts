@@ -7,21 +7,24 @@
  *   counted once);
  * - the best parameter set of each algorithm (as the study's Figure 10 shows);
  * - with `--targets`, the fixed-target view: per preset and target the runs that reach it,
- *   their median evaluations and the expected running time (ERT);
+ *   their median evaluations and the expected running time (ERT); with `--ecdf FILE.svg`
+ *   also IOHprofiler's ECDF over the targets as a figure;
  * - when the directory holds an audit (`npm run audit`), the ranking by the fitness
  *   re-simulated at the finer step.
  */
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { checkpointCounts } from '../web/src/workers/coordinator';
-import { effectMagnitude, fixedTarget, holm, mannWhitneyU, mean, median, varghaDelaneyA } from '../web/src/stats/index';
+import { renderEcdfSvg } from '../web/src/report/ecdf-svg';
+import { effectMagnitude, fixedTarget, holm, mannWhitneyU, mean, median, targetEcdf, varghaDelaneyA } from '../web/src/stats/index';
 import { parseRecords, type StudySummary } from './study';
 import { parseOptions, runCommand, UsageError } from './usage';
 
 function report(argv: string[]): void {
-  const { values, positionals } = parseOptions(argv, { targets: { type: 'string' } }, true);
+  const { values, positionals } = parseOptions(argv, { targets: { type: 'string' }, ecdf: { type: 'string' } }, true);
   const dir = positionals[0];
-  if (!dir || positionals.length > 1) throw new UsageError('usage: tsx cli/report-tables.ts RESULTS_DIR [--targets A,B,…]');
+  if (!dir || positionals.length > 1)
+    throw new UsageError('usage: tsx cli/report-tables.ts RESULTS_DIR [--targets A,B,… [--ecdf FILE.svg]]');
   const targets = (values.targets ?? '')
     .split(',')
     .filter((t) => t.trim() !== '')
@@ -126,6 +129,27 @@ function report(argv: string[]): void {
           `${t.hits}/${t.runs} | ${t.medianHit === null ? '–' : t.medianHit.toLocaleString('en-US')} | ${Number.isFinite(t.ert) ? Math.round(t.ert).toLocaleString('en-US') : '∞'}`,
       );
       console.log(`| ${name} | ${cells.join(' | ')} |`);
+    }
+    if (values.ecdf) {
+      // IOHprofiler's aggregated ECDF over the targets, on the checkpoint grid.
+      const series = summary.ranking.map((name) => ({
+        preset: name,
+        y: targetEcdf(
+          records.filter((r) => r.preset === name).map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations })),
+          targets,
+          counts,
+        ),
+      }));
+      writeFileSync(
+        values.ecdf,
+        renderEcdfSvg({
+          title: `${summary.title}: fixed-target ECDF`,
+          subtitle: `targets ${targets.join(', ')}; ${records.length} runs; checkpoints every ${study.checkpoint} evaluations`,
+          x: counts,
+          series,
+        }),
+      );
+      console.log(`\n(ECDF written to ${values.ecdf})`);
     }
   }
 

@@ -77,6 +77,39 @@ export function parseShard(text: string): Shard | null {
   return { index, count };
 }
 
+/**
+ * The shard a scheduler gave this process, for `--shard auto` (1-based index):
+ * - a Slurm job array: SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN + 1 of
+ *   SLURM_ARRAY_TASK_COUNT (an array 1-16 or 0-15 alike);
+ * - a Kubernetes Indexed Job: JOB_COMPLETION_INDEX + 1 of JOB_COMPLETIONS (the manifest
+ *   sets it to the Job's `completions`; Kubernetes gives only the index).
+ * Throws a message naming what is missing or inconsistent.
+ */
+export function shardFromScheduler(env: Record<string, string | undefined>): Shard {
+  const whole = (name: string): number => {
+    const v = env[name];
+    if (v === undefined || !/^\d+$/.test(v.trim()))
+      throw new Error(`${name} is ${v === undefined ? 'not set' : `"${v}", not a whole number`}`);
+    return Number(v);
+  };
+  let shard: Shard;
+  if (env.SLURM_ARRAY_TASK_ID !== undefined) {
+    const id = whole('SLURM_ARRAY_TASK_ID');
+    const min = env.SLURM_ARRAY_TASK_MIN === undefined ? 1 : whole('SLURM_ARRAY_TASK_MIN');
+    const step = env.SLURM_ARRAY_TASK_STEP === undefined ? 1 : whole('SLURM_ARRAY_TASK_STEP');
+    if (step !== 1) throw new Error(`the Slurm array has step ${step}; use one without a step (e.g. --array=1-16)`);
+    shard = { index: id - min + 1, count: whole('SLURM_ARRAY_TASK_COUNT') };
+  } else if (env.JOB_COMPLETION_INDEX !== undefined) {
+    shard = { index: whole('JOB_COMPLETION_INDEX') + 1, count: whole('JOB_COMPLETIONS') };
+  } else {
+    throw new Error('neither a Slurm job array (SLURM_ARRAY_TASK_ID) nor a Kubernetes Indexed Job (JOB_COMPLETION_INDEX) is set');
+  }
+  if (!(shard.count >= 1 && shard.count <= 100_000 && shard.index >= 1 && shard.index <= shard.count)) {
+    throw new Error(`the scheduler's shard ${shard.index} of ${shard.count} is out of range`);
+  }
+  return shard;
+}
+
 export function runSpec(study: Study, job: Job): RunSpecJson {
   return { config: study.config, algorithm: { preset: job.preset }, budget: study.evals, seed: job.seed };
 }

@@ -26,7 +26,7 @@ test('the default selection is the 19 study presets and CMA-ES, 10 runs of 40,00
   await expect(page.locator('#compare-budget')).toHaveValue('40000');
   await expect(page.locator('#compare-estimate')).toContainText('20 presets × 10 runs = 200 runs, 8,000,000 evaluations');
   await page.click('[data-select="all"]');
-  await expect(page.locator('#compare-presets input:checked')).toHaveCount(21);
+  await expect(page.locator('#compare-presets input:checked')).toHaveCount(22);
 });
 
 test('a comparison runs its jobs on the workers and shows chart, box plot, tables and exports', async ({ page }) => {
@@ -74,6 +74,17 @@ test('a comparison runs its jobs on the workers and shows chart, box plot, table
   expect([...means].sort((a, b) => b - a)).toEqual(means);
   await expect(page.locator('#compare-sig tbody tr')).toHaveCount(presets.length);
   await expect(page.locator('#compare-sig tbody td:not(.self)')).toHaveCount(presets.length * (presets.length - 1));
+  await expect(page.locator('#compare-sig tbody td:not(.self) .raw-p')).toHaveCount(presets.length * (presets.length - 1));
+  // Fixed targets: the default percentiles, then the user's own; a bad list keeps the table.
+  await expect(page.locator('#compare-targets-table tbody tr')).toHaveCount(presets.length);
+  await expect(page.locator('#compare-ecdf')).toHaveAttribute('data-series', String(presets.length));
+  await page.fill('#compare-targets', '0.6, 0.7');
+  await page.locator('#compare-targets').dispatchEvent('change');
+  await expect(page.locator('#compare-targets-table thead th[colspan="3"]')).toHaveText(['≥ 0.6', '≥ 0.7']);
+  await page.fill('#compare-targets', '0.6, lots');
+  await page.locator('#compare-targets').dispatchEvent('change');
+  await expect(page.locator('#compare-targets-hint')).toHaveClass(/error/);
+  await expect(page.locator('#compare-targets-table thead th[colspan="3"]')).toHaveText(['≥ 0.6', '≥ 0.7']);
   await page.screenshot({ path: `${ARTIFACTS}/compare.png`, fullPage: true });
 
   // Exports.

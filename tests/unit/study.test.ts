@@ -12,6 +12,7 @@ import {
   finalsCsv,
   parseRecords,
   parseShard,
+  shardFromScheduler,
   runsCsv,
   shardJobs,
   summarizeStudy,
@@ -69,6 +70,26 @@ describe('shards', () => {
     expect(parseShard('2/8')).toEqual({ index: 2, count: 8 });
     expect(parseShard(' 1 / 1 ')).toEqual({ index: 1, count: 1 });
     for (const bad of ['0/4', '5/4', '1/0', 'a/b', '1', '-1/2', '1/2/3']) expect(parseShard(bad)).toBeNull();
+  });
+
+  it('--shard auto reads a Slurm job array or a Kubernetes Indexed Job', () => {
+    expect(shardFromScheduler({ SLURM_ARRAY_TASK_ID: '3', SLURM_ARRAY_TASK_MIN: '1', SLURM_ARRAY_TASK_COUNT: '16' })).toEqual({
+      index: 3,
+      count: 16,
+    });
+    // --array=0-15 is the same shards.
+    expect(shardFromScheduler({ SLURM_ARRAY_TASK_ID: '0', SLURM_ARRAY_TASK_MIN: '0', SLURM_ARRAY_TASK_COUNT: '16' })).toEqual({
+      index: 1,
+      count: 16,
+    });
+    expect(shardFromScheduler({ JOB_COMPLETION_INDEX: '7', JOB_COMPLETIONS: '8' })).toEqual({ index: 8, count: 8 });
+    expect(() => shardFromScheduler({})).toThrow(/neither a Slurm job array .* nor a Kubernetes Indexed Job/);
+    expect(() => shardFromScheduler({ JOB_COMPLETION_INDEX: '2' })).toThrow(/JOB_COMPLETIONS is not set/);
+    expect(() => shardFromScheduler({ JOB_COMPLETION_INDEX: '8', JOB_COMPLETIONS: '8' })).toThrow(/shard 9 of 8 is out of range/);
+    expect(() =>
+      shardFromScheduler({ SLURM_ARRAY_TASK_ID: '3', SLURM_ARRAY_TASK_MIN: '1', SLURM_ARRAY_TASK_COUNT: '8', SLURM_ARRAY_TASK_STEP: '2' }),
+    ).toThrow(/step 2/);
+    expect(() => shardFromScheduler({ SLURM_ARRAY_TASK_ID: 'x', SLURM_ARRAY_TASK_COUNT: '8' })).toThrow(/"x", not a whole number/);
   });
 
   it.each([1, 2, 3, 4, 7, 15, 40])('%i shards: disjoint, complete, deterministic', (n) => {

@@ -1,7 +1,19 @@
 /** The Compare view's numbers and exports: mean curves, summaries, tests, SVG and CSV. */
 import { describe, expect, it } from 'vitest';
 import type { CompareRun } from '../../web/src/app/compare';
-import { fewRunsWarning, meanCurves, pairwiseTests, rankSummaries, runsByPreset, STATS, summarizePresets } from '../../web/src/app/summary';
+import {
+  defaultTargets,
+  fewRunsWarning,
+  fixedTargetView,
+  meanCurves,
+  pairwiseTests,
+  rankSummaries,
+  runsByPreset,
+  STATS,
+  summarizePresets,
+} from '../../web/src/app/summary';
+import { renderEcdfSvg } from '../../web/src/report/ecdf-svg';
+import { parseTargets } from '../../web/src/ui/compare-targets';
 import { comparisonCsv, csvRows } from '../../web/src/plot/csv';
 import { boxPlotSvg, comparisonFigureSvg, escapeXml, logTicks, meanChartSvg, niceTicks, shortCount } from '../../web/src/plot/svg';
 
@@ -88,6 +100,32 @@ describe('comparison numbers', () => {
     expect(['A|B', 'A|C', 'B|C'].map((k) => t.find((x) => `${x.a}|${x.b}` === k)!.holm)).toEqual(adjusted);
     expect(adjusted[0]).toBeCloseTo(Math.min(1, 3 * raw[0]!), 15);
     expect(t.find((x) => x.a === 'B' && x.b === 'A')!.a12).toBe(1);
+  });
+});
+
+describe('fixed targets', () => {
+  const groups = runsByPreset(state);
+
+  it('default targets are percentiles of the final fitness; typed ones are parsed or refused', () => {
+    // Finals: 3, 5, 4, 1, 1, 2 → quantiles 0.25 → 1.25, 0.5 → 2.5, 0.75 → 3.75, 0.9 → 4.5.
+    expect(defaultTargets(groups, STATS)).toEqual([1.25, 2.5, 3.75, 4.5]);
+    expect(parseTargets('0.7, 1.5 1.7;1.5')).toEqual([0.7, 1.5, 1.7]);
+    expect(parseTargets('1, x')).toBeNull();
+  });
+
+  it('per preset and target: hits, median evaluations, ERT and the ECDF', () => {
+    const v = fixedTargetView(groups, 4, [2, 5], 4);
+    expect(v.x).toEqual([1, 2, 3, 4]);
+    const a = v.rows.find((r) => r.preset === 'A')!.results;
+    // A's runs reach 2 after 3, 3 and 1 evaluations; only run 2 reaches 5 (after 4).
+    expect(a[0]).toEqual({ target: 2, hits: 3, runs: 3, medianHit: 3, ert: 7 / 3 });
+    expect(a[1]).toEqual({ target: 5, hits: 1, runs: 3, medianHit: 4, ert: (4 + 4 + 4) / 1 });
+    // Six (run, target) pairs: reached by 1: one, by 3: three, by 4: four.
+    expect(v.ecdf.find((e) => e.preset === 'A')!.y).toEqual([1 / 6, 1 / 6, 3 / 6, 4 / 6]);
+    const svg = renderEcdfSvg({ title: 'T', x: v.x, series: v.ecdf });
+    expect(svg).toMatch(/^<svg /);
+    expect(svg).toContain('A (0.67)');
+    expect((svg.match(/<path /g) ?? []).length).toBe(2);
   });
 });
 

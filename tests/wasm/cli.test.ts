@@ -4,7 +4,9 @@
  * the unsharded study byte for byte (whatever the worker counts); a shard re-run alone
  * gives the same files again.
  */
+import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
@@ -174,6 +176,26 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
     // "The shard died": run it again alone; same bytes.
     expect((await cli([...base(), '--workers', '2', '--shard', '2/3', '--out', shards[1]!, '--force'])).code).toBe(0);
     expect(readFileSync(join(shards[1]!, 'runs.csv')).equals(shard2)).toBe(true);
+    // Four shards as separate processes started by xargs -P, as a scheduler would: two as
+    // tasks of a Slurm array, two as pods of a Kubernetes Indexed Job (`--shard auto`).
+    const procs = join(root, 'processes');
+    const quoted = base()
+      .map((a) => `'${a}'`)
+      .join(' ');
+    execFileSync(
+      'bash',
+      [
+        '-c',
+        `printf '%s\\n' 1 2 3 4 | xargs -P 4 -I{} bash -c '` +
+          `if [ {} -le 2 ]; then export SLURM_ARRAY_TASK_ID={} SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=4; ` +
+          `else export JOB_COMPLETION_INDEX=$(({} - 1)) JOB_COMPLETIONS=4; fi; ` +
+          `exec npx --no-install tsx cli/experiment.ts ${quoted.replace(/'/g, '"')} --workers 1 --shard auto --out "${procs}/shard-{}"'`,
+      ],
+      { cwd: fileURLToPath(new URL('../..', import.meta.url)), stdio: 'pipe' },
+    );
+    const fromProcesses = join(root, 'merged-processes');
+    expect((await cli(['merge', ...[1, 2, 3, 4].map((i) => join(procs, `shard-${i}`)), '--out', fromProcesses, '--quiet'])).code).toBe(0);
+    for (const f of files) expect(readFileSync(join(fromProcesses, f)).equals(readFileSync(join(whole, f))), f).toBe(true);
     const merged = join(root, 'merged');
     expect((await cli(['merge', ...shards, '--out', merged, '--quiet'])).code).toBe(0);
     for (const f of files) expect(readFileSync(join(merged, f)).equals(readFileSync(join(whole, f))), f).toBe(true);

@@ -9,7 +9,20 @@
  */
 import type { CompareRun, CompareState } from './compare';
 import { sampleGrid } from './curve';
-import { holm, mannWhitneyU, mean, meanCI, median, quantile, sd, varghaDelaneyA } from '../stats';
+import {
+  fixedTarget,
+  holm,
+  mannWhitneyU,
+  mean,
+  meanCI,
+  median,
+  quantile,
+  sd,
+  type TargetResult,
+  targetEcdf,
+  type Trajectory,
+  varghaDelaneyA,
+} from '../stats';
 
 export interface StatsLib {
   mean(xs: readonly number[]): number;
@@ -200,4 +213,49 @@ function binomial(n: number, k: number): number {
   let c = 1;
   for (let i = 1; i <= k; i++) c = (c * (n - k + i)) / i;
   return c;
+}
+
+/** The fixed-target view of a comparison: per preset and target, and the ECDF over the targets. */
+export interface FixedTargetView {
+  targets: number[];
+  rows: { preset: string; results: TargetResult[] }[];
+  /** Evaluation counts of the ECDF (log-spaced from 1 to the budget). */
+  x: number[];
+  /** Per preset: the fraction of (run, target) pairs reached by each x. */
+  ecdf: { preset: string; y: number[] }[];
+}
+
+/**
+ * Targets for a comparison when the user names none: the 25th, 50th, 75th and 90th
+ * percentiles of every run's final fitness, to 3 significant digits, without repeats.
+ */
+export function defaultTargets(groups: Map<string, CompareRun[]>, stats: StatsLib): number[] {
+  const finals = [...groups.values()]
+    .flat()
+    .map((r) => r.bestFitness)
+    .filter(Number.isFinite);
+  if (finals.length === 0) return [];
+  const qs = [0.25, 0.5, 0.75, 0.9].map((q) => Number(stats.quantile(finals, q).toPrecision(3)));
+  return [...new Set(qs)];
+}
+
+/** Fixed-target statistics of every preset's runs (their per-evaluation curves). */
+export function fixedTargetView(groups: Map<string, CompareRun[]>, budget: number, targets: number[], points = 200): FixedTargetView {
+  const x: number[] = [];
+  for (let i = 0; i < points; i++) {
+    const v = Math.round(budget ** (i / (points - 1)));
+    if (x.length === 0 || v > x[x.length - 1]!) x.push(v);
+  }
+  const rows: FixedTargetView['rows'] = [];
+  const ecdf: FixedTargetView['ecdf'] = [];
+  for (const [preset, runs] of groups) {
+    const trajectories: Trajectory[] = runs.map((r) => ({
+      evaluations: Float64Array.from({ length: r.curve.length }, (_, i) => i + 1),
+      best: r.curve,
+      budget: r.evaluations,
+    }));
+    rows.push({ preset, results: fixedTarget(trajectories, targets) });
+    ecdf.push({ preset, y: targetEcdf(trajectories, targets, x) });
+  }
+  return { targets, rows, x, ecdf };
 }

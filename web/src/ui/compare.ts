@@ -20,6 +20,7 @@ import {
   type PresetSummary,
 } from '../app/summary';
 import { presetColor } from '../plot/colors';
+import { createFixedTargets } from './compare-targets';
 import { effectMagnitude } from '../stats';
 import { createCompareChart, MAX_BANDS, type CompareChart } from '../plot/compare';
 import { comparisonCsv } from '../plot/csv';
@@ -68,6 +69,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
   const figure = byId<HTMLSelectElement>('compare-figure');
   const problem = byId<HTMLSelectElement>('compare-problem');
   const start = byId<HTMLButtonElement>('compare-start');
+  const targets = createFixedTargets();
   const stop = byId<HTMLButtonElement>('compare-stop');
   const formError = byId('compare-form-error');
   const progress = byId('compare-progress');
@@ -269,6 +271,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     const has = Object.keys(s.results).length > 0;
     if (!has) {
       derived = null;
+      targets.clear();
       chart?.update(null, s.logX, s.hidden);
       box.replaceChildren(h('div', { class: 'chart-empty' }, 'The box plot appears when runs finish.'));
       summary.replaceChildren();
@@ -281,6 +284,12 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
       const groups = runsByPreset(s);
       derived = { results: s.results, curves: meanCurves(groups, s.budget, STATS), summaries: summarizePresets(groups, STATS) };
       const ranked = rankSummaries(derived.summaries);
+      targets.update(
+        groups,
+        s.budget,
+        ranked.map((r) => r.preset),
+        titleOf(s).title,
+      );
       box.innerHTML = boxPlotSvg(ranked, { width: Math.max(360, box.clientWidth || 560), rowHeight: 24, standalone: false });
       // Summary table.
       summary.replaceChildren(
