@@ -58,10 +58,12 @@ export function renderEcdfSvg(data: EcdfData): string {
   const area = (y: number[]): number => y.reduce((s, v) => s + v, 0);
   const ordered = [...data.series].sort((a, b) => area(b.y) - area(a.y));
   for (const s of ordered) {
+    // Only where the fraction changes (and at the end): a step function.
     let d = '';
     s.y.forEach((v, i) => {
       const x = sx(data.x[i]!);
-      d += i === 0 ? `M${r2(x)} ${r2(sy(v))}` : `H${r2(x)}V${r2(sy(v))}`;
+      if (i === 0) d = `M${r2(x)} ${r2(sy(v))}`;
+      else if (v !== s.y[i - 1] || i === s.y.length - 1) d += `H${r2(x)}V${r2(sy(v))}`;
     });
     out.push(`<path d="${d}" fill="none" stroke="${presetColor(s.preset, { on: 'light' })}" stroke-width="2"/>`);
   }
