@@ -61,6 +61,17 @@ pub fn default_lambda(n: usize) -> usize {
     4 + libm::floor(3.0 * libm::log(n.max(1) as f64)) as usize
 }
 
+/// The tutorial's positive recombination weights of the best μ = ⌊λ/2⌋ of λ samples
+/// (log-decreasing, summing to 1) and their variance-effective number μ_eff.
+pub fn recombination_weights(lambda: usize) -> (Vec<f64>, f64) {
+    let mu = lambda / 2;
+    let raw: Vec<f64> = (1..=mu).map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64)).collect();
+    let total: f64 = raw.iter().sum();
+    let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
+    let mueff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
+    (weights, mueff)
+}
+
 /// (μ/μ_w, λ)-CMA-ES over the normalised box.
 #[derive(Clone, Debug)]
 pub struct CmaEs {
@@ -101,11 +112,7 @@ impl CmaEs {
     pub fn new(n: usize, params: CmaParams) -> Self {
         let nf = n as f64;
         let lambda = params.lambda.unwrap_or_else(|| default_lambda(n));
-        let mu = lambda / 2;
-        let raw: Vec<f64> = (1..=mu).map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64)).collect();
-        let total: f64 = raw.iter().sum();
-        let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
-        let mueff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
+        let (weights, mueff) = recombination_weights(lambda);
         let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
         let cs = (mueff + 2.0) / (nf + mueff + 5.0);
         let c1 = 2.0 / ((nf + 1.3) * (nf + 1.3) + mueff);

@@ -20,7 +20,7 @@
 // NaN, which must count as failure).
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use super::cma_es::default_lambda;
+use super::cma_es::{default_lambda, recombination_weights};
 use super::select::{random_genome, rank_order};
 use super::{Batch, Operators, Search};
 use crate::rng::Rng;
@@ -84,11 +84,7 @@ struct Strategy {
 impl Strategy {
     fn new(n: usize, lambda: usize) -> Strategy {
         let nf = n as f64;
-        let mu = lambda / 2;
-        let raw: Vec<f64> = (1..=mu).map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64)).collect();
-        let total: f64 = raw.iter().sum();
-        let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
-        let mueff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
+        let (weights, mueff) = recombination_weights(lambda);
         let cc = (4.0 + mueff / nf) / (nf + 4.0 + 2.0 * mueff / nf);
         let cs = (mueff + 2.0) / (nf + mueff + 5.0);
         // Ros & Hansen: the diagonal is learned (n + 2)/3 times faster than a full matrix.
