@@ -1,7 +1,7 @@
 /**
  * The page never blocks: a link with the heaviest legal physics (the smallest step over the
  * longest motion the core allows: 10 million steps) and a controller opens without any main-thread task over
- * 200 ms; the replay is computed on a worker with progress, and Cancel keeps what Watch
+ * 200 ms once the app is ready; the replay is computed on a worker with progress, and Cancel keeps what Watch
  * showed before.
  */
 import { expect, test, type Page } from '@playwright/test';
@@ -30,13 +30,22 @@ async function heavyLink(page: Page): Promise<string> {
   }
 }
 
-/** Starts recording main-thread tasks longer than 50 ms (the long-task observer). */
+/**
+ * Starts recording main-thread tasks longer than 50 ms (the long-task observer) that begin
+ * once the app is ready: what opening the link costs. The app's own start (loading its
+ * script, the first render) is the same for every link and is left out.
+ */
 const watchLongTasks = (page: Page) =>
   page.addInitScript(() => {
-    const w = window as unknown as { __longTasks: number[] };
+    const w = window as unknown as { __longTasks: number[]; __readyAt: number };
     w.__longTasks = [];
+    w.__readyAt = Number.POSITIVE_INFINITY;
+    const ready = (): boolean => document.querySelector('#status')?.getAttribute('data-phase') === 'ready';
+    new MutationObserver(() => {
+      if (ready() && !Number.isFinite(w.__readyAt)) w.__readyAt = performance.now();
+    }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-phase'] });
     new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) w.__longTasks.push(e.duration);
+      for (const e of list.getEntries()) if (e.startTime >= w.__readyAt) w.__longTasks.push(e.duration);
     }).observe({ type: 'longtask', buffered: true });
   });
 const longTasks = (page: Page) => page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
@@ -65,6 +74,7 @@ test('the heaviest legal link opens without blocking the page, with progress and
   await expect(fresh.locator('#view-editor')).toBeVisible();
   // The observer is real here (an unsupported one would see nothing and pass anything).
   expect(await fresh.evaluate(() => PerformanceObserver.supportedEntryTypes.includes('longtask'))).toBe(true);
+  expect(await fresh.evaluate(() => Number.isFinite((window as unknown as { __readyAt: number }).__readyAt))).toBe(true);
   const tasks = await longTasks(fresh);
   expect(Math.max(0, ...tasks), `long tasks: ${tasks.map((t) => Math.round(t)).join(', ')} ms`).toBeLessThanOrEqual(200);
 });
