@@ -39,12 +39,12 @@ import {
   shardJobs,
   stableJson,
   summarizeStudy,
-  MIN_RUNS_FOR_TESTS,
   STUDY_FORMAT,
   type Job,
   type RunRecord,
   type Shard,
   type Study,
+  type StudySummary,
 } from './study';
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
@@ -219,7 +219,14 @@ export interface Timing {
 }
 
 /** Writes the complete outputs of a study (also what merge writes). */
-export async function writeStudyOutputs(dir: string, study: Study, records: RunRecord[], timing: Timing | null, png = true): Promise<void> {
+/** Writes a study's files; returns its summary (what summary.json holds). */
+export async function writeStudyOutputs(
+  dir: string,
+  study: Study,
+  records: RunRecord[],
+  timing: Timing | null,
+  png = true,
+): Promise<StudySummary> {
   mkdirSync(dir, { recursive: true });
   const summary = summarizeStudy(study, records);
   writeAtomic(join(dir, 'study.json'), stableJson(study));
@@ -233,6 +240,7 @@ export async function writeStudyOutputs(dir: string, study: Study, records: RunR
     if (bytes) writeAtomic(join(dir, 'comparison.png'), bytes);
   }
   if (timing) writeAtomic(join(dir, 'timing.json'), stableJson(timing));
+  return summary;
 }
 
 function formatDuration(s: number): string {
@@ -414,11 +422,8 @@ async function runCommand(argv: string[]): Promise<number> {
       `experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge <shard dirs…> --out DIR`,
     );
   } else {
-    await writeStudyOutputs(out, study, records, timing);
-    if (runs < MIN_RUNS_FOR_TESTS)
-      console.error(
-        `experiment: warning: ${runs} run${runs === 1 ? '' : 's'} per preset; with fewer than ${MIN_RUNS_FOR_TESTS} the rank tests can hardly reject anything (summary.json says so too)`,
-      );
+    const summary = await writeStudyOutputs(out, study, records, timing);
+    for (const w of summary.warnings) console.error(`experiment: warning: ${w}`);
     log(
       `experiment: done in ${formatDuration(wallSeconds)} (${wallSeconds} s); wrote ${out}/{runs.csv,finals.csv,summary.json,comparison.svg,comparison.png,timing.json}`,
     );

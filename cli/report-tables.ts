@@ -120,11 +120,15 @@ function report(argv: string[]): void {
     );
     console.log(`| preset | ${targets.map((t) => `≥ ${t}: runs | median | ERT`).join(' | ')} |`);
     console.log(`|---|${targets.map(() => '---:|---:|---:').join('|')}|`);
+    // Each preset's runs as trajectories on the checkpoint grid, for the table and the ECDF.
+    const trajectories = new Map(
+      summary.ranking.map((name) => [
+        name,
+        records.filter((r) => r.preset === name).map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations })),
+      ]),
+    );
     for (const name of summary.ranking) {
-      const runs = records
-        .filter((r) => r.preset === name)
-        .map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations }));
-      const cells = fixedTarget(runs, targets).map(
+      const cells = fixedTarget(trajectories.get(name)!, targets).map(
         (t) =>
           `${t.hits}/${t.runs} | ${t.medianHit === null ? '–' : t.medianHit.toLocaleString('en-US')} | ${Number.isFinite(t.ert) ? Math.round(t.ert).toLocaleString('en-US') : '∞'}`,
       );
@@ -134,11 +138,7 @@ function report(argv: string[]): void {
       // IOHprofiler's aggregated ECDF over the targets, on the checkpoint grid.
       const series = summary.ranking.map((name) => ({
         preset: name,
-        y: targetEcdf(
-          records.filter((r) => r.preset === name).map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations })),
-          targets,
-          counts,
-        ),
+        y: targetEcdf(trajectories.get(name)!, targets, counts),
       }));
       writeFileSync(
         values.ecdf,

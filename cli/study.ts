@@ -5,7 +5,7 @@
  * summary.json, comparison.svg). Everything here is deterministic: equal records give
  * byte-identical files, whichever shards they came from.
  */
-import { holmMatrix, mannWhitneyU, meanCI, summarize, type Summary, varghaDelaneyA } from '../web/src/stats/index';
+import { holmMatrix, MIN_RUNS_FOR_TESTS, mannWhitneyU, meanCI, summarize, type Summary, varghaDelaneyA } from '../web/src/stats/index';
 import { renderComparisonSvg, type ComparisonData } from '../web/src/report/comparison-svg';
 import { checkpointCounts, type RunSpecJson } from '../web/src/workers/coordinator';
 
@@ -221,9 +221,6 @@ export interface StudySummary {
   /** Presets by final mean, best first. */
   ranking: string[];
 }
-
-/** Below this many runs per preset a summary carries a warning. */
-export const MIN_RUNS_FOR_TESTS = 5;
 
 /** Summary of complete records (every preset must have runs). */
 export function summarizeStudy(study: Study, records: RunRecord[]): StudySummary {

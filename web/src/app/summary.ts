@@ -12,6 +12,7 @@ import { sampleGrid } from './curve';
 import {
   fixedTarget,
   holm,
+  MIN_RUNS_FOR_TESTS,
   mannWhitneyU,
   mean,
   meanCI,
@@ -205,7 +206,7 @@ export function pairwiseTests(summaries: PresetSummary[], stats: StatsLib): Pair
  */
 export function fewRunsWarning(presets: readonly { runs: number }[]): string {
   const least = Math.min(...presets.map((p) => p.runs));
-  if (!(least < 5)) return '';
+  if (!(least < MIN_RUNS_FOR_TESTS)) return '';
   return ` Careful: ${least} run${least === 1 ? '' : 's'} per preset is too few for this test (with ${least} against ${least}, even runs that do not overlap at all have an exact p of ${(2 / binomial(2 * least, least)).toPrecision(2)}); run at least 10.`;
 }
 

@@ -262,6 +262,9 @@ export function mannWhitneyU(x: ArrayLike<number>, y: ArrayLike<number>): MannWh
   return { u: u1, z, p };
 }
 
+/** Below this many runs per sample the rank tests can hardly reject anything: reports warn. */
+export const MIN_RUNS_FOR_TESTS = 5;
+
 export { holm, holmMatrix } from './holm';
 export { effectMagnitude, varghaDelaneyA } from './effect';
 export { fixedTarget, hittingTime, targetEcdf, type TargetResult, type Trajectory } from './fixed-target';
