@@ -32,6 +32,7 @@ import {
   missingJobs,
   parseRecords,
   parseShard,
+  partOfStudy,
   recordKey,
   runSpec,
   runsCsv,
@@ -62,6 +63,7 @@ const HELP = `usage:
   npm run experiment -- [--config FILE|URL | --figure ID --problem ID] [--presets A,B,…]
                         [--runs N] [--evals N] [--seed-base N] [--checkpoint N]
                         [--workers N] [--shard I/N] --out DIR
+  npm run experiment -- --extend DIR[,DIR…] [--runs N] [--presets A,B,…] [--shard I/N] --out DIR
   npm run experiment -- merge DIR… --out DIR
 
   --config      JSON file: {figure, physics, fitness} or {config, …}; or a share link (#share=v1.…)
@@ -73,6 +75,8 @@ const HELP = `usage:
                                                         auto: the Slurm array task or Kubernetes Indexed Job's
   --out         output directory (new or empty)         --title       a label for the plot
   --force       write into a non-empty --out             --quiet       no progress output
+  --extend      DIR[,DIR…]: keep these studies' runs and run only the missing jobs (more --runs
+                or --presets); their configuration, budget and seeds are used
   Numbers: plain, 1e4 or 40_000. Each option once.
 
   presets:  ${CATALOGUE.presets.map((p) => p.name).join(', ')}
@@ -267,6 +271,7 @@ async function runCommand(argv: string[]): Promise<number> {
     title: { type: 'string' },
     quiet: { type: 'boolean' },
     force: { type: 'boolean' },
+    extend: { type: 'string' },
     help: { type: 'boolean', short: 'h' },
   });
   if (values.help) {
@@ -276,12 +281,14 @@ async function runCommand(argv: string[]): Promise<number> {
   if (!values.out) throw new UsageError('--out DIR is required (where the results go)');
   refuseToOverwrite(values.out, Boolean(values.force));
   const core = loadCoreNode() as CoreAll;
-  const choice = await loadConfig(core, values);
-  const presets = parsePresets(core, values.presets);
-  const evals = intOption('evals', values.evals, choice.budget ?? 40_000, 1, MAX_BUDGET);
-  const runs = intOption('runs', values.runs, 10, 1, 10_000);
-  const seedBase = intOption('seed-base', values['seed-base'], 0, 0, 2 ** 52);
-  const checkpoint = intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
+  const extended = values.extend === undefined ? [] : extendedDirs(values.extend, values);
+  const base = extended[0]?.study;
+  const choice: ConfigChoice = base ? { config: base.config, title: base.title } : await loadConfig(core, values);
+  const presets = parsePresets(core, values.presets ?? (base ? unionPresets(extended).join(',') : undefined));
+  const evals = base ? base.evals : intOption('evals', values.evals, choice.budget ?? 40_000, 1, MAX_BUDGET);
+  const runs = intOption('runs', values.runs, Math.max(10, ...extended.map((e) => e.study.runs)), 1, 10_000);
+  const seedBase = base ? base.seedBase : intOption('seed-base', values['seed-base'], 0, 0, 2 ** 52);
+  const checkpoint = base ? base.checkpoint : intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
   const workers = intOption('workers', values.workers, Math.max(1, availableParallelism()), 1, 256);
   let shard: Shard | null = null;
   if (values.shard === 'auto') {
@@ -305,7 +312,12 @@ async function runCommand(argv: string[]): Promise<number> {
     checkpoint,
     physicsVersion: core.physics_version(),
   };
-  const everything = allJobs(study);
+  for (const e of extended) {
+    const why = partOfStudy(e.study, study);
+    if (why) throw new UsageError(`--extend: ${e.dir} is not a part of this study (${why})`);
+  }
+  const kept = unionRecords(extended, '--extend');
+  const everything = missingJobs(study, kept);
   const jobs: Job[] = shard ? shardJobs(everything, shard) : everything;
   const out = resolve(values.out);
   mkdirSync(out, { recursive: true });
@@ -315,7 +327,8 @@ async function runCommand(argv: string[]): Promise<number> {
     if (!quiet) console.error(s);
   };
   log(
-    `experiment: ${jobs.length} job${jobs.length === 1 ? '' : 's'}${shard ? ` (shard ${shard.index}/${shard.count} of ${everything.length})` : ''}: ` +
+    `experiment: ${jobs.length} job${jobs.length === 1 ? '' : 's'}${shard ? ` (shard ${shard.index}/${shard.count} of ${everything.length})` : ''}` +
+      `${kept.length > 0 ? `, ${kept.length} runs kept from ${extended.map((e) => e.dir).join(', ')}` : ''}: ` +
       `${presets.length} preset${presets.length === 1 ? '' : 's'} × ${runs} run${runs === 1 ? '' : 's'} × ${evals.toLocaleString('en-US')} evaluations, ${workers} worker${workers === 1 ? '' : 's'} → ${out}`,
   );
   const started = performance.now();
@@ -418,17 +431,46 @@ async function runCommand(argv: string[]): Promise<number> {
     writeAtomic(join(out, 'finals.csv'), finalsCsv(study, records));
     writeAtomic(join(out, 'timing.json'), stableJson(timing));
     writeAtomic(join(out, 'shard.json'), stableJson({ index: shard.index, count: shard.count, jobs: jobs.map((j) => j.index) }));
+    const parts = extended.length > 0 ? `${extended.map((e) => e.dir).join(' ')} <shard dirs…>` : '<shard dirs…>';
     log(
-      `experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge <shard dirs…> --out DIR`,
+      `experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge ${parts} --out DIR`,
     );
   } else {
-    const summary = await writeStudyOutputs(out, study, records, timing);
+    const summary = await writeStudyOutputs(out, study, [...kept, ...records], timing);
     for (const w of summary.warnings) console.error(`experiment: warning: ${w}`);
     log(
       `experiment: done in ${formatDuration(wallSeconds)} (${wallSeconds} s); wrote ${out}/{runs.csv,finals.csv,summary.json,comparison.svg,comparison.png,timing.json}`,
     );
   }
   return 0;
+}
+
+/**
+ * The directories of `--extend A,B,…`: studies (or shards) whose runs are kept, so that
+ * only the missing jobs run. The configuration, budget, seeds and checkpoints are theirs,
+ * so the options that would set them are refused.
+ */
+function extendedDirs(list: string, values: Record<string, unknown>): StudyDir[] {
+  for (const k of ['config', 'figure', 'problem', 'evals', 'seed-base', 'checkpoint']) {
+    if (values[k] !== undefined) throw new UsageError(`--extend takes the configuration, budget and seeds of the study it extends; drop --${k}`);
+  }
+  const dirs = list
+    .split(',')
+    .map((d) => d.trim())
+    .filter(Boolean);
+  if (dirs.length === 0) throw new UsageError('--extend is empty; name a study directory');
+  const read = dirs.map((d) => readStudyDir(resolve(d), '--extend'));
+  for (const e of read.slice(1)) {
+    const first = read[0]!.study;
+    const why = partOfStudy({ ...e.study, presets: [], runs: 0 }, first);
+    if (why) throw new UsageError(`--extend: ${e.dir} and ${read[0]!.dir} are different studies (${why})`);
+  }
+  return read;
+}
+
+/** The presets of several studies, first seen first. */
+function unionPresets(dirs: StudyDir[]): string[] {
+  return [...new Set(dirs.flatMap((d) => d.study.presets))];
 }
 
 /** Nothing is written over by accident: `--out` must be new or empty, unless `--force`. */
@@ -451,62 +493,87 @@ function sortTiming(presets: string[], jobs: Timing['jobs']): Timing['jobs'] {
   return [...jobs].sort((a, b) => presets.indexOf(a.preset) - presets.indexOf(b.preset) || a.run - b.run);
 }
 
-/** Joins shard directories (or complete result directories) into one result. */
-export async function mergeDirs(dirs: string[], out: string, png = true): Promise<{ study: Study; records: RunRecord[] }> {
-  if (dirs.length === 0) throw new UsageError('merge: name the shard directories to merge');
-  let study: Study | null = null;
-  let studyText = '';
+/** One experiment output directory (a whole study or a shard) as read back. */
+interface StudyDir {
+  dir: string;
+  study: Study;
+  records: RunRecord[];
+  timing: Timing | null;
+}
+
+/** Reads and checks an output directory; `command` starts the messages ("merge", "--extend"). */
+function readStudyDir(dir: string, command: string): StudyDir {
+  if (!existsSync(dir) || !statSync(dir).isDirectory()) throw new UsageError(`${command}: ${dir} is not a directory`);
+  for (const f of ['study.json', 'runs.csv', 'finals.csv']) {
+    if (!existsSync(join(dir, f))) throw new UsageError(`${command}: ${dir} has no ${f} (is it an experiment output?)`);
+  }
+  let study: Study;
+  try {
+    study = JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as Study;
+  } catch (error) {
+    throw new UsageError(`${command}: ${dir}/study.json: malformed JSON: ${(error as Error).message}`);
+  }
+  if (study.format !== STUDY_FORMAT) throw new UsageError(`${command}: ${dir}/study.json has format ${study.format}, expected ${STUDY_FORMAT}`);
+  let records: RunRecord[];
+  try {
+    records = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
+  } catch (error) {
+    throw new UsageError(`${command}: ${(error as Error).message}`);
+  }
+  for (const r of records) {
+    if (!study.presets.includes(r.preset) || r.run < 0 || r.run >= study.runs) {
+      throw new UsageError(`${command}: ${dir} has ${r.preset} run ${r.run}, which is not a job of its study`);
+    }
+    const expected = checkpointCounts(r.evaluations, study.checkpoint).length;
+    if (r.checkpoints.length !== expected)
+      throw new UsageError(`${command}: ${dir}: ${r.preset} run ${r.run} has ${r.checkpoints.length} checkpoints, expected ${expected}`);
+  }
+  let timing: Timing | null = null;
+  if (existsSync(join(dir, 'timing.json'))) {
+    try {
+      timing = JSON.parse(readFileSync(join(dir, 'timing.json'), 'utf8')) as Timing;
+    } catch {
+      /* timing is informative only */
+    }
+  }
+  return { dir, study, records, timing };
+}
+
+/** The records of several directories, one per job; two different records of one job are refused. */
+function unionRecords(inputs: StudyDir[], command: string): RunRecord[] {
   const records = new Map<string, RunRecord>();
-  const timings: Timing[] = [];
-  for (const dir of dirs) {
-    if (!existsSync(dir) || !statSync(dir).isDirectory()) throw new UsageError(`merge: ${dir} is not a directory`);
-    for (const f of ['study.json', 'runs.csv', 'finals.csv']) {
-      if (!existsSync(join(dir, f))) throw new UsageError(`merge: ${dir} has no ${f} (is it an experiment output?)`);
-    }
-    const text = readFileSync(join(dir, 'study.json'), 'utf8');
-    let s: Study;
-    try {
-      s = JSON.parse(text) as Study;
-    } catch (error) {
-      throw new UsageError(`merge: ${dir}/study.json: malformed JSON: ${(error as Error).message}`);
-    }
-    if (s.format !== STUDY_FORMAT) throw new UsageError(`merge: ${dir}/study.json has format ${s.format}, expected ${STUDY_FORMAT}`);
-    if (study === null) {
-      study = s;
-      studyText = text;
-    } else if (text !== studyText) {
-      throw new UsageError(`merge: ${dir} belongs to a different study (its study.json differs from ${dirs[0]}'s)`);
-    }
-    let rs: RunRecord[];
-    try {
-      rs = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
-    } catch (error) {
-      throw new UsageError(`merge: ${(error as Error).message}`);
-    }
+  for (const { dir, records: rs } of inputs) {
     for (const r of rs) {
       const key = recordKey(r);
       const prior = records.get(key);
       if (prior && JSON.stringify(prior) !== JSON.stringify(r)) {
-        throw new UsageError(`merge: ${r.preset} run ${r.run} differs between two inputs (${dir} and an earlier one)`);
+        throw new UsageError(`${command}: ${r.preset} run ${r.run} differs between two inputs (${dir} and an earlier one)`);
       }
-      if (!study.presets.includes(r.preset) || r.run < 0 || r.run >= study.runs) {
-        throw new UsageError(`merge: ${dir} has ${r.preset} run ${r.run}, which is not a job of the study`);
-      }
-      const expected = checkpointCounts(r.evaluations, study.checkpoint).length;
-      if (r.checkpoints.length !== expected)
-        throw new UsageError(`merge: ${dir}: ${r.preset} run ${r.run} has ${r.checkpoints.length} checkpoints, expected ${expected}`);
       records.set(key, r);
     }
-    if (existsSync(join(dir, 'timing.json'))) {
-      try {
-        timings.push(JSON.parse(readFileSync(join(dir, 'timing.json'), 'utf8')) as Timing);
-      } catch {
-        /* timing is informative only */
-      }
-    }
   }
-  const all = [...records.values()];
-  const missing = missingJobs(study!, all);
+  return [...records.values()];
+}
+
+/**
+ * Joins shard directories (or complete result directories) into one result. The inputs
+ * may be parts of a larger study (a 10-run study and the shards that extend it to 30
+ * runs or to more presets): the result is the study every input is a part of.
+ */
+export async function mergeDirs(dirs: string[], out: string, png = true): Promise<{ study: Study; records: RunRecord[] }> {
+  if (dirs.length === 0) throw new UsageError('merge: name the shard directories to merge');
+  const inputs = dirs.map((d) => readStudyDir(d, 'merge'));
+  const whole = inputs.find((w) => inputs.every((i) => partOfStudy(i.study, w.study) === null));
+  if (!whole) {
+    const widest = inputs.reduce((a, b) => (b.study.runs * b.study.presets.length > a.study.runs * a.study.presets.length ? b : a));
+    const other = inputs.find((i) => partOfStudy(i.study, widest.study) !== null)!;
+    throw new UsageError(
+      `merge: ${other.dir} belongs to a different study than ${widest.dir} (${partOfStudy(other.study, widest.study)})`,
+    );
+  }
+  const study = whole.study;
+  const all = unionRecords(inputs, 'merge');
+  const missing = missingJobs(study, all);
   if (missing.length > 0) {
     const list = missing
       .slice(0, 5)
@@ -516,16 +583,17 @@ export async function mergeDirs(dirs: string[], out: string, png = true): Promis
       `merge: ${missing.length} job${missing.length === 1 ? ' is' : 's are'} missing (${list}${missing.length > 5 ? ', …' : ''}); re-run the shard that holds ${missing.length === 1 ? 'it' : 'them'}`,
     );
   }
+  const timings = inputs.flatMap((i) => (i.timing ? [i.timing] : []));
   const jobs = timings.flatMap((t) => t.jobs ?? []);
   const timing: Timing = {
     wallSeconds: Math.max(0, ...timings.map((t) => t.wallSeconds ?? 0)),
     workers: timings.flatMap((t) => t.workers ?? []),
     shards: timings.reduce((s, t) => s + (t.shards ?? 1), 0),
-    presetSeconds: presetSeconds(study!.presets, jobs),
-    jobs: sortTiming(study!.presets, jobs),
+    presetSeconds: presetSeconds(study.presets, jobs),
+    jobs: sortTiming(study.presets, jobs),
   };
-  await writeStudyOutputs(out, study!, all, timing, png);
-  return { study: study!, records: all };
+  await writeStudyOutputs(out, study, all, timing, png);
+  return { study, records: all };
 }
 
 async function mergeCommand(argv: string[]): Promise<number> {

@@ -326,6 +326,24 @@ export function comparisonSvg(study: Study, summary: StudySummary): string {
 }
 
 /** Jobs of `study` with no record. */
+/**
+ * Why `part` is not a part of `whole` (null if it is): a part has the same configuration,
+ * budget, seeds, checkpoints and physics, and a subset of the presets and runs, so every
+ * run it holds is a job of `whole` and gives the same record there (its seed is
+ * `seedBase + run` in both). The title is only a label and may differ.
+ */
+export function partOfStudy(part: Study, whole: Study): string | null {
+  if (part.format !== whole.format) return `format ${part.format} ≠ ${whole.format}`;
+  if (stableJson(part.config) !== stableJson(whole.config)) return 'another configuration';
+  for (const k of ['evals', 'seedBase', 'checkpoint', 'physicsVersion'] as const) {
+    if (part[k] !== whole[k]) return `${k} ${part[k]} ≠ ${whole[k]}`;
+  }
+  const extra = part.presets.filter((p) => !whole.presets.includes(p));
+  if (extra.length > 0) return `preset${extra.length === 1 ? '' : 's'} ${extra.join(', ')} not in the study`;
+  if (part.runs > whole.runs) return `${part.runs} runs > ${whole.runs}`;
+  return null;
+}
+
 export function missingJobs(study: Study, records: RunRecord[]): Job[] {
   const have = new Set(records.map(recordKey));
   return allJobs(study).filter((j) => !have.has(recordKey(j)));

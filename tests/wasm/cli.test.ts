@@ -220,6 +220,40 @@ describe('experiment CLI: shards merge into the unsharded result', () => {
     expect(summary.presets.map((p) => p.preset)).toEqual(['SHC', 'GGA-1', 'DGA-1']);
     expect(summary.mannWhitney.p).toHaveLength(3);
   }, 120_000);
+
+  it('a study extended to more runs and presets, in shards, merges into the study run whole', async () => {
+    const whole = join(root, 'extend-whole');
+    expect((await cli([...base(), '--workers', '2', '--out', whole])).code).toBe(0);
+    const first = join(root, 'extend-first');
+    const small = base().map((a) => (a === 'SHC,GGA-1,DGA-1' ? 'GGA-1,SHC' : a === '2' ? '1' : a));
+    expect((await cli([...small, '--workers', '1', '--out', first])).code).toBe(0);
+    // Only the 4 missing jobs run, split over two shards; the first study's configuration is used.
+    const shards = [1, 2].map((i) => join(root, `extend-shard-${i}`));
+    for (const [i, d] of shards.entries()) {
+      const args = ['--extend', first, '--presets', 'SHC,GGA-1,DGA-1', '--runs', '2', '--shard', `${i + 1}/2`, '--quiet', '--out', d];
+      expect((await cli(args)).code).toBe(0);
+    }
+    const ran = shards.flatMap((d) => readFileSync(join(d, 'finals.csv'), 'utf8').trim().split('\n').slice(1));
+    expect(ran.map((l) => l.split(',').slice(0, 2).join(' ')).sort()).toEqual(['DGA-1 0', 'DGA-1 1', 'GGA-1 1', 'SHC 1']);
+    const merged = join(root, 'extend-merged');
+    expect((await cli(['merge', first, ...shards, '--out', merged, '--quiet'])).code).toBe(0);
+    for (const f of files) expect(readFileSync(join(merged, f)).equals(readFileSync(join(whole, f))), f).toBe(true);
+    // Unsharded, the extension writes the whole study at once.
+    const direct = join(root, 'extend-direct');
+    expect((await cli(['--extend', first, '--presets', 'SHC,GGA-1,DGA-1', '--runs', '2', '--quiet', '--out', direct])).code).toBe(0);
+    for (const f of files) expect(readFileSync(join(direct, f)).equals(readFileSync(join(whole, f))), f).toBe(true);
+    // What cannot be a part of the study is named.
+    const drop = await cli(['--extend', first, '--presets', 'SHC', '--out', join(root, 'extend-bad')]);
+    expect(drop.code).toBe(2);
+    expect(drop.err.join('\n')).toMatch(/--extend: .*extend-first is not a part of this study \(preset GGA-1 not in the study\)/);
+    const evals = await cli(['--extend', first, '--evals', '500', '--out', join(root, 'extend-bad')]);
+    expect(evals.err.join('\n')).toMatch(/drop --evals/);
+    const cheaper = join(root, 'extend-cheaper');
+    expect((await cli([...small.map((a) => (a === '300' ? '200' : a)), '--out', cheaper])).code).toBe(0);
+    const other = await cli(['merge', first, cheaper, '--out', join(root, 'extend-bad'), '--quiet']);
+    expect(other.code).toBe(2);
+    expect(other.err.join('\n')).toMatch(/belongs to a different study than .* \(evals 200 ≠ 300\)/);
+  }, 120_000);
 });
 
 const replayCore = (config: unknown): InstanceType<typeof core.Core> => new core.Core(JSON.stringify(config));
