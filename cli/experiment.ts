@@ -26,7 +26,6 @@ import { startCoreNodeWorker } from '../web/src/workers/node-endpoint';
 import { loadCoreNode } from '../web/src/wasm/node';
 import type { CoreModule, SearchModule } from '../web/src/wasm/core';
 import {
-  allJobs,
   comparisonSvg,
   finalsCsv,
   missingJobs,
@@ -452,7 +451,8 @@ async function runCommand(argv: string[]): Promise<number> {
  */
 function extendedDirs(list: string, values: Record<string, unknown>): StudyDir[] {
   for (const k of ['config', 'figure', 'problem', 'evals', 'seed-base', 'checkpoint']) {
-    if (values[k] !== undefined) throw new UsageError(`--extend takes the configuration, budget and seeds of the study it extends; drop --${k}`);
+    if (values[k] !== undefined)
+      throw new UsageError(`--extend takes the configuration, budget and seeds of the study it extends; drop --${k}`);
   }
   const dirs = list
     .split(',')
@@ -513,7 +513,8 @@ function readStudyDir(dir: string, command: string): StudyDir {
   } catch (error) {
     throw new UsageError(`${command}: ${dir}/study.json: malformed JSON: ${(error as Error).message}`);
   }
-  if (study.format !== STUDY_FORMAT) throw new UsageError(`${command}: ${dir}/study.json has format ${study.format}, expected ${STUDY_FORMAT}`);
+  if (study.format !== STUDY_FORMAT)
+    throw new UsageError(`${command}: ${dir}/study.json has format ${study.format}, expected ${STUDY_FORMAT}`);
   let records: RunRecord[];
   try {
     records = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
@@ -567,9 +568,7 @@ export async function mergeDirs(dirs: string[], out: string, png = true): Promis
   if (!whole) {
     const widest = inputs.reduce((a, b) => (b.study.runs * b.study.presets.length > a.study.runs * a.study.presets.length ? b : a));
     const other = inputs.find((i) => partOfStudy(i.study, widest.study) !== null)!;
-    throw new UsageError(
-      `merge: ${other.dir} belongs to a different study than ${widest.dir} (${partOfStudy(other.study, widest.study)})`,
-    );
+    throw new UsageError(`merge: ${other.dir} belongs to a different study than ${widest.dir} (${partOfStudy(other.study, widest.study)})`);
   }
   const study = whole.study;
   const all = unionRecords(inputs, 'merge');

@@ -53,7 +53,7 @@ async function cli(args: string[]): Promise<{ code: number; err: string[] }> {
 describe('experiment CLI: bad input → one line, exit code 2', () => {
   const out = (): string => join(root, 'bad');
   it.each([
-    [['--presets', 'SPHC-1,FOO'], /^experiment: unknown preset "FOO"; known presets: RGT, GGA-1, .*CMA-ES$/],
+    [['--presets', 'SPHC-1,FOO'], /^experiment: unknown preset "FOO"; known presets: RGT, GGA-1, .*sep-CMA-ES, MAP-Elites$/],
     [['--evals', '0'], /^experiment: --evals must be a whole number from 1 to 100,000,000, got 0$/],
     [['--evals', '100000001'], /--evals must be a whole number from 1 to 100,000,000, got 100000001/],
     [['--evals', '1e9'], /--evals must be a whole number from 1 to 100,000,000, got 1e9/],

@@ -29,6 +29,16 @@ const searchGolden = JSON.parse(readFileSync(fileURLToPath(new URL('../golden/se
   budget: number;
   seed: number;
   runs: { preset: string; bestFitnessBits: string; bestGenomeHash: string; curveHash: string }[];
+  atlasGrid: unknown;
+  atlas: {
+    name: string;
+    algorithm: unknown;
+    bestFitnessBits: string;
+    curveHash: string;
+    cells: number;
+    qdScoreBits: string;
+    archiveHash: string;
+  }[];
 };
 
 let core: CoreModule & SearchModule;
@@ -85,6 +95,40 @@ describe('search goldens (same file as cargo test): every preset, a short run on
       expect(fnv1aF64(run.curve_from(0))).toBe(r.curveHash);
     } finally {
       run.free();
+    }
+  });
+});
+
+describe('atlas goldens (same file as cargo test): runs mapped on a behaviour grid', () => {
+  it.each(searchGolden.atlas.map((r) => [r.name, r] as const))('%s, stepped and batch by batch', (_, r) => {
+    const config = JSON.parse(core.default_config_json());
+    const spec = JSON.stringify({
+      config,
+      algorithm: r.algorithm,
+      budget: searchGolden.budget,
+      seed: searchGolden.seed,
+      grid: searchGolden.atlasGrid,
+    });
+    const stepped = new core.SearchRun(spec);
+    // As a sliced run does it: batches evaluated by a separate core, outcomes reported.
+    const batched = new core.SearchRun(spec);
+    const evaluator = new core.Core(JSON.stringify(config));
+    try {
+      while (!stepped.done()) stepped.step(searchGolden.budget);
+      expect(batched.outcome_stride()).toBe(6);
+      while (!batched.done()) batched.report(evaluator.evaluate_outcomes(batched.next_batch(), true));
+      for (const run of [stepped, batched]) {
+        expect(f64Bits(run.best_fitness())).toBe(r.bestFitnessBits);
+        expect(fnv1aF64(run.curve_from(0))).toBe(r.curveHash);
+        expect(fnv1aF64(run.archive_since(0))).toBe(r.archiveHash);
+        expect(f64Bits(run.qd_score())).toBe(r.qdScoreBits);
+        expect(run.coverage() * 80).toBeCloseTo(r.cells, 9);
+      }
+      expect(JSON.parse(stepped.grid_json())).toEqual(searchGolden.atlasGrid);
+    } finally {
+      stepped.free();
+      batched.free();
+      evaluator.free();
     }
   });
 });

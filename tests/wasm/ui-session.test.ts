@@ -38,10 +38,10 @@ const until = async (cond: () => boolean, ms = 20_000): Promise<void> => {
 };
 
 describe('lens (the page core)', () => {
-  it('reads the catalogue: 5 figures, 5 problems, the 19 study presets, PGA and CMA-ES', () => {
+  it('reads the catalogue: 5 figures, 5 problems, the 19 study presets, PGA, CMA-ES, sep-CMA-ES and MAP-Elites', () => {
     expect(lens.catalog.figures.map((f) => f.id)).toEqual(expect.arrayContaining(['star-man', 'lamp', 'worm', 'biped', 'table']));
     expect(lens.catalog.problems.map((p) => p.id)).toEqual(['jump', 'walk', 'clearance', 'somersault', 'leap']);
-    expect(lens.catalog.algorithms).toHaveLength(22);
+    expect(lens.catalog.algorithms).toHaveLength(23);
     expect(lens.catalog.algorithms.map((a) => a.name)).toEqual(expect.arrayContaining(['SPHC-1', 'CMA-ES', 'PGA', 'RGT']));
   });
 

@@ -174,6 +174,19 @@ impl Core {
         Ok(out)
     }
 
+    /// Outcomes of many genomes laid end to end, as `SearchRun.report` takes them: per
+    /// genome its fitness, then (with `describe`) its five behaviour descriptors.
+    pub fn evaluate_outcomes(&self, genomes: &[f64], describe: bool) -> Result<Vec<f64>, JsError> {
+        let dim = self.genome_len();
+        if !genomes.len().is_multiple_of(dim) {
+            return Err(JsError::new(&format!(
+                "batch has {} genes, not a multiple of the genome length {dim}",
+                genomes.len()
+            )));
+        }
+        Ok(crate::experiment::evaluate_rows(&self.scenario, genomes, dim, describe))
+    }
+
     /// Evaluate one genome and return replay frames (layout in the module docs).
     pub fn trace(&self, genome: &[f64]) -> Result<Vec<f64>, JsError> {
         self.check_len(genome.len())?;
@@ -261,7 +274,7 @@ pub struct SearchRun {
 #[wasm_bindgen]
 impl SearchRun {
     /// Start a run from a RunSpec JSON: `{config, algorithm: {preset} | {algorithm, …},
-    /// budget, seed}`; throws a clear message if anything is invalid.
+    /// budget, seed, grid?}`; throws a clear message if anything is invalid.
     #[wasm_bindgen(constructor)]
     pub fn new(run_json: &str) -> Result<SearchRun, JsError> {
         crate::experiment::Run::from_json(run_json)
@@ -320,9 +333,46 @@ impl SearchRun {
         self.run.next_batch().map(|b| b.to_vec()).unwrap_or_default()
     }
 
-    /// Report the fitness of the batch from `next_batch`, in row order.
-    pub fn report(&mut self, fitness: &[f64]) -> Result<(), JsError> {
-        self.run.report(fitness).map_err(|e| JsError::new(&e))
+    /// Report the outcomes of the batch from `next_batch`, in row order:
+    /// [`outcome_stride`](Self::outcome_stride) values per row (the fitness, then the
+    /// behaviour descriptors of a run that maps them), as `Core.evaluate_outcomes` gives.
+    pub fn report(&mut self, outcomes: &[f64]) -> Result<(), JsError> {
+        self.run.report(outcomes).map_err(|e| JsError::new(&e))
+    }
+
+    /// Values per evaluation in `report` and `replay`: 1, or 1 + 5 descriptors for a run
+    /// that maps behaviours.
+    pub fn outcome_stride(&self) -> usize {
+        self.run.outcome_stride()
+    }
+
+    /// The run's behaviour grid as JSON (`{x, y}` axes), or `null` for a run that maps nothing.
+    pub fn grid_json(&self) -> String {
+        match self.run.driver().archive() {
+            Some(a) => serde_json::to_string(a.grid()).expect("a grid serialises"),
+            None => "null".into(),
+        }
+    }
+
+    /// Elites found after evaluation `since` (0: all), in cell order, as rows of
+    /// `8 + genome_len` values: `[cell, fitness, foundAt, airtime, distance, peakHeight,
+    /// contacts, rotation, genes…]`. Empty for a run that maps nothing.
+    pub fn archive_since(&self, since: u32) -> Vec<f64> {
+        let mut out = Vec::new();
+        if let Some(a) = self.run.driver().archive() {
+            a.write_flat(since as usize, &mut out);
+        }
+        out
+    }
+
+    /// Fraction of the grid's cells filled (0 for a run that maps nothing).
+    pub fn coverage(&self) -> f64 {
+        self.run.driver().archive().map_or(0.0, |a| a.coverage())
+    }
+
+    /// Sum of the elites' fitness, negative ones as 0 (0 for a run that maps nothing).
+    pub fn qd_score(&self) -> f64 {
+        self.run.driver().archive().map_or(0.0, |a| a.qd_score())
     }
 
     /// Genes per genome.
@@ -330,10 +380,11 @@ impl SearchRun {
         self.run.scenario().layout.len()
     }
 
-    /// Feed `fitness` (every evaluation from here on, in order) as if evaluated here: the
-    /// run is then where the one that produced them was (replacing a lost worker).
-    pub fn replay(&mut self, fitness: &[f64]) -> Result<(), JsError> {
-        self.run.replay(fitness).map_err(|e| JsError::new(&e))
+    /// Feed `outcomes` (every evaluation from here on, in order, as `report` takes them) as
+    /// if evaluated here: the run is then where the one that produced them was (replacing
+    /// a lost worker).
+    pub fn replay(&mut self, outcomes: &[f64]) -> Result<(), JsError> {
+        self.run.replay(outcomes).map_err(|e| JsError::new(&e))
     }
 
     /// Lineage-independent rounds ahead (0: this algorithm cannot be climbed).

@@ -1,6 +1,7 @@
 //! What the core accepts and offers, as one JSON document: limits, the ranges of every
 //! physics and algorithm parameter, the algorithms with their parameters, the presets,
-//! the fitness term kinds with their default parameters, the figure and problem presets.
+//! the fitness term kinds with their default parameters, the behaviour descriptors and the
+//! default behaviour grid, the figure and problem presets.
 //!
 //! The front end and the CLI do not copy any of it: `web/src/generated/catalogue.ts` is
 //! generated from [`catalogue`] (`UPDATE_GENERATED=1 cargo test --test catalogue`), the
@@ -9,8 +10,9 @@
 
 use crate::experiment::MAX_BUDGET;
 use crate::figure::{MAX_RODS, ROD_LENGTH, ROD_MASS};
-use crate::fitness::{Term, MAX_TERMS};
+use crate::fitness::{Descriptor, Term, MAX_TERMS};
 use crate::physics::settings::{PhysicsSettings, MAX_STEPS, PHYSICS_RANGES};
+use crate::search::archive::{Grid, MAX_BINS};
 use crate::search::presets::{
     default_comparison, preset, preset_names, study_preset_names, AlgorithmId, MAX_POPULATION, PARAMETER_RANGES,
 };
@@ -25,6 +27,13 @@ pub fn catalogue() -> Value {
     let presets: Vec<Value> = preset_names()
         .iter()
         .map(|name| json!({ "name": name, "algorithm": preset(name).map(|s| s.algorithm.as_str()) }))
+        .collect();
+    let descriptors: Vec<Value> = Descriptor::ALL
+        .iter()
+        .map(|d| {
+            let (min, max) = d.default_range();
+            json!({ "id": d.name(), "unit": d.unit(), "min": min, "max": max })
+        })
         .collect();
     let terms: Vec<Value> =
         Term::defaults().iter().map(|t| serde_json::to_value(t).expect("a term serialises")).collect();
@@ -45,6 +54,8 @@ pub fn catalogue() -> Value {
         "studyPresets": study_preset_names(),
         "defaultComparison": default_comparison(),
         "terms": terms,
+        "descriptors": descriptors,
+        "grid": { "default": Grid::default(), "maxBins": MAX_BINS },
         "figures": crate::figure::presets::all().into_iter().map(|(id, _)| id).collect::<Vec<_>>(),
         "problems": crate::fitness::problems::all().into_iter().map(|(id, _, _)| id).collect::<Vec<_>>(),
     })

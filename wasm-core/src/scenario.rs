@@ -4,7 +4,8 @@
 use crate::controller::sense::Senses;
 use crate::controller::{Controller, GenomeLayout, GenomeOps};
 use crate::figure::{Figure, FigureError, Topology};
-use crate::fitness::{Fitness, Recorder, Term};
+use crate::fitness::descriptors::describe;
+use crate::fitness::{Fitness, Recorder, Term, DESCRIPTOR_COUNT};
 use crate::physics::{Invalid, PhysicsSettings, World};
 use crate::rng::Rng;
 use crate::search::Operators;
@@ -155,7 +156,7 @@ impl Scenario {
 
     /// Start simulating `genome`; `on_tick` sees the world and controller at t = 0.
     pub fn start(&self, genome: &[f64], on_tick: impl FnMut(&World, &Controller, &[f64])) -> Simulation {
-        Simulation::new(self, genome, on_tick)
+        Simulation::new(self, genome, false, on_tick)
     }
 
     /// Simulate `genome` to the end; `on_tick` sees the world and controller at t = 0 and
@@ -166,9 +167,20 @@ impl Scenario {
         mut on_tick: impl FnMut(&World, &Controller, &[f64]),
         on_step: impl FnMut(&World),
     ) -> Evaluation {
-        let mut sim = Simulation::new(self, genome, &mut on_tick);
+        let mut sim = Simulation::new(self, genome, false, &mut on_tick);
         sim.advance(self, usize::MAX, on_tick, on_step);
         sim.finish(self)
+    }
+
+    /// Evaluate `genome` and measure its behaviour descriptors (MODEL.md §4.4), in
+    /// [`Descriptor::ALL`](crate::fitness::Descriptor::ALL) order. The fitness is the same
+    /// bits as [`evaluate`](Self::evaluate)'s; an invalid motion's descriptors are NaN.
+    pub fn evaluate_described(&self, genome: &[f64]) -> (Evaluation, [f64; DESCRIPTOR_COUNT]) {
+        let mut sim = Simulation::new(self, genome, true, |_, _, _| {});
+        sim.advance(self, usize::MAX, |_, _, _| {}, |_| {});
+        let eval = sim.finish(self);
+        let descriptors = if eval.invalid.is_none() { describe(&sim.rec) } else { [f64::NAN; DESCRIPTOR_COUNT] };
+        (eval, descriptors)
     }
 
     /// Evaluate `genome` (its length must equal `layout.len()`; otherwise it is invalid
@@ -265,7 +277,13 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    fn new(scenario: &Scenario, genome: &[f64], mut on_tick: impl FnMut(&World, &Controller, &[f64])) -> Simulation {
+    /// `describe`: gather what the behaviour descriptors need too (airborne steps).
+    fn new(
+        scenario: &Scenario,
+        genome: &[f64],
+        describe: bool,
+        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
+    ) -> Simulation {
         let fitness = &scenario.config.fitness;
         let mut world = scenario.world0.clone();
         let mut sense = vec![0.0; scenario.layout.senses];
@@ -291,7 +309,7 @@ impl Simulation {
             invalid,
             no_touch: uses(|t| matches!(t, Term::NoTouch)),
             need_effort: uses(|t| matches!(t, Term::Effort)),
-            need_airborne: uses(|t| matches!(t, Term::Airtime | Term::Leap)),
+            need_airborne: describe || uses(|t| matches!(t, Term::Airtime | Term::Leap)),
             need_lowest: uses(|t| matches!(t, Term::Clearance)),
         }
     }

@@ -105,6 +105,7 @@ fn search_goldens() -> Value {
                 algorithm: Algorithm::Preset { preset: name.to_string() },
                 budget: SEARCH_BUDGET,
                 seed: SEARCH_SEED,
+                grid: None,
             };
             let mut run = Run::new(&spec).unwrap();
             run.step(SEARCH_BUDGET);
@@ -117,7 +118,65 @@ fn search_goldens() -> Value {
             })
         })
         .collect();
-    json!({ "physicsVersion": PHYSICS_VERSION, "budget": SEARCH_BUDGET, "seed": SEARCH_SEED, "runs": rows })
+    json!({
+        "physicsVersion": PHYSICS_VERSION,
+        "budget": SEARCH_BUDGET,
+        "seed": SEARCH_SEED,
+        "runs": rows,
+        "atlasGrid": serde_json::from_str::<Value>(ATLAS_GRID).unwrap(),
+        "atlas": atlas_goldens(),
+    })
+}
+
+/// The behaviour grid of the atlas goldens: airtime × distance, 10 × 8 cells over what
+/// random and early controllers do (short hops, small shuffles).
+pub const ATLAS_GRID: &str = r#"{"x":{"descriptor":"airtime","min":0,"max":0.5,"bins":10},"y":{"descriptor":"distance","min":-0.3,"max":0.3,"bins":8}}"#;
+
+/// The runs of the atlas goldens: MAP-Elites past its random start, and SPHC-1 mapped on
+/// the same grid. Their archives (`Archive::write_flat`) are hashed too.
+pub fn atlas_specs() -> Vec<(&'static str, Algorithm)> {
+    let map_elites =
+        r#"{"algorithm":"mapelites","population":20,"mutationRate":1,"crossoverRate":0.3,"initialSamples":200}"#;
+    vec![
+        ("MAP-Elites, 200 initial samples", serde_json::from_str(map_elites).unwrap()),
+        ("SPHC-1, mapped", Algorithm::Preset { preset: "SPHC-1".into() }),
+    ]
+}
+
+fn atlas_goldens() -> Vec<Value> {
+    atlas_specs()
+        .into_iter()
+        .map(|(name, algorithm)| {
+            let spec = RunSpec {
+                config: Config::default_problem(),
+                algorithm,
+                budget: SEARCH_BUDGET,
+                seed: SEARCH_SEED,
+                grid: Some(serde_json::from_str(ATLAS_GRID).unwrap()),
+            };
+            let mut run = Run::new(&spec).unwrap();
+            run.step(SEARCH_BUDGET);
+            let d = run.driver();
+            if name.starts_with("SPHC-1") {
+                // Mapping what a search finds does not change what it finds.
+                let mut plain = Run::new(&RunSpec { grid: None, ..spec.clone() }).unwrap();
+                plain.step(SEARCH_BUDGET);
+                assert_eq!(plain.driver().curve(), d.curve());
+            }
+            let archive = d.archive().expect("a mapped run");
+            let mut flat = Vec::new();
+            archive.write_flat(0, &mut flat);
+            json!({
+                "name": name,
+                "algorithm": spec.algorithm,
+                "bestFitnessBits": format!("{:016x}", d.best_fitness().to_bits()),
+                "curveHash": format!("{:016x}", fnv1a_f64(d.curve())),
+                "cells": archive.filled().len(),
+                "qdScoreBits": format!("{:016x}", archive.qd_score().to_bits()),
+                "archiveHash": format!("{:016x}", fnv1a_f64(&flat)),
+            })
+        })
+        .collect()
 }
 
 #[test]

@@ -7,7 +7,9 @@
 //! `cargo test --release --test search_contract -- --nocapture` prints the mean final
 //! fitness per preset.
 
+use evomotion_core::fitness::{Descriptor, DESCRIPTOR_COUNT};
 use evomotion_core::rng::Rng;
+use evomotion_core::search::archive::{Grid, GridAxis};
 use evomotion_core::search::dga::{route_migrants, Deme, Dga, DgaParams};
 use evomotion_core::search::{checkpoints, preset, preset_names, run_preset, AlgorithmSpec, Batch, Driver, Operators};
 
@@ -70,12 +72,68 @@ fn holed(g: &[f64]) -> f64 {
 
 fn driver(name: &str, budget: usize, seed: u64) -> Driver {
     let spec = preset(name).unwrap_or_else(|| panic!("no preset {name}"));
-    let search = spec.build(DIM).unwrap_or_else(|e| panic!("{name}: {e}"));
-    Driver::new(search, DIM, budget, seed)
+    let search = spec.build_on(DIM, GRID).unwrap_or_else(|e| panic!("{name}: {e}"));
+    if search.descriptor_count() > 0 {
+        Driver::mapping(search, DIM, budget, seed, GRID)
+    } else {
+        Driver::new(search, DIM, budget, seed)
+    }
+}
+
+/// The synthetic behaviour: the first genes are the descriptors.
+fn describe(g: &[f64]) -> &[f64] {
+    &g[..DESCRIPTOR_COUNT]
+}
+
+/// A grid over the first two synthetic descriptors (genes 0 and 1), 10 × 10.
+const GRID: Grid = Grid {
+    x: GridAxis { descriptor: Descriptor::ALL[0], min: 0.0, max: 1.0, bins: 10 },
+    y: GridAxis { descriptor: Descriptor::ALL[1], min: 0.0, max: 1.0, bins: 10 },
+};
+
+/// Reports one batch's fitness, with the synthetic descriptors when the run needs them.
+fn report(d: &mut Driver, batch: &Batch, fitness: &[f64]) -> Result<(), String> {
+    if d.describes() {
+        let descriptors: Vec<f64> = batch.rows().flat_map(|g| describe(g).to_vec()).collect();
+        d.report_described(&OPS, fitness, &descriptors)
+    } else {
+        d.report(&OPS, fitness)
+    }
+}
+
+/// Runs to the end, a whole batch at a time (`Driver::run` with descriptors when needed).
+fn run(d: &mut Driver, evaluate: &mut dyn FnMut(&Batch) -> Vec<f64>) {
+    while let Some(batch) = d.next_batch(&OPS) {
+        let batch = batch.clone();
+        let fitness = evaluate(&batch);
+        report(d, &batch, &fitness).unwrap();
+    }
+}
+
+/// Runs to the end, one genome at a time (`Driver::run_each`, or `run_described`).
+fn run_each(d: &mut Driver, evaluate: &mut dyn FnMut(&[f64]) -> f64) {
+    if d.describes() {
+        d.run_described(&OPS, &mut |g, out| {
+            out.copy_from_slice(describe(g));
+            evaluate(g)
+        });
+    } else {
+        d.run_each(&OPS, evaluate);
+    }
 }
 
 fn bits(curve: &[f64]) -> Vec<u64> {
     curve.iter().map(|x| x.to_bits()).collect()
+}
+
+/// A mapped run's archive as bits (every elite's cell, fitness, evaluation, descriptors
+/// and genes); empty for a run that maps nothing.
+fn archive_bits(d: &Driver) -> Vec<u64> {
+    let mut flat = Vec::new();
+    if let Some(a) = d.archive() {
+        a.write_flat(0, &mut flat);
+    }
+    bits(&flat)
 }
 
 #[test]
@@ -104,6 +162,7 @@ fn preset_list_is_complete() {
         "PGA",
         "CMA-ES",
         "sep-CMA-ES",
+        "MAP-Elites",
     ];
     assert_eq!(names, expected);
     for name in names {
@@ -121,32 +180,28 @@ fn budget_is_exact_for_every_preset() {
             let mut d = driver(name, budget, 1);
             let mut rows = 0;
             let mut batches = 0;
-            d.run(&OPS, &mut |b: &Batch| {
+            run(&mut d, &mut |b: &Batch| {
                 assert_eq!(b.dim, DIM);
                 assert!(!b.is_empty(), "{name}: empty batch");
                 rows += b.len();
                 batches += 1;
                 b.rows().map(sphere).collect()
-            })
-            .unwrap();
+            });
             assert_eq!(rows, budget, "{name}: evaluated {rows} rows for budget {budget}");
             assert_eq!(d.evaluations(), budget, "{name}");
             assert_eq!(d.curve().len(), budget, "{name}");
             assert!(d.is_done() && d.next_batch(&OPS).is_none(), "{name}: asks past the budget");
             assert!(budget == 0 || batches > 0);
             let mut calls = 0;
-            let r = run_preset(
-                &preset(name).unwrap(),
-                &OPS,
-                &mut |g| {
-                    calls += 1;
-                    sphere(g)
-                },
-                budget,
-                1,
-            )
-            .unwrap();
-            assert_eq!((calls, r.curve.len()), (budget, budget), "{name}: run_preset");
+            let mut objective = |g: &[f64]| {
+                calls += 1;
+                sphere(g)
+            };
+            match run_preset(&preset(name).unwrap(), &OPS, &mut objective, budget, 1) {
+                Ok(r) => assert_eq!((calls, r.curve.len()), (budget, budget), "{name}: run_preset"),
+                // An objective without behaviour cannot drive a quality-diversity search.
+                Err(e) => assert!(d.describes() && e.contains("behaviour descriptors"), "{name}: {e}"),
+            }
         }
     }
 }
@@ -156,7 +211,7 @@ fn curve_is_the_running_maximum_of_the_evaluations() {
     for name in preset_names() {
         let mut d = driver(name, 1500, 2);
         let mut seen = Vec::new();
-        d.run_each(&OPS, &mut |g| {
+        run_each(&mut d, &mut |g| {
             let f = sphere(g);
             seen.push(f);
             f
@@ -184,10 +239,12 @@ fn same_seed_same_curve_other_seed_other_curve() {
     for name in preset_names() {
         let run = |seed| {
             let mut d = driver(name, 1200, seed);
-            d.run_each(&OPS, &mut sphere);
-            d.into_result()
+            run_each(&mut d, &mut sphere);
+            let archive = archive_bits(&d);
+            (d.into_result(), archive)
         };
-        let (a, b, c) = (run(7), run(7), run(8));
+        let ((a, archive_a), (b, archive_b), (c, _)) = (run(7), run(7), run(8));
+        assert_eq!(archive_a, archive_b, "{name}: same seed, different archive");
         assert_eq!(bits(&a.curve), bits(&b.curve), "{name}: same seed, different curve");
         assert_eq!(bits(&a.best_genome), bits(&b.best_genome), "{name}");
         assert_ne!(bits(&a.curve), bits(&c.curve), "{name}: seeds 7 and 8 give the same curve");
@@ -199,7 +256,7 @@ fn results_do_not_depend_on_how_batches_are_split() {
     for name in preset_names() {
         let budget = 1333;
         let mut reference = driver(name, budget, 5);
-        reference.run_each(&OPS, &mut sphere);
+        run_each(&mut reference, &mut sphere);
         // A "coordinator": every batch is cut into random chunks, the chunks are evaluated
         // last one first, and the values are collected by row index.
         let mut d = driver(name, budget, 5);
@@ -220,10 +277,11 @@ fn results_do_not_depend_on_how_batches_are_split() {
                     fitness[i] = sphere(batch.row(i));
                 }
             }
-            d.report(&OPS, &fitness).unwrap();
+            report(&mut d, &batch, &fitness).unwrap();
         }
         assert_eq!(bits(d.curve()), bits(reference.curve()), "{name}");
         assert_eq!(d.best_genome(), reference.best_genome(), "{name}");
+        assert_eq!(archive_bits(&d), archive_bits(&reference), "{name}");
     }
 }
 
@@ -344,7 +402,7 @@ fn invalid_evaluations_are_counted_and_never_best() {
         let mut invalid = 0;
         let mut first_valid = None;
         let mut n = 0;
-        d.run_each(&OPS, &mut |g| {
+        run_each(&mut d, &mut |g| {
             let f = holed(g);
             if !f.is_finite() {
                 invalid += 1;
@@ -373,7 +431,7 @@ fn degenerate_objectives_do_not_break_any_algorithm() {
     for name in preset_names() {
         for (label, f) in objectives {
             let mut d = driver(name, 900, 4);
-            d.run_each(&OPS, &mut |g| f(g));
+            run_each(&mut d, &mut |g| f(g));
             assert_eq!(d.evaluations(), 900, "{name}, {label}");
             if label == "flat" {
                 assert_eq!((d.invalid(), d.best_fitness()), (0, 1.0), "{name}, {label}");
@@ -392,7 +450,11 @@ fn every_ec_algorithm_beats_random_generate_and_test() {
     const BUDGET: usize = 4000;
     let mean_final = |name: &str| {
         (0..SEEDS)
-            .map(|seed| run_preset(&preset(name).unwrap(), &OPS, &mut sphere, BUDGET, seed).unwrap().best_fitness)
+            .map(|seed| {
+                let mut d = driver(name, BUDGET, seed);
+                run_each(&mut d, &mut sphere);
+                d.best_fitness()
+            })
             .sum::<f64>()
             / SEEDS as f64
     };
@@ -495,7 +557,7 @@ fn dga_with_demes_on_workers_matches_the_driver_bit_for_bit() {
         };
         let budget = 1237; // 200 initial + 103 rounds of 10 + 7: the last round is cut
         let mut d = Driver::new(Box::new(Dga::new(params.clone())), DIM, budget, 9);
-        d.run_each(&OPS, &mut sphere);
+        run_each(&mut d, &mut sphere);
         for workers in [1, 2, 4] {
             let (curve, moved) = dga_on_workers(&params, budget, 9, workers);
             assert!(moved > 0, "no migration happened: the test would prove nothing");

@@ -197,7 +197,13 @@ mod tests {
     }
 
     fn spec(preset: &str, budget: usize, seed: u64) -> RunSpec {
-        RunSpec { config: short_config(), algorithm: Algorithm::Preset { preset: preset.into() }, budget, seed }
+        RunSpec {
+            config: short_config(),
+            algorithm: Algorithm::Preset { preset: preset.into() },
+            budget,
+            seed,
+            grid: None,
+        }
     }
 
     /// Runs the demes split into `groups`, the way a coordinator does.

@@ -4,7 +4,9 @@
 pub mod demes;
 
 use crate::scenario::{Config, Scenario};
+use crate::search::archive::Grid;
 use crate::search::driver::{Climb, Driver};
+use crate::search::presets::AlgorithmId;
 use crate::search::presets::{preset, preset_names, AlgorithmSpec};
 use crate::search::Operators;
 use serde::{Deserialize, Serialize};
@@ -49,6 +51,10 @@ pub struct RunSpec {
     pub budget: usize,
     /// Seed of the run.
     pub seed: u64,
+    /// A behaviour grid to map every evaluation on (MODEL.md §5.7): what MAP-Elites fills
+    /// (the default grid when absent), and for any other algorithm a map of what it found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<Grid>,
 }
 
 /// A search run in progress.
@@ -66,8 +72,19 @@ impl Run {
         let scenario = Scenario::new(spec.config.clone()).map_err(|e| e.to_string())?;
         let algorithm = spec.algorithm.spec()?;
         let dim = scenario.ops().dim();
-        let search = algorithm.build(dim)?;
-        Ok(Run { driver: Driver::new(search, dim, spec.budget, spec.seed), scenario })
+        let grid = match spec.grid {
+            Some(g) => Some(g),
+            None if algorithm.algorithm == AlgorithmId::Mapelites => Some(Grid::default()),
+            None => None,
+        };
+        let driver = match grid {
+            Some(grid) => {
+                grid.validate()?;
+                Driver::mapping(algorithm.build_on(dim, grid)?, dim, spec.budget, spec.seed, grid)
+            }
+            None => Driver::new(algorithm.build(dim)?, dim, spec.budget, spec.seed),
+        };
+        Ok(Run { driver, scenario })
     }
 
     /// Parse a [`RunSpec`] from JSON and start it.
@@ -92,15 +109,20 @@ impl Run {
     pub fn step(&mut self, max_evaluations: usize) -> usize {
         let start = self.driver.evaluations();
         let ops = self.scenario.ops().clone();
+        let describes = self.driver.describes();
         while !self.driver.is_done() && self.driver.evaluations() - start < max_evaluations {
-            let fitness: Vec<f64> = match self.driver.next_batch(&ops) {
-                Some(batch) => batch.rows().map(|g| self.scenario.evaluate(g).fitness).collect(),
-                None => break,
-            };
-            // The batch came from this driver and every row got a fitness: cannot fail.
-            self.driver.report(&ops, &fitness).expect("a full report of the driver's own batch");
+            let Some(batch) = self.driver.next_batch(&ops) else { break };
+            let outcomes = evaluate_rows(&self.scenario, batch.genes.as_slice(), batch.dim, describes);
+            // The batch came from this driver and every row got its outcome: cannot fail.
+            self.driver.report_outcomes(&ops, &outcomes).expect("a full report of the driver's own batch");
         }
         self.driver.evaluations() - start
+    }
+
+    /// Values per evaluation in [`report`](Self::report) and [`replay`](Self::replay): the
+    /// fitness, then the behaviour descriptors for a run that maps them.
+    pub fn outcome_stride(&self) -> usize {
+        self.driver.outcome_stride()
     }
 
     /// The next batch to evaluate elsewhere (rows of genes), or `None` when done. Call
@@ -110,17 +132,18 @@ impl Run {
         self.driver.next_batch(&ops).map(|b| b.genes.as_slice())
     }
 
-    /// Fitness of the batch from [`next_batch`](Self::next_batch), in row order.
-    pub fn report(&mut self, fitness: &[f64]) -> Result<(), String> {
+    /// Outcomes of the batch from [`next_batch`](Self::next_batch), in row order
+    /// ([`outcome_stride`](Self::outcome_stride) values per row, as [`evaluate_rows`] gives).
+    pub fn report(&mut self, outcomes: &[f64]) -> Result<(), String> {
         let ops = self.scenario.ops().clone();
-        self.driver.report(&ops, fitness)
+        self.driver.report_outcomes(&ops, outcomes)
     }
 
-    /// Feed `fitness` (evaluations from here on, in order) as if evaluated here
+    /// Feed `outcomes` (evaluations from here on, in order) as if evaluated here
     /// ([`Driver::replay`]): a run rebuilt where another one stopped.
-    pub fn replay(&mut self, fitness: &[f64]) -> Result<(), String> {
+    pub fn replay(&mut self, outcomes: &[f64]) -> Result<(), String> {
         let ops = self.scenario.ops().clone();
-        self.driver.replay(&ops, fitness)
+        self.driver.replay(&ops, outcomes)
     }
 
     /// Evaluate shard `shard` of `shards`'s rows over up to `max_rounds` lineage-independent
@@ -139,6 +162,23 @@ impl Run {
     }
 }
 
+/// Outcomes of genomes laid end to end (`dim` genes each): per row the fitness, then its
+/// behaviour descriptors when `describe` (what [`Run::report`] takes from any worker).
+pub fn evaluate_rows(scenario: &Scenario, genes: &[f64], dim: usize, describe: bool) -> Vec<f64> {
+    let stride = if describe { 1 + crate::fitness::DESCRIPTOR_COUNT } else { 1 };
+    let mut out = Vec::with_capacity(genes.len() / dim.max(1) * stride);
+    for g in genes.chunks_exact(dim.max(1)) {
+        if describe {
+            let (eval, d) = scenario.evaluate_described(g);
+            out.push(eval.fitness);
+            out.extend_from_slice(&d);
+        } else {
+            out.push(scenario.evaluate(g).fitness);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,6 +189,7 @@ mod tests {
             algorithm: Algorithm::Preset { preset: preset.into() },
             budget,
             seed: 3,
+            grid: None,
         }
     }
 

@@ -1,9 +1,11 @@
 //! Fitness: a weighted sum of terms over the simulated motion (MODEL.md §4), higher is
 //! better, and the five problem presets.
 
+pub mod descriptors;
 pub mod problems;
 pub mod recorder;
 
+pub use descriptors::{Descriptor, DESCRIPTOR_COUNT};
 pub use recorder::Recorder;
 
 use serde::{Deserialize, Serialize};

@@ -30,6 +30,11 @@ pub struct Recorder {
     pub no_touch_time: f64,
     /// Simulated seconds.
     pub duration: f64,
+    /// Touch-downs: steps at which the figure touched the ground after an airborne step
+    /// (counted only when airborne steps are gathered).
+    pub touchdowns: u32,
+    /// Whether the last recorded step was airborne.
+    pub was_airborne: bool,
 }
 
 impl Recorder {
@@ -72,7 +77,10 @@ impl Recorder {
         if airborne {
             self.airtime += dt;
             self.leap += dx.abs();
+        } else if self.was_airborne {
+            self.touchdowns += 1;
         }
+        self.was_airborne = airborne;
         self.path_x += dx.abs();
         self.effort += rate_sum * dt;
         if !no_touch.is_empty() {

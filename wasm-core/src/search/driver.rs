@@ -17,7 +17,9 @@
 //! never on how the rows of a batch were split among workers or in which order they
 //! finished.
 
+use super::archive::{Archive, Grid};
 use super::{Batch, Operators, Search};
+use crate::fitness::DESCRIPTOR_COUNT;
 use crate::rng::Rng;
 
 /// The outcome of a run.
@@ -122,6 +124,8 @@ pub struct Driver {
     pending_asked: usize,
     /// The last climb, until it is replayed.
     climbed: Option<Climbed>,
+    /// Every evaluation mapped on a behaviour grid, for a run that maps behaviours.
+    archive: Option<Archive>,
 }
 
 impl Driver {
@@ -144,7 +148,39 @@ impl Driver {
             pending_cut: false,
             pending_asked: 0,
             climbed: None,
+            archive: None,
         }
+    }
+
+    /// A driver that also maps every evaluation on `grid` (validated by the caller): each
+    /// one is then reported with its behaviour descriptors
+    /// ([`report_described`](Self::report_described)) and [`archive`](Self::archive) holds
+    /// the best motion of every cell, whatever the search.
+    pub fn mapping(search: Box<dyn Search>, dim: usize, budget: usize, seed: u64, grid: Grid) -> Self {
+        let mut d = Driver::new(search, dim, budget, seed);
+        d.archive = Some(Archive::new(grid));
+        d
+    }
+
+    /// Whether every evaluation must come with its descriptors: the run maps behaviours or
+    /// the search needs them ([`Search::descriptor_count`]).
+    pub fn describes(&self) -> bool {
+        self.archive.is_some() || self.search.descriptor_count() > 0
+    }
+
+    /// Values per evaluation in a flat report: the fitness, then the descriptors when
+    /// [`describes`](Self::describes).
+    pub fn outcome_stride(&self) -> usize {
+        if self.describes() {
+            1 + DESCRIPTOR_COUNT
+        } else {
+            1
+        }
+    }
+
+    /// The map of every evaluation so far, for a run that maps behaviours.
+    pub fn archive(&self) -> Option<&Archive> {
+        self.archive.as_ref()
     }
 
     /// The next rows to evaluate, or `None` when the budget is spent. Asking again before
@@ -177,8 +213,49 @@ impl Driver {
 
     /// Report the fitness of the pending batch, one value per row in row order. Any
     /// non-finite value (−∞, NaN, +∞) counts as an invalid evaluation and is passed to
-    /// the search as −∞.
+    /// the search as −∞. A run that [`describes`](Self::describes) reports with
+    /// [`report_described`](Self::report_described) instead.
     pub fn report(&mut self, ops: &dyn Operators, fitness: &[f64]) -> Result<(), String> {
+        if self.describes() {
+            return Err("report: this run maps behaviours; report every evaluation's descriptors too".into());
+        }
+        self.report_rows(ops, fitness, None)
+    }
+
+    /// [`report`](Self::report) with the rows' behaviour descriptors
+    /// ([`DESCRIPTOR_COUNT`] per row, row after row).
+    pub fn report_described(
+        &mut self,
+        ops: &dyn Operators,
+        fitness: &[f64],
+        descriptors: &[f64],
+    ) -> Result<(), String> {
+        if descriptors.len() != fitness.len() * DESCRIPTOR_COUNT {
+            return Err(format!(
+                "report: {} descriptor values for {} rows ({DESCRIPTOR_COUNT} per row)",
+                descriptors.len(),
+                fitness.len()
+            ));
+        }
+        self.report_rows(ops, fitness, Some(descriptors))
+    }
+
+    /// Report the pending batch from flat outcomes: [`outcome_stride`](Self::outcome_stride)
+    /// values per row, the fitness first.
+    pub fn report_outcomes(&mut self, ops: &dyn Operators, outcomes: &[f64]) -> Result<(), String> {
+        let stride = self.outcome_stride();
+        if !outcomes.len().is_multiple_of(stride) {
+            return Err(format!("report: {} values are not rows of {stride}", outcomes.len()));
+        }
+        if stride == 1 {
+            return self.report_rows(ops, outcomes, None);
+        }
+        let fitness: Vec<f64> = outcomes.chunks_exact(stride).map(|r| r[0]).collect();
+        let descriptors: Vec<f64> = outcomes.chunks_exact(stride).flat_map(|r| r[1..].iter().copied()).collect();
+        self.report_rows(ops, &fitness, Some(&descriptors))
+    }
+
+    fn report_rows(&mut self, ops: &dyn Operators, fitness: &[f64], descriptors: Option<&[f64]>) -> Result<(), String> {
         let batch = self.pending.take().ok_or("report without a pending batch (call next_batch first)")?;
         if fitness.len() != batch.len() {
             let msg = format!("report: {} fitness values for a batch of {} rows", fitness.len(), batch.len());
@@ -196,13 +273,31 @@ impl Driver {
                 self.best_at = self.curve.len() + 1;
             }
             self.curve.push(self.best_fitness);
+            if let (Some(archive), Some(d)) = (self.archive.as_mut(), descriptors) {
+                archive.offer(batch.row(i), f, &d[i * DESCRIPTOR_COUNT..(i + 1) * DESCRIPTOR_COUNT], self.curve.len());
+            }
         }
         // A batch cut by the budget ends the run; the search never sees a partial batch.
         if !self.pending_cut {
-            self.search.tell(&mut self.rng, ops, &batch, &clean);
+            match descriptors {
+                Some(d) => self.search.tell_described(&mut self.rng, ops, &batch, &clean, d),
+                None => self.search.tell(&mut self.rng, ops, &batch, &clean),
+            }
         }
         self.pending_cut = false;
         Ok(())
+    }
+
+    /// Run to the end, evaluating one genome at a time with `evaluate`, which writes the
+    /// genome's [`DESCRIPTOR_COUNT`] descriptors into its second argument and returns the
+    /// fitness (for a run that [`describes`](Self::describes)).
+    pub fn run_described(&mut self, ops: &dyn Operators, evaluate: &mut dyn FnMut(&[f64], &mut [f64]) -> f64) {
+        while let Some(batch) = self.next_batch(ops) {
+            let mut descriptors = vec![0.0; batch.len() * DESCRIPTOR_COUNT];
+            let fitness: Vec<f64> =
+                batch.rows().zip(descriptors.chunks_exact_mut(DESCRIPTOR_COUNT)).map(|(g, d)| evaluate(g, d)).collect();
+            self.report_described(ops, &fitness, &descriptors).expect("one value per row by construction");
+        }
     }
 
     /// Run to the end, evaluating whole batches with `evaluate` (one value per row, in
@@ -215,30 +310,38 @@ impl Driver {
         Ok(())
     }
 
-    /// Run to the end, evaluating one genome at a time.
+    /// Run to the end, evaluating one genome at a time. For a run that
+    /// [`describes`](Self::describes), the objective has no behaviour: every descriptor is
+    /// NaN and nothing is mapped (use [`run_described`](Self::run_described)).
     pub fn run_each(&mut self, ops: &dyn Operators, evaluate: &mut dyn FnMut(&[f64]) -> f64) {
         while let Some(batch) = self.next_batch(ops) {
             let fitness: Vec<f64> = batch.rows().map(&mut *evaluate).collect();
-            self.report(ops, &fitness).expect("one value per row by construction");
+            let descriptors = vec![f64::NAN; if self.describes() { fitness.len() * DESCRIPTOR_COUNT } else { 0 }];
+            self.report_rows(ops, &fitness, self.describes().then_some(descriptors.as_slice()))
+                .expect("one value per row by construction");
         }
     }
 
-    /// Feed `fitness` (every evaluation from here on, in order) batch by batch, as if it
-    /// had been evaluated here: the driver is then exactly where the run that produced it
-    /// was. The values must end at a batch boundary.
-    pub fn replay(&mut self, ops: &dyn Operators, fitness: &[f64]) -> Result<(), String> {
+    /// Feed `outcomes` (every evaluation from here on, in order; [`outcome_stride`]
+    /// values each, the fitness first) batch by batch, as if it had been evaluated here:
+    /// the driver is then exactly where the run that produced it was. The values must end
+    /// at a batch boundary.
+    ///
+    /// [`outcome_stride`]: Self::outcome_stride
+    pub fn replay(&mut self, ops: &dyn Operators, outcomes: &[f64]) -> Result<(), String> {
+        let stride = self.outcome_stride();
         let mut at = 0;
-        while at < fitness.len() {
+        while at < outcomes.len() {
             let Some(batch) = self.next_batch(ops) else { break };
-            let rows = batch.len();
-            if at + rows > fitness.len() {
+            let values = batch.len() * stride;
+            if at + values > outcomes.len() {
                 break;
             }
-            self.report(ops, &fitness[at..at + rows])?;
-            at += rows;
+            self.report_outcomes(ops, &outcomes[at..at + values])?;
+            at += values;
         }
-        if at != fitness.len() {
-            return Err(format!("replay: {} values do not end at a batch boundary (stopped at {at})", fitness.len()));
+        if at != outcomes.len() {
+            return Err(format!("replay: {} values do not end at a batch boundary (stopped at {at})", outcomes.len()));
         }
         Ok(())
     }
@@ -246,7 +349,8 @@ impl Driver {
     /// The search's lineage-independent rounds ahead ([`Search::independent_rounds`]; 0
     /// once the budget is spent).
     pub fn independent_rounds(&self) -> usize {
-        if self.is_done() {
+        // A climb reports fitness only; a run that describes its evaluations is not climbed.
+        if self.is_done() || self.describes() {
             0
         } else {
             self.search.independent_rounds()
@@ -274,7 +378,7 @@ impl Driver {
         if shard >= shards {
             return Err(format!("climb: shard {shard} of {shards}"));
         }
-        let ahead = self.search.independent_rounds().min(max_rounds);
+        let ahead = if self.describes() { 0 } else { self.search.independent_rounds().min(max_rounds) };
         if ahead == 0 {
             return Err("climb: this algorithm couples its rows every round; it cannot be climbed".into());
         }

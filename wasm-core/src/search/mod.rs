@@ -6,7 +6,9 @@
 //! Algorithms (one module each, following the figures of Fukunaga, Marks & Ngo):
 //! [`rgt`] (baseline), [`gga`] (Fig. 3), [`ssga`] (Fig. 4), [`dga`] (Fig. 5),
 //! [`ep1`] (Fig. 6), [`ep2`] (Fig. 7), [`shc`] (Fig. 8), [`sphc`] (Fig. 9),
-//! [`pga`] (Fig. 2) and the modern baselines [`cma_es`] and [`sep_cma`] (sep-CMA-ES with IPOP restarts). [`presets`] names the parameter
+//! [`pga`] (Fig. 2), the modern baselines [`cma_es`] and [`sep_cma`] (sep-CMA-ES with IPOP
+//! restarts), and the quality-diversity search [`map_elites`] over an [`archive`] of
+//! elites. [`presets`] names the parameter
 //! sets of the study's Table 2; [`driver`] runs any of them against a budget;
 //! [`run_preset`] is the one-call helper for experiments.
 //!
@@ -36,12 +38,14 @@
 
 use crate::rng::Rng;
 
+pub mod archive;
 pub mod cma_es;
 pub mod dga;
 pub mod driver;
 pub mod ep1;
 pub mod ep2;
 pub mod gga;
+pub mod map_elites;
 pub mod pga;
 pub mod presets;
 pub mod rgt;
@@ -149,6 +153,25 @@ pub trait Search: SearchClone {
     fn independent_rounds(&self) -> usize {
         0
     }
+    /// Behaviour descriptors each evaluation must report to this search (quality-diversity
+    /// search: [`DESCRIPTOR_COUNT`](crate::fitness::DESCRIPTOR_COUNT)); the driver then
+    /// calls [`tell_described`](Self::tell_described) instead of `tell`. The default, 0,
+    /// needs none.
+    fn descriptor_count(&self) -> usize {
+        0
+    }
+    /// `tell` with every row's descriptors (`descriptor_count()` values per row, row after
+    /// row; NaN for an invalid evaluation). The default ignores them.
+    fn tell_described(
+        &mut self,
+        rng: &mut Rng,
+        ops: &dyn Operators,
+        batch: &Batch,
+        fitness: &[f64],
+        _descriptors: &[f64],
+    ) {
+        self.tell(rng, ops, batch, fitness)
+    }
 }
 
 /// A copy of a boxed search (for [`Driver::climb`]'s look-ahead); every `Search + Clone`
@@ -178,6 +201,12 @@ pub fn run_preset(
     seed: u64,
 ) -> Result<RunResult, String> {
     let search = spec.build(ops.dim())?;
+    if search.descriptor_count() > 0 {
+        return Err(format!(
+            "{}: a quality-diversity search needs behaviour descriptors; run it with Driver::run_described",
+            spec.algorithm.as_str()
+        ));
+    }
     let mut driver = Driver::new(search, ops.dim(), budget, seed);
     driver.run_each(ops, evaluate);
     Ok(driver.into_result())

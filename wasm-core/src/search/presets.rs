@@ -1,5 +1,6 @@
 //! Named algorithm configurations: the parameter sets of Table 2 of Fukunaga, Marks &
-//! Ngo, plus PGA (their Fig. 2) and CMA-ES, as serialisable [`AlgorithmSpec`]s.
+//! Ngo, plus PGA (their Fig. 2), CMA-ES, sep-CMA-ES and MAP-Elites, as serialisable
+//! [`AlgorithmSpec`]s.
 //!
 //! A spec is the algorithm id plus only the parameters that algorithm uses; the others
 //! are absent (`null`/omitted in JSON), like the "N/A" cells of Table 2. Secondary
@@ -16,11 +17,13 @@
 //! assert!(back.build(290).is_ok());
 //! ```
 
+use super::archive::Grid;
 use super::cma_es::{CmaEs, CmaParams, DEFAULT_SIGMA0};
 use super::dga::{Dga, DgaParams, DEFAULT_MIGRATION_INTERVAL};
 use super::ep1::{Ep1, Ep1Params};
 use super::ep2::{Ep2, Ep2Params};
 use super::gga::{Gga, GgaParams};
+use super::map_elites::{MapElites, MapElitesParams, DEFAULT_INITIAL_SAMPLES};
 use super::pga::{Pga, PgaParams};
 use super::rgt::Rgt;
 use super::select::DEFAULT_SELECTION_PRESSURE;
@@ -62,11 +65,13 @@ pub enum AlgorithmId {
     Cmaes,
     /// sep-CMA-ES with IPOP restarts (the CMA-ES variant for many genes).
     Sepcmaes,
+    /// MAP-Elites: the best controller for every cell of a behaviour grid.
+    Mapelites,
 }
 
 impl AlgorithmId {
     /// Every algorithm, in the order of the study's figures.
-    pub const ALL: [AlgorithmId; 11] = [
+    pub const ALL: [AlgorithmId; 12] = [
         AlgorithmId::Rgt,
         AlgorithmId::Gga,
         AlgorithmId::Ssga,
@@ -78,6 +83,7 @@ impl AlgorithmId {
         AlgorithmId::Pga,
         AlgorithmId::Cmaes,
         AlgorithmId::Sepcmaes,
+        AlgorithmId::Mapelites,
     ];
 
     /// The parameters this algorithm accepts (camelCase names, as in JSON).
@@ -101,6 +107,7 @@ impl AlgorithmId {
             AlgorithmId::Sphc => &["population", "mutationRate", "reseedInterval"],
             AlgorithmId::Pga => &["mutationRate", "crossoverRate", "gridWidth", "gridHeight"],
             AlgorithmId::Cmaes | AlgorithmId::Sepcmaes => &["population", "sigma0"],
+            AlgorithmId::Mapelites => &["population", "mutationRate", "crossoverRate", "initialSamples"],
         }
     }
 
@@ -115,9 +122,12 @@ impl AlgorithmId {
         match self {
             AlgorithmId::Dga => "demes",
             AlgorithmId::Rgt | AlgorithmId::Sphc => "lineages",
-            AlgorithmId::Gga | AlgorithmId::Ep1 | AlgorithmId::Pga | AlgorithmId::Cmaes | AlgorithmId::Sepcmaes => {
-                "sliced"
-            }
+            AlgorithmId::Gga
+            | AlgorithmId::Ep1
+            | AlgorithmId::Pga
+            | AlgorithmId::Cmaes
+            | AlgorithmId::Sepcmaes
+            | AlgorithmId::Mapelites => "sliced",
             AlgorithmId::Ssga | AlgorithmId::Ep2 | AlgorithmId::Shc => "whole",
         }
     }
@@ -136,6 +146,7 @@ impl AlgorithmId {
             AlgorithmId::Pga => "pga",
             AlgorithmId::Cmaes => "cmaes",
             AlgorithmId::Sepcmaes => "sepcmaes",
+            AlgorithmId::Mapelites => "mapelites",
         }
     }
 }
@@ -182,6 +193,9 @@ pub struct AlgorithmSpec {
     /// Initial step size in normalised coordinates (cmaes; default 0.3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma0: Option<f64>,
+    /// Random genomes evaluated before selection starts (mapelites; default 1000).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_samples: Option<usize>,
 }
 
 /// Largest population, deme count × population, or grid an algorithm may ask for: beyond
@@ -191,7 +205,7 @@ pub const MAX_POPULATION: usize = 10_000;
 /// Every algorithm parameter's accepted range; [`AlgorithmSpec::build`] checks these and
 /// the app's schema is generated from them (`catalogue`). An algorithm may narrow a range
 /// further: SHC keeps a population of 1, CMA-ES needs λ ≥ 2.
-pub const PARAMETER_RANGES: [Range; 11] = [
+pub const PARAMETER_RANGES: [Range; 12] = [
     Range::count("population", 1.0, MAX_POPULATION as f64, ""),
     Range::real("mutationRate", 0.0, 1.0, ""),
     Range::real("crossoverRate", 0.0, 1.0, ""),
@@ -204,6 +218,7 @@ pub const PARAMETER_RANGES: [Range; 11] = [
     Range::count("gridHeight", 3.0, 1000.0, ""),
     // σ₀ is a step in normalised coordinates: positive; 10 is ten times the whole box.
     Range::real("sigma0", 1e-9, 10.0, ""),
+    Range::count("initialSamples", 1.0, 1e8, ""),
 ];
 
 fn parameter_range(name: &str) -> &'static Range {
@@ -226,6 +241,7 @@ impl AlgorithmSpec {
             grid_width: None,
             grid_height: None,
             sigma0: None,
+            initial_samples: None,
         }
     }
 
@@ -248,6 +264,7 @@ impl AlgorithmSpec {
         add(self.grid_width.is_some(), "gridWidth");
         add(self.grid_height.is_some(), "gridHeight");
         add(self.sigma0.is_some(), "sigma0");
+        add(self.initial_samples.is_some(), "initialSamples");
         out
     }
 
@@ -261,6 +278,12 @@ impl AlgorithmSpec {
     /// (got 0)"` or `"ep1: crossoverRate is not a parameter of ep1 (it takes population,
     /// mutationRate)"`.
     pub fn build(&self, dim: usize) -> Result<Box<dyn Search>, String> {
+        self.build_on(dim, Grid::default())
+    }
+
+    /// [`build`](Self::build) with the behaviour grid a quality-diversity search fills
+    /// (validated by the caller; the other algorithms ignore it).
+    pub fn build_on(&self, dim: usize, grid: Grid) -> Result<Box<dyn Search>, String> {
         let id = self.algorithm.as_str();
         let err = |msg: String| format!("{id}: {msg}");
         if dim == 0 {
@@ -395,12 +418,20 @@ impl AlgorithmSpec {
                 }
                 Box::new(SepCma::new(dim, SepCmaParams { lambda, sigma0 }))
             }
+            AlgorithmId::Mapelites => Box::new(MapElites::new(MapElitesParams {
+                population: count("population", self.population, 1)?,
+                initial_samples: count_or("initialSamples", self.initial_samples, DEFAULT_INITIAL_SAMPLES, 1)?,
+                mutation_rate: rate("mutationRate", self.mutation_rate)?,
+                crossover_rate: rate("crossoverRate", self.crossover_rate)?,
+                grid,
+            })),
         };
         Ok(search)
     }
 }
 
-/// Every preset name, in the order of Table 2, then PGA, CMA-ES and sep-CMA-ES (with IPOP).
+/// Every preset name, in the order of Table 2, then PGA, CMA-ES, sep-CMA-ES (with IPOP) and
+/// MAP-Elites.
 pub fn preset_names() -> &'static [&'static str] {
     &[
         "RGT",
@@ -425,6 +456,7 @@ pub fn preset_names() -> &'static [&'static str] {
         "PGA",
         "CMA-ES",
         "sep-CMA-ES",
+        "MAP-Elites",
     ]
 }
 
@@ -496,6 +528,14 @@ pub fn preset(name: &str) -> Option<AlgorithmSpec> {
         },
         "CMA-ES" => AlgorithmSpec { sigma0: Some(DEFAULT_SIGMA0), ..AlgorithmSpec::new(Cmaes) },
         "SEP-CMA-ES" => AlgorithmSpec { sigma0: Some(DEFAULT_SEP_SIGMA0), ..AlgorithmSpec::new(Sepcmaes) },
+        // Mutation only, as in Mouret & Clune's experiments; batches of 100 cut over workers.
+        "MAP-ELITES" => AlgorithmSpec {
+            population: Some(100),
+            mutation_rate: Some(1.0),
+            crossover_rate: Some(0.0),
+            initial_samples: Some(DEFAULT_INITIAL_SAMPLES),
+            ..AlgorithmSpec::new(Mapelites)
+        },
         _ => return None,
     })
 }
@@ -513,7 +553,7 @@ mod tests {
             let back: AlgorithmSpec = serde_json::from_str(&json).unwrap();
             assert_eq!(back, spec, "{name}");
         }
-        assert_eq!(preset_names().len(), 22);
+        assert_eq!(preset_names().len(), 23);
         assert_eq!(preset("sphc-3"), preset("SPHC-4"));
         assert!(preset("GGA-3").is_none());
     }

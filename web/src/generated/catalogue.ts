@@ -78,6 +78,13 @@ export const CATALOGUE = {
       "min": 1e-9,
       "name": "sigma0",
       "unit": ""
+    },
+    {
+      "integer": true,
+      "max": 100000000.0,
+      "min": 1.0,
+      "name": "initialSamples",
+      "unit": ""
     }
   ],
   "algorithms": [
@@ -177,6 +184,16 @@ export const CATALOGUE = {
         "population",
         "sigma0"
       ]
+    },
+    {
+      "id": "mapelites",
+      "parallelism": "sliced",
+      "parameters": [
+        "population",
+        "mutationRate",
+        "crossoverRate",
+        "initialSamples"
+      ]
     }
   ],
   "defaultComparison": [
@@ -201,6 +218,38 @@ export const CATALOGUE = {
     "SPHC-5",
     "CMA-ES"
   ],
+  "descriptors": [
+    {
+      "id": "airtime",
+      "max": 2.5,
+      "min": 0.0,
+      "unit": "s"
+    },
+    {
+      "id": "distance",
+      "max": 5.0,
+      "min": -5.0,
+      "unit": "m"
+    },
+    {
+      "id": "peakHeight",
+      "max": 3.0,
+      "min": 0.5,
+      "unit": "m"
+    },
+    {
+      "id": "contacts",
+      "max": 20.0,
+      "min": 0.0,
+      "unit": ""
+    },
+    {
+      "id": "rotation",
+      "max": 2.0,
+      "min": -2.0,
+      "unit": "turns"
+    }
+  ],
   "figures": [
     "star-man",
     "lamp",
@@ -208,6 +257,23 @@ export const CATALOGUE = {
     "biped",
     "table"
   ],
+  "grid": {
+    "default": {
+      "x": {
+        "bins": 20,
+        "descriptor": "airtime",
+        "max": 2.5,
+        "min": 0.0
+      },
+      "y": {
+        "bins": 20,
+        "descriptor": "distance",
+        "max": 5.0,
+        "min": -5.0
+      }
+    },
+    "maxBins": 100
+  },
   "limits": {
     "maxBudget": 100000000,
     "maxPopulation": 10000,
@@ -417,6 +483,10 @@ export const CATALOGUE = {
     {
       "algorithm": "sepcmaes",
       "name": "sep-CMA-ES"
+    },
+    {
+      "algorithm": "mapelites",
+      "name": "MAP-Elites"
     }
   ],
   "problems": [
