@@ -339,3 +339,87 @@ describe('pause, resume, stop', () => {
     expect(rs[3]!.evaluations).toBe(0); // never started
   }, 60_000);
 });
+
+describe('runs that map behaviours: the archive is independent of the workers', () => {
+  // A grid over what short motions do, so that a short run fills many cells.
+  const grid = {
+    x: { descriptor: 'airtime', min: 0, max: 0.3, bins: 8 },
+    y: { descriptor: 'distance', min: -0.2, max: 0.2, bins: 6 },
+  };
+  const mapElites = { algorithm: 'mapelites', population: 16, mutationRate: 1, crossoverRate: 0.2, initialSamples: 64 };
+  const mapped = (algorithm: RunSpecJson['algorithm'], budget: number, seed: number): RunSpecJson => ({
+    config,
+    algorithm,
+    budget,
+    seed,
+    grid,
+  });
+
+  /** The archive of one SearchRun stepped alone in this thread, as rows. */
+  function referenceArchive(s: RunSpecJson): { flat: Float64Array; coverage: number; qdScore: number; genomeLen: number } {
+    const run = new core.SearchRun(JSON.stringify(s));
+    try {
+      run.step(0xffffffff);
+      return { flat: run.archive_since(0), coverage: run.coverage(), qdScore: run.qd_score(), genomeLen: run.genome_len() };
+    } finally {
+      run.free();
+    }
+  }
+
+  /** A result's archive laid out as the core's rows. */
+  function flatOf(r: JobResult): Float64Array {
+    return Float64Array.from((r.archive?.elites ?? []).flatMap((e) => [e.cell, e.fitness, e.foundAt, ...e.descriptors, ...e.genome]));
+  }
+
+  it.each([
+    ['MAP-Elites', mapElites, 'sliced', 333],
+    // A mapped SPHC cannot be climbed: it runs sliced, with the same archive.
+    ['SPHC-1, mapped', { preset: 'SPHC-1' }, 'lineages', 250],
+  ] as [string, RunSpecJson['algorithm'], Parallelism, number][])(
+    '%s: the same archive with 1, 2 and 4 workers, heard live',
+    async (_, algorithm, mode, budget) => {
+      const s = mapped(algorithm, budget, 4);
+      const ref = referenceArchive(s);
+      expect(ref.coverage).toBeGreaterThan(0.1);
+      for (const [n, c] of coordinators) {
+        const h = c.runSearch({ id: `atlas-${n}`, spec: s }, mode);
+        const live = new Map<number, number>();
+        h.onArchive((u) => {
+          for (const e of u.elites) {
+            expect(e.foundAt).toBeGreaterThan(live.get(e.cell) ?? 0); // an update only ever improves a cell
+            live.set(e.cell, e.foundAt);
+          }
+        });
+        const r = await h.result;
+        expectSame(r, reference(s), `${n} workers`);
+        expect(Array.from(flatOf(r)), `${n} workers`).toEqual(Array.from(ref.flat));
+        expect(r.archive?.coverage).toBe(ref.coverage);
+        expect(r.archive?.qdScore).toBe(ref.qdScore);
+        expect(live.size).toBe(r.archive?.elites.length);
+      }
+    },
+    120_000,
+  );
+
+  it.each([
+    ['runBatch', 0, 4], // the holder
+    ['evaluateRows', 1, 3], // a slice
+  ] as [string, number, number][])(
+    'MAP-Elites: %s on worker %i crashes → same archive',
+    async (method, victim, after) => {
+      const s = mapped(mapElites, 300, 6);
+      const ref = referenceArchive(s);
+      const f = crashingFactory(victim, method, after);
+      const c = new Coordinator(f.make, 2);
+      try {
+        await c.start();
+        const r = await c.runSearch({ id: 'atlas-crash', spec: s }).result;
+        expect(f.crashed()).toBe(true);
+        expect(Array.from(flatOf(r))).toEqual(Array.from(ref.flat));
+      } finally {
+        c.close();
+      }
+    },
+    60_000,
+  );
+});

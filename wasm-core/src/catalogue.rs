@@ -10,9 +10,10 @@
 
 use crate::experiment::MAX_BUDGET;
 use crate::figure::{MAX_RODS, ROD_LENGTH, ROD_MASS};
+use crate::fitness::DESCRIPTOR_COUNT;
 use crate::fitness::{Descriptor, Term, MAX_TERMS};
 use crate::physics::settings::{PhysicsSettings, MAX_STEPS, PHYSICS_RANGES};
-use crate::search::archive::{Grid, MAX_BINS};
+use crate::search::archive::{Grid, ELITE_HEADER, MAX_BINS};
 use crate::search::presets::{
     default_comparison, preset, preset_names, study_preset_names, AlgorithmId, MAX_POPULATION, PARAMETER_RANGES,
 };
@@ -55,7 +56,12 @@ pub fn catalogue() -> Value {
         "defaultComparison": default_comparison(),
         "terms": terms,
         "descriptors": descriptors,
-        "grid": { "default": Grid::default(), "maxBins": MAX_BINS },
+        "grid": {
+            "default": Grid::default(),
+            "maxBins": MAX_BINS,
+            "descriptorCount": DESCRIPTOR_COUNT,
+            "eliteHeader": ELITE_HEADER,
+        },
         "figures": crate::figure::presets::all().into_iter().map(|(id, _)| id).collect::<Vec<_>>(),
         "problems": crate::fitness::problems::all().into_iter().map(|(id, _, _)| id).collect::<Vec<_>>(),
     })

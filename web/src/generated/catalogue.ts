@@ -272,6 +272,8 @@ export const CATALOGUE = {
         "min": -5.0
       }
     },
+    "descriptorCount": 5,
+    "eliteHeader": 8,
     "maxBins": 100
   },
   "limits": {

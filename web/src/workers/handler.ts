@@ -69,6 +69,8 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
   const pending = new Set<string>();
   /** Best fitness of each run (`[fitness, index]` of each deme group) last reported. */
   const reported = new Map<string, number>();
+  /** Evaluations of each mapped run whose elites were last reported. */
+  const archived = new Map<string, number>();
   const reportedDemes = new Map<string, [number, number]>();
 
   const requireSearch = (): CoreModule & SearchModule => {
@@ -98,6 +100,11 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       reported.set(key, status.bestFitness);
       status.bestGenome = run.best_genome();
       status.bestAt = run.best_at();
+    }
+    if (run.outcome_stride() > 1) {
+      const since = archived.get(key) ?? 0;
+      archived.set(key, status.evaluations);
+      status.archive = { elites: run.archive_since(since), coverage: run.coverage(), qdScore: run.qd_score() };
     }
     return status;
   };
@@ -163,20 +170,21 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       replace(runs, key, run);
       pending.delete(key);
       reported.delete(key);
-      return { genomeLen: run.genome_len(), budget: run.budget(), evaluations: run.evaluations() };
+      archived.delete(key);
+      return { genomeLen: run.genome_len(), budget: run.budget(), evaluations: run.evaluations(), outcomeStride: run.outcome_stride() };
     },
     runStep({ key, maxEvaluations, curveFrom }) {
       const run = keyed(runs, key, 'run');
       run.step(Math.max(1, Math.min(maxEvaluations, 0xffffffff)));
       return statusOf(key, run, curveFrom);
     },
-    runBatch({ key, fitness, curveFrom }) {
+    runBatch({ key, outcomes, curveFrom }) {
       const run = keyed(runs, key, 'run');
-      if (fitness) {
+      if (outcomes) {
         // After a replay the batch these values belong to has not been handed out here
         // yet: ask for it (the same rows, the run being deterministic) before reporting.
         if (!pending.has(key)) run.next_batch();
-        run.report(fitness);
+        run.report(outcomes);
         pending.delete(key);
       }
       let genes: Float64Array = new Float64Array(0);
@@ -208,6 +216,7 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       runs.delete(key);
       pending.delete(key);
       reported.delete(key);
+      archived.delete(key);
       return out;
     },
     coreOpen({ key, configJson }) {
@@ -216,14 +225,8 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       replace(cores, key, c);
       return { genomeLen: c.genome_len() };
     },
-    evaluateRows({ key, genes }) {
-      const c = keyed(cores, key, 'core');
-      const flat = c.evaluate_batch(genes);
-      const rows = genes.length / c.genome_len();
-      const stride = rows > 0 ? flat.length / rows : 0;
-      const fitness = new Float64Array(rows);
-      for (let r = 0; r < rows; r++) fitness[r] = flat[r * stride]!;
-      return { fitness };
+    evaluateRows({ key, genes, describe }) {
+      return { outcomes: keyed(cores, key, 'core').evaluate_outcomes(genes, describe === true) };
     },
     coreClose({ key }) {
       cores.get(key)?.free();

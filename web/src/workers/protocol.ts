@@ -52,14 +52,17 @@ export interface CoreMethods {
    * where the lost one was (the coordinator uses it to replace a crashed worker).
    */
   runOpen: { params: { key: string; specJson: string; replay?: Float64Array }; result: RunOpened };
+  // Outcomes: per evaluation its fitness, then (a run that maps behaviours,
+  // `outcomeStride` > 1) its behaviour descriptors; what `replay`, `runBatch` and
+  // `evaluateRows` carry.
   /** Evaluate up to `maxEvaluations` more here (whole batches); curve values from `curveFrom` on. */
   runStep: { params: { key: string; maxEvaluations: number; curveFrom: number }; result: RunStatus };
   /**
-   * Sliced runs: report `fitness` of the pending batch (if given), then hand out the
+   * Sliced runs: report the `outcomes` of the pending batch (if given), then hand out the
    * next batch (the pending one again if nothing was reported; empty when done).
    */
   runBatch: {
-    params: { key: string; fitness?: Float64Array; curveFrom: number };
+    params: { key: string; outcomes?: Float64Array; curveFrom: number };
     result: RunStatus & { genes: Float64Array };
   };
   /**
@@ -84,8 +87,8 @@ export interface CoreMethods {
   runClose: { params: { key: string }; result: RunFinal };
   /** Build a core for a configuration, to evaluate rows of other workers' batches. */
   coreOpen: { params: { key: string; configJson: string }; result: { genomeLen: number } };
-  /** Fitness of each row (genes laid end to end) under core `key`. */
-  evaluateRows: { params: { key: string; genes: Float64Array }; result: { fitness: Float64Array } };
+  /** Outcomes of each row (genes laid end to end) under core `key`: the fitness, then with `describe` the descriptors. */
+  evaluateRows: { params: { key: string; genes: Float64Array; describe?: boolean }; result: { outcomes: Float64Array } };
   /** Free core `key` (no error if unknown). */
   coreClose: { params: { key: string }; result: Record<string, never> };
   /** Some demes (`demes`, ascending) of a dga RunSpec, on this worker. */
@@ -112,6 +115,8 @@ export interface RunOpened {
   genomeLen: number;
   budget: number;
   evaluations: number;
+  /** Values per evaluation in outcomes: 1, or 1 + the descriptors for a run that maps behaviours. */
+  outcomeStride: number;
 }
 
 /** Where a run stands, with the best-so-far values from the requested index on. */
@@ -127,6 +132,12 @@ export interface RunStatus {
   bestGenome?: Float64Array;
   /** With `bestGenome`: which evaluation found it (1-based, `SearchRun.best_at`). */
   bestAt?: number;
+  /**
+   * A run that maps behaviours: the elites found since this run's last status, rows of
+   * `eliteHeader + genomeLen` (`SearchRun.archive_since`), with the archive's coverage
+   * and QD-score.
+   */
+  archive?: { elites: Float64Array; coverage: number; qdScore: number };
 }
 
 export interface RunFinal {

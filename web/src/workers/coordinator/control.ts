@@ -3,7 +3,8 @@
  * best-so-far curve of a job ({@link Sink}), and what a worker failure means.
  */
 import { WorkerFailure, type RunStatus } from '../protocol';
-import { checkpointsOf, type BestReport, type JobProgress, type JobResult } from './jobs';
+import { CATALOGUE } from '../../generated/catalogue';
+import { checkpointsOf, type ArchiveReport, type BestReport, type Elite, type JobProgress, type JobResult } from './jobs';
 
 /** Pause / stop state of one job. */
 export class Control {
@@ -47,6 +48,11 @@ export class Sink {
   readonly curveCbs: ((start: number, values: Float64Array) => void)[] = [];
   readonly progressCbs: ((p: JobProgress) => void)[] = [];
   readonly bestCbs: ((best: BestReport) => void)[] = [];
+  readonly archiveCbs: ((update: ArchiveReport) => void)[] = [];
+  /** A mapped run's archive as far as known, the cells changed since the last flush, its measures. */
+  private readonly elites = new Map<number, Elite>();
+  private readonly changed = new Set<number>();
+  private measures: { coverage: number; qdScore: number } | null = null;
   /** The best so far, and whether listeners have heard it. */
   private best: BestReport | null = null;
   private bestHeard = true;
@@ -87,6 +93,27 @@ export class Sink {
     this.bestHeard = false;
   }
 
+  /**
+   * Elites of a mapped run (rows of `eliteHeader + dim`, as `RunStatus.archive` has them);
+   * an elite replaces the known one of its cell when found later (a replay after a crash
+   * resends elites already known: they change nothing).
+   */
+  archive(update: { elites: Float64Array; coverage: number; qdScore: number }, dim: number): void {
+    this.measures = { coverage: update.coverage, qdScore: update.qdScore };
+    const header = CATALOGUE.grid.eliteHeader;
+    const d = CATALOGUE.grid.descriptorCount;
+    const stride = header + dim;
+    for (let at = 0; at + stride <= update.elites.length; at += stride) {
+      const row = update.elites.subarray(at, at + stride);
+      const cell = row[0]!;
+      const foundAt = row[2]!;
+      const known = this.elites.get(cell);
+      if (known && known.foundAt >= foundAt) continue;
+      this.elites.set(cell, { cell, fitness: row[1]!, foundAt, descriptors: row.slice(3, 3 + d), genome: row.slice(header) });
+      this.changed.add(cell);
+    }
+  }
+
   /** Passes new curve values, the best and progress to the listeners (throttled unless `force`). */
   flush(progress: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'>, force = false): void {
     const t = now();
@@ -101,6 +128,11 @@ export class Sink {
     if (!this.bestHeard && this.best) {
       this.bestHeard = true;
       for (const cb of this.bestCbs) cb(this.best);
+    }
+    if (this.measures && (this.changed.size > 0 || force)) {
+      const elites = [...this.changed].sort((a, b) => a - b).map((c) => this.elites.get(c)!);
+      this.changed.clear();
+      for (const cb of this.archiveCbs) cb({ elites, ...this.measures });
     }
     if (force || t - this.lastProgress >= this.intervalMs) {
       this.lastProgress = t;
@@ -134,6 +166,10 @@ export class Sink {
       elapsedMs: now() - this.started,
     };
     if (every && every >= 1) r.checkpoints = checkpointsOf(curve, every);
+    if (this.measures) {
+      const elites = [...this.elites.values()].sort((a, b) => a.cell - b.cell);
+      r.archive = { elites, ...this.measures };
+    }
     return r;
   }
 }

@@ -13,6 +13,7 @@
  * h.onProgress((p) => …);                            // ~every 100 ms
  * h.onCurve((start, values) => …);                   // best-so-far for evaluations start … start+values.length−1
  * h.onBest(({ genome, fitness, evaluations }) => …); // the best controller, whenever it improves
+ * h.onArchive(({ elites, coverage, qdScore }) => …); // a run with a behaviour grid: elites that changed
  * h.pause(); h.resume(); h.stop();                   // stop keeps what was found
  * const r = await h.result;                          // JobResult
  * // A comparison: whole runs spread over the workers, results in job order.
@@ -67,6 +68,7 @@ import { Control, isCrash, Sink, StoppedError } from './control';
 import { runDemes } from './demes';
 import {
   defaultParallelism,
+  usableParallelism,
   type CoordinatorOptions,
   type JobProgress,
   type JobResult,
@@ -142,7 +144,8 @@ export class Coordinator {
     const ctl = new Control();
     const sink = new Sink(job.id, job.spec.budget, this.stepMs);
     this.controls.add(ctl);
-    const mode = this.slots.length === 1 && (parallelism === 'sliced' || parallelism === 'lineages') ? 'whole' : parallelism;
+    const usable = usableParallelism(job.spec, parallelism);
+    const mode = this.slots.length === 1 && (usable === 'sliced' || usable === 'lineages') ? 'whole' : usable;
     const run =
       mode === 'demes'
         ? runDemes(this.workers, job, ctl, sink)
@@ -160,6 +163,7 @@ export class Coordinator {
       onProgress: (cb) => void sink.progressCbs.push(cb),
       onCurve: (cb) => void sink.curveCbs.push(cb),
       onBest: (cb) => void sink.bestCbs.push(cb),
+      onArchive: (cb) => void sink.archiveCbs.push(cb),
     };
   }
 

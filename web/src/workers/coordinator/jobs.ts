@@ -5,8 +5,8 @@
 import { CATALOGUE } from '../../generated/catalogue';
 import type { AlgorithmJson, RunSpec } from '../../config/run';
 
-/** A run as the coordinator passes it on: the configuration is the core's business. */
-export type RunSpecJson = RunSpec<unknown, AlgorithmJson>;
+/** A run as the coordinator passes it on: the configuration and grid are the core's business. */
+export type RunSpecJson = RunSpec<unknown, AlgorithmJson> & { grid?: unknown };
 
 export interface RunJob {
   id: string;
@@ -39,6 +39,27 @@ export interface JobResult {
   checkpoints?: Float64Array;
   /** Wall time of the job, from getting its worker(s) to its result (queueing excluded). */
   elapsedMs: number;
+  /** A run that maps behaviours: every elite of its archive, in cell order. */
+  archive?: ArchiveReport;
+}
+
+/** The best motion found for one cell of a behaviour grid. */
+export interface Elite {
+  cell: number;
+  fitness: number;
+  /** Which evaluation found it (1-based). */
+  foundAt: number;
+  /** airtime, distance, peak height, contacts, rotation (the catalogue's descriptors, in order). */
+  descriptors: Float64Array;
+  genome: Float64Array;
+}
+
+/** A behaviour archive as far as it is known: its elites and the core's measures of it. */
+export interface ArchiveReport {
+  /** Elites in cell order (all of them in a result; the changed ones in `onArchive`). */
+  elites: Elite[];
+  coverage: number;
+  qdScore: number;
 }
 
 export type Parallelism = 'whole' | 'sliced' | 'lineages' | 'demes';
@@ -62,6 +83,8 @@ export interface RunHandle {
   onCurve(cb: (start: number, values: Float64Array) => void): void;
   /** The best genome whenever the best fitness improves (and at the end, if not yet heard). */
   onBest(cb: (best: BestReport) => void): void;
+  /** A run that maps behaviours: the elites that changed since the last call (cell order), with the archive's measures. */
+  onArchive(cb: (update: ArchiveReport) => void): void;
 }
 
 export interface CoordinatorOptions {
@@ -73,6 +96,14 @@ export interface CoordinatorOptions {
   initTimeoutMs?: number;
   /** Called with the worker index and the reason whenever a crashed worker is replaced. */
   onWorkerReplaced?: (index: number, reason: string) => void;
+}
+
+/**
+ * What a run can use of `wanted`: a run that maps behaviours reports descriptors with
+ * every evaluation, which climbs and deme epochs do not carry, so it runs sliced instead.
+ */
+export function usableParallelism(spec: RunSpecJson, wanted: Parallelism): Parallelism {
+  return spec.grid && (wanted === 'lineages' || wanted === 'demes') ? 'sliced' : wanted;
 }
 
 /** The parallelism `runSearch` uses when none is given: the algorithm's, as the core's catalogue says. */

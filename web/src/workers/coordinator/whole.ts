@@ -14,7 +14,7 @@ export async function runWhole(w: Workers, job: RunJob, ctl: Control, sink: Sink
     const specJson = JSON.stringify(job.spec);
     return await w.withRetries([slot], async () => {
       const key = `run:${job.id}:${nextKey()}`;
-      await w.call(slot, 'runOpen', { key, specJson });
+      const { genomeLen } = await w.call(slot, 'runOpen', { key, specJson });
       let evaluations = 0;
       let chunk = 8;
       let status: RunStatus | null = null;
@@ -28,6 +28,7 @@ export async function runWhole(w: Workers, job: RunJob, ctl: Control, sink: Sink
           sink.accept(evaluations, status.curve);
           evaluations = status.evaluations;
           if (status.bestGenome) sink.improve(status.bestFitness, status.bestGenome, status.bestAt ?? evaluations);
+          if (status.archive) sink.archive(status.archive, genomeLen);
           const ms = now() - t0;
           // Aim at ~stepMs per step; grow at most 2× a step (smooth early progress).
           if (done > 0) chunk = Math.max(1, Math.min(2 * chunk, 1_000_000, Math.round((done * w.stepMs) / Math.max(ms, 1))));
