@@ -18,7 +18,7 @@ pub enum Descriptor {
     Distance,
     /// Highest centre-of-mass height, m.
     PeakHeight,
-    /// Touch-downs: times the figure came back to the ground after being airborne.
+    /// Touch-downs: landings after at least 20 ms in the air ([`MIN_FLIGHT`](super::recorder::MIN_FLIGHT)).
     Contacts,
     /// Net rotation of the reference rod, turns (+ is counter-clockwise).
     Rotation,

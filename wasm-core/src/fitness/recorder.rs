@@ -30,12 +30,16 @@ pub struct Recorder {
     pub no_touch_time: f64,
     /// Simulated seconds.
     pub duration: f64,
-    /// Touch-downs: steps at which the figure touched the ground after an airborne step
-    /// (counted only when airborne steps are gathered).
+    /// Touch-downs: landings after at least [`MIN_FLIGHT`] in the air (counted only when
+    /// airborne steps are gathered).
     pub touchdowns: u32,
-    /// Whether the last recorded step was airborne.
-    pub was_airborne: bool,
+    /// Seconds the figure has been in the air without a break, up to the last step.
+    pub flight: f64,
 }
+
+/// Shortest flight whose landing counts as a touch-down, s: a contact that lets go for a
+/// step or two (a foot rocking on its edge) is not a landing. Usually 0.02.
+pub const MIN_FLIGHT: f64 = 0.02;
 
 impl Recorder {
     /// Start recording at the world's initial state.
@@ -77,10 +81,13 @@ impl Recorder {
         if airborne {
             self.airtime += dt;
             self.leap += dx.abs();
-        } else if self.was_airborne {
-            self.touchdowns += 1;
+            self.flight += dt;
+        } else {
+            if self.flight >= MIN_FLIGHT {
+                self.touchdowns += 1;
+            }
+            self.flight = 0.0;
         }
-        self.was_airborne = airborne;
         self.path_x += dx.abs();
         self.effort += rate_sum * dt;
         if !no_touch.is_empty() {

@@ -5,7 +5,7 @@
  */
 import type { Coordinator } from '../workers/coordinator';
 
-export type { JobProgress, JobResult, Parallelism, RunHandle, RunJob } from '../workers/coordinator';
+export type { ArchiveReport, JobProgress, JobResult, Parallelism, RunHandle, RunJob } from '../workers/coordinator';
 
 /** What the UI needs from the coordinator. */
 export type SearchService = Pick<Coordinator, 'runSearch' | 'runJobs'>;

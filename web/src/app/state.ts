@@ -1,8 +1,9 @@
 /**
  * The application's one state object and its pure updates. The view renders a state;
  * main.ts feeds actions in. Each view's part lives in its own module (evolve.ts,
- * watch.ts, compare.ts) with its own reducer; this file composes them.
+ * watch.ts, compare.ts, atlas.ts) with its own reducer; this file composes them.
  */
+import { initialAtlas, updateAtlas, type AtlasAction, type AtlasState } from './atlas';
 import type { Catalog } from './catalog';
 import { initialCompare, updateCompare, type CompareAction, type CompareState } from './compare';
 import { initialEvolve, updateEvolve, type EvolveAction, type EvolveState } from './evolve';
@@ -10,7 +11,7 @@ import { initialWatch, updateWatch, type WatchAction, type WatchState } from './
 import type { CoreInfo, FailureInfo, FigureGeometry } from '../workers/protocol';
 import type { WorkerStatus } from '../workers/pool';
 
-export const TABS = ['evolve', 'watch', 'compare', 'editor', 'gallery'] as const;
+export const TABS = ['evolve', 'watch', 'compare', 'atlas', 'editor', 'gallery'] as const;
 export type Tab = (typeof TABS)[number];
 
 export const isTab = (v: unknown): v is Tab => typeof v === 'string' && (TABS as readonly string[]).includes(v);
@@ -49,6 +50,7 @@ export interface AppState {
   evolve: EvolveState;
   watch: WatchState;
   compare: CompareState;
+  atlas: AtlasState;
   notices: Notice[];
   /** Workers that crashed and were replaced since the page started. */
   replacedWorkers: number;
@@ -69,7 +71,8 @@ export type Action =
   | { type: 'worker-replaced'; index: number; message: string; at: number }
   | EvolveAction
   | WatchAction
-  | CompareAction;
+  | CompareAction
+  | AtlasAction;
 
 export const initialState: AppState = {
   phase: 'starting',
@@ -84,6 +87,7 @@ export const initialState: AppState = {
   evolve: initialEvolve,
   watch: initialWatch,
   compare: initialCompare,
+  atlas: initialAtlas,
   notices: [],
   replacedWorkers: 0,
 };
@@ -134,6 +138,7 @@ export function update(state: AppState, action: Action): AppState {
   if (action.type.startsWith('evolve-')) return { ...state, evolve: updateEvolve(state.evolve, action as EvolveAction) };
   if (action.type.startsWith('watch-')) return { ...state, watch: updateWatch(state.watch, action as WatchAction) };
   if (action.type.startsWith('compare-')) return { ...state, compare: updateCompare(state.compare, action as CompareAction) };
+  if (action.type.startsWith('atlas-')) return { ...state, atlas: updateAtlas(state.atlas, action as AtlasAction) };
   return state;
 }
 

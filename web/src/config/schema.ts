@@ -55,7 +55,7 @@ const notANumber = (what: string) => (i: v.BaseIssue<unknown>) =>
   `${what} must be ${typeof i.input === 'number' ? 'a finite number' : 'a number'} (got ${fmt(i.input)})`;
 
 /** A finite number in [lo, hi]; the message names the range and the value given. */
-const finiteIn = (lo: number, hi: number, what: string) =>
+export const finiteIn = (lo: number, hi: number, what: string) =>
   v.pipe(
     v.number(notANumber(what)),
     v.finite((i) => `${what} must be a finite number (got ${fmt(i.input)})`),
@@ -63,7 +63,7 @@ const finiteIn = (lo: number, hi: number, what: string) =>
     v.maxValue(hi, (i) => `${what} must be at most ${hi} (got ${fmt(i.input)})`),
   );
 
-const intIn = (lo: number, hi: number, what: string) =>
+export const intIn = (lo: number, hi: number, what: string) =>
   v.pipe(
     v.number(notANumber(what)),
     v.integer((i) => `${what} must be a whole number (got ${fmt(i.input)})`),

@@ -472,6 +472,8 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
     }
     media?.render(state);
     if (state.tab === 'editor' && prev?.tab !== 'editor') rodEditor?.refresh();
+    // Other views save to the gallery too (the Atlas view's cells): show what is there now.
+    if (state.tab === 'gallery' && prev?.tab !== 'gallery') void gallery?.refresh();
     prev = state;
   }
 

@@ -4,6 +4,7 @@
  * the state as an action; nothing here renders.
  */
 import { configFor, MAX_UI_BUDGET, runSpecFor, type ConfigJson } from '../app/catalog';
+import { atlasActive, type AtlasForm } from '../app/atlas';
 import { compareJobs } from '../app/compare';
 import { count } from '../app/format';
 import type { BestSoFar } from '../app/evolve';
@@ -30,6 +31,11 @@ export interface Session {
   cancelTrace(): void;
   startCompare(): void;
   stopCompare(): void;
+  /** Starts filling the Atlas form's behaviour grid (MAP-Elites, or another search mapped on it). */
+  startAtlas(): void;
+  stopAtlas(): void;
+  /** Replays the elite of `cell` of the archive on show in Watch (and switches to it). */
+  watchElite(cell: number): void;
 }
 
 export function createSession(deps: {
@@ -44,6 +50,7 @@ export function createSession(deps: {
   const now = deps.now ?? (() => Date.now());
   let handle: RunHandle | null = null;
   let compareAbort: AbortController | null = null;
+  let atlasHandle: RunHandle | null = null;
 
   const notice = (level: 'info' | 'warn' | 'error', text: string): void => dispatch({ type: 'notice', level, text, at: now() });
 
@@ -282,6 +289,67 @@ export function createSession(deps: {
       if (!compareAbort) return;
       compareAbort.abort();
       dispatch({ type: 'compare-stopping' });
+    },
+    startAtlas() {
+      const state = getState();
+      const search = deps.search();
+      if (!search || !state.catalog || atlasActive(state.atlas.shown)) return;
+      const f = state.atlas.form;
+      if (!(f.budget >= 1 && f.budget <= MAX_UI_BUDGET) || !Number.isSafeInteger(f.seed) || f.seed < 0) return;
+      let spec: ReturnType<typeof runSpecFor> & { grid: AtlasForm['grid'] };
+      try {
+        spec = { ...runSpecFor(state.catalog, f), grid: f.grid };
+      } catch (e) {
+        notice('error', e instanceof Error ? e.message : String(e));
+        return;
+      }
+      const id = `atlas-${state.atlas.started + 1}`;
+      const figure = state.catalog.figures.find((x) => x.id === f.figure)?.name ?? f.figure;
+      const problem = state.catalog.problems.find((x) => x.id === f.problem)?.name ?? f.problem;
+      dispatch({ type: 'atlas-started', id, spec, title: `${figure} · ${problem} · ${f.algorithm}, seed ${f.seed}`, at: now() });
+      const h = search.runSearch({ id, spec });
+      atlasHandle = h;
+      let evaluations = 0;
+      h.onProgress((progress) => {
+        evaluations = progress.evaluations;
+        dispatch({ type: 'atlas-progress', progress });
+      });
+      h.onArchive((update) => dispatch({ type: 'atlas-archive', id, update, evaluations }));
+      h.result.then(
+        (r) => {
+          if (atlasHandle === h) atlasHandle = null;
+          dispatch({ type: 'atlas-finished', result: r, at: now() });
+          if (r.stopped) notice('info', `Atlas run stopped after ${count(r.evaluations)} evaluations; its archive is kept.`);
+        },
+        (e: unknown) => {
+          if (atlasHandle === h) atlasHandle = null;
+          dispatch({ type: 'atlas-failed', id, message: e instanceof Error ? e.message : String(e), at: now() });
+        },
+      );
+    },
+    stopAtlas() {
+      const shown = getState().atlas.shown;
+      if (!atlasHandle || !shown) return;
+      atlasHandle.stop();
+      dispatch({ type: 'atlas-stopping', id: shown.id });
+    },
+    watchElite(cell) {
+      const shown = getState().atlas.shown;
+      const elite = shown?.elites.get(cell);
+      if (!shown || !elite) return;
+      void load(
+        {
+          origin: `${shown.id}#${cell}`,
+          label: `${shown.title} · cell ${cell} (found after ${count(elite.foundAt)} evaluations)`,
+          genome: elite.genome,
+          config: shown.config,
+          fitness: elite.fitness,
+          noTouch: noTouchOf(shown.config),
+          evaluations: elite.foundAt,
+        },
+        true,
+      );
+      dispatch({ type: 'tab', tab: 'watch' });
     },
   };
 }

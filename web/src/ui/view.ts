@@ -1,11 +1,12 @@
 /**
  * Renders an {@link AppState} into the page shell of index.html: the shell (tabs,
- * notices, engine status) and the three views. Each part compares the new state with the
+ * notices, engine status) and the four views. Each part compares the new state with the
  * previous one and touches only what changed, so rendering on every action (including
  * the replay clock's 60 ticks a second) stays cheap.
  */
 import type { Action, AppState } from '../app/state';
 import type { Lens } from '../render/lens';
+import { createAtlasView } from './atlas';
 import { createCompareView } from './compare';
 import { createEvolveView } from './evolve';
 import type { Session } from './session';
@@ -26,7 +27,13 @@ export interface ViewDeps {
 }
 
 export function createView(deps: ViewDeps): View {
-  const parts: Part[] = [createShell(deps.dispatch), createEvolveView(deps), createWatchView(deps), createCompareView(deps)];
+  const parts: Part[] = [
+    createShell(deps.dispatch),
+    createEvolveView(deps),
+    createWatchView(deps),
+    createCompareView(deps),
+    createAtlasView(deps),
+  ];
   let prev: AppState | null = null;
   return {
     render(state) {

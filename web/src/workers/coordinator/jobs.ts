@@ -3,7 +3,11 @@
  * how a run spreads over workers ({@link Parallelism}).
  */
 import { CATALOGUE } from '../../generated/catalogue';
+import type { ArchiveElite } from '../../config/archive';
 import type { AlgorithmJson, RunSpec } from '../../config/run';
+
+/** The best motion found for one cell of a behaviour grid. */
+export type Elite = ArchiveElite;
 
 /** A run as the coordinator passes it on: the configuration and grid are the core's business. */
 export type RunSpecJson = RunSpec<unknown, AlgorithmJson> & { grid?: unknown };
@@ -41,17 +45,6 @@ export interface JobResult {
   elapsedMs: number;
   /** A run that maps behaviours: every elite of its archive, in cell order. */
   archive?: ArchiveReport;
-}
-
-/** The best motion found for one cell of a behaviour grid. */
-export interface Elite {
-  cell: number;
-  fitness: number;
-  /** Which evaluation found it (1-based). */
-  foundAt: number;
-  /** airtime, distance, peak height, contacts, rotation (the catalogue's descriptors, in order). */
-  descriptors: Float64Array;
-  genome: Float64Array;
 }
 
 /** A behaviour archive as far as it is known: its elites and the core's measures of it. */
