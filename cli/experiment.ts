@@ -18,7 +18,7 @@
  * line naming the problem and exits with code 2.
  */
 import { availableParallelism } from 'node:os';
-import { existsSync, mkdirSync, readdirSync, readFileSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readdirSync, readFileSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import cliProgress from 'cli-progress';
 import { Coordinator, type JobProgress } from '../web/src/workers/coordinator';
@@ -37,6 +37,7 @@ import {
   runsCsv,
   shardFromScheduler,
   shardJobs,
+  sortRecords,
   stableJson,
   summarizeStudy,
   STUDY_FORMAT,
@@ -48,6 +49,10 @@ import {
 } from './study';
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
+import { archiveFileJson, GridSchema, parseArchiveFile, type Grid } from '../web/src/config/archive';
+import { parseWith, type AlgorithmChoice, type Config } from '../web/src/config/schema';
+import { renderAtlasSvg } from '../web/src/report/atlas-svg';
+import type { ArchiveReport } from '../web/src/workers/coordinator';
 import { CATALOGUE } from '../web/src/generated/catalogue';
 import { intOption, parseOptions, runCommand as run, UsageError } from './usage';
 
@@ -61,7 +66,7 @@ export const DEFAULT_PRESETS: readonly string[] = CATALOGUE.defaultComparison;
 const HELP = `usage:
   npm run experiment -- [--config FILE|URL | --figure ID --problem ID] [--presets A,B,…]
                         [--runs N] [--evals N] [--seed-base N] [--checkpoint N]
-                        [--workers N] [--shard I/N] --out DIR
+                        [--workers N] [--shard I/N] [--grid X,Y] --out DIR
   npm run experiment -- --extend DIR[,DIR…] [--runs N] [--presets A,B,…] [--shard I/N] --out DIR
   npm run experiment -- merge DIR… --out DIR
 
@@ -75,7 +80,11 @@ const HELP = `usage:
   --out         output directory (new or empty)         --title       a label for the plot
   --force       write into a non-empty --out             --quiet       no progress output
   --extend      DIR[,DIR…]: keep these studies' runs and run only the missing jobs (more --runs
-                or --presets); their configuration, budget and seeds are used
+                or --presets); their configuration, budget, seeds and grid are used
+  --grid        X,Y: map every run on a behaviour grid and write each run's archive and map
+                (archives/, atlas.csv); an axis is DESCRIPTOR[:MIN:MAX[:BINS]], e.g.
+                airtime:0:2.5:20,distance:-5:5:20 (MAP-Elites presets use the default grid)
+  descriptors: ${CATALOGUE.descriptors.map((d) => d.id).join(', ')}
   Numbers: plain, 1e4 or 40_000. Each option once.
 
   presets:  ${CATALOGUE.presets.map((p) => p.name).join(', ')}
@@ -243,7 +252,68 @@ export async function writeStudyOutputs(
     if (bytes) writeAtomic(join(dir, 'comparison.png'), bytes);
   }
   if (timing) writeAtomic(join(dir, 'timing.json'), stableJson(timing));
+  if (study.grid !== undefined) writeAtomic(join(dir, 'atlas.csv'), atlasCsv(dir, study, records));
   return summary;
+}
+
+/** Where a run's archive and map go. */
+const archiveName = (r: { preset: string; run: number }): string => `${r.preset}-${r.run}`;
+
+/** Writes `archives/<preset>-<run>.json` (every elite, exactly) and `.svg` (the map) for each mapped run. */
+function writeArchives(out: string, study: Study, records: RunRecord[], archives: Map<string, ArchiveReport>): void {
+  if (archives.size === 0) return;
+  const dir = join(out, 'archives');
+  mkdirSync(dir, { recursive: true });
+  for (const r of records) {
+    const a = archives.get(recordKey(r));
+    if (!a) continue;
+    const title = `${study.title} · ${r.preset}, run ${r.run}`;
+    const file = archiveFileJson({
+      physicsVersion: study.physicsVersion,
+      title,
+      config: study.config as Config,
+      algorithm: { preset: r.preset } as AlgorithmChoice,
+      budget: study.evals,
+      seed: r.seed,
+      grid: study.grid as Grid,
+      coverage: a.coverage,
+      qdScore: a.qdScore,
+      elites: a.elites,
+    });
+    writeAtomic(join(dir, `${archiveName(r)}.json`), file);
+    const subtitle = `${a.elites.length} cells · coverage ${(a.coverage * 100).toFixed(1)}% · QD-score ${a.qdScore.toFixed(3)} · ${study.evals.toLocaleString('en-US')} evaluations, seed ${r.seed}`;
+    writeAtomic(join(dir, `${archiveName(r)}.svg`), renderAtlasSvg(study.grid as Grid, a.elites, { title, subtitle }));
+  }
+}
+
+/** atlas.csv: per mapped run its cells filled, coverage, QD-score and best fitness (read from archives/). */
+function atlasCsv(dir: string, study: Study, records: RunRecord[]): string {
+  const lines = ['preset,run,seed,cells,coverage,qdScore,best'];
+  for (const r of sortRecords(study, records)) {
+    const path = join(dir, 'archives', `${archiveName(r)}.json`);
+    if (!existsSync(path)) continue;
+    const parsed = parseArchiveFile(readFileSync(path, 'utf8'));
+    if (!parsed.ok) throw new UsageError(`${path}: ${parsed.error}`);
+    const a = parsed.value;
+    lines.push(`${r.preset},${r.run},${r.seed},${a.elites.length},${a.coverage},${a.qdScore},${r.best}`);
+  }
+  return `${lines.join('\n')}\n`;
+}
+
+/** `--grid X,Y`: each axis DESCRIPTOR[:MIN:MAX[:BINS]] (the descriptor's usual range and 20 bins by default). */
+function parseGrid(text: string): Grid {
+  const parts = text.split(',').map((p) => p.trim());
+  if (parts.length !== 2) throw new UsageError(`--grid needs two axes, X,Y (e.g. airtime,distance), got "${text}"`);
+  const axis = (p: string): unknown => {
+    const [descriptor, min, max, bins] = p.split(':');
+    const d = CATALOGUE.descriptors.find((x) => x.id === descriptor);
+    if (!d) throw new UsageError(`--grid: unknown descriptor "${descriptor}"; known: ${CATALOGUE.descriptors.map((x) => x.id).join(', ')}`);
+    const n = (s: string | undefined, fallback: number): number => (s === undefined || s === '' ? fallback : Number(s));
+    return { descriptor: d.id, min: n(min, d.min), max: n(max, d.max), bins: n(bins, 20) };
+  };
+  const parsed = parseWith(GridSchema, { x: axis(parts[0]!), y: axis(parts[1]!) });
+  if (!parsed.ok) throw new UsageError(`--grid: ${parsed.error}`);
+  return parsed.value;
 }
 
 function formatDuration(s: number): string {
@@ -271,6 +341,7 @@ async function runCommand(argv: string[]): Promise<number> {
     quiet: { type: 'boolean' },
     force: { type: 'boolean' },
     extend: { type: 'string' },
+    grid: { type: 'string' },
     help: { type: 'boolean', short: 'h' },
   });
   if (values.help) {
@@ -289,6 +360,8 @@ async function runCommand(argv: string[]): Promise<number> {
   const seedBase = base ? base.seedBase : intOption('seed-base', values['seed-base'], 0, 0, 2 ** 52);
   const checkpoint = base ? base.checkpoint : intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
   const workers = intOption('workers', values.workers, Math.max(1, availableParallelism()), 1, 256);
+  const qd = presets.some((p) => CATALOGUE.presets.find((x) => x.name === p)?.algorithm === 'mapelites');
+  const grid: unknown = base ? base.grid : values.grid !== undefined ? parseGrid(values.grid) : qd ? CATALOGUE.grid.default : undefined;
   let shard: Shard | null = null;
   if (values.shard === 'auto') {
     try {
@@ -310,6 +383,7 @@ async function runCommand(argv: string[]): Promise<number> {
     seedBase,
     checkpoint,
     physicsVersion: core.physics_version(),
+    ...(grid !== undefined ? { grid } : {}),
   };
   for (const e of extended) {
     const why = partOfStudy(e.study, study);
@@ -332,6 +406,7 @@ async function runCommand(argv: string[]): Promise<number> {
   );
   const started = performance.now();
   const records: RunRecord[] = [];
+  const archives = new Map<string, ArchiveReport>();
   const timingJobs: Timing['jobs'] = [];
   if (jobs.length > 0) {
     const coordinator = new Coordinator(() => startCoreNodeWorker(), Math.min(workers, jobs.length), {
@@ -401,6 +476,7 @@ async function runCommand(argv: string[]): Promise<number> {
             genome: encodeGenome(r.bestGenome),
             checkpoints: Array.from(r.checkpoints ?? []),
           });
+          if (r.archive) archives.set(recordKey(j), r.archive);
           timingJobs.push({ preset: j.preset, run: j.run, seconds: Math.round(r.elapsedMs) / 1000 });
           bar?.update(
             [...done.values()].reduce((a, b) => a + b, 0),
@@ -423,6 +499,7 @@ async function runCommand(argv: string[]): Promise<number> {
     presetSeconds: presetSeconds(presets, timingJobs),
     jobs: sortTiming(presets, timingJobs),
   };
+  writeArchives(out, study, records, archives);
   if (shard && shard.count > 1) {
     mkdirSync(out, { recursive: true });
     writeAtomic(join(out, 'study.json'), stableJson(study));
@@ -435,6 +512,7 @@ async function runCommand(argv: string[]): Promise<number> {
       `experiment: shard ${shard.index}/${shard.count} done in ${formatDuration(wallSeconds)}; merge the shards with: npm run experiment -- merge ${parts} --out DIR`,
     );
   } else {
+    copyArchives(extended, out);
     const summary = await writeStudyOutputs(out, study, [...kept, ...records], timing);
     for (const w of summary.warnings) console.error(`experiment: warning: ${w}`);
     log(
@@ -450,7 +528,7 @@ async function runCommand(argv: string[]): Promise<number> {
  * so the options that would set them are refused.
  */
 function extendedDirs(list: string, values: Record<string, unknown>): StudyDir[] {
-  for (const k of ['config', 'figure', 'problem', 'evals', 'seed-base', 'checkpoint']) {
+  for (const k of ['config', 'figure', 'problem', 'evals', 'seed-base', 'checkpoint', 'grid']) {
     if (values[k] !== undefined)
       throw new UsageError(`--extend takes the configuration, budget and seeds of the study it extends; drop --${k}`);
   }
@@ -591,8 +669,27 @@ export async function mergeDirs(dirs: string[], out: string, png = true): Promis
     presetSeconds: presetSeconds(study.presets, jobs),
     jobs: sortTiming(study.presets, jobs),
   };
+  copyArchives(inputs, out);
   await writeStudyOutputs(out, study, all, timing, png);
   return { study, records: all };
+}
+
+/** The inputs' archives/ files, in the output's archives/ (the same file twice must be the same bytes). */
+function copyArchives(inputs: StudyDir[], out: string): void {
+  const seen = new Map<string, string>();
+  for (const { dir } of inputs) {
+    const from = join(dir, 'archives');
+    if (!existsSync(from)) continue;
+    mkdirSync(join(out, 'archives'), { recursive: true });
+    for (const name of readdirSync(from).sort()) {
+      const text = readFileSync(join(from, name), 'utf8');
+      const prior = seen.get(name);
+      if (prior !== undefined && prior !== text)
+        throw new UsageError(`merge: archives/${name} differs between two inputs (${dir} and an earlier one)`);
+      seen.set(name, text);
+      if (resolve(from) !== resolve(join(out, 'archives'))) copyFileSync(join(from, name), join(out, 'archives', name));
+    }
+  }
 }
 
 async function mergeCommand(argv: string[]): Promise<number> {

@@ -23,6 +23,8 @@ export interface Study {
   seedBase: number;
   checkpoint: number;
   physicsVersion: number;
+  /** The behaviour grid every run is mapped on (absent: no run is mapped). */
+  grid?: unknown;
 }
 
 export interface Job {
@@ -111,7 +113,9 @@ export function shardFromScheduler(env: Record<string, string | undefined>): Sha
 }
 
 export function runSpec(study: Study, job: Job): RunSpecJson {
-  return { config: study.config, algorithm: { preset: job.preset }, budget: study.evals, seed: job.seed };
+  const spec: RunSpecJson = { config: study.config, algorithm: { preset: job.preset }, budget: study.evals, seed: job.seed };
+  if (study.grid !== undefined) spec.grid = study.grid;
+  return spec;
 }
 
 /** A number as the CSV writes it (shortest round-trip form; −∞ as "-Infinity"). */
@@ -335,6 +339,7 @@ export function comparisonSvg(study: Study, summary: StudySummary): string {
 export function partOfStudy(part: Study, whole: Study): string | null {
   if (part.format !== whole.format) return `format ${part.format} ≠ ${whole.format}`;
   if (stableJson(part.config) !== stableJson(whole.config)) return 'another configuration';
+  if (stableJson(part.grid ?? null) !== stableJson(whole.grid ?? null)) return 'another behaviour grid';
   for (const k of ['evals', 'seedBase', 'checkpoint', 'physicsVersion'] as const) {
     if (part[k] !== whole[k]) return `${k} ${part[k]} ≠ ${whole[k]}`;
   }

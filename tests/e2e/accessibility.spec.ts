@@ -7,7 +7,7 @@ import AxeBuilder from '@axe-core/playwright';
 import { expect, type Page, test } from '@playwright/test';
 import { openApp, startRun } from './helpers';
 
-const TABS = ['evolve', 'watch', 'compare', 'editor', 'gallery'] as const;
+const TABS = ['evolve', 'watch', 'compare', 'atlas', 'editor', 'gallery'] as const;
 
 async function seriousViolations(page: Page): Promise<string[]> {
   const result = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa']).analyze();

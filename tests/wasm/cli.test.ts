@@ -15,6 +15,7 @@ import { main as audit } from '../../cli/audit';
 import { decodeShareUrl, encodeShareUrl } from '../../web/src/config/share';
 import { SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeGenome } from '../../web/src/config/base64url';
+import { parseArchiveFile } from '../../web/src/config/archive';
 import { loadCoreNode } from '../../web/src/wasm/node';
 
 const root = mkdtempSync(join(tmpdir(), 'evomotion-cli-'));
@@ -299,4 +300,66 @@ describe('audit CLI', () => {
     expect(out.join('')).toMatch(/\| SHC \| 2 \|/);
     expect(out.join('')).toMatch(/All 4 runs: at dt\/2 the median change is/);
   }, 120_000);
+});
+
+describe('experiment CLI: runs mapped on a behaviour grid', () => {
+  const args = (out: string, extra: string[] = []): string[] => [
+    '--config',
+    configFile,
+    '--presets',
+    'MAP-Elites,SPHC-1',
+    '--runs',
+    '2',
+    '--evals',
+    '400',
+    '--grid',
+    'airtime:0:0.2:8,distance:-0.1:0.1:6',
+    '--quiet',
+    ...extra,
+    '--out',
+    out,
+  ];
+
+  it('writes every run’s archive and map; sharded and merged, the same bytes; each elite replays its fitness', async () => {
+    const whole = join(root, 'atlas-whole');
+    expect((await cli(args(whole, ['--workers', '2']))).code).toBe(0);
+    const shards = [1, 2].map((i) => join(root, `atlas-shard-${i}`));
+    for (const [i, d] of shards.entries()) expect((await cli(args(d, ['--workers', '1', '--shard', `${i + 1}/2`]))).code).toBe(0);
+    const merged = join(root, 'atlas-merged');
+    expect((await cli(['merge', ...shards, '--out', merged, '--quiet', '--no-png'])).code).toBe(0);
+    const names = ['MAP-Elites-0', 'MAP-Elites-1', 'SPHC-1-0', 'SPHC-1-1'];
+    for (const f of ['atlas.csv', 'study.json', 'finals.csv', ...names.flatMap((n) => [`archives/${n}.json`, `archives/${n}.svg`])]) {
+      expect(readFileSync(join(merged, f)).equals(readFileSync(join(whole, f))), f).toBe(true);
+    }
+    const csv = readFileSync(join(whole, 'atlas.csv'), 'utf8').trim().split('\n');
+    expect(csv[0]).toBe('preset,run,seed,cells,coverage,qdScore,best');
+    expect(csv).toHaveLength(5);
+    const config = JSON.parse(readFileSync(configFile, 'utf8'));
+    const replay = replayCore(config);
+    for (const n of names) {
+      const parsed = parseArchiveFile(readFileSync(join(whole, 'archives', `${n}.json`), 'utf8'));
+      expect(parsed.ok, n).toBe(true);
+      if (!parsed.ok) continue;
+      expect(parsed.value.elites.length).toBeGreaterThan(0);
+      expect(parsed.value.grid.x.descriptor).toBe('airtime');
+      for (const e of parsed.value.elites) expect(replay.evaluate(e.genome)[0], `${n} cell ${e.cell}`).toBe(e.fitness);
+      expect(readFileSync(join(whole, 'archives', `${n}.svg`), 'utf8')).toMatch(/^<svg[\s\S]*data-cell=/);
+    }
+    replay.free();
+    // MAP-Elites fills more of the grid than a search for one best motion on the same budget.
+    const cells = (p: string): number => csv.filter((l) => l.startsWith(`${p},`)).reduce((s, l) => s + Number(l.split(',')[3]), 0);
+    expect(cells('MAP-Elites')).toBeGreaterThan(cells('SPHC-1'));
+  }, 120_000);
+
+  it.each([
+    [['--grid', 'airtime'], /--grid needs two axes, X,Y/],
+    [['--grid', 'airtime,height'], /--grid: unknown descriptor "height"; known: airtime, distance, peakHeight, contacts, rotation/],
+    [['--grid', 'airtime,airtime'], /--grid: the two axes need different descriptors/],
+    [['--grid', 'airtime:1:0,distance'], /--grid: each axis needs min < max/],
+    [['--grid', 'airtime:0:1:500,distance'], /--grid: .*bins/],
+  ])('refuses %j', async (extra, message) => {
+    const r = await cli(['--config', configFile, '--presets', 'SHC', '--evals', '10', ...extra, '--out', join(root, 'atlas-bad')]);
+    expect(r.code).toBe(2);
+    expect(r.err.join('\n')).toMatch(message);
+  });
 });

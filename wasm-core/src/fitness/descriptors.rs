@@ -58,7 +58,7 @@ impl Descriptor {
     /// A grid range that covers what Mr. Star-Man does in a 5 s motion: (min, max).
     pub fn default_range(self) -> (f64, f64) {
         match self {
-            Descriptor::Airtime => (0.0, 2.5),
+            Descriptor::Airtime => (0.0, 5.0),
             Descriptor::Distance => (-5.0, 5.0),
             Descriptor::PeakHeight => (0.5, 3.0),
             Descriptor::Contacts => (0.0, 20.0),

@@ -266,7 +266,7 @@ mod tests {
         let json = serde_json::to_string(&Grid::default()).unwrap();
         assert_eq!(
             json,
-            r#"{"x":{"descriptor":"airtime","min":0.0,"max":2.5,"bins":20},"y":{"descriptor":"distance","min":-5.0,"max":5.0,"bins":20}}"#
+            r#"{"x":{"descriptor":"airtime","min":0.0,"max":5.0,"bins":20},"y":{"descriptor":"distance","min":-5.0,"max":5.0,"bins":20}}"#
         );
     }
 }

@@ -7,7 +7,17 @@
 import * as v from 'valibot';
 import { CATALOGUE } from '../generated/catalogue';
 import { decodeGenome, encodeGenome } from './base64url';
-import { AlgorithmSchema, ConfigSchema, finiteIn, intIn, LIMITS, parseWith, type AlgorithmChoice, type Config, type Parsed } from './schema';
+import {
+  AlgorithmSchema,
+  ConfigSchema,
+  finiteIn,
+  intIn,
+  LIMITS,
+  parseWith,
+  type AlgorithmChoice,
+  type Config,
+  type Parsed,
+} from './schema';
 
 export const ARCHIVE_FORMAT = 'evomotion-archive';
 export const ARCHIVE_VERSION = 1;
@@ -35,7 +45,10 @@ const EliteSchema = v.strictObject({
   cell: intIn(0, CATALOGUE.grid.maxBins ** 2 - 1, 'a cell'),
   fitness: finiteIn(-1e12, 1e12, 'an elite fitness'),
   foundAt: intIn(1, LIMITS.maxBudget, 'the evaluation that found an elite'),
-  descriptors: v.pipe(v.array(v.union([v.number(), v.null()])), v.length(DESCRIPTOR_IDS.length, `an elite has ${DESCRIPTOR_IDS.length} descriptors`)),
+  descriptors: v.pipe(
+    v.array(v.union([v.number(), v.null()])),
+    v.length(DESCRIPTOR_IDS.length, `an elite has ${DESCRIPTOR_IDS.length} descriptors`),
+  ),
   genome: v.pipe(v.string(), v.regex(/^[A-Za-z0-9_-]+$/, 'a genome is base64url text')),
 });
 

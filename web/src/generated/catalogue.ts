@@ -221,7 +221,7 @@ export const CATALOGUE = {
   "descriptors": [
     {
       "id": "airtime",
-      "max": 2.5,
+      "max": 5.0,
       "min": 0.0,
       "unit": "s"
     },
@@ -262,7 +262,7 @@ export const CATALOGUE = {
       "x": {
         "bins": 20,
         "descriptor": "airtime",
-        "max": 2.5,
+        "max": 5.0,
         "min": 0.0
       },
       "y": {

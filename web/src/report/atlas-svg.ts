@@ -89,7 +89,8 @@ export function renderAtlasSvg(grid: Grid, elites: Iterable<ArchiveElite>, optio
     `<svg xmlns="http://www.w3.org/2000/svg" width="${width}" height="${height}" viewBox="0 0 ${width} ${height}" font-family="${escapeXml(SVG_FONT)}">`,
     `<rect width="${width}" height="${height}" fill="${theme.background}"/>`,
   ];
-  if (options.title) out.push(`<text x="${left}" y="28" font-size="17" font-weight="600" fill="${theme.text}">${escapeXml(options.title)}</text>`);
+  if (options.title)
+    out.push(`<text x="${left}" y="28" font-size="17" font-weight="600" fill="${theme.text}">${escapeXml(options.title)}</text>`);
   if (options.subtitle) out.push(`<text x="${left}" y="48" font-size="12" fill="${theme.muted}">${escapeXml(options.subtitle)}</text>`);
   // Empty cells first (one rectangle), then the elites.
   out.push(`<rect x="${r2(left)}" y="${r2(top)}" width="${r2(plotW)}" height="${r2(plotH)}" fill="#0b1220" stroke="${theme.axis}"/>`);

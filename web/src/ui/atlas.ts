@@ -175,7 +175,12 @@ export function createAtlasView(deps: ViewDeps): Part {
       algorithm,
       [
         ...qd.map((a) => ({ value: a.name, label: a.name, group: 'Quality diversity', title: a.summary })),
-        ...others.map((a) => ({ value: a.name, label: `${a.name} (mapped)`, group: 'One best motion, mapped as it searches', title: a.summary })),
+        ...others.map((a) => ({
+          value: a.name,
+          label: `${a.name} (mapped)`,
+          group: 'One best motion, mapped as it searches',
+          title: a.summary,
+        })),
       ],
       f.algorithm,
     );
@@ -212,7 +217,10 @@ export function createAtlasView(deps: ViewDeps): Part {
         const a = parsed.value;
         const here = deps.getState().core?.physicsVersion;
         if (here !== undefined && a.physicsVersion !== here) {
-          notice('warn', `${file.name} was made with physics version ${a.physicsVersion}; this app runs ${here}, so its motions may score differently here.`);
+          notice(
+            'warn',
+            `${file.name} was made with physics version ${a.physicsVersion}; this app runs ${here}, so its motions may score differently here.`,
+          );
         }
         dispatch({ type: 'atlas-opened', archive: a, title: a.title ?? file.name, at: Date.now() });
         notice('info', `Opened ${file.name}: ${fmt.count(a.elites.length)} elites.`);
@@ -233,7 +241,11 @@ export function createAtlasView(deps: ViewDeps): Part {
       qdScore: s.qdScore,
       elites: [...s.elites.values()],
     });
-  const fileStem = (s: AtlasShown): string => s.title.replace(/[^A-Za-z0-9]+/g, '-').replace(/^-|-$/g, '').toLowerCase() || 'atlas';
+  const fileStem = (s: AtlasShown): string =>
+    s.title
+      .replace(/[^A-Za-z0-9]+/g, '-')
+      .replace(/^-|-$/g, '')
+      .toLowerCase() || 'atlas';
   saveArchive.addEventListener('click', () => {
     const s = deps.getState().atlas.shown;
     if (s) download(`${fileStem(s)}.archive.json`, new Blob([archiveOf(s)], { type: 'application/json' }));
@@ -327,7 +339,8 @@ export function createAtlasView(deps: ViewDeps): Part {
     if (!c || !state) return;
     const catalog = deps.getState().catalog;
     const fig = state.config.figure;
-    const problemName = catalog?.problems.find((p) => JSON.stringify(p.fitness) === JSON.stringify(c.s.config.fitness))?.name ?? 'custom fitness';
+    const problemName =
+      catalog?.problems.find((p) => JSON.stringify(p.fitness) === JSON.stringify(c.s.config.fitness))?.name ?? 'custom fitness';
     const name = `${fig.name} · ${problemName} · atlas cell ${c.e.cell}`.slice(0, 80).replace(/[<>]/g, '');
     void openGallery()
       .then((g) => g.save({ kind: 'controller', name, state, fitness: c.e.fitness, thumbnail: figureThumbnail(fig) }))
@@ -410,8 +423,22 @@ export function createAtlasView(deps: ViewDeps): Part {
           ],
           series: [
             { label: 'evaluations', value: (_u, v) => (v == null ? '—' : fmt.count(v)) },
-            { label: 'coverage', scale: 'cov', stroke: '#38bdf8', width: 2, points: { show: false }, value: (_u, v) => (v == null ? '—' : `${v.toFixed(1)}%`) },
-            { label: 'QD-score', scale: 'qd', stroke: '#fbbf24', width: 2, points: { show: false }, value: (_u, v) => (v == null ? '—' : v.toFixed(2)) },
+            {
+              label: 'coverage',
+              scale: 'cov',
+              stroke: '#38bdf8',
+              width: 2,
+              points: { show: false },
+              value: (_u, v) => (v == null ? '—' : `${v.toFixed(1)}%`),
+            },
+            {
+              label: 'QD-score',
+              scale: 'qd',
+              stroke: '#fbbf24',
+              width: 2,
+              points: { show: false },
+              value: (_u, v) => (v == null ? '—' : v.toFixed(2)),
+            },
           ],
         },
         data,
@@ -534,10 +561,11 @@ export function createAtlasView(deps: ViewDeps): Part {
         setText(byId('atlas-qd'), s ? s.qdScore.toFixed(2) : '—');
         const best = s ? topElites(s.elites, 1)[0] : undefined;
         setText(byId('atlas-best'), best ? fmt.fitness(best.fitness) : '—');
-        setText(
-          byId('atlas-evals'),
-          s ? `${fmt.count(s.evaluations)} / ${fmt.count(s.budget)}${active && s.evalsPerSecond > 0 ? ` · ${fmt.rate(s.evalsPerSecond)}` : ''}` : '—',
-        );
+        const evals = byId('atlas-evals');
+        setText(evals, s ? fmt.count(s.evaluations) : '—');
+        evals.title = s
+          ? `${fmt.count(s.evaluations)} of ${fmt.count(s.budget)}${s.evalsPerSecond > 0 ? ` · ${fmt.rate(s.evalsPerSecond)}` : ''}`
+          : '';
         progress.dataset.cells = String(s?.elites.size ?? 0);
         if (s && s.history.length > 0) drawChart(s);
       }
