@@ -81,6 +81,8 @@ const HELP = `usage:
   --force       write into a non-empty --out             --quiet       no progress output
   --extend      DIR[,DIR…]: keep these studies' runs and run only the missing jobs (more --runs
                 or --presets); their configuration, budget, seeds and grid are used
+  --ablation    NAME=VALUE: run the presets that take it with one of the study's defaults changed:
+                ${CATALOGUE.ablations.map((a) => `${a.name}=${a.values.slice(1).join('|')}`).join(', ')}
   --grid        X,Y: map every run on a behaviour grid and write each run's archive and map
                 (archives/, atlas.csv); an axis is DESCRIPTOR[:MIN:MAX[:BINS]], e.g.
                 airtime:0:2.5:20,distance:-5:5:20 (MAP-Elites presets use the default grid)
@@ -185,9 +187,15 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
   return choice;
 }
 
-function parsePresets(core: CoreAll, text: string | undefined): string[] {
-  const known = (JSON.parse(core.algorithm_presets_json()) as { name: string }[]).map((p) => p.name);
-  if (text === undefined) return DEFAULT_PRESETS.filter((p) => known.includes(p));
+/**
+ * The presets to run; with `only` (an ablation's algorithms) the default is those of the
+ * default list that take it, and a named preset that does not is refused.
+ */
+function parsePresets(core: CoreAll, text: string | undefined, only?: readonly string[]): string[] {
+  const all = JSON.parse(core.algorithm_presets_json()) as { name: string; spec: { algorithm: string } }[];
+  const known = all.map((p) => p.name);
+  const takes = (name: string): boolean => !only || only.includes(all.find((p) => p.name === name)?.spec.algorithm ?? '');
+  if (text === undefined) return DEFAULT_PRESETS.filter((p) => known.includes(p) && takes(p));
   const names = text
     .split(',')
     .map((s) => s.trim())
@@ -198,6 +206,7 @@ function parsePresets(core: CoreAll, text: string | undefined): string[] {
     const canonical = known.find((k) => k.toUpperCase() === n.toUpperCase());
     if (!canonical) throw new UsageError(`unknown preset "${n}"; known presets: ${known.join(', ')}`);
     if (out.includes(canonical)) throw new UsageError(`preset "${canonical}" is listed twice`);
+    if (!takes(canonical)) throw new UsageError(`preset "${canonical}" does not take this ablation (it applies to ${only!.join(', ')})`);
     out.push(canonical);
   }
   return out;
@@ -300,6 +309,27 @@ function atlasCsv(dir: string, study: Study, records: RunRecord[]): string {
   return `${lines.join('\n')}\n`;
 }
 
+/** `--ablation NAME=VALUE`: one of the core's ablations and one of its values. */
+function parseAblation(text: string): { name: string; value: unknown; algorithms: readonly string[] } {
+  const [name, raw, extra] = text.split('=');
+  const a = CATALOGUE.ablations.find((x) => x.name === name);
+  const list = CATALOGUE.ablations.map((x) => `${x.name}=${x.values.slice(1).join('|')}`).join(', ');
+  if (!a || raw === undefined || extra !== undefined)
+    throw new UsageError(`--ablation must be NAME=VALUE, one of: ${list} (got "${text}")`);
+  if (!(a.values as readonly string[]).includes(raw))
+    throw new UsageError(`--ablation ${name} takes ${a.values.join(', ')} (got "${raw}")`);
+  const value = raw === 'true' || raw === 'false' ? raw === 'true' : Number.isNaN(Number(raw)) ? raw : Number(raw);
+  return { name: a.name, value, algorithms: a.algorithms };
+}
+
+/** The study's record of an ablation: every preset's spec with the option set. */
+function ablationOf(core: CoreAll, a: { name: string; value: unknown }, presets: string[]): NonNullable<Study['ablation']> {
+  const all = JSON.parse(core.algorithm_presets_json()) as { name: string; spec: Record<string, unknown> }[];
+  const specs: Record<string, unknown> = {};
+  for (const p of presets) specs[p] = { ...all.find((x) => x.name === p)!.spec, [a.name]: a.value };
+  return { name: a.name, value: a.value, specs };
+}
+
 /** `--grid X,Y`: each axis DESCRIPTOR[:MIN:MAX[:BINS]] (the descriptor's usual range and 20 bins by default). */
 function parseGrid(text: string): Grid {
   const parts = text.split(',').map((p) => p.trim());
@@ -342,6 +372,7 @@ async function runCommand(argv: string[]): Promise<number> {
     force: { type: 'boolean' },
     extend: { type: 'string' },
     grid: { type: 'string' },
+    ablation: { type: 'string' },
     help: { type: 'boolean', short: 'h' },
   });
   if (values.help) {
@@ -354,7 +385,12 @@ async function runCommand(argv: string[]): Promise<number> {
   const extended = values.extend === undefined ? [] : extendedDirs(values.extend, values);
   const base = extended[0]?.study;
   const choice: ConfigChoice = base ? { config: base.config, title: base.title } : await loadConfig(core, values);
-  const presets = parsePresets(core, values.presets ?? (base ? unionPresets(extended).join(',') : undefined));
+  const ablation = base
+    ? base.ablation && parseAblation(`${base.ablation.name}=${String(base.ablation.value)}`)
+    : values.ablation !== undefined
+      ? parseAblation(values.ablation)
+      : undefined;
+  const presets = parsePresets(core, values.presets ?? (base ? unionPresets(extended).join(',') : undefined), ablation?.algorithms);
   const evals = base ? base.evals : intOption('evals', values.evals, choice.budget ?? 40_000, 1, MAX_BUDGET);
   const runs = intOption('runs', values.runs, Math.max(10, ...extended.map((e) => e.study.runs)), 1, 10_000);
   const seedBase = base ? base.seedBase : intOption('seed-base', values['seed-base'], 0, 0, 2 ** 52);
@@ -384,7 +420,9 @@ async function runCommand(argv: string[]): Promise<number> {
     checkpoint,
     physicsVersion: core.physics_version(),
     ...(grid !== undefined ? { grid } : {}),
+    ...(ablation ? { ablation: ablationOf(core, ablation, presets) } : {}),
   };
+  if (ablation && !base && values.title === undefined) study.title = `${choice.title} · ${ablation.name}=${String(ablation.value)}`;
   for (const e of extended) {
     const why = partOfStudy(e.study, study);
     if (why) throw new UsageError(`--extend: ${e.dir} is not a part of this study (${why})`);
@@ -528,7 +566,7 @@ async function runCommand(argv: string[]): Promise<number> {
  * so the options that would set them are refused.
  */
 function extendedDirs(list: string, values: Record<string, unknown>): StudyDir[] {
-  for (const k of ['config', 'figure', 'problem', 'evals', 'seed-base', 'checkpoint', 'grid']) {
+  for (const k of ['config', 'figure', 'problem', 'evals', 'seed-base', 'checkpoint', 'grid', 'ablation']) {
     if (values[k] !== undefined)
       throw new UsageError(`--extend takes the configuration, budget and seeds of the study it extends; drop --${k}`);
   }

@@ -25,6 +25,11 @@ export interface Study {
   physicsVersion: number;
   /** The behaviour grid every run is mapped on (absent: no run is mapped). */
   grid?: unknown;
+  /**
+   * An ablation of one of the study's defaults (docs/MODEL.md §5.8): its option and value,
+   * and the spec each preset runs with (the preset's parameters plus the option).
+   */
+  ablation?: { name: string; value: unknown; specs: Record<string, unknown> };
 }
 
 export interface Job {
@@ -113,7 +118,8 @@ export function shardFromScheduler(env: Record<string, string | undefined>): Sha
 }
 
 export function runSpec(study: Study, job: Job): RunSpecJson {
-  const spec: RunSpecJson = { config: study.config, algorithm: { preset: job.preset }, budget: study.evals, seed: job.seed };
+  const algorithm = (study.ablation?.specs[job.preset] as RunSpecJson['algorithm'] | undefined) ?? { preset: job.preset };
+  const spec: RunSpecJson = { config: study.config, algorithm, budget: study.evals, seed: job.seed };
   if (study.grid !== undefined) spec.grid = study.grid;
   return spec;
 }
@@ -340,6 +346,8 @@ export function partOfStudy(part: Study, whole: Study): string | null {
   if (part.format !== whole.format) return `format ${part.format} ≠ ${whole.format}`;
   if (stableJson(part.config) !== stableJson(whole.config)) return 'another configuration';
   if (stableJson(part.grid ?? null) !== stableJson(whole.grid ?? null)) return 'another behaviour grid';
+  const ablated = (s: Study): string => (s.ablation ? `${s.ablation.name}=${String(s.ablation.value)}` : 'none');
+  if (ablated(part) !== ablated(whole)) return `ablation ${ablated(part)} ≠ ${ablated(whole)}`;
   for (const k of ['evals', 'seedBase', 'checkpoint', 'physicsVersion'] as const) {
     if (part[k] !== whole[k]) return `${k} ${part[k]} ≠ ${whole[k]}`;
   }

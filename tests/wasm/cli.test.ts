@@ -363,3 +363,42 @@ describe('experiment CLI: runs mapped on a behaviour grid', () => {
     expect(r.err.join('\n')).toMatch(message);
   });
 });
+
+describe('experiment CLI: ablations', () => {
+  it('runs the presets that take one with the option set, recorded in study.json; bad ones are named', async () => {
+    const out = join(root, 'ablation');
+    const args = ['--config', configFile, '--ablation', 'acceptEqual=true', '--runs', '1', '--evals', '200', '--quiet', '--out', out];
+    expect((await cli(args)).code).toBe(0);
+    const study = JSON.parse(readFileSync(join(out, 'study.json'), 'utf8')) as {
+      presets: string[];
+      title: string;
+      ablation: { name: string; value: unknown; specs: Record<string, Record<string, unknown>> };
+    };
+    expect(study.presets).toEqual(['SHC', 'SPHC-1', 'SPHC-2', 'SPHC-3', 'SPHC-4', 'SPHC-5']);
+    expect(study.title).toMatch(/acceptEqual=true$/);
+    expect(study.ablation.specs['SPHC-1']).toMatchObject({ algorithm: 'sphc', reseedInterval: 100, acceptEqual: true });
+    // The run is the core's with that spec.
+    const finals = readFileSync(join(out, 'finals.csv'), 'utf8').trim().split('\n');
+    const line = finals.find((l) => l.startsWith('SPHC-1,0,'))!.split(',');
+    const run = new core.SearchRun(
+      JSON.stringify({
+        config: JSON.parse(readFileSync(configFile, 'utf8')),
+        algorithm: study.ablation.specs['SPHC-1'],
+        budget: 200,
+        seed: 0,
+      }),
+    );
+    run.step(200);
+    expect(run.best_fitness()).toBe(Number(line[4]));
+    run.free();
+    for (const [extra, message] of [
+      [['--ablation', 'acceptEqual'], /--ablation must be NAME=VALUE, one of: acceptEqual=true, roulette=raw/],
+      [['--ablation', 'roulette=fancy'], /--ablation roulette takes shifted, raw \(got "fancy"\)/],
+      [['--ablation', 'roulette=raw', '--presets', 'SHC'], /preset "SHC" does not take this ablation \(it applies to gga, ep1\)/],
+    ] as [string[], RegExp][]) {
+      const r = await cli(['--config', configFile, ...extra, '--out', join(root, 'ablation-bad')]);
+      expect(r.code).toBe(2);
+      expect(r.err.join('\n')).toMatch(message);
+    }
+  }, 60_000);
+});

@@ -12,6 +12,7 @@ import { checkWithCore, configJson, newSharedState, runSpecJson } from '../../we
 import {
   parseFigure,
   parseFitness,
+  AlgorithmSpecSchema,
   parseSharedState,
   PhysicsSchema,
   TermSchema,
@@ -86,6 +87,25 @@ describe('schema and core agree', () => {
       expect(checkWithCore(s, pkg).ok, a.name).toBe(true);
       const explicit = parseSharedState({ ...s, algorithm: a.spec });
       expect(explicit.ok, `${a.name} as explicit parameters`).toBe(true);
+    }
+  });
+
+  it('every ablation of the core, at every value, on every preset that takes it, passes the schema and the core; a misplaced one is refused by the core', () => {
+    const algos = JSON.parse(pkg.algorithm_presets_json()) as { name: string; spec: Record<string, unknown> }[];
+    const schemaFields = Object.keys(AlgorithmSpecSchema.pipe[0].entries);
+    for (const a of CATALOGUE.ablations) {
+      expect(schemaFields, a.name).toContain(a.name);
+      for (const preset of algos) {
+        for (const text of a.values) {
+          const value = text === 'true' || text === 'false' ? text === 'true' : Number.isNaN(Number(text)) ? text : Number(text);
+          const s = newSharedState(presets.defaultConfig, version, { algorithm: { ...preset.spec, [a.name]: value } as never });
+          const parsed = parseSharedState(s);
+          expect(parsed.ok, `${preset.name} ${a.name}=${text}`).toBe(true);
+          const takes = (a.algorithms as readonly string[]).includes(String(preset.spec.algorithm));
+          const checked = checkWithCore(s, pkg);
+          expect(checked.ok, `${preset.name} ${a.name}=${text}: ${checked.ok ? '' : checked.error}`).toBe(takes);
+        }
+      }
     }
   });
 

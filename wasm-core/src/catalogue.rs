@@ -15,7 +15,8 @@ use crate::fitness::{Descriptor, Term, MAX_TERMS};
 use crate::physics::settings::{PhysicsSettings, MAX_STEPS, PHYSICS_RANGES};
 use crate::search::archive::{Grid, ELITE_HEADER, MAX_BINS};
 use crate::search::presets::{
-    default_comparison, preset, preset_names, study_preset_names, AlgorithmId, MAX_POPULATION, PARAMETER_RANGES,
+    default_comparison, preset, preset_names, study_preset_names, AlgorithmId, ABLATIONS, MAX_POPULATION,
+    PARAMETER_RANGES,
 };
 use serde_json::{json, Value};
 
@@ -51,6 +52,7 @@ pub fn catalogue() -> Value {
         "physics": { "defaults": PhysicsSettings::default(), "ranges": PHYSICS_RANGES, "maxSteps": MAX_STEPS },
         "algorithms": algorithms,
         "algorithmParameters": PARAMETER_RANGES,
+        "ablations": ABLATIONS,
         "presets": presets,
         "studyPresets": study_preset_names(),
         "defaultComparison": default_comparison(),

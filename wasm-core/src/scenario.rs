@@ -142,6 +142,12 @@ impl Scenario {
         &self.ops
     }
 
+    /// Initial genomes with this probability of a "don't care" box dimension (a search's
+    /// choice; MODEL.md §3.5). Evaluation does not depend on it.
+    pub fn set_dont_care(&mut self, probability: f64) {
+        self.ops.dont_care = probability;
+    }
+
     /// The world at t = 0 (standing, at rest).
     pub fn initial_world(&self) -> &World {
         &self.world0

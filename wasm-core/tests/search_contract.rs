@@ -11,6 +11,7 @@ use evomotion_core::fitness::{Descriptor, DESCRIPTOR_COUNT};
 use evomotion_core::rng::Rng;
 use evomotion_core::search::archive::{Grid, GridAxis};
 use evomotion_core::search::dga::{route_migrants, Deme, Dga, DgaParams};
+use evomotion_core::search::presets::ABLATIONS;
 use evomotion_core::search::{checkpoints, preset, preset_names, run_preset, AlgorithmSpec, Batch, Driver, Operators};
 
 /// A box-structured synthetic genome: `dim` genes in [0, 1], uniform start, mutation
@@ -673,4 +674,80 @@ fn sep_cma_es_needs_the_evaluations_of_the_reference_implementation() {
     // Ros & Hansen's point: on a separable ill-conditioned function the cost grows linearly
     // with n (a full-matrix CMA-ES needs about n² there): 3× the genes, at most 4× the cost.
     assert!(ellipsoid_cost[1] / ellipsoid_cost[0] < 4.0, "ellipsoid: {ellipsoid_cost:?}");
+}
+
+/// Every preset an ablation applies to, with the ablation's non-default values
+/// (MODEL.md §5.8).
+fn ablated_specs() -> Vec<(String, AlgorithmSpec)> {
+    let mut out = Vec::new();
+    for name in preset_names() {
+        let base = preset(name).unwrap();
+        for a in ABLATIONS.iter().filter(|a| a.algorithms.contains(&base.algorithm)) {
+            for value in &a.values[1..] {
+                let mut json = serde_json::to_value(&base).unwrap();
+                let v: serde_json::Value =
+                    serde_json::from_str(value).unwrap_or(serde_json::Value::String(value.to_string()));
+                json[a.name] = v;
+                let spec: AlgorithmSpec =
+                    serde_json::from_value(json).unwrap_or_else(|e| panic!("{name} {}={value}: {e}", a.name));
+                out.push((format!("{name} {}={value}", a.name), spec));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn ablated_variants_keep_the_contract() {
+    let specs = ablated_specs();
+    assert!(specs.len() > 30, "{} ablated variants", specs.len());
+    for (label, spec) in &specs {
+        let make = |budget: usize, seed: u64| {
+            let search = spec.build_on(DIM, GRID).unwrap_or_else(|e| panic!("{label}: {e}"));
+            if search.descriptor_count() > 0 {
+                Driver::mapping(search, DIM, budget, seed, GRID)
+            } else {
+                Driver::new(search, DIM, budget, seed)
+            }
+        };
+        // Exact budget, a running-maximum curve, bit-identical reruns.
+        let mut a = make(1001, 4);
+        let mut seen = Vec::new();
+        run_each(&mut a, &mut |g| {
+            seen.push(sphere(g));
+            sphere(g)
+        });
+        assert_eq!((seen.len(), a.curve().len()), (1001, 1001), "{label}");
+        let mut best = f64::NEG_INFINITY;
+        for (i, &f) in seen.iter().enumerate() {
+            best = best.max(f);
+            assert_eq!(a.curve()[i].to_bits(), best.to_bits(), "{label}: curve[{i}]");
+        }
+        let mut b = make(1001, 4);
+        run_each(&mut b, &mut sphere);
+        assert_eq!(bits(a.curve()), bits(b.curve()), "{label}: same seed, different curve");
+        // Batches cut in pieces evaluated in any order: the same run.
+        let mut c = make(1001, 4);
+        let mut split = Rng::new(77);
+        while let Some(batch) = c.next_batch(&OPS) {
+            let batch = batch.clone();
+            let mut fitness = vec![f64::NAN; batch.len()];
+            let mut order: Vec<usize> = (0..batch.len()).collect();
+            for i in (1..order.len()).rev() {
+                order.swap(i, split.below(i + 1));
+            }
+            for i in order {
+                fitness[i] = sphere(batch.row(i));
+            }
+            report(&mut c, &batch, &fitness).unwrap();
+        }
+        assert_eq!(bits(c.curve()), bits(a.curve()), "{label}: split");
+    }
+    // The defaults written out are the presets themselves.
+    let mut spec = preset("SPHC-1").unwrap();
+    spec.accept_equal = Some(false);
+    let (mut x, mut y) = (Driver::new(spec.build(DIM).unwrap(), DIM, 700, 1), driver("SPHC-1", 700, 1));
+    run_each(&mut x, &mut sphere);
+    run_each(&mut y, &mut sphere);
+    assert_eq!(bits(x.curve()), bits(y.curve()));
 }

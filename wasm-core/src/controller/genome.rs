@@ -180,17 +180,20 @@ fn clip(x: f64, (lo, hi): (f64, f64)) -> f64 {
 pub struct GenomeOps {
     /// The layout the operators work on.
     pub layout: GenomeLayout,
+    /// Probability that an initial box dimension is "don't care" ([`DONT_CARE`] unless a
+    /// search says otherwise).
+    pub dont_care: f64,
 }
 
 impl GenomeOps {
     /// Operators for `layout`.
     pub fn new(layout: GenomeLayout) -> Self {
-        GenomeOps { layout }
+        GenomeOps { layout, dont_care: DONT_CARE }
     }
 
     /// Draw one box dimension from the initial distribution.
     fn init_box(&self, rng: &mut Rng, g: &mut [f64], rule: usize, k: usize) {
-        let (lo, hi) = if rng.chance(DONT_CARE) {
+        let (lo, hi) = if rng.chance(self.dont_care) {
             BOX_RANGE
         } else {
             let (a, b) = (rng.uniform(), rng.uniform());

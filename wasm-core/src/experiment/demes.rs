@@ -65,7 +65,10 @@ impl DemeGroup {
         if spec.budget == 0 || spec.budget > super::MAX_BUDGET {
             return Err(format!("budget {} is out of range: use 1 to {} evaluations", spec.budget, super::MAX_BUDGET));
         }
-        let scenario = Scenario::new(spec.config.clone()).map_err(|e| e.to_string())?;
+        let mut scenario = Scenario::new(spec.config.clone()).map_err(|e| e.to_string())?;
+        if let Some(p) = spec.algorithm.spec()?.dont_care {
+            scenario.set_dont_care(p);
+        }
         let params = dga_params(spec, scenario.ops().dim())?;
         let mut seen = vec![false; params.demes];
         for &d in owned {

@@ -69,8 +69,11 @@ impl Run {
         if spec.budget == 0 || spec.budget > MAX_BUDGET {
             return Err(format!("budget {} is out of range: use 1 to {MAX_BUDGET} evaluations", spec.budget));
         }
-        let scenario = Scenario::new(spec.config.clone()).map_err(|e| e.to_string())?;
+        let mut scenario = Scenario::new(spec.config.clone()).map_err(|e| e.to_string())?;
         let algorithm = spec.algorithm.spec()?;
+        if let Some(p) = algorithm.dont_care {
+            scenario.set_dont_care(p);
+        }
         let dim = scenario.ops().dim();
         let grid = match spec.grid {
             Some(g) => Some(g),

@@ -102,6 +102,8 @@ impl DgaParams {
             mutation_rate: self.mutation_rate,
             crossover_rate: self.crossover_rate,
             selection_pressure: self.selection_pressure,
+            // Demes count two evaluations per step (their global order relies on it).
+            reevaluate_clones: true,
         }
     }
 }

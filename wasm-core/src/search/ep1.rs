@@ -13,7 +13,7 @@
 //! ```
 //! Mutation only, no crossover; each `ask` hands out one whole generation.
 
-use super::select::{maybe_mutate, random_genome, Wheel};
+use super::select::{maybe_mutate, random_genome, RouletteWeights, Wheel};
 use super::{Batch, Operators, Search};
 use crate::rng::Rng;
 
@@ -24,6 +24,8 @@ pub struct Ep1Params {
     pub population: usize,
     /// Probability that a child is mutated (1.0 in the study).
     pub mutation_rate: f64,
+    /// What the roulette wheel weighs parents by (shifted in the presets; raw is an ablation).
+    pub roulette: RouletteWeights,
 }
 
 /// Generational EP: roulette parent, mutation only, full replacement.
@@ -52,7 +54,7 @@ impl Search for Ep1 {
                 }
             }
             Some((parents, fitness)) => {
-                let wheel = Wheel::roulette(fitness);
+                let wheel = Wheel::roulette_of(self.params.roulette, fitness);
                 for _ in 0..n {
                     let mut child = parents.row(wheel.spin(rng)).to_vec();
                     maybe_mutate(rng, ops, &mut child, self.params.mutation_rate);

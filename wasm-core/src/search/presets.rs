@@ -26,7 +26,7 @@ use super::gga::{Gga, GgaParams};
 use super::map_elites::{MapElites, MapElitesParams, DEFAULT_INITIAL_SAMPLES};
 use super::pga::{Pga, PgaParams};
 use super::rgt::Rgt;
-use super::select::DEFAULT_SELECTION_PRESSURE;
+use super::select::{RouletteWeights, DEFAULT_SELECTION_PRESSURE};
 use super::sep_cma::{SepCma, SepCmaParams, DEFAULT_SEP_SIGMA0};
 use super::shc::{Shc, ShcParams};
 use super::sphc::{Sphc, SphcParams};
@@ -196,6 +196,65 @@ pub struct AlgorithmSpec {
     /// Random genomes evaluated before selection starts (mapelites; default 1000).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_samples: Option<usize>,
+
+    // Ablations of the study's defaults (MODEL.md §5.8); absent = the default.
+    /// Keep a child as good as the current genome (≥, not the study's >) (shc, sphc).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accept_equal: Option<bool>,
+    /// What the roulette wheel weighs parents by (gga, ep1; default shifted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roulette: Option<RouletteWeights>,
+    /// Evaluate unchanged copies of a parent again (gga, ssga; default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reevaluate_clones: Option<bool>,
+    /// Probability that a box dimension drawn from the initial distribution (an initial
+    /// genome, a mutation's re-draw) is "don't care" (every algorithm; default 0.75, MODEL.md §3.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dont_care: Option<f64>,
+}
+
+/// The ablation options: name (as in JSON), the algorithms that take it, its values (the
+/// default first), and what it changes. The catalogue lists them; the CLI's `--ablation`
+/// sets them.
+pub const ABLATIONS: [Ablation; 4] = [
+    Ablation {
+        name: "acceptEqual",
+        algorithms: &[AlgorithmId::Shc, AlgorithmId::Sphc],
+        values: &["false", "true"],
+        what: "hill climbers keep a child as good as the current genome (≥ instead of >)",
+    },
+    Ablation {
+        name: "roulette",
+        algorithms: &[AlgorithmId::Gga, AlgorithmId::Ep1],
+        values: &["shifted", "raw"],
+        what: "roulette weights are the fitness itself, not shifted by the population minimum",
+    },
+    Ablation {
+        name: "reevaluateClones",
+        algorithms: &[AlgorithmId::Gga, AlgorithmId::Ssga],
+        values: &["true", "false"],
+        what: "children that are unchanged copies of a parent keep its fitness instead of being evaluated again",
+    },
+    Ablation {
+        name: "dontCare",
+        algorithms: &AlgorithmId::ALL,
+        values: &["0.75", "0.5", "0.25"],
+        what: "the probability that a box dimension drawn from the initial distribution (an initial genome, a mutation's re-draw) is don't care",
+    },
+];
+
+/// One ablation option (see [`ABLATIONS`]).
+#[derive(Clone, Copy, Debug, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Ablation {
+    /// Name in JSON.
+    pub name: &'static str,
+    /// Algorithms that take it.
+    pub algorithms: &'static [AlgorithmId],
+    /// Its values as text, the default first.
+    pub values: &'static [&'static str],
+    /// What a non-default value changes.
+    pub what: &'static str,
 }
 
 /// Largest population, deme count × population, or grid an algorithm may ask for: beyond
@@ -242,6 +301,10 @@ impl AlgorithmSpec {
             grid_height: None,
             sigma0: None,
             initial_samples: None,
+            accept_equal: None,
+            roulette: None,
+            reevaluate_clones: None,
+            dont_care: None,
         }
     }
 
@@ -265,6 +328,10 @@ impl AlgorithmSpec {
         add(self.grid_height.is_some(), "gridHeight");
         add(self.sigma0.is_some(), "sigma0");
         add(self.initial_samples.is_some(), "initialSamples");
+        add(self.accept_equal.is_some(), "acceptEqual");
+        add(self.roulette.is_some(), "roulette");
+        add(self.reevaluate_clones.is_some(), "reevaluateClones");
+        add(self.dont_care.is_some(), "dontCare");
         out
     }
 
@@ -290,10 +357,17 @@ impl AlgorithmSpec {
             return Err(err("the genome has no genes".into()));
         }
         let ok = self.algorithm.parameters();
+        let ablations: Vec<&str> =
+            ABLATIONS.iter().filter(|a| a.algorithms.contains(&self.algorithm)).map(|a| a.name).collect();
         for name in self.present() {
-            if !ok.contains(&name) {
+            if !ok.contains(&name) && !ablations.contains(&name) {
                 let takes = if ok.is_empty() { "no parameters".to_string() } else { ok.join(", ") };
                 return Err(err(format!("{name} is not a parameter of {id} (it takes {takes})")));
+            }
+        }
+        if let Some(p) = self.dont_care {
+            if !(0.0..=1.0).contains(&p) {
+                return Err(err(format!("dontCare must be a probability in [0, 1] (got {p})")));
             }
         }
         let count = |name: &str, v: Option<usize>, min: usize| -> Result<usize, String> {
@@ -345,12 +419,15 @@ impl AlgorithmSpec {
                 population: count("population", self.population, 1)?,
                 mutation_rate: rate("mutationRate", self.mutation_rate)?,
                 crossover_rate: rate("crossoverRate", self.crossover_rate)?,
+                roulette: self.roulette.unwrap_or_default(),
+                reevaluate_clones: self.reevaluate_clones.unwrap_or(true),
             })),
             AlgorithmId::Ssga => Box::new(Ssga::new(SsgaParams {
                 population: count("population", self.population, 1)?,
                 mutation_rate: rate("mutationRate", self.mutation_rate)?,
                 crossover_rate: rate("crossoverRate", self.crossover_rate)?,
                 selection_pressure: pressure()?,
+                reevaluate_clones: self.reevaluate_clones.unwrap_or(true),
             })),
             AlgorithmId::Dga => Box::new(Dga::new(DgaParams {
                 demes: count("demes", self.demes, 1)?,
@@ -369,6 +446,7 @@ impl AlgorithmSpec {
             AlgorithmId::Ep1 => Box::new(Ep1::new(Ep1Params {
                 population: count("population", self.population, 1)?,
                 mutation_rate: rate("mutationRate", self.mutation_rate)?,
+                roulette: self.roulette.unwrap_or_default(),
             })),
             AlgorithmId::Ep2 => Box::new(Ep2::new(Ep2Params {
                 population: count("population", self.population, 1)?,
@@ -380,12 +458,16 @@ impl AlgorithmSpec {
                 if p != 1 {
                     return Err(err(format!("population must be 1: hill climbing keeps a single genome (got {p})")));
                 }
-                Box::new(Shc::new(ShcParams { mutation_rate: rate("mutationRate", self.mutation_rate)? }))
+                Box::new(Shc::new(ShcParams {
+                    mutation_rate: rate("mutationRate", self.mutation_rate)?,
+                    accept_equal: self.accept_equal.unwrap_or(false),
+                }))
             }
             AlgorithmId::Sphc => Box::new(Sphc::new(SphcParams {
                 population: count("population", self.population, 1)?,
                 mutation_rate: rate("mutationRate", self.mutation_rate)?,
                 reseed_interval: count("reseedInterval", self.reseed_interval, 1)?,
+                accept_equal: self.accept_equal.unwrap_or(false),
             })),
             AlgorithmId::Pga => Box::new(Pga::new(PgaParams {
                 width: count_or("gridWidth", self.grid_width, DEFAULT_PGA_SIDE, 3)?,

@@ -91,6 +91,28 @@ impl Wheel {
         Wheel::from_weights(&weights, fallback)
     }
 
+    /// Roulette-wheel selection by the fitness itself (no shift): a genome weighs its fitness,
+    /// a negative or invalid one 0. Much gentler than [`roulette`](Self::roulette) when the
+    /// fitness values are far from 0 (jump heights of 0.5–2.7 m); if every weight is 0 a
+    /// spin is uniform over the valid genomes (all when none is valid).
+    pub fn roulette_raw(fitness: &[f64]) -> Self {
+        let valid: Vec<usize> = (0..fitness.len()).filter(|&i| is_valid(fitness[i])).collect();
+        let hi = valid.iter().map(|&i| fitness[i]).fold(0.0, f64::max);
+        // Scaled by the largest so the sum cannot overflow.
+        let weights: Vec<f64> =
+            fitness.iter().map(|&f| if is_valid(f) && hi > 0.0 { (f / hi).max(0.0) } else { 0.0 }).collect();
+        let fallback = if valid.is_empty() { (0..fitness.len()).collect() } else { valid };
+        Wheel::from_weights(&weights, fallback)
+    }
+
+    /// The roulette of `weights`' kind.
+    pub fn roulette_of(weights: RouletteWeights, fitness: &[f64]) -> Self {
+        match weights {
+            RouletteWeights::Shifted => Wheel::roulette(fitness),
+            RouletteWeights::Raw => Wheel::roulette_raw(fitness),
+        }
+    }
+
     /// Linear rank selection over a population of `n` genomes sorted best first, of
     /// which the first `n_valid` are valid. Rank `i` (0 = best) of the valid ones weighs
     /// `s − 2(s − 1)·i/(n_valid − 1)` for selection pressure `s` ∈ [1, 2]; invalid ones
@@ -247,6 +269,28 @@ pub fn cross_and_mutate(
     maybe_mutate(rng, ops, b, mutation_rate);
 }
 
+/// What a roulette wheel weighs genomes by.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum RouletteWeights {
+    /// The fitness shifted by the population's minimum (MODEL.md §5.2) **\[default\]**.
+    #[default]
+    Shifted,
+    /// The fitness itself, negative values as 0 (an ablation).
+    Raw,
+}
+
+/// Most tries at a generation or step with at least one changed child before an algorithm
+/// that skips unchanged copies evaluates copies after all (with mutation and crossover off,
+/// every child is a copy).
+pub const MAX_CLONE_TRIES: usize = 1000;
+
+/// The fitness of `child` if it is a bit-for-bit copy of one of `parents` (then evaluating
+/// it again would give that fitness: evaluations are deterministic).
+pub fn clone_fitness(child: &[f64], parents: &[(&[f64], f64)]) -> Option<f64> {
+    parents.iter().find(|(g, _)| *g == child).map(|&(_, f)| f)
+}
+
 /// Mutate `genome` with probability `mutation_rate` (Table 2's "mutation rate").
 pub fn maybe_mutate(rng: &mut Rng, ops: &dyn Operators, genome: &mut [f64], mutation_rate: f64) {
     if rng.chance(mutation_rate) {
@@ -330,6 +374,24 @@ mod tests {
         let w = Wheel::roulette(&[f64::MAX, -f64::MAX, 0.0]);
         assert!((0..3).all(|i| w.probability(i).is_finite()));
         assert!(w.probability(0) > 0.6);
+    }
+
+    #[test]
+    fn raw_roulette_weighs_by_the_fitness_itself() {
+        let w = Wheel::roulette_raw(&[1.0, 3.0, -2.0, f64::NEG_INFINITY]);
+        let mut rng = Rng::new(4);
+        let mut counts = [0usize; 4];
+        for _ in 0..40_000 {
+            counts[w.spin(&mut rng)] += 1;
+        }
+        // 1 : 3, the negative and the invalid genome never.
+        assert_eq!((counts[2], counts[3]), (0, 0));
+        let ratio = counts[1] as f64 / counts[0] as f64;
+        assert!((ratio - 3.0).abs() < 0.15, "{counts:?}");
+        // All at or below 0: uniform over the valid genomes.
+        let w = Wheel::roulette_raw(&[-1.0, f64::NEG_INFINITY, 0.0]);
+        let picks: std::collections::BTreeSet<usize> = (0..200).map(|_| w.spin(&mut rng)).collect();
+        assert_eq!(picks.into_iter().collect::<Vec<_>>(), vec![0, 2]);
     }
 
     #[test]

@@ -23,6 +23,9 @@ pub struct ShcParams {
     /// Probability that the perturbation (the mutation operator) is applied (1.0 in the
     /// study; below 1 some evaluations re-test an unchanged copy).
     pub mutation_rate: f64,
+    /// Keep a child as good as the current genome too (≥ instead of the study's strict >):
+    /// lets the climber drift across a plateau. An ablation; false in every preset.
+    pub accept_equal: bool,
 }
 
 /// Stochastic hill climbing on a single genome.
@@ -65,7 +68,7 @@ impl Search for Shc {
         match &mut self.current {
             None => self.current = Some((g.to_vec(), f)),
             Some((cur, cur_f)) => {
-                if f > *cur_f {
+                if f > *cur_f || (self.params.accept_equal && f == *cur_f) {
                     cur.copy_from_slice(g);
                     *cur_f = f;
                 }
@@ -83,7 +86,7 @@ mod tests {
     fn only_strict_improvements_are_kept() {
         let ops = Line;
         let mut rng = Rng::new(2);
-        let mut s = Shc::new(ShcParams { mutation_rate: 1.0 });
+        let mut s = Shc::new(ShcParams { mutation_rate: 1.0, accept_equal: false });
         let b = s.ask(&mut rng, &ops);
         s.tell(&mut rng, &ops, &b, &[1.0]);
         let start = s.current().unwrap().0.to_vec();
@@ -96,5 +99,20 @@ mod tests {
         let b = s.ask(&mut rng, &ops);
         s.tell(&mut rng, &ops, &b, &[1.5]);
         assert_eq!(s.current().unwrap(), (b.row(0), 1.5));
+    }
+
+    #[test]
+    fn accepting_equal_moves_across_a_plateau() {
+        let ops = Line;
+        let mut rng = Rng::new(2);
+        let mut s = Shc::new(ShcParams { mutation_rate: 1.0, accept_equal: true });
+        let b = s.ask(&mut rng, &ops);
+        s.tell(&mut rng, &ops, &b, &[1.0]);
+        let b = s.ask(&mut rng, &ops);
+        s.tell(&mut rng, &ops, &b, &[1.0]);
+        assert_eq!(s.current().unwrap(), (b.row(0), 1.0), "an equal child is kept");
+        let c = s.ask(&mut rng, &ops);
+        s.tell(&mut rng, &ops, &c, &[0.9]);
+        assert_eq!(s.current().unwrap(), (b.row(0), 1.0), "a worse one is not");
     }
 }

@@ -36,6 +36,9 @@ pub struct SphcParams {
     pub mutation_rate: f64,
     /// Generations between reseedings (100 … 800 in the study); ≥ 1.
     pub reseed_interval: usize,
+    /// Keep a perturbation as good as its climber too (≥ instead of strict >), an
+    /// ablation; false in every preset.
+    pub accept_equal: bool,
 }
 
 /// Population of hill climbers with periodic reseeding.
@@ -122,7 +125,7 @@ impl Search for Sphc {
         }
         for (i, (g, &f)) in batch.rows().zip(fitness).enumerate() {
             let f = key(f);
-            if f > self.fitness[i] {
+            if f > self.fitness[i] || (self.params.accept_equal && f == self.fitness[i]) {
                 self.genomes[i].copy_from_slice(g);
                 self.fitness[i] = f;
             }
@@ -143,7 +146,8 @@ mod tests {
     fn reseeding_copies_the_top_half_over_the_bottom_half_on_schedule() {
         let ops = Line;
         let mut rng = Rng::new(3);
-        let mut s = Sphc::new(SphcParams { population: 5, mutation_rate: 1.0, reseed_interval: 3 });
+        let mut s =
+            Sphc::new(SphcParams { population: 5, mutation_rate: 1.0, reseed_interval: 3, accept_equal: false });
         let init = s.ask(&mut rng, &ops);
         s.tell(&mut rng, &ops, &init, &[1.0, 5.0, 3.0, f64::NEG_INFINITY, 4.0]);
         // Two generations in which nothing improves: no reseeding yet.

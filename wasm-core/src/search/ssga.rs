@@ -16,7 +16,7 @@
 //! one step. [`SsgaCore`] is the step itself with the random stream passed in, so the
 //! demes of [`super::dga`] run exactly this code on their own streams.
 
-use super::select::{cross_and_mutate, random_genome, RankedPop};
+use super::select::{clone_fitness, cross_and_mutate, random_genome, RankedPop, MAX_CLONE_TRIES};
 use super::{Batch, Operators, Search};
 use crate::rng::Rng;
 
@@ -31,6 +31,10 @@ pub struct SsgaParams {
     pub crossover_rate: f64,
     /// Linear rank selection pressure in [1, 2] (2 = the worst genome is never chosen).
     pub selection_pressure: f64,
+    /// Evaluate a child that is an unchanged copy of a parent again (the study's count), or
+    /// insert it with its parent's fitness and hand out only changed children (an ablation;
+    /// dga's demes always re-evaluate).
+    pub reevaluate_clones: bool,
 }
 
 /// The SSGA state machine, with the random stream supplied by the caller.
@@ -39,12 +43,15 @@ pub struct SsgaCore {
     params: SsgaParams,
     /// Rank-ordered population; `None` until the initial population is told.
     population: Option<RankedPop>,
+    /// The step's two children with the fitness of those that are copies, while only the
+    /// changed ones are out for evaluation.
+    draft: Option<[(Vec<f64>, Option<f64>); 2]>,
 }
 
 impl SsgaCore {
     /// A fresh SSGA; `params.population` must be ≥ 1.
     pub fn new(params: SsgaParams) -> Self {
-        SsgaCore { params, population: None }
+        SsgaCore { params, population: None, draft: None }
     }
 
     /// The parameters.
@@ -70,21 +77,61 @@ impl SsgaCore {
     /// The initial population (first call) or the two children of the next step.
     pub fn ask(&mut self, rng: &mut Rng, ops: &dyn Operators) -> Batch {
         let p = &self.params;
-        let Some(pop) = &self.population else {
+        if self.population.is_none() {
             let mut batch = Batch::with_capacity(ops.dim(), p.population);
             for _ in 0..p.population {
                 batch.push(&random_genome(rng, ops));
             }
             return batch;
+        }
+        let (a, b) = if p.reevaluate_clones {
+            let (a, b, _) = self.step(rng, ops);
+            (a, b)
+        } else {
+            let mut tries = 0;
+            loop {
+                let (a, b, known) = self.step(rng, ops);
+                tries += 1;
+                if known.iter().any(Option::is_none) || tries >= MAX_CLONE_TRIES {
+                    let draft = [(a, known[0]), (b, known[1])];
+                    let mut batch = Batch::with_capacity(ops.dim(), 2);
+                    for (child, _) in draft.iter().filter(|(_, k)| k.is_none() || tries >= MAX_CLONE_TRIES) {
+                        batch.push(child);
+                    }
+                    // After too many tries the copies are evaluated like any child.
+                    self.draft = (tries < MAX_CLONE_TRIES).then_some(draft);
+                    return batch;
+                }
+                // Two copies: they enter with their parents' fitness, no evaluation.
+                let pop = self.population.as_mut().expect("initialized");
+                pop.insert(a, known[0].expect("a copy"));
+                pop.insert(b, known[1].expect("a copy"));
+                pop.truncate(p.population);
+            }
         };
-        let wheel = pop.rank_wheel(p.selection_pressure);
-        let mut a = pop.get(wheel.spin(rng)).genome.clone();
-        let mut b = pop.get(wheel.spin(rng)).genome.clone();
-        cross_and_mutate(rng, ops, &mut a, &mut b, p.crossover_rate, p.mutation_rate);
         let mut batch = Batch::with_capacity(ops.dim(), 2);
         batch.push(&a);
         batch.push(&b);
         batch
+    }
+
+    /// Two parents by rank, crossed and mutated: the children, and the fitness of each that
+    /// is an unchanged copy of a parent.
+    fn step(&self, rng: &mut Rng, ops: &dyn Operators) -> (Vec<f64>, Vec<f64>, [Option<f64>; 2]) {
+        let p = &self.params;
+        let pop = self.population.as_ref().expect("initialized");
+        let wheel = pop.rank_wheel(p.selection_pressure);
+        let (pa, pb) = (pop.get(wheel.spin(rng)), pop.get(wheel.spin(rng)));
+        let mut a = pa.genome.clone();
+        let mut b = pb.genome.clone();
+        cross_and_mutate(rng, ops, &mut a, &mut b, p.crossover_rate, p.mutation_rate);
+        let known = if p.reevaluate_clones {
+            [None, None]
+        } else {
+            let parents = [(pa.genome.as_slice(), pa.fitness), (pb.genome.as_slice(), pb.fitness)];
+            [clone_fitness(&a, &parents), clone_fitness(&b, &parents)]
+        };
+        (a, b, known)
     }
 
     /// Rank the initial population, or insert the children in order and delete as many
@@ -93,8 +140,20 @@ impl SsgaCore {
         match &mut self.population {
             None => self.population = Some(RankedPop::from_evaluated(batch, fitness)),
             Some(pop) => {
-                for (g, &f) in batch.rows().zip(fitness) {
-                    pop.insert(g.to_vec(), f);
+                match self.draft.take() {
+                    // The children in their order, copies with their known fitness.
+                    Some(draft) => {
+                        let mut told = fitness.iter();
+                        for (child, known) in draft {
+                            let f = known.unwrap_or_else(|| *told.next().expect("one value per changed child"));
+                            pop.insert(child, f);
+                        }
+                    }
+                    None => {
+                        for (g, &f) in batch.rows().zip(fitness) {
+                            pop.insert(g.to_vec(), f);
+                        }
+                    }
                 }
                 pop.truncate(self.params.population);
             }
@@ -139,7 +198,13 @@ mod tests {
     fn children_enter_in_order_and_the_two_worst_leave() {
         let ops = Line;
         let mut rng = Rng::new(1);
-        let params = SsgaParams { population: 6, mutation_rate: 1.0, crossover_rate: 0.6, selection_pressure: 2.0 };
+        let params = SsgaParams {
+            population: 6,
+            mutation_rate: 1.0,
+            crossover_rate: 0.6,
+            selection_pressure: 2.0,
+            reevaluate_clones: true,
+        };
         let mut s = SsgaCore::new(params);
         let init = s.ask(&mut rng, &ops);
         assert_eq!(init.len(), 6);
@@ -159,5 +224,32 @@ mod tests {
             let after: Vec<f64> = s.population().unwrap().members().iter().map(|m| m.fitness).collect();
             assert_eq!(after, all);
         }
+    }
+
+    #[test]
+    fn without_re_evaluation_copies_enter_with_their_parents_fitness() {
+        let ops = crate::search::test_ops::Cube { dim: 3 };
+        let f = |g: &[f64]| g.iter().sum::<f64>();
+        let params = SsgaParams {
+            population: 6,
+            mutation_rate: 0.2,
+            crossover_rate: 0.2,
+            selection_pressure: 2.0,
+            reevaluate_clones: false,
+        };
+        let (mut rng, mut s) = (Rng::new(3), SsgaCore::new(params));
+        let init = s.ask(&mut rng, &ops);
+        s.tell(&init, &init.rows().map(f).collect::<Vec<_>>());
+        let mut asked = 0;
+        for _ in 0..100 {
+            let kids = s.ask(&mut rng, &ops);
+            assert!(!kids.is_empty() && kids.len() <= 2);
+            asked += kids.len();
+            s.tell(&kids, &kids.rows().map(f).collect::<Vec<_>>());
+            let members = s.population().unwrap().members();
+            assert_eq!(members.len(), 6);
+            assert!(members.iter().all(|m| m.fitness == f(&m.genome)));
+        }
+        assert!(asked < 200, "copies were evaluated ({asked} rows)");
     }
 }

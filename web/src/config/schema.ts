@@ -206,6 +206,11 @@ export const AlgorithmSpecSchema = v.pipe(
     {
       algorithm: v.picklist(ALGORITHM_IDS, (i) => `unknown algorithm ${fmt(i.input)}; known: ${ALGORITHM_IDS.join(', ')}`),
       ...optionalFields<ParameterRange>(CATALOGUE.algorithmParameters, (r) => r.name),
+      // Ablations of the study's defaults (the core's list; which algorithm takes which, the core checks).
+      acceptEqual: v.optional(v.boolean('acceptEqual must be true or false')),
+      roulette: v.optional(v.picklist(['shifted', 'raw'], 'roulette must be "shifted" or "raw"')),
+      reevaluateClones: v.optional(v.boolean('reevaluateClones must be true or false')),
+      dontCare: v.optional(finiteIn(0, 1, 'dontCare (a probability)')),
     },
     objectMessage('the algorithm'),
   ),

@@ -1,6 +1,67 @@
 // Generated from the core's tables (wasm-core/src/catalogue.rs); do not edit.
 // Regenerate: cd wasm-core && UPDATE_GENERATED=1 cargo test --release --test catalogue
 export const CATALOGUE = {
+  "ablations": [
+    {
+      "algorithms": [
+        "shc",
+        "sphc"
+      ],
+      "name": "acceptEqual",
+      "values": [
+        "false",
+        "true"
+      ],
+      "what": "hill climbers keep a child as good as the current genome (≥ instead of >)"
+    },
+    {
+      "algorithms": [
+        "gga",
+        "ep1"
+      ],
+      "name": "roulette",
+      "values": [
+        "shifted",
+        "raw"
+      ],
+      "what": "roulette weights are the fitness itself, not shifted by the population minimum"
+    },
+    {
+      "algorithms": [
+        "gga",
+        "ssga"
+      ],
+      "name": "reevaluateClones",
+      "values": [
+        "true",
+        "false"
+      ],
+      "what": "children that are unchanged copies of a parent keep its fitness instead of being evaluated again"
+    },
+    {
+      "algorithms": [
+        "rgt",
+        "gga",
+        "ssga",
+        "dga",
+        "ep1",
+        "ep2",
+        "shc",
+        "sphc",
+        "pga",
+        "cmaes",
+        "sepcmaes",
+        "mapelites"
+      ],
+      "name": "dontCare",
+      "values": [
+        "0.75",
+        "0.5",
+        "0.25"
+      ],
+      "what": "the probability that a box dimension drawn from the initial distribution (an initial genome, a mutation's re-draw) is don't care"
+    }
+  ],
   "algorithmParameters": [
     {
       "integer": true,
