@@ -17,9 +17,10 @@ import { SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeGenome } from '../../web/src/config/base64url';
 import { parseArchiveFile } from '../../web/src/config/archive';
 import { loadCoreNode } from '../../web/src/wasm/node';
+import type { SearchModule } from '../../web/src/wasm/core';
 
 const root = mkdtempSync(join(tmpdir(), 'evomotion-cli-'));
-const core = loadCoreNode();
+const core = loadCoreNode() as ReturnType<typeof loadCoreNode> & SearchModule;
 let configFile = '';
 let shareUrl = '';
 
