@@ -26,7 +26,7 @@ test('the default selection is the 19 study presets and CMA-ES, 10 runs of 40,00
   await expect(page.locator('#compare-budget')).toHaveValue('40000');
   await expect(page.locator('#compare-estimate')).toContainText('20 presets × 10 runs = 200 runs, 8,000,000 evaluations');
   await page.click('[data-select="all"]');
-  await expect(page.locator('#compare-presets input:checked')).toHaveCount(22);
+  await expect(page.locator('#compare-presets input:checked')).toHaveCount(23);
 });
 
 test('a comparison runs its jobs on the workers and shows chart, box plot, tables and exports', async ({ page }) => {

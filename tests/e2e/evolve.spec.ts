@@ -13,7 +13,7 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
   const progress = page.locator('#evolve-progress');
   await expect(progress).toHaveAttribute('data-status', 'idle');
   await expect(page.locator('#evolve-figure option')).toHaveCount(5);
-  await expect(page.locator('#evolve-algorithm option')).toHaveCount(22);
+  await expect(page.locator('#evolve-algorithm option')).toHaveCount(23);
   await expect(page.locator('#evolve-problem-hint')).toHaveText('1 × highest clearance of the lowest node (m)');
 
   await startRun(page, { algorithm: 'SPHC-1', budget: 6000, seed: 3 });
