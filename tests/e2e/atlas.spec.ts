@@ -53,6 +53,12 @@ test('fill a map, watch a cell, share it, open the link fresh: the same motion',
   await expect(page.getByRole('tab', { name: 'Watch' })).toHaveAttribute('aria-selected', 'true');
   await expect(page.locator('#watch-fitness')).toContainText(fitness.toFixed(4));
 
+  // A double click on a cell plays it at once.
+  await page.getByRole('tab', { name: 'Atlas' }).click();
+  await rect.dblclick();
+  await expect(page.getByRole('tab', { name: 'Watch' })).toHaveAttribute('aria-selected', 'true');
+  await expect(page.locator('#watch-fitness')).toContainText(fitness.toFixed(4));
+
   // Share it, and save it to the gallery.
   await page.getByRole('tab', { name: 'Atlas' }).click();
   await page.locator('#atlas-share').click();

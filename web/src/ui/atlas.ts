@@ -295,6 +295,11 @@ export function createAtlasView(deps: ViewDeps): Part {
     const cell = cellAt(e.target);
     if (cell !== null) dispatch({ type: 'atlas-select', cell });
   });
+  // A double click plays the cell's motion in Watch at once.
+  map.addEventListener('dblclick', (e) => {
+    const cell = cellAt(e.target);
+    if (cell !== null) session.watchElite(cell);
+  });
 
   // --- the chosen cell ---
   const chosen = (): { s: AtlasShown; e: ArchiveElite } | null => {
