@@ -129,11 +129,6 @@ export class Sink {
       this.bestHeard = true;
       for (const cb of this.bestCbs) cb(this.best);
     }
-    if (this.measures && (this.changed.size > 0 || force)) {
-      const elites = [...this.changed].sort((a, b) => a - b).map((c) => this.elites.get(c)!);
-      this.changed.clear();
-      for (const cb of this.archiveCbs) cb({ elites, ...this.measures });
-    }
     if (force || t - this.lastProgress >= this.intervalMs) {
       this.lastProgress = t;
       const seconds = (t - this.started) / 1000;
@@ -144,6 +139,12 @@ export class Sink {
         evalsPerSecond: seconds > 0 ? progress.evaluations / seconds : 0,
       };
       for (const cb of this.progressCbs) cb(p);
+    }
+    // After progress: a listener that pairs the archive with the evaluations has them.
+    if (this.measures && (this.changed.size > 0 || force)) {
+      const elites = [...this.changed].sort((a, b) => a - b).map((c) => this.elites.get(c)!);
+      this.changed.clear();
+      for (const cb of this.archiveCbs) cb({ elites, ...this.measures });
     }
   }
 
