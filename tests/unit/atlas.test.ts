@@ -44,15 +44,13 @@ describe('atlas state', () => {
     s = updateAtlas(s, {
       type: 'atlas-archive',
       id: 'atlas-1',
-      update: { elites: [elite(1, 0.5, 10), elite(6, 0.9, 12)], coverage: 0.25, qdScore: 1.4 },
-      evaluations: 20,
+      update: { elites: [elite(1, 0.5, 10), elite(6, 0.9, 12)], coverage: 0.25, qdScore: 1.4, evaluations: 20 },
     });
     // A replay after a crash resends an older elite of cell 1: it changes nothing.
     s = updateAtlas(s, {
       type: 'atlas-archive',
       id: 'atlas-1',
-      update: { elites: [elite(1, 0.7, 30), elite(6, 0.2, 5)], coverage: 0.25, qdScore: 1.6 },
-      evaluations: 40,
+      update: { elites: [elite(1, 0.7, 30), elite(6, 0.2, 5)], coverage: 0.25, qdScore: 1.6, evaluations: 40 },
     });
     const shown = s.shown!;
     expect(shown.elites.get(1)?.fitness).toBe(0.7);
@@ -66,15 +64,14 @@ describe('atlas state', () => {
       updateAtlas(s, {
         type: 'atlas-archive',
         id: 'atlas-9',
-        update: { elites: [elite(2, 5, 1)], coverage: 1, qdScore: 9 },
-        evaluations: 1,
+        update: { elites: [elite(2, 5, 1)], coverage: 1, qdScore: 9, evaluations: 1 },
       }),
     ).toBe(s);
     const result = {
       id: 'atlas-1',
       evaluations: 100,
       stopped: false,
-      archive: { elites: [elite(3, 0.4, 90)], coverage: 0.375, qdScore: 2 },
+      archive: { elites: [elite(3, 0.4, 90)], coverage: 0.375, qdScore: 2, evaluations: 100 },
     } as unknown as JobResult;
     s = updateAtlas(s, { type: 'atlas-finished', result, at: 2000 });
     expect(s.shown?.status).toBe('done');

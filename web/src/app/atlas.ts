@@ -74,7 +74,7 @@ export type AtlasAction =
   | { type: 'atlas-form'; patch: Partial<AtlasForm> }
   | { type: 'atlas-started'; id: string; spec: RunSpecJson & { grid: Grid }; title: string; at: number }
   | { type: 'atlas-progress'; progress: JobProgress }
-  | { type: 'atlas-archive'; id: string; update: ArchiveReport; evaluations: number }
+  | { type: 'atlas-archive'; id: string; update: ArchiveReport }
   | { type: 'atlas-stopping'; id: string }
   | { type: 'atlas-finished'; result: JobResult; at: number }
   | { type: 'atlas-failed'; id: string; message: string; at: number }
@@ -87,7 +87,8 @@ const withShown = (state: AtlasState, id: string, f: (s: AtlasShown) => AtlasSho
   state.shown && state.shown.id === id ? { ...state, shown: f(state.shown) } : state;
 
 /** The shown archive with `update`'s elites merged in (an elite replaces an older one of its cell). */
-function merge(s: AtlasShown, update: ArchiveReport, evaluations: number): AtlasShown {
+function merge(s: AtlasShown, update: ArchiveReport): AtlasShown {
+  const { evaluations } = update;
   const elites = new Map(s.elites);
   for (const e of update.elites) {
     const known = elites.get(e.cell);
@@ -133,13 +134,13 @@ export function updateAtlas(state: AtlasState, action: AtlasAction): AtlasState 
       );
     }
     case 'atlas-archive':
-      return withShown(state, action.id, (s) => merge(s, action.update, action.evaluations));
+      return withShown(state, action.id, (s) => merge(s, action.update));
     case 'atlas-stopping':
       return withShown(state, action.id, (s) => (atlasActive(s) ? { ...s, status: 'stopping' } : s));
     case 'atlas-finished': {
       const r = action.result;
       return withShown(state, r.id, (s) => {
-        const merged = r.archive ? merge(s, r.archive, r.evaluations) : s;
+        const merged = r.archive ? merge(s, r.archive) : s;
         return { ...merged, status: r.stopped ? 'stopped' : 'done', evaluations: r.evaluations, endedAt: action.at };
       });
     }

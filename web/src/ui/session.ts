@@ -309,12 +309,8 @@ export function createSession(deps: {
       dispatch({ type: 'atlas-started', id, spec, title: `${figure} · ${problem} · ${f.algorithm}, seed ${f.seed}`, at: now() });
       const h = search.runSearch({ id, spec });
       atlasHandle = h;
-      let evaluations = 0;
-      h.onProgress((progress) => {
-        evaluations = progress.evaluations;
-        dispatch({ type: 'atlas-progress', progress });
-      });
-      h.onArchive((update) => dispatch({ type: 'atlas-archive', id, update, evaluations }));
+      h.onProgress((progress) => dispatch({ type: 'atlas-progress', progress }));
+      h.onArchive((update) => dispatch({ type: 'atlas-archive', id, update }));
       h.result.then(
         (r) => {
           if (atlasHandle === h) atlasHandle = null;

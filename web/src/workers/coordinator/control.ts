@@ -129,6 +129,11 @@ export class Sink {
       this.bestHeard = true;
       for (const cb of this.bestCbs) cb(this.best);
     }
+    if (this.measures && (this.changed.size > 0 || force)) {
+      const elites = [...this.changed].sort((a, b) => a - b).map((c) => this.elites.get(c)!);
+      this.changed.clear();
+      for (const cb of this.archiveCbs) cb({ elites, ...this.measures, evaluations: this.known });
+    }
     if (force || t - this.lastProgress >= this.intervalMs) {
       this.lastProgress = t;
       const seconds = (t - this.started) / 1000;
@@ -139,12 +144,6 @@ export class Sink {
         evalsPerSecond: seconds > 0 ? progress.evaluations / seconds : 0,
       };
       for (const cb of this.progressCbs) cb(p);
-    }
-    // After progress: a listener that pairs the archive with the evaluations has them.
-    if (this.measures && (this.changed.size > 0 || force)) {
-      const elites = [...this.changed].sort((a, b) => a - b).map((c) => this.elites.get(c)!);
-      this.changed.clear();
-      for (const cb of this.archiveCbs) cb({ elites, ...this.measures });
     }
   }
 
@@ -169,7 +168,7 @@ export class Sink {
     if (every && every >= 1) r.checkpoints = checkpointsOf(curve, every);
     if (this.measures) {
       const elites = [...this.elites.values()].sort((a, b) => a.cell - b.cell);
-      r.archive = { elites, ...this.measures };
+      r.archive = { elites, ...this.measures, evaluations: this.known };
     }
     return r;
   }

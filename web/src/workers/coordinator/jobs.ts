@@ -53,6 +53,8 @@ export interface ArchiveReport {
   elites: Elite[];
   coverage: number;
   qdScore: number;
+  /** Evaluations done when the archive stood like this. */
+  evaluations: number;
 }
 
 export type Parallelism = 'whole' | 'sliced' | 'lineages' | 'demes';
