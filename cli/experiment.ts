@@ -319,7 +319,14 @@ function parseAblation(text: string): { name: string; value: unknown; algorithms
   if (!(a.values as readonly string[]).includes(raw))
     throw new UsageError(`--ablation ${name} takes ${a.values.join(', ')} (got "${raw}")`);
   const value = raw === 'true' || raw === 'false' ? raw === 'true' : Number.isNaN(Number(raw)) ? raw : Number(raw);
-  return { name: a.name, value, algorithms: a.algorithms };
+  return ablationNamed(a.name, value);
+}
+
+/** An ablation of the core's list, with the algorithms that take it. */
+function ablationNamed(name: string, value: unknown): { name: string; value: unknown; algorithms: readonly string[] } {
+  const a = CATALOGUE.ablations.find((x) => x.name === name);
+  if (!a) throw new UsageError(`unknown ablation "${name}"; known: ${CATALOGUE.ablations.map((x) => x.name).join(', ')}`);
+  return { name, value, algorithms: a.algorithms };
 }
 
 /** The study's record of an ablation: every preset's spec with the option set. */
@@ -386,7 +393,7 @@ async function runCommand(argv: string[]): Promise<number> {
   const base = extended[0]?.study;
   const choice: ConfigChoice = base ? { config: base.config, title: base.title } : await loadConfig(core, values);
   const ablation = base
-    ? base.ablation && parseAblation(`${base.ablation.name}=${String(base.ablation.value)}`)
+    ? base.ablation && ablationNamed(base.ablation.name, base.ablation.value)
     : values.ablation !== undefined
       ? parseAblation(values.ablation)
       : undefined;

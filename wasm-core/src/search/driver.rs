@@ -316,9 +316,8 @@ impl Driver {
     pub fn run_each(&mut self, ops: &dyn Operators, evaluate: &mut dyn FnMut(&[f64]) -> f64) {
         while let Some(batch) = self.next_batch(ops) {
             let fitness: Vec<f64> = batch.rows().map(&mut *evaluate).collect();
-            let descriptors = vec![f64::NAN; if self.describes() { fitness.len() * DESCRIPTOR_COUNT } else { 0 }];
-            self.report_rows(ops, &fitness, self.describes().then_some(descriptors.as_slice()))
-                .expect("one value per row by construction");
+            let unknown = self.describes().then(|| vec![f64::NAN; fitness.len() * DESCRIPTOR_COUNT]);
+            self.report_rows(ops, &fitness, unknown.as_deref()).expect("one value per row by construction");
         }
     }
 

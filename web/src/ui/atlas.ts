@@ -10,6 +10,7 @@ import { atlasActive, topElites, type AtlasForm, type AtlasShown } from '../app/
 import { MAX_UI_BUDGET, type Catalog } from '../app/catalog';
 import * as fmt from '../app/format';
 import type { AppState } from '../app/state';
+import { canonicalJson } from '../config/canonical';
 import { archiveFileJson, binRange, binsOf, parseArchiveFile, type ArchiveElite, type Grid, type GridAxis } from '../config/archive';
 import { parseSharedState, SCHEMA_VERSION, type SharedState } from '../config/schema';
 import { encodeShareUrl } from '../config/share';
@@ -345,7 +346,7 @@ export function createAtlasView(deps: ViewDeps): Part {
     const catalog = deps.getState().catalog;
     const fig = state.config.figure;
     const problemName =
-      catalog?.problems.find((p) => JSON.stringify(p.fitness) === JSON.stringify(c.s.config.fitness))?.name ?? 'custom fitness';
+      catalog?.problems.find((p) => canonicalJson(p.fitness) === canonicalJson(c.s.config.fitness))?.name ?? 'custom fitness';
     const name = `${fig.name} · ${problemName} · atlas cell ${c.e.cell}`.slice(0, 80).replace(/[<>]/g, '');
     void openGallery()
       .then((g) => g.save({ kind: 'controller', name, state, fitness: c.e.fitness, thumbnail: figureThumbnail(fig) }))
