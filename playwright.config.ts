@@ -1,11 +1,11 @@
 import { defineConfig, devices } from '@playwright/test';
+import { PREVIEW_PORT as PORT } from './vite.config';
 
 /**
  * E2E suite: headless Debian chromium (never `npx playwright install`) against the
  * production build in dist/, served by `vite preview`. `npm test` builds dist/ first;
  * `npm run test:e2e` builds it too.
  */
-const PORT = 4178; // keep equal to PREVIEW_PORT in vite.config.ts
 const chromium = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 
 export default defineConfig({

@@ -3,8 +3,9 @@ import { defineConfig } from 'vite';
 
 const here = (p: string): string => fileURLToPath(new URL(p, import.meta.url));
 
-/** Port of `vite preview`, used by the Playwright suite and the screenshot script. */
-export const PREVIEW_PORT = 4178;
+/** Port of `vite preview`, used by the Playwright suite and the screenshot script
+ * (`PREVIEW_PORT` in the environment moves it, so two checkouts can test side by side). */
+export const PREVIEW_PORT = Number(process.env.PREVIEW_PORT ?? 4178);
 
 export default defineConfig({
   root: here('./web'),
