@@ -1,12 +1,15 @@
 /**
  * The application's one state object and its pure updates. The view renders a state;
  * main.ts feeds actions in. Each view's part lives in its own module (evolve.ts,
- * watch.ts, compare.ts, atlas.ts) with its own reducer; this file composes them.
+ * watch.ts, compare.ts, atlas.ts, editor.ts, sharing.ts) with its own reducer; this file
+ * composes them.
  */
 import { initialAtlas, updateAtlas, type AtlasAction, type AtlasState } from './atlas';
 import type { Catalog } from './catalog';
 import { initialCompare, updateCompare, type CompareAction, type CompareState } from './compare';
+import { followForm, initialEditor, updateEditing, type EditorAction, type EditorState } from './editor';
 import { initialEvolve, updateEvolve, type EvolveAction, type EvolveState } from './evolve';
+import { initialShare, opening, replayNotice, type ShareAction, type ShareState } from './sharing';
 import { initialWatch, updateWatch, type WatchAction, type WatchState } from './watch';
 import type { CoreInfo, FailureInfo, FigureGeometry } from '../workers/protocol';
 import type { WorkerStatus } from '../workers/pool';
@@ -51,6 +54,9 @@ export interface AppState {
   watch: WatchState;
   compare: CompareState;
   atlas: AtlasState;
+  /** The figure and fitness in the Editor tab. */
+  editor: EditorState;
+  share: ShareState;
   notices: Notice[];
   /** Workers that crashed and were replaced since the page started. */
   replacedWorkers: number;
@@ -72,7 +78,9 @@ export type Action =
   | EvolveAction
   | WatchAction
   | CompareAction
-  | AtlasAction;
+  | AtlasAction
+  | EditorAction
+  | ShareAction;
 
 export const initialState: AppState = {
   phase: 'starting',
@@ -88,9 +96,14 @@ export const initialState: AppState = {
   watch: initialWatch,
   compare: initialCompare,
   atlas: initialAtlas,
+  editor: initialEditor,
+  share: initialShare,
   notices: [],
   replacedWorkers: 0,
 };
+
+/** The action that shows a notice, stamped now. */
+export const noticeAction = (level: Notice['level'], text: string, at = Date.now()): Action => ({ type: 'notice', level, text, at });
 
 const addNotice = (state: AppState, level: Notice['level'], text: string, at: number): AppState => {
   const id = (state.notices[state.notices.length - 1]?.id ?? 0) + 1;
@@ -98,6 +111,15 @@ const addNotice = (state: AppState, level: Notice['level'], text: string, at: nu
 };
 
 export function update(state: AppState, action: Action): AppState {
+  const next = step(state, action);
+  if (next.catalog === state.catalog && next.evolve.form === state.evolve.form) return next;
+  // The editors show the Evolve form's figure and fitness, whoever chose them.
+  const editor = followForm({ catalog: next.catalog, form: next.evolve.form, editor: next.editor });
+  return editor === next.editor ? next : { ...next, editor };
+}
+
+/** One action's update, before the editors follow the form. */
+function step(state: AppState, action: Action): AppState {
   switch (action.type) {
     case 'pool-starting':
       return { ...state, poolSize: action.size, workers: [] };
@@ -132,6 +154,26 @@ export function update(state: AppState, action: Action): AppState {
         ),
         replacedWorkers: state.replacedWorkers + 1,
       };
+    case 'editor-figure':
+    case 'editor-fitness': {
+      const edited = updateEditing({ catalog: state.catalog, form: state.evolve.form, editor: state.editor }, action);
+      return { ...state, catalog: edited.catalog, evolve: { ...state.evolve, form: edited.form }, editor: edited.editor };
+    }
+    case 'share-open': {
+      if (!state.catalog) return state;
+      const opened = opening(state.catalog, state.evolve.form, action.shared);
+      // The opened figure replaces whatever is drawn, even when it is the one on show.
+      const editor = followForm({ catalog: opened.catalog, form: opened.form, editor: state.editor }, true);
+      const next: AppState = { ...state, catalog: opened.catalog, evolve: { ...state.evolve, form: opened.form }, editor };
+      return opened.warnings.reduce((s, text) => addNotice(s, 'warn', text, action.at), next);
+    }
+    case 'share-link':
+      return { ...state, share: { ...state.share, link: action.link } };
+    case 'share-replayed': {
+      const { fitness, recorded, madeWith } = action;
+      const notice = replayNotice(fitness, recorded, madeWith, state.core?.physicsVersion ?? madeWith);
+      return addNotice({ ...state, share: { ...state.share, replay: { fitness, recorded } } }, notice.level, notice.text, action.at);
+    }
     default:
       break;
   }
