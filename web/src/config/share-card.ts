@@ -4,13 +4,14 @@
  * button, and a line saying what the link holds.
  */
 import { fitnessInWords } from '../app/format';
+import { sharedStateOf } from '../app/sharing';
+import type { AppState } from '../app/state';
 import { h } from '../editor/dom';
 import { describeFitness } from '../editor/terms';
-import type { SharedState } from './schema';
 import { mountShareBox, type ShareBox } from './share-box';
 
 /** Mounts the card after `#evolve-progress`; null when the page has no such card. */
-export function mountShareCard(currentState: () => SharedState | null): ShareBox | null {
+export function mountShareCard(getState: () => AppState): ShareBox | null {
   const progress = document.getElementById('evolve-progress');
   if (!progress?.parentElement) return null;
   const card = h(
@@ -25,7 +26,7 @@ export function mountShareCard(currentState: () => SharedState | null): ShareBox
   );
   progress.insertAdjacentElement('afterend', card);
   return mountShareBox(card, {
-    getState: currentState,
+    getState: () => sharedStateOf(getState(), true),
     describe: (s) => {
       const parts = [
         `${s.config.figure.name}`,

@@ -1,9 +1,9 @@
 /**
- * The Gallery tab: saved figures and controllers of the current state, opened back through
- * the same checks as a link.
+ * The Gallery tab: saved figures and controllers of the app's current state, opened back
+ * through the same checks as a link.
  */
-import type { Catalog } from '../app/catalog';
-import type { Action } from '../app/state';
+import { matchingRun, sharedStateOf } from '../app/sharing';
+import { noticeAction, type Action, type AppState } from '../app/state';
 import { canonicalJson } from '../config/canonical';
 import { checkWithCore, type CoreForCheck } from '../config/run';
 import type { SharedState } from '../config/schema';
@@ -12,15 +12,10 @@ import type { GalleryDraft, GalleryEntry } from './store';
 import { figureThumbnail } from './thumbnail';
 
 export interface GalleryTabDeps {
-  catalog(): Catalog | null;
-  /** The app's state as a link would carry it (with the best controller if `withGenome`). */
-  currentState(withGenome: boolean): SharedState | null;
-  /** True when the current run has a best controller to save. */
-  hasBest(): boolean;
+  getState(): AppState;
+  dispatch(action: Action): void;
   /** Opens a saved state as a link would be opened. */
   open(state: SharedState, how: string): void;
-  notice(level: 'info' | 'warn' | 'error', text: string): void;
-  dispatch(action: Action): void;
   core: CoreForCheck;
 }
 
@@ -29,12 +24,14 @@ export function mountGalleryTab(deps: GalleryTabDeps): GalleryView | null {
   const mount = document.getElementById('gallery-mount');
   if (!mount) return null;
   mount.replaceChildren();
+  const { getState, dispatch } = deps;
+  const currentState = (withGenome: boolean): SharedState | null => sharedStateOf(getState(), withGenome);
   const draftFor = (kind: 'figure' | 'controller'): GalleryDraft | null => {
-    const state = deps.currentState(kind === 'controller');
+    const state = currentState(kind === 'controller');
     if (!state || (kind === 'controller' && !state.genome)) return null;
     const fig = state.config.figure;
     const problem =
-      deps.catalog()?.problems.find((p) => canonicalJson(p.fitness) === canonicalJson(state.config.fitness))?.name ?? 'custom fitness';
+      getState().catalog?.problems.find((p) => canonicalJson(p.fitness) === canonicalJson(state.config.fitness))?.name ?? 'custom fitness';
     const algo = 'preset' in state.algorithm ? state.algorithm.preset : state.algorithm.algorithm;
     const name = kind === 'figure' ? fig.name : `${fig.name} · ${problem} · ${algo} seed ${state.seed}`;
     return {
@@ -49,17 +46,17 @@ export function mountGalleryTab(deps: GalleryTabDeps): GalleryView | null {
     onOpen: (entry: GalleryEntry) => {
       const checked = checkWithCore(entry.state, deps.core);
       if (!checked.ok) {
-        deps.notice('error', `“${entry.name}” cannot be opened: ${checked.error}.`);
+        dispatch(noticeAction('error', `“${entry.name}” cannot be opened: ${checked.error}.`));
         return;
       }
       deps.open(entry.state, 'from the gallery');
-      deps.notice('info', `Opened “${entry.name}” from the gallery.`);
-      if (!entry.state.genome) deps.dispatch({ type: 'tab', tab: 'evolve' });
+      dispatch(noticeAction('info', `Opened “${entry.name}” from the gallery.`));
+      if (!entry.state.genome) dispatch({ type: 'tab', tab: 'evolve' });
     },
     source: {
       figure: () => draftFor('figure'),
       controller: () => draftFor('controller'),
-      available: () => ({ figure: deps.currentState(false) !== null, controller: deps.hasBest() }),
+      available: () => ({ figure: currentState(false) !== null, controller: !!matchingRun(getState())?.best }),
     },
   });
 }

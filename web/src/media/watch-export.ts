@@ -2,14 +2,13 @@
  * The Watch view's export buttons: the current frame as PNG, the whole replay as a WebM
  * video (played once at 1×, then the replay settings are put back).
  */
-import type { Action, AppState } from '../app/state';
+import { noticeAction, type Action, type AppState } from '../app/state';
 import { h } from '../editor/dom';
 import { exportPng, exportWebm, RecordingError } from './export';
 
 export interface WatchExportDeps {
   getState(): AppState;
   dispatch(action: Action): void;
-  notice(level: 'info' | 'warn' | 'error', text: string): void;
 }
 
 export interface WatchExport {
@@ -19,7 +18,8 @@ export interface WatchExport {
 
 /** Adds the buttons to the Watch view's transport bar; null when the page has none. */
 export function mountWatchExport(deps: WatchExportDeps): WatchExport | null {
-  const { getState, dispatch, notice } = deps;
+  const { getState, dispatch } = deps;
+  const notice = (level: 'info' | 'error', text: string): void => dispatch(noticeAction(level, text));
   const transport = document.querySelector('#watch .transport');
   const canvas = document.getElementById('watch-canvas') as HTMLCanvasElement | null;
   if (!transport || !canvas) return null;
