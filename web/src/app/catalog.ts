@@ -5,6 +5,7 @@
  */
 import type { AlgorithmJson, RunSpec } from '../config/run';
 import { CATALOGUE } from '../generated/catalogue';
+import * as fmt from './format';
 
 /** A run with the configuration as the core wrote it. */
 export type RunSpecJson = RunSpec<ConfigJson, AlgorithmJson>;
@@ -168,3 +169,7 @@ export function parseWhole(text: string, lo: number, hi: number): number | null 
   const n = Number(t);
   return Number.isSafeInteger(n) && n >= lo && n <= hi ? n : null;
 }
+
+/** Why a whole-number field was refused. */
+export const wholeNumberError = (what: string, lo: number, hi: number): string =>
+  `${what} must be a whole number from ${fmt.count(lo)} to ${fmt.count(hi)}.`;

@@ -1,7 +1,7 @@
 /**
  * The Compare view's chart (uPlot): mean best-so-far against evaluations, one line per
  * preset with its 95% confidence band, linear or logarithmic x, series shown or hidden
- * from the legend.
+ * from the legend; the cursor read-out beside the pointer.
  */
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
@@ -14,17 +14,44 @@ import { shortCount } from './svg';
 export const MAX_BANDS = 6;
 
 export interface CompareChart {
-  /** Draws `data`; rebuilds only when the data or the x scale changed. */
+  /**
+   * The static layer: draws `data`. A new plot when the lines, the hidden set or the x
+   * scale changed; only new data (setData) when the results did; nothing otherwise.
+   */
   update(data: MeanCurves | null, logX: boolean, hidden: readonly string[]): void;
+  /** The interactive layer: the cursor read-out at `left` (px), or none. uPlot draws the cursor itself. */
+  readout(nodes: readonly Node[] | null, left: number): void;
   /** The chart's canvas (for PNG export), or null before the first draw. */
   canvas(): HTMLCanvasElement | null;
   destroy(): void;
 }
 
-export function createCompareChart(container: HTMLElement): CompareChart {
+/** What the chart shows; {@link chartChange} compares two. */
+export interface ChartInput {
+  data: MeanCurves;
+  logX: boolean;
+  hidden: readonly string[];
+}
+
+/** How the chart goes from `prev` (null: no plot) to `next`: a new plot, new data only, or nothing. */
+export function chartChange(prev: ChartInput | null, next: ChartInput): 'build' | 'data' | 'none' {
+  const layout = (c: ChartInput): string =>
+    JSON.stringify([c.data.curves.map((x) => x.preset), c.data.x.length, c.logX, [...new Set(c.hidden)].sort()]);
+  if (!prev || layout(prev) !== layout(next)) return 'build';
+  return prev.data === next.data ? 'none' : 'data';
+}
+
+/** The tip beside the cursor, on its right in the left half and on its left in the right half. */
+export function tipPlacement(left: number, width: number): { left: string; right: string } {
+  const flip = left > width / 2;
+  return { left: flip ? '' : `${left + 14}px`, right: flip ? `${width - left + 14}px` : '' };
+}
+
+/** `onCursor` hears the x index under the pointer and its left offset (px), or nulls off the plot. */
+export function createCompareChart(container: HTMLElement, onCursor: (index: number | null, left: number | null) => void): CompareChart {
   let plot: uPlot | null = null;
-  let lastData: MeanCurves | null = null;
-  let lastLog = false;
+  let shown: ChartInput | null = null;
+  let tip: HTMLDivElement | null = null;
   const size = (): { width: number; height: number } => ({
     width: Math.max(240, container.clientWidth),
     height: Math.max(220, container.clientHeight),
@@ -32,53 +59,16 @@ export function createCompareChart(container: HTMLElement): CompareChart {
   const ro = new ResizeObserver(() => plot?.setSize(size()));
   ro.observe(container);
 
-  let tip: HTMLDivElement | null = null;
-  /** The hover read-out: evaluations, then the shown presets' means there, best first. */
-  const showTip = (u: uPlot, data: MeanCurves, hidden: Set<string>): void => {
-    const idx = u.cursor.idx;
-    if (!tip) return;
-    if (idx === null || idx === undefined || u.cursor.left === undefined || u.cursor.left < 0) {
-      tip.hidden = true;
-      return;
-    }
-    const rows = data.curves
-      .filter((c) => !hidden.has(c.preset) && c.mean[idx] !== null)
-      .map((c) => ({ preset: c.preset, v: c.mean[idx]! }))
-      .sort((a, b) => b.v - a.v);
-    const shown = rows.slice(0, 8);
-    tip.replaceChildren();
-    const head = document.createElement('div');
-    head.className = 'tip-head';
-    head.textContent = `${(data.x[idx] ?? 0).toLocaleString('en-US')} evaluations`;
-    tip.append(head);
-    for (const r of shown) {
-      const row = document.createElement('div');
-      const sw = document.createElement('i');
-      sw.className = 'sw';
-      sw.style.background = presetColor(r.preset);
-      row.append(sw, `${r.preset} `, Object.assign(document.createElement('b'), { textContent: r.v.toFixed(4) }));
-      tip.append(row);
-    }
-    if (rows.length > shown.length) {
-      const more = document.createElement('div');
-      more.className = 'tip-more';
-      more.textContent = `+ ${rows.length - shown.length} more`;
-      tip.append(more);
-    }
-    tip.hidden = shown.length === 0;
-    const left = u.cursor.left;
-    const flip = left > u.over.clientWidth / 2;
-    tip.style.left = flip ? '' : `${left + 14}px`;
-    tip.style.right = flip ? `${u.over.clientWidth - left + 14}px` : '';
-  };
+  const columns = (data: MeanCurves): uPlot.AlignedData =>
+    [data.x, ...data.curves.flatMap((c) => [c.mean, c.hi, c.lo])] as uPlot.AlignedData;
 
-  const build = (data: MeanCurves, logX: boolean, hidden: Set<string>): void => {
+  const build = ({ data, logX, hidden: hiddenList }: ChartInput): void => {
     plot?.destroy();
     container.replaceChildren();
+    const hidden = new Set(hiddenList);
     const series: uPlot.Series[] = [{}];
     const bands: uPlot.Band[] = [];
     const visible = data.curves.filter((c) => !hidden.has(c.preset)).length;
-    const columns: (number | null)[][] = [];
     for (const c of data.curves) {
       const color = presetColor(c.preset);
       const show = !hidden.has(c.preset);
@@ -90,7 +80,6 @@ export function createCompareChart(container: HTMLElement): CompareChart {
       );
       // Bands only while few lines are shown: twenty overlapping bands read as fog.
       if (visible <= MAX_BANDS) bands.push({ series: [base + 1, base + 2], fill: withAlpha(color, 0.1) });
-      columns.push(c.mean, c.hi, c.lo);
     }
     const opts: uPlot.Options = {
       ...size(),
@@ -103,7 +92,7 @@ export function createCompareChart(container: HTMLElement): CompareChart {
           : { time: false, range: (_u, _lo, hi) => [0, hi] },
         // From the visible means only: with few runs a 95% band can be many times wider
         // than the spread of the means, and would flatten every line (it is clipped).
-        y: { range: (u) => meanRange(u, data) },
+        y: { range: (u) => meanRange(u, shown?.data ?? data) },
       },
       axes: [
         {
@@ -116,9 +105,10 @@ export function createCompareChart(container: HTMLElement): CompareChart {
       ],
       series,
       bands,
+      // uPlot moves its cursor without redrawing the plot; the read-out follows through the state.
+      hooks: { setCursor: [(u) => onCursor(u.cursor.idx ?? null, u.cursor.left ?? null)] },
     };
-    opts.hooks = { setCursor: [(u) => showTip(u, data, hidden)] };
-    plot = new uPlot(opts, [data.x, ...columns] as uPlot.AlignedData, container);
+    plot = new uPlot(opts, columns(data), container);
     tip = document.createElement('div');
     tip.className = 'chart-tip';
     tip.hidden = true;
@@ -128,25 +118,33 @@ export function createCompareChart(container: HTMLElement): CompareChart {
     container.dataset.bands = String(visible <= MAX_BANDS);
   };
 
-  let lastHidden = '';
   return {
-    update(data, logX, hiddenList) {
-      const hidden = new Set(hiddenList);
+    update(data, logX, hidden) {
       if (!data || data.curves.length === 0) {
-        if (plot) {
-          plot.destroy();
-          plot = null;
-        }
-        lastData = data;
+        plot?.destroy();
+        plot = null;
+        tip = null;
+        shown = null;
         return;
       }
-      const key = [...hidden].sort().join('|');
-      if (data !== lastData || logX !== lastLog || key !== lastHidden || !plot) {
-        build(data, logX, hidden);
-        lastData = data;
-        lastLog = logX;
-        lastHidden = key;
+      const next = { data, logX, hidden };
+      const change = chartChange(shown, next);
+      shown = next;
+      // New results keep the plot: setData happens here only, when the data changed.
+      if (change === 'build') build(next);
+      else if (change === 'data') plot!.setData(columns(data));
+    },
+    readout(nodes, left) {
+      if (!tip || !plot) return;
+      if (!nodes) {
+        tip.hidden = true;
+        return;
       }
+      tip.replaceChildren(...nodes);
+      const place = tipPlacement(left, plot.over.clientWidth);
+      tip.style.left = place.left;
+      tip.style.right = place.right;
+      tip.hidden = false;
     },
     canvas: () => container.querySelector('canvas'),
     destroy() {

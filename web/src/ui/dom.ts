@@ -1,7 +1,6 @@
 /** Small DOM helpers for the views: look-ups that fail loudly, and writes that skip no-ops. */
 
-import { parseWhole } from '../app/catalog';
-import * as fmt from '../app/format';
+import { parseWhole, wholeNumberError } from '../app/catalog';
 
 export function byId<T extends HTMLElement = HTMLElement>(id: string, root: Document | HTMLElement = document): T {
   const el = root instanceof Document ? root.getElementById(id) : root.querySelector<T>(`#${CSS.escape(id)}`);
@@ -116,7 +115,7 @@ export function checkWholeField(
 ): number | null {
   const v = parseWhole(input.value, lo, hi);
   if (v === null) {
-    errors.set(key, `${what} must be a whole number from ${fmt.count(lo)} to ${fmt.count(hi)}.`);
+    errors.set(key, wholeNumberError(what, lo, hi));
     input.setAttribute('aria-invalid', 'true');
   } else {
     errors.delete(key);
