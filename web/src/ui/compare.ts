@@ -111,6 +111,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     const b = (e.target as HTMLElement).closest<HTMLElement>('[data-logx]');
     if (b) dispatch({ type: 'compare-logx', logX: b.dataset.logx === '1' });
   });
+  // uPlot also reports a cursor that has not moved (after setData, a resize); those need no render.
   const onCursor = (index: number | null, left: number | null): void => {
     const cursor = index === null || left === null || left < 0 ? null : { index, left };
     const now = deps.getState().compare.cursor;
