@@ -28,13 +28,16 @@ export function h<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Attrs = 
   return el;
 }
 
-/** Number input value → number, or null when it is empty or not a finite number. */
-export function readNumber(input: HTMLInputElement): number | null {
-  const t = input.value.trim();
+/** Text → number, or null when it is empty or not a finite number. */
+export function parseNumber(text: string): number | null {
+  const t = text.trim();
   if (t === '') return null;
   const n = Number(t);
   return Number.isFinite(n) ? n : null;
 }
+
+/** Number input value → number, or null when it is empty or not a finite number. */
+export const readNumber = (input: HTMLInputElement): number | null => parseNumber(input.value);
 
 export const DEG = 180 / Math.PI;
 

@@ -10,7 +10,7 @@
  * centre of mass at x = 0; {@link placeStanding} does the same here, so the drawn pose
  * is the initial pose.
  *
- * No DOM: the editor component (rod-editor.ts) and the unit tests use this.
+ * No DOM: the rod editor (rod/) and the unit tests use this.
  */
 import type { Figure, Rod } from '../config/schema';
 

@@ -35,6 +35,15 @@ export function wheelFactor(deltaY: number): number {
 }
 
 /**
+ * Zoom factor of a wheel event: line deltas (`deltaMode` 1) count 40 px a line; a trackpad
+ * pinch arrives as a wheel with Ctrl held, in smaller steps, so it counts four times.
+ */
+export function wheelEventFactor(ev: { deltaY: number; deltaMode: number; ctrlKey: boolean }): number {
+  const delta = ev.deltaMode === 1 ? ev.deltaY * 40 : ev.deltaY;
+  return wheelFactor(ev.ctrlKey ? delta * 4 : delta);
+}
+
+/**
  * One step of a two-finger pinch: the fingers went from `a0`, `b0` to `a1`, `b1`. The
  * content under the midpoint follows the midpoint and scales with the fingers' distance.
  */
