@@ -1,6 +1,17 @@
 import { describe, expect, it } from 'vitest';
 import { toScreen, toWorld } from '../../web/src/render/camera';
-import { applyView, MAX_SCALE, MIN_SCALE, panBy, pinch, VIEW_KEYS, wheelFactor, ZOOM_STEP, zoomAt } from '../../web/src/editor/view';
+import {
+  applyView,
+  MAX_SCALE,
+  MIN_SCALE,
+  panBy,
+  pinch,
+  VIEW_KEYS,
+  wheelEventFactor,
+  wheelFactor,
+  ZOOM_STEP,
+  zoomAt,
+} from '../../web/src/editor/view';
 
 const cam = { scale: 100, originX: 200, originY: 300 };
 
@@ -50,5 +61,11 @@ describe('editor view', () => {
     expect(applyView(cam, VIEW_KEYS.ArrowLeft!, centre)!.originX).toBeGreaterThan(cam.originX);
     expect(applyView(cam, VIEW_KEYS.ArrowDown!, centre)!.originY).toBeLessThan(cam.originY);
     expect(applyView(cam, VIEW_KEYS['0']!, centre)).toBeNull();
+  });
+
+  it('a wheel event: line deltas count 40 px a line, a Ctrl pinch four times its delta', () => {
+    expect(wheelEventFactor({ deltaY: -100, deltaMode: 0, ctrlKey: false })).toBeCloseTo(ZOOM_STEP, 12);
+    expect(wheelEventFactor({ deltaY: -3, deltaMode: 1, ctrlKey: false })).toBeCloseTo(wheelFactor(-120), 12);
+    expect(wheelEventFactor({ deltaY: 10, deltaMode: 0, ctrlKey: true })).toBeCloseTo(wheelFactor(40), 12);
   });
 });
