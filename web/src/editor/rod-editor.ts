@@ -11,8 +11,8 @@
  *       layout: (figure) => ({ genomeLen, joints, senses, rules }),   // optional
  *     });
  *
- * It lives in rod/: the state and its reducer (state.ts), the canvas layers (draw.ts)
- * and the DOM around them (mount.ts).
+ * It lives in rod/: the state and its reducer (state.ts), the canvas layers (draw.ts),
+ * the side panel (form.ts) and the DOM wiring around them (mount.ts).
  */
 export type { FigureCheck } from './check';
 export { type LayoutInfo, mountRodEditor, type RodEditor, type RodEditorOptions } from './rod/mount';
