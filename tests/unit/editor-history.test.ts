@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { canRedo, canUndo, History, record, redo, timeline, undo } from '../../web/src/editor/history';
+import { canRedo, canUndo, record, redo, timeline, undo } from '../../web/src/editor/history';
 
 describe('editor history timeline', () => {
   it('records, undoes and redoes without touching the timelines it came from', () => {
@@ -28,8 +28,13 @@ describe('editor history timeline', () => {
     let t = timeline(0);
     for (let i = 1; i <= 5; i++) t = record(t, i, Object.is, 3);
     expect(t.past).toEqual([2, 3, 4]);
-    const h = new History(0, 2);
-    for (let i = 1; i <= 4; i++) h.push(i);
-    expect([h.undo(), h.undo(), h.undo()]).toEqual([3, 2, 2]);
+    let h = timeline(0);
+    for (let i = 1; i <= 4; i++) h = record(h, i, Object.is, 2);
+    const presents: number[] = [];
+    for (let k = 0; k < 3; k++) {
+      h = undo(h);
+      presents.push(h.present);
+    }
+    expect(presents).toEqual([3, 2, 2]);
   });
 });

@@ -1,6 +1,6 @@
 /** The rod editor's document: drawing ↔ figure, edits, structure checks, undo. */
 import { describe, expect, it } from 'vitest';
-import { History } from '../../web/src/editor/history';
+import { canRedo, canUndo, record, redo, timeline, undo } from '../../web/src/editor/history';
 import { hitTest } from '../../web/src/editor/hit';
 import {
   addRod,
@@ -176,17 +176,18 @@ describe('edits', () => {
 
 describe('history and hits', () => {
   it('undoes and redoes', () => {
-    const h = new History(1);
-    h.push(2);
-    h.push(3);
-    expect(h.undo()).toBe(2);
-    expect(h.undo()).toBe(1);
-    expect(h.canUndo).toBe(false);
-    expect(h.redo()).toBe(2);
-    h.push(5);
-    expect(h.canRedo).toBe(false);
-    h.push(5);
-    expect(h.undo()).toBe(2);
+    let h = record(record(timeline(1), 2), 3);
+    h = undo(h);
+    expect(h.present).toBe(2);
+    h = undo(h);
+    expect(h.present).toBe(1);
+    expect(canUndo(h)).toBe(false);
+    h = redo(h);
+    expect(h.present).toBe(2);
+    h = record(h, 5);
+    expect(canRedo(h)).toBe(false);
+    h = record(h, 5);
+    expect(undo(h).present).toBe(2);
   });
 
   it('finds nodes before rods', () => {

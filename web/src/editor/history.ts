@@ -1,6 +1,6 @@
 /**
- * Undo and redo over immutable snapshots: a {@link Timeline} value with pure steps (for
- * reducers), and {@link History}, the same as a mutable object.
+ * Undo and redo over immutable snapshots: a {@link Timeline} value and pure steps on it,
+ * which the rod editor's reducer keeps in its state.
  */
 
 /** The states before and after the present one, nearest last in both lists. */
@@ -35,52 +35,4 @@ export function undo<T>(t: Timeline<T>): Timeline<T> {
 export function redo<T>(t: Timeline<T>): Timeline<T> {
   if (!t.future.length) return t;
   return { past: [...t.past, t.present], present: t.future[t.future.length - 1]!, future: t.future.slice(0, -1) };
-}
-
-export class History<T> {
-  private t: Timeline<T>;
-
-  constructor(
-    current: T,
-    private readonly limit = HISTORY_LIMIT,
-  ) {
-    this.t = timeline(current);
-  }
-
-  get value(): T {
-    return this.t.present;
-  }
-
-  get canUndo(): boolean {
-    return canUndo(this.t);
-  }
-
-  get canRedo(): boolean {
-    return canRedo(this.t);
-  }
-
-  /** A new state; the redo list is dropped. Equal states (by `same`) are not recorded twice. */
-  push(next: T, same: (a: T, b: T) => boolean = Object.is): void {
-    this.t = record(this.t, next, same, this.limit);
-  }
-
-  /** Replaces the current state without a history entry (e.g. while dragging). */
-  replace(next: T): void {
-    this.t = { ...this.t, present: next };
-  }
-
-  undo(): T {
-    this.t = undo(this.t);
-    return this.t.present;
-  }
-
-  redo(): T {
-    this.t = redo(this.t);
-    return this.t.present;
-  }
-
-  /** Forgets everything before and after: `value` becomes the only state. */
-  reset(value: T): void {
-    this.t = timeline(value);
-  }
 }
