@@ -8,9 +8,78 @@
 //!   fitness, termCount]`, then `termCount` term values, then `frameCount` frames of
 //!   `frameStride` values: `[time, rule, comX, comY, x₀, y₀, x₁, y₁, …, S₀, S₁, …]`.
 
-use crate::scenario::{Evaluation, Frame, Scenario, Simulation};
+use crate::scenario::{Config, Evaluation, Frame, Scenario, Simulation};
+use crate::search::presets::AlgorithmSpec;
 use crate::{figure, fitness, physics};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
+
+/// What [`presets_json`] returns.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+#[serde(rename_all = "camelCase")]
+pub struct Presets {
+    /// The figure presets.
+    pub figures: Vec<FigurePreset>,
+    /// The problem presets.
+    pub problems: Vec<ProblemPreset>,
+    /// The default physics settings, every field given.
+    pub physics: physics::PhysicsSettings,
+    /// The default configuration.
+    pub default_config: Config,
+}
+
+/// A figure preset.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+pub struct FigurePreset {
+    /// Stable id, e.g. `"star-man"`.
+    pub id: &'static str,
+    /// Display name (the figure's own).
+    pub name: String,
+    /// The figure.
+    pub figure: figure::Figure,
+}
+
+/// A problem preset: a fitness with a name.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+pub struct ProblemPreset {
+    /// Stable id, e.g. `"jump"`.
+    pub id: &'static str,
+    /// Display name.
+    pub name: &'static str,
+    /// The fitness in words ([`fitness::Fitness::describe`]).
+    pub description: String,
+    /// The fitness.
+    pub fitness: fitness::Fitness,
+}
+
+/// One of the algorithm presets [`algorithm_presets_json`] lists.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+pub struct AlgorithmPreset {
+    /// Preset name, e.g. `"SPHC-1"`.
+    pub name: &'static str,
+    /// Its parameters.
+    pub spec: AlgorithmSpec,
+}
+
+/// What [`validate_figure`] returns.
+#[derive(Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
+pub struct FigureCheck {
+    /// True when the figure is valid.
+    pub ok: bool,
+    /// What is wrong, most fundamental first (kind `"parse"` when the JSON does not parse).
+    pub errors: Vec<figure::FigureError>,
+}
+
+/// JSON with every object's keys in sorted order (serde_json's `Value` keeps them sorted):
+/// the form these results have always had.
+fn sorted_json<T: Serialize>(value: &T) -> String {
+    serde_json::to_value(value).map(|v| v.to_string()).unwrap_or_default()
+}
 
 /// Version of the simulation results (see `PHYSICS_VERSION`).
 #[wasm_bindgen]
@@ -18,25 +87,22 @@ pub fn physics_version() -> u32 {
     crate::PHYSICS_VERSION
 }
 
-/// Presets as JSON: `{ figures: [{id, name, figure}], problems: [{id, name, fitness,
-/// description}], physics, defaultConfig }`.
+/// Presets as JSON ([`Presets`]): `{ figures: [{id, name, figure}], problems: [{id, name,
+/// fitness, description}], physics, defaultConfig }`.
 #[wasm_bindgen]
 pub fn presets_json() -> String {
-    let figures: Vec<_> = figure::presets::all()
-        .into_iter()
-        .map(|(id, f)| serde_json::json!({ "id": id, "name": f.name, "figure": f }))
-        .collect();
-    let problems: Vec<_> = fitness::problems::all()
-        .into_iter()
-        .map(|(id, name, f)| serde_json::json!({ "id": id, "name": name, "description": f.describe(), "fitness": f }))
-        .collect();
-    serde_json::json!({
-        "figures": figures,
-        "problems": problems,
-        "physics": physics::PhysicsSettings::default(),
-        "defaultConfig": crate::scenario::Config::default_problem(),
+    sorted_json(&Presets {
+        figures: figure::presets::all()
+            .into_iter()
+            .map(|(id, figure)| FigurePreset { id, name: figure.name.clone(), figure })
+            .collect(),
+        problems: fitness::problems::all()
+            .into_iter()
+            .map(|(id, name, fitness)| ProblemPreset { id, name, description: fitness.describe(), fitness })
+            .collect(),
+        physics: physics::PhysicsSettings::default(),
+        default_config: Config::default_problem(),
     })
-    .to_string()
 }
 
 /// The catalogue (limits, parameter ranges, algorithms, presets, term kinds) as JSON; the
@@ -49,20 +115,24 @@ pub fn catalogue_json() -> String {
 /// The default configuration (Mr. Star-Man jump) as JSON.
 #[wasm_bindgen]
 pub fn default_config_json() -> String {
-    serde_json::to_string(&crate::scenario::Config::default_problem()).unwrap_or_default()
+    serde_json::to_string(&Config::default_problem()).unwrap_or_default()
 }
 
-/// Validate a figure given as JSON: `{ ok: bool, errors: [{kind, rod, node, message}] }`.
+/// Validate a figure given as JSON ([`FigureCheck`]): `{ ok: bool, errors: [{kind, rod,
+/// node, message}] }`.
 #[wasm_bindgen]
 pub fn validate_figure(figure_json: &str) -> String {
-    match serde_json::from_str::<figure::Figure>(figure_json) {
-        Err(e) => serde_json::json!({ "ok": false, "errors": [{ "kind": "parse", "rod": null, "node": null, "message": e.to_string() }] }),
-        Ok(f) => match f.validate() {
-            Ok(_) => serde_json::json!({ "ok": true, "errors": [] }),
-            Err(errors) => serde_json::json!({ "ok": false, "errors": errors }),
+    let check = match serde_json::from_str::<figure::Figure>(figure_json) {
+        Err(e) => FigureCheck {
+            ok: false,
+            errors: vec![figure::FigureError { kind: "parse", rod: None, node: None, message: e.to_string() }],
         },
-    }
-    .to_string()
+        Ok(f) => match f.validate() {
+            Ok(_) => FigureCheck { ok: true, errors: Vec::new() },
+            Err(errors) => FigureCheck { ok: false, errors },
+        },
+    };
+    sorted_json(&check)
 }
 
 /// Human-readable reason for an invalid-evaluation code.
@@ -254,14 +324,15 @@ impl Tracer {
     }
 }
 
-/// Names of the algorithm presets (Table 2 of the study, then PGA and CMA-ES), as JSON.
+/// The algorithm presets (Table 2 of the study, then PGA and CMA-ES) with their
+/// parameters, as JSON: `[{name, spec}]` ([`AlgorithmPreset`]).
 #[wasm_bindgen]
 pub fn algorithm_presets_json() -> String {
-    let presets: Vec<_> = crate::search::presets::preset_names()
+    let presets: Vec<AlgorithmPreset> = crate::search::presets::preset_names()
         .iter()
-        .map(|name| serde_json::json!({ "name": name, "spec": crate::search::presets::preset(name) }))
+        .filter_map(|&name| crate::search::presets::preset(name).map(|spec| AlgorithmPreset { name, spec }))
         .collect();
-    serde_json::Value::Array(presets).to_string()
+    sorted_json(&presets)
 }
 
 /// A search run (configuration + algorithm + budget + seed) living in one WASM instance.

@@ -16,9 +16,11 @@ const LANDING_STEPS: usize = 2;
 
 /// What happened physically in one motion.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub struct MotionStats {
     /// Fitness (−∞ when invalid; serialised as null).
+    #[cfg_attr(test, ts(type = "number | null"))]
     pub fitness: f64,
     /// Why the motion is invalid, if it is.
     pub invalid: Option<&'static str>,
@@ -140,18 +142,23 @@ fn takeoff(pose: &World, after: &World, stats: &mut MotionStats) {
 
 /// One variant of the physics an audit re-simulates with.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub struct Variant {
     /// What was changed, e.g. `"dt/4"` or `"contactTolerance×4"`.
     pub name: String,
-    /// The fitness there.
+    /// The fitness there (null when invalid).
+    #[cfg_attr(test, ts(type = "number | null"))]
     pub fitness: f64,
-    /// Relative change against the audited fitness, |f′ − f| / |f|.
+    /// Relative change against the audited fitness, |f′ − f| / |f| (∞, serialised as
+    /// null, when exactly one of them is invalid).
+    #[cfg_attr(test, ts(type = "number | null"))]
     pub change: f64,
 }
 
 /// A motion's audit: its physical record and its fitness under varied physics.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub struct Audit {
     /// The motion at the configured physics.

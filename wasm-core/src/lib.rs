@@ -18,6 +18,8 @@ pub mod range;
 pub mod rng;
 pub mod scenario;
 pub mod search;
+#[cfg(test)]
+mod typescript;
 
 /// Version of the simulation results. Any change that alters a trajectory or a fitness
 /// value must bump it (and the golden hashes under `tests/golden/`).

@@ -13,12 +13,14 @@ use serde::{Deserialize, Serialize};
 
 /// What a user configures: the figure, the physics and the fitness.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct Config {
     /// The figure.
     pub figure: Figure,
     /// Physics parameters (every field optional, defaults in MODEL.md §2).
     #[serde(default)]
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub physics: PhysicsSettings,
     /// The fitness function.
     pub fitness: Fitness,

@@ -59,6 +59,7 @@ pub enum Gene {
 
 /// Offsets and ranges of the genome for one figure.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub struct GenomeLayout {
     /// Number of rules (10).

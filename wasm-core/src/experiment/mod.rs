@@ -16,6 +16,7 @@ pub const MAX_BUDGET: usize = 100_000_000;
 
 /// The algorithm of a run: a named preset of the study, or explicit parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(untagged)]
 pub enum Algorithm {
     /// A preset by name, e.g. `{"preset": "SPHC-1"}`.
@@ -41,6 +42,7 @@ impl Algorithm {
 
 /// Everything a run depends on.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(optional_fields))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct RunSpec {
     /// Figure, physics and fitness.

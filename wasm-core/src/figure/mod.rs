@@ -24,6 +24,7 @@ pub const ROD_MASS: (f64, f64) = (0.01, 1000.0);
 
 /// One rigid rod: a uniform bar between two nodes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct Rod {
     /// First node index.
@@ -40,9 +41,11 @@ pub struct Rod {
     pub angle: f64,
     /// Lower joint limit in radians (ignored for the reference rod).
     #[serde(default = "default_min")]
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub min: f64,
     /// Upper joint limit in radians (ignored for the reference rod).
     #[serde(default = "default_max")]
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub max: f64,
 }
 
@@ -55,6 +58,7 @@ fn default_max() -> f64 {
 
 /// A figure as the user describes it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct Figure {
     /// Display name (rendered as text, never as markup).
@@ -65,11 +69,13 @@ pub struct Figure {
     pub reference: usize,
     /// Nodes that must not touch the ground (a head, say), for fitness penalties.
     #[serde(default)]
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub no_touch: Vec<usize>,
 }
 
 /// What is wrong with a figure; each error points at the offending rod or node.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub struct FigureError {
     /// Machine-readable kind, e.g. `"cycle"`, `"disconnected"`, `"length"`.

@@ -10,6 +10,7 @@ pub const DESCRIPTOR_COUNT: usize = 5;
 
 /// One behaviour descriptor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub enum Descriptor {
     /// Seconds with no node on the ground.

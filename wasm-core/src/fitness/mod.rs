@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 /// One term of the catalogue with its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", rename_all_fields = "camelCase", tag = "term", deny_unknown_fields)]
 pub enum Term {
     /// Highest centre-of-mass height reached, m (the study's jump example).
@@ -20,6 +21,7 @@ pub enum Term {
     Distance {
         /// +1 rewards moving right, −1 left.
         #[serde(default = "one")]
+        #[cfg_attr(test, ts(as = "Option<_>", optional))]
         direction: f64,
     },
     /// Highest height of the lowest node over the motion, m.
@@ -32,13 +34,16 @@ pub enum Term {
     Rotation {
         /// +1 counts counter-clockwise turns, −1 clockwise.
         #[serde(default = "one")]
+        #[cfg_attr(test, ts(as = "Option<_>", optional))]
         direction: f64,
         /// Count the rotation only if the reference rod ends within `upright_tolerance`
         /// of its initial orientation.
         #[serde(default)]
+        #[cfg_attr(test, ts(as = "Option<_>", optional))]
         upright_only: bool,
         /// Tolerance for "upright", rad. Usually π/4.
         #[serde(default = "quarter_pi")]
+        #[cfg_attr(test, ts(as = "Option<_>", optional))]
         upright_tolerance: f64,
     },
     /// Mean horizontal speed of the centre of mass, m/s.
@@ -113,6 +118,7 @@ impl Term {
 
 /// A term with its weight.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub struct WeightedTerm {
     /// Weight; negative weights make penalties.
@@ -124,6 +130,7 @@ pub struct WeightedTerm {
 
 /// A fitness function: Σ weight × term.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct Fitness {
     /// The terms.

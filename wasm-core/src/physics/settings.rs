@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Which physical model simulates the figure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub enum PhysicsModel {
     /// Servoed joint angles (kinematic shape), Newton–Euler for the whole body.
@@ -32,20 +33,27 @@ pub const PHYSICS_RANGES: [Range; 12] = [
 
 /// Physics parameters. Units are SI.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct PhysicsSettings {
     /// Model choice.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub model: PhysicsModel,
     /// Time step in seconds. Usually 1/400 (2.5 ms), chosen by the convergence study on
     /// evolved controllers in docs/physics.md. It should divide `control_interval`.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub dt: f64,
     /// Simulated duration in seconds. Usually 5.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub duration: f64,
     /// Seconds between controller ticks (sensing and rule switching). Usually 0.01.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub control_interval: f64,
     /// Gravitational acceleration, m/s². Usually 9.81.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub gravity: f64,
     /// Joint speed cap ω_max, rad/s. Usually 10.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub omega_max: f64,
     /// Joint acceleration bound α_max, rad/s²: a joint's rate changes by at most
     /// α_max·dt per step, and joints brake at this rate before their limits. Usually 120:
@@ -53,25 +61,32 @@ pub struct PhysicsSettings {
     /// about L·α_max/g ≈ 7 body weights on top of the L·ω_max²/g ≈ 6 of a limb turning at
     /// full speed. At 150 the best evolved jumps pushed off with up to 20.9 body weights
     /// (20 ms average); at 120 they stay under 20 (docs/physics.md §2).
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub alpha_max: f64,
     /// Coulomb friction coefficient μ. Usually 1.0.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub friction: f64,
     /// Contact solver tolerance: the solve stops once no contact impulse changes by more
     /// than this fraction of the figure's weight impulse M·g·dt in a sweep. Usually 1e-6.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub contact_tolerance: f64,
     /// Contact solver cap on sweeps of its projected Gauss–Seidel stage per step. Usually
     /// 64; that stage only runs when the active-set stage's modes did not settle.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub contact_sweeps: u32,
     /// Compliance of the active-set stage's rows, in units of 1/M (velocity per impulse).
     /// Usually 1e-9: only there to make redundant contacts solvable (the least-norm split).
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub contact_compliance: f64,
     /// Guard: a node deeper below ground than this fraction of the figure's extent makes
     /// the evaluation invalid. Usually 0.05 (rigid contact keeps nodes within about a
     /// millimetre of the ground, so only a failed solve gets there).
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub depth_guard: f64,
     /// Guard: a node faster than this many times the figure's characteristic speed
     /// ω_max·extent + √(2·g·extent) makes the evaluation invalid. Usually 4 (Mr. Star-Man:
     /// 4 × 16.9 ≈ 68 m/s).
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub speed_guard: f64,
 }
 

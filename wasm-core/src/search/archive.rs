@@ -12,6 +12,7 @@ pub const MAX_BINS: usize = 100;
 /// One axis of a grid: a descriptor's range cut into equal bins. Values outside the range
 /// fall into the outermost bins.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct GridAxis {
     /// The descriptor along this axis.
@@ -58,6 +59,7 @@ impl GridAxis {
 
 /// A grid over two descriptors; cell `bin_x + bins_x · bin_y`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct Grid {
     /// The horizontal axis.

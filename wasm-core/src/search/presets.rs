@@ -41,6 +41,7 @@ pub const DEFAULT_PGA_SIDE: usize = 20;
 
 /// Which algorithm a spec runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "lowercase")]
 pub enum AlgorithmId {
     /// Random generate-and-test (baseline).
@@ -155,6 +156,7 @@ impl AlgorithmId {
 /// secondary parameters, "use the default"); a field the algorithm does not use is an
 /// error in [`AlgorithmSpec::build`], so a misplaced parameter never goes unnoticed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS), ts(optional_fields))]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct AlgorithmSpec {
     /// The algorithm.

@@ -271,6 +271,7 @@ pub fn cross_and_mutate(
 
 /// What a roulette wheel weighs genomes by.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub enum RouletteWeights {
     /// The fitness shifted by the population's minimum (MODEL.md §5.2) **\[default\]**.
