@@ -11,27 +11,13 @@
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { decodeGenome } from '../web/src/config/base64url';
-import { SCHEMA_VERSION, type Config } from '../web/src/config/schema';
+import { SCHEMA_VERSION, type SharedState } from '../web/src/config/schema';
 import { encodeShareUrl, ShareEncodeError } from '../web/src/config/share';
+import type { Audit, Variant } from '../web/src/generated/core-types';
+import { parseAudit } from '../web/src/wasm/core-json';
 import { loadCoreNode } from '../web/src/wasm/node';
 import { parseRecords, sortRecords, stableJson, STUDY_FORMAT, type RunRecord, type Study } from './study';
 import { intOption, parseOptions, runCommand, UsageError } from './usage';
-
-/** One motion's audit as the core reports it (`Core.audit`). */
-export interface CoreAudit {
-  stats: {
-    fitness: number | null;
-    invalid: string | null;
-    pushForce: number;
-    landingImpulse: number;
-    flights: number;
-    takeoffSpeed: number;
-    takeoffBound: number;
-    takeoffRatio: number;
-    unsettledSteps: number;
-  };
-  variants: { name: string; fitness: number | null; change: number | null }[];
-}
 
 export interface AuditRow {
   preset: string;
@@ -43,11 +29,11 @@ export interface AuditRow {
   /** The run's best motion as a share link fragment (`#share=…`): append it to the app's
    * address to watch it, or null if it cannot be shared. */
   share: string | null;
-  audit: CoreAudit;
+  audit: Audit;
 }
 
 /** |f′ − f| / |f| of a variant (∞ for a variant that turned invalid). */
-const changeOf = (v: CoreAudit['variants'][number]): number => v.change ?? Number.POSITIVE_INFINITY;
+const changeOf = (v: Variant): number => v.change ?? Number.POSITIVE_INFINITY;
 
 /** Audits every run of the study in `dir`. */
 export function auditStudy(
@@ -83,7 +69,7 @@ export function auditStudy(
   const rows: AuditRow[] = [];
   records.forEach((r, i) => {
     const genome = decodeGenome(r.genome, 100_000);
-    const audit = JSON.parse(scenario.audit(genome, refine)) as CoreAudit;
+    const audit = parseAudit(scenario.audit(genome, refine));
     const replayed = audit.stats.fitness ?? Number.NEGATIVE_INFINITY;
     rows.push({ preset: r.preset, run: r.run, seed: r.seed, best: r.best, replayed, share: shareFragment(study, r, genome), audit });
     progress?.(i + 1, records.length);
@@ -100,7 +86,7 @@ function shareFragment(study: Study, r: RunRecord, genome: ArrayLike<number>): s
         v: SCHEMA_VERSION,
         physicsVersion: study.physicsVersion,
         title: `${study.title}: ${r.preset} run ${r.run}`,
-        config: study.config as Config,
+        config: study.config as SharedState['config'],
         algorithm: { preset: r.preset },
         budget: study.evals,
         seed: r.seed,

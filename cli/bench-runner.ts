@@ -15,6 +15,7 @@ import { Coordinator, type JobResult, type Parallelism, type RunJob } from '../w
 import { startCoreNodeWorker } from '../web/src/workers/node-endpoint';
 import { loadCoreNode } from '../web/src/wasm/node';
 import type { CoreModule, SearchModule } from '../web/src/wasm/core';
+import { parseCoreConfig } from '../web/src/wasm/core-json';
 
 const { values } = parseArgs({
   options: { evals: { type: 'string' }, workers: { type: 'string' } },
@@ -24,7 +25,7 @@ const evals = Number(values.evals ?? 4000);
 const counts = (values.workers ?? '1,2').split(',').map(Number);
 
 const core = loadCoreNode() as CoreModule & SearchModule;
-const config = JSON.parse(core.default_config_json()) as unknown;
+const config = parseCoreConfig(core.default_config_json());
 const spec = (preset: string, seed: number, budget = evals) => ({ config, algorithm: { preset }, budget, seed });
 
 interface Case {

@@ -54,6 +54,7 @@ import { parseWith, type AlgorithmChoice, type Config } from '../web/src/config/
 import { renderAtlasSvg } from '../web/src/report/atlas-svg';
 import type { ArchiveReport } from '../web/src/workers/coordinator';
 import { CATALOGUE } from '../web/src/generated/catalogue';
+import { parseAlgorithmPresets, parsePresets as parseCorePresets } from '../web/src/wasm/core-json';
 import { intOption, parseOptions, runCommand as run, UsageError } from './usage';
 
 export { UsageError };
@@ -130,11 +131,7 @@ interface ConfigChoice {
 }
 
 async function loadConfig(core: CoreAll, opts: { config?: string; figure?: string; problem?: string }): Promise<ConfigChoice> {
-  const presets = JSON.parse(core.presets_json()) as {
-    figures: { id: string; figure: { name?: string } }[];
-    problems: { id: string; name: string; fitness: unknown }[];
-    physics: unknown;
-  };
+  const presets = parseCorePresets(core.presets_json());
   let choice: ConfigChoice;
   if (opts.config !== undefined) {
     if (opts.figure || opts.problem) throw new UsageError('use either --config or --figure/--problem, not both');
@@ -192,7 +189,7 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
  * default list that take it, and a named preset that does not is refused.
  */
 function parsePresets(core: CoreAll, text: string | undefined, only?: readonly string[]): string[] {
-  const all = JSON.parse(core.algorithm_presets_json()) as { name: string; spec: { algorithm: string } }[];
+  const all = parseAlgorithmPresets(core.algorithm_presets_json());
   const known = all.map((p) => p.name);
   const takes = (name: string): boolean => !only || only.includes(all.find((p) => p.name === name)?.spec.algorithm ?? '');
   if (text === undefined) return DEFAULT_PRESETS.filter((p) => known.includes(p) && takes(p));
@@ -331,7 +328,7 @@ function ablationNamed(name: string, value: unknown): { name: string; value: unk
 
 /** The study's record of an ablation: every preset's spec with the option set. */
 function ablationOf(core: CoreAll, a: { name: string; value: unknown }, presets: string[]): NonNullable<Study['ablation']> {
-  const all = JSON.parse(core.algorithm_presets_json()) as { name: string; spec: Record<string, unknown> }[];
+  const all = parseAlgorithmPresets(core.algorithm_presets_json());
   const specs: Record<string, unknown> = {};
   for (const p of presets) specs[p] = { ...all.find((x) => x.name === p)!.spec, [a.name]: a.value };
   return { name: a.name, value: a.value, specs };
@@ -404,7 +401,13 @@ async function runCommand(argv: string[]): Promise<number> {
   const checkpoint = base ? base.checkpoint : intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
   const workers = intOption('workers', values.workers, Math.max(1, availableParallelism()), 1, 256);
   const qd = presets.some((p) => CATALOGUE.presets.find((x) => x.name === p)?.algorithm === 'mapelites');
-  const grid: unknown = base ? base.grid : values.grid !== undefined ? parseGrid(values.grid) : qd ? CATALOGUE.grid.default : undefined;
+  const grid: Grid | undefined = base
+    ? base.grid
+    : values.grid !== undefined
+      ? parseGrid(values.grid)
+      : qd
+        ? CATALOGUE.grid.default
+        : undefined;
   let shard: Shard | null = null;
   if (values.shard === 'auto') {
     try {

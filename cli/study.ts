@@ -8,6 +8,7 @@
 import { holmMatrix, MIN_RUNS_FOR_TESTS, mannWhitneyU, meanCI, summarize, type Summary, varghaDelaneyA } from '../web/src/stats/index';
 import { renderComparisonSvg, type ComparisonData } from '../web/src/report/comparison-svg';
 import { checkpointCounts, type RunSpecJson } from '../web/src/workers/coordinator';
+import type { Grid } from '../web/src/generated/core-types';
 
 /** Format version of study.json and the CSV layouts. */
 export const STUDY_FORMAT = 2;
@@ -24,7 +25,7 @@ export interface Study {
   checkpoint: number;
   physicsVersion: number;
   /** The behaviour grid every run is mapped on (absent: no run is mapped). */
-  grid?: unknown;
+  grid?: Grid;
   /**
    * An ablation of one of the study's defaults (docs/MODEL.md §5.8): its option and value,
    * and the spec each preset runs with (the preset's parameters plus the option).

@@ -6,6 +6,8 @@
 import fc from 'fast-check';
 import * as v from 'valibot';
 import { beforeAll, describe, expect, it, vi } from 'vitest';
+import type { Presets } from '../../web/src/generated/core-types';
+import { parseAlgorithmPresets, parsePresets } from '../../web/src/wasm/core-json';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import * as pkg from '@core/evomotion_core.js';
 import { checkWithCore, configJson, newSharedState, runSpecJson } from '../../web/src/config/run';
@@ -36,11 +38,6 @@ import {
 } from '../../web/src/editor/model';
 import { describeFitness } from '../../web/src/editor/terms';
 
-type Presets = {
-  figures: { id: string; figure: unknown }[];
-  problems: { id: string; name: string; fitness: unknown; description: string }[];
-  defaultConfig: unknown;
-};
 // Property tests on the real core: give them room on a busy 2-core machine.
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -49,7 +46,7 @@ let version: number;
 
 beforeAll(() => {
   loadCoreNode();
-  presets = JSON.parse(pkg.presets_json()) as Presets;
+  presets = parsePresets(pkg.presets_json());
   version = pkg.physics_version();
 });
 
@@ -81,7 +78,7 @@ describe('schema and core agree', () => {
   it('every preset figure, problem and algorithm passes the schema, and the default state the core', () => {
     for (const f of presets.figures) expect(parseFigure(f.figure).ok, f.id).toBe(true);
     for (const p of presets.problems) expect(parseFitness(p.fitness).ok, p.id).toBe(true);
-    const algos = JSON.parse(pkg.algorithm_presets_json()) as { name: string; spec: unknown }[];
+    const algos = parseAlgorithmPresets(pkg.algorithm_presets_json());
     for (const a of algos) {
       const s = newSharedState(presets.defaultConfig, version, { algorithm: { preset: a.name } });
       expect(checkWithCore(s, pkg).ok, a.name).toBe(true);
@@ -91,7 +88,7 @@ describe('schema and core agree', () => {
   });
 
   it('every ablation of the core, at every value, on every preset that takes it, passes the schema and the core; a misplaced one is refused by the core', () => {
-    const algos = JSON.parse(pkg.algorithm_presets_json()) as { name: string; spec: Record<string, unknown> }[];
+    const algos = parseAlgorithmPresets(pkg.algorithm_presets_json());
     const schemaFields = Object.keys(AlgorithmSpecSchema.pipe[0].entries);
     for (const a of CATALOGUE.ablations) {
       expect(schemaFields, a.name).toContain(a.name);

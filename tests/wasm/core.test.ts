@@ -5,6 +5,7 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import type { CoreModule } from '../../web/src/wasm/core';
+import { parseCoreConfig, parsePresets } from '../../web/src/wasm/core-json';
 import { WorkerPool } from '../../web/src/workers/pool';
 import { parseEvaluation } from '../../web/src/app/state';
 import { fakeEndpoint } from '../support/fakes';
@@ -19,9 +20,9 @@ describe('WASM core in Node', () => {
   it('reports a physics version and a default configuration', () => {
     const v = core.physics_version();
     expect(Number.isInteger(v) && v >= 1).toBe(true);
-    const config = JSON.parse(core.default_config_json()) as Record<string, unknown>;
+    const config = parseCoreConfig(core.default_config_json());
     expect(Object.keys(config)).toEqual(expect.arrayContaining(['figure', 'physics', 'fitness']));
-    const presets = JSON.parse(core.presets_json()) as { figures: unknown[]; problems: unknown[] };
+    const presets = parsePresets(core.presets_json());
     expect(presets.figures.length).toBeGreaterThanOrEqual(1);
     expect(presets.problems.length).toBeGreaterThanOrEqual(1);
   });

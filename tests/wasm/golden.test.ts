@@ -7,6 +7,8 @@ import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
+import type { Presets } from '../../web/src/generated/core-types';
+import { parseGrid, parsePresets } from '../../web/src/wasm/core-json';
 import { f64Bits, fnv1aF64 } from '../support/fnv';
 
 interface GoldenCase {
@@ -42,15 +44,11 @@ const searchGolden = JSON.parse(readFileSync(fileURLToPath(new URL('../golden/se
 };
 
 let core: CoreModule & SearchModule;
-let presets: {
-  figures: { id: string; figure: unknown }[];
-  problems: { id: string; fitness: unknown }[];
-  physics: unknown;
-};
+let presets: Presets;
 
 beforeAll(() => {
   core = loadCoreNode() as CoreModule & SearchModule;
-  presets = JSON.parse(core.presets_json());
+  presets = parsePresets(core.presets_json());
 });
 
 describe('determinism goldens (same file as cargo test)', () => {
@@ -124,7 +122,7 @@ describe('atlas goldens (same file as cargo test): runs mapped on a behaviour gr
         expect(f64Bits(run.qd_score())).toBe(r.qdScoreBits);
         expect(run.coverage() * 80).toBeCloseTo(r.cells, 9);
       }
-      expect(JSON.parse(stepped.grid_json())).toEqual(searchGolden.atlasGrid);
+      expect(parseGrid(stepped.grid_json())).toEqual(searchGolden.atlasGrid);
     } finally {
       stepped.free();
       batched.free();

@@ -8,6 +8,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { Worker } from 'node:worker_threads';
 import { loadCoreNode } from '../../web/src/wasm/node';
+import type { Grid } from '../../web/src/generated/core-types';
 import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
 import {
   Coordinator,
@@ -342,11 +343,17 @@ describe('pause, resume, stop', () => {
 
 describe('runs that map behaviours: the archive is independent of the workers', () => {
   // A grid over what short motions do, so that a short run fills many cells.
-  const grid = {
+  const grid: Grid = {
     x: { descriptor: 'airtime', min: 0, max: 0.3, bins: 8 },
     y: { descriptor: 'distance', min: -0.2, max: 0.2, bins: 6 },
   };
-  const mapElites = { algorithm: 'mapelites', population: 16, mutationRate: 1, crossoverRate: 0.2, initialSamples: 64 };
+  const mapElites: RunSpecJson['algorithm'] = {
+    algorithm: 'mapelites',
+    population: 16,
+    mutationRate: 1,
+    crossoverRate: 0.2,
+    initialSamples: 64,
+  };
   const mapped = (algorithm: RunSpecJson['algorithm'], budget: number, seed: number): RunSpecJson => ({
     config,
     algorithm,

@@ -3,11 +3,14 @@
  * read from its JSON (`presets_json()`, `algorithm_presets_json()`), and the run
  * specifications built from a choice. Pure: no DOM, no WASM.
  */
-import type { AlgorithmJson, RunSpec } from '../config/run';
+import type { AlgorithmChoice } from '../config/schema';
+import type { RunSpec } from '../config/run';
 import { CATALOGUE } from '../generated/catalogue';
+import type { AlgorithmPreset as CoreAlgorithmPreset, Presets } from '../generated/core-types';
+import { parseAlgorithmPresets, parsePresets } from '../wasm/core-json';
 
 /** A run with the configuration as the core wrote it. */
-export type RunSpecJson = RunSpec<ConfigJson, AlgorithmJson>;
+export type RunSpecJson = RunSpec<ConfigJson, AlgorithmChoice>;
 
 /** `{figure, physics, fitness}`, kept as the core wrote it. */
 export interface ConfigJson {
@@ -98,18 +101,19 @@ export function summarizeAlgorithm(name: string, spec: Record<string, unknown>):
 
 /** Reads the core's two catalogue JSON texts. Throws with a clear message if either is malformed. */
 export function parseCatalog(presetsJson: string, algorithmsJson: string): Catalog {
-  const presets = JSON.parse(presetsJson) as unknown;
-  const algos = JSON.parse(algorithmsJson) as unknown;
+  // Typed as the core writes them, and checked all the same: a text that is not fails here.
+  const presets = parsePresets(presetsJson) as Partial<Presets> | null;
+  const algos = parseAlgorithmPresets(algorithmsJson) as Partial<CoreAlgorithmPreset>[] | null;
   if (!isRecord(presets) || !Array.isArray(presets.figures) || !Array.isArray(presets.problems)) {
     throw new Error('catalog: presets_json has no figures or problems');
   }
   if (!Array.isArray(algos)) throw new Error('catalog: algorithm_presets_json is not a list');
-  const figures = presets.figures.map((f: unknown, i): FigurePreset => {
+  const figures = presets.figures.map((f, i): FigurePreset => {
     if (!isRecord(f) || !isRecord(f.figure)) throw new Error(`catalog: figure ${i} is malformed`);
     const rods = Array.isArray(f.figure.rods) ? f.figure.rods.length : 0;
     return { id: str(f.id, `figure ${i} id`), name: str(f.name, `figure ${i} name`), figure: f.figure, rods };
   });
-  const problems = presets.problems.map((p: unknown, i): ProblemPreset => {
+  const problems = presets.problems.map((p, i): ProblemPreset => {
     if (!isRecord(p) || !isRecord(p.fitness)) throw new Error(`catalog: problem ${i} is malformed`);
     return {
       id: str(p.id, `problem ${i} id`),
@@ -118,7 +122,7 @@ export function parseCatalog(presetsJson: string, algorithmsJson: string): Catal
       fitness: p.fitness,
     };
   });
-  const algorithms = algos.map((a: unknown, i): AlgorithmPreset => {
+  const algorithms = algos.map((a, i): AlgorithmPreset => {
     if (!isRecord(a) || !isRecord(a.spec)) throw new Error(`catalog: algorithm preset ${i} is malformed`);
     const name = str(a.name, `algorithm preset ${i} name`);
     const algorithm = str(a.spec.algorithm, `algorithm preset ${name} id`);

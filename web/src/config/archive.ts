@@ -6,7 +6,9 @@
  */
 import * as v from 'valibot';
 import { CATALOGUE } from '../generated/catalogue';
+import type { Descriptor, Grid, GridAxis } from '../generated/core-types';
 import { decodeGenome, encodeGenome } from './base64url';
+import type { Expect, Same } from './same-type';
 import {
   AlgorithmSchema,
   ConfigSchema,
@@ -23,7 +25,7 @@ export const ARCHIVE_FORMAT = 'evomotion-archive';
 export const ARCHIVE_VERSION = 1;
 
 /** The descriptors' ids, in the order of a described evaluation (the core's). */
-export const DESCRIPTOR_IDS = CATALOGUE.descriptors.map((d) => d.id) as [string, ...string[]];
+export const DESCRIPTOR_IDS = CATALOGUE.descriptors.map((d) => d.id) as [Descriptor, ...Descriptor[]];
 
 const AxisSchema = v.strictObject({
   descriptor: v.picklist(DESCRIPTOR_IDS, (i) => `unknown descriptor ${JSON.stringify(i.input)}; known: ${DESCRIPTOR_IDS.join(', ')}`),
@@ -38,8 +40,9 @@ export const GridSchema = v.pipe(
   v.check((g) => g.x.min < g.x.max && g.y.min < g.y.max, 'each axis needs min < max'),
   v.check((g) => g.x.descriptor !== g.y.descriptor, 'the two axes need different descriptors'),
 );
-export type Grid = v.InferOutput<typeof GridSchema>;
-export type GridAxis = Grid['x'];
+export type { Grid, GridAxis };
+// Checked by tsc: the schema accepts exactly the core's grid.
+export type GridSchemaIsTheCoreGrid = Expect<Same<v.InferOutput<typeof GridSchema>, Grid>>;
 
 const EliteSchema = v.strictObject({
   cell: intIn(0, CATALOGUE.grid.maxBins ** 2 - 1, 'a cell'),

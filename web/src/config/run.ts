@@ -6,6 +6,7 @@
  * The same state always gives the same JSON text, so the core parses the same numbers:
  * a run restored from a link reproduces bit for bit. Runtime-agnostic.
  */
+import type { RunSpec as CoreRunSpec } from '../generated/core-types';
 import { parseSharedState, SCHEMA_VERSION, type AlgorithmChoice, type Config, type SharedState } from './schema';
 
 /** Default algorithm, budget and seed of a new state (SPHC won the study's comparison). */
@@ -14,20 +15,13 @@ export const DEFAULT_BUDGET = 2000;
 export const DEFAULT_SEED = 0;
 
 /**
- * A run as the core's `SearchRun` takes it: configuration, algorithm, budget, seed. The one
- * definition; what the configuration and algorithm are typed as depends on who holds them:
- * validated here, as the core wrote them in the catalogue ({@link import('../app/catalog').RunSpecJson}),
- * opaque in the coordinator ({@link import('../workers/coordinator').RunSpecJson}).
+ * A run as the core's `SearchRun` takes it (the core's RunSpec): configuration, algorithm,
+ * budget, seed and, for a run that maps behaviours, a grid. What the configuration and
+ * algorithm are typed as depends on who holds them: validated here, as the core wrote them
+ * in the catalogue ({@link import('../app/catalog').RunSpecJson}), opaque in the coordinator
+ * ({@link import('../workers/coordinator').RunSpecJson}).
  */
-export interface RunSpec<C = Config, A = AlgorithmChoice> {
-  config: C;
-  algorithm: A;
-  budget: number;
-  seed: number;
-}
-
-/** An algorithm as JSON: a preset name or an algorithm id with parameters. */
-export type AlgorithmJson = { preset: string } | ({ algorithm: string } & Record<string, unknown>);
+export type RunSpec<C = Config, A = AlgorithmChoice> = Omit<CoreRunSpec, 'config' | 'algorithm'> & { config: C; algorithm: A };
 
 /** `{figure, physics, fitness}` as the core's `Core` constructor takes it. */
 export const configJson = (state: Pick<SharedState, 'config'>): string => JSON.stringify(state.config);

@@ -10,12 +10,16 @@
  * core's own validation (`new Core`, `new SearchRun`) still has the last word, see
  * `checkWithCore` in ./core-check.ts.
  *
- * Field names follow the core's JSON exactly (camelCase throughout).
+ * Field names follow the core's JSON exactly (camelCase throughout), and tsc checks that
+ * each schema accepts exactly the core's type, generated from its Rust types
+ * ({@link SchemasAreTheCoreTypes}).
  *
  * Runtime-agnostic: no DOM, usable from the page, workers and the Node CLI.
  */
 import * as v from 'valibot';
 import { CATALOGUE } from '../generated/catalogue';
+import type * as Core from '../generated/core-types';
+import type { Expect, Same } from './same-type';
 
 /** Version of the shared-state schema (the `v` field and the `v1.` link prefix). */
 export const SCHEMA_VERSION = 2 as const;
@@ -268,24 +272,46 @@ export const SharedStateSchema = v.strictObject(
   objectMessage('the shared state'),
 );
 
-export type Rod = v.InferOutput<typeof RodSchema>;
-export type Figure = v.InferOutput<typeof FigureSchema>;
-export type FitnessTerm = v.InferOutput<typeof TermSchema>;
+// The configuration's types are the core's, generated from its Rust types; the schemas
+// above are checked against them below.
+export type { AlgorithmSpec, Config, Figure, Fitness, PhysicsSettings, Rod } from '../generated/core-types';
+/** One weighted term of the fitness, as the core spells it. */
+export type FitnessTerm = Core.WeightedTerm;
 export type TermKind = FitnessTerm['term'];
-
-// The term kinds the schema spells out must be the core's (checked by tsc: a kind added to
-// or missing from either side makes one of these a type error).
-type CoreTermKind = (typeof CATALOGUE.terms)[number]['term'];
-const schemaKindsAreCore: TermKind extends CoreTermKind ? true : never = true;
-const coreKindsAreSchema: CoreTermKind extends TermKind ? true : never = true;
-void schemaKindsAreCore;
-void coreKindsAreSchema;
-export type Fitness = v.InferOutput<typeof FitnessSchema>;
-export type PhysicsSettings = v.InferOutput<typeof PhysicsSchema>;
-export type Config = v.InferOutput<typeof ConfigSchema>;
-export type AlgorithmSpec = v.InferOutput<typeof AlgorithmSpecSchema>;
-export type AlgorithmChoice = v.InferOutput<typeof AlgorithmSchema>;
+/** An algorithm preset by name, or an algorithm with its parameters. */
+export type AlgorithmChoice = Core.Algorithm;
 export type SharedState = v.InferOutput<typeof SharedStateSchema>;
+
+/** A term with its direction narrowed to ±1, as the schema has it. */
+type UnitDirection<T> = T extends unknown ? ('direction' extends keyof T ? Omit<T, 'direction'> & { direction?: 1 | -1 } : T) : never;
+type SchemaFitness = { terms: UnitDirection<Core.WeightedTerm>[] };
+type SchemaConfig = Omit<Core.Config, 'fitness'> & { fitness: SchemaFitness };
+
+/**
+ * Checked by tsc: each schema accepts exactly the core's type (../generated/core-types.ts),
+ * so a field that one side has and the other lacks fails the build. Where a schema differs
+ * on purpose, the comparison spells out how.
+ */
+export type SchemasAreTheCoreTypes = [
+  Expect<Same<v.InferOutput<typeof RodSchema>, Core.Rod>>,
+  Expect<Same<v.InferOutput<typeof FigureSchema>, Core.Figure>>,
+  Expect<Same<v.InferOutput<typeof PhysicsSchema>, Core.PhysicsSettings>>,
+  // The app offers a direction of exactly ±1; the core takes any finite factor.
+  Expect<Same<v.InferOutput<typeof TermSchema>, UnitDirection<Core.WeightedTerm>>>,
+  Expect<Same<v.InferOutput<typeof FitnessSchema>, SchemaFitness>>,
+  // Absent physics are optional going in, as for the core, and {} (the core's defaults) coming out.
+  Expect<Same<v.InferInput<typeof ConfigSchema>, SchemaConfig>>,
+  Expect<Same<v.InferOutput<typeof ConfigSchema>, Required<SchemaConfig>>>,
+  Expect<Same<v.InferOutput<typeof AlgorithmSpecSchema>, Core.AlgorithmSpec>>,
+  Expect<Same<v.InferOutput<typeof AlgorithmSchema>, Core.Algorithm>>,
+  // A shared state carries a run of the core's, without a behaviour grid (archive files carry those).
+  Expect<
+    Same<
+      Pick<v.InferInput<typeof SharedStateSchema>, 'config' | 'algorithm' | 'budget' | 'seed'>,
+      Omit<Core.RunSpec, 'grid' | 'config'> & { config: SchemaConfig }
+    >
+  >,
+];
 
 export type Parsed<T> = { ok: true; value: T } | { ok: false; error: string };
 
@@ -321,9 +347,9 @@ export function parseWith<S extends v.GenericSchema>(schema: S, input: unknown):
 }
 
 export const parseSharedState = (input: unknown): Parsed<SharedState> => parseWith(SharedStateSchema, input);
-export const parseFigure = (input: unknown): Parsed<Figure> => parseWith(FigureSchema, input);
-export const parseFitness = (input: unknown): Parsed<Fitness> => parseWith(FitnessSchema, input);
-export const parseConfig = (input: unknown): Parsed<Config> => parseWith(ConfigSchema, input);
+export const parseFigure = (input: unknown): Parsed<Core.Figure> => parseWith(FigureSchema, input);
+export const parseFitness = (input: unknown): Parsed<Core.Fitness> => parseWith(FitnessSchema, input);
+export const parseConfig = (input: unknown): Parsed<Core.Config> => parseWith(ConfigSchema, input);
 
 /** Messages of a strict object: not an object, a missing field, or an unknown field. */
 function objectMessage(what: string) {

@@ -4,22 +4,21 @@
  * numbers), then the schema's caps (name, numbers). No DOM.
  */
 import { LIMITS, parseFigure, type Figure } from '../config/schema';
+import type { FigureCheck } from '../generated/core-types';
+import { parseFigureCheck } from '../wasm/core-json';
 import { coreCanCheck, structuralIssues, topologyOf, type EditorDoc, type FigureIssue } from './model';
 
-export interface FigureCheck {
-  ok: boolean;
-  errors: FigureIssue[];
-}
+export type { FigureCheck };
 
 /** The core's `validate_figure(json)` (returns JSON text) or anything returning a check. */
 export type ValidateFigure = (figureJson: string) => string | FigureCheck;
 
 /** Reads what a validator returned; anything unexpected becomes one clear error. */
 export function readCheck(raw: unknown): FigureCheck {
-  let value = raw;
+  let value: unknown = raw;
   if (typeof raw === 'string') {
     try {
-      value = JSON.parse(raw);
+      value = parseFigureCheck(raw);
     } catch {
       return { ok: false, errors: [{ kind: 'check', rod: null, node: null, message: 'The figure check answered something unreadable.' }] };
     }

@@ -13,6 +13,7 @@
  * No DOM: the editor component (rod-editor.ts) and the unit tests use this.
  */
 import type { Figure, Rod } from '../config/schema';
+import type { FigureError } from '../generated/core-types';
 
 export interface Point {
   x: number;
@@ -38,12 +39,7 @@ export interface EditorDoc {
 }
 
 /** An editor-side problem, shaped like the core's `validate_figure` errors. */
-export interface FigureIssue {
-  kind: string;
-  rod: number | null;
-  node: number | null;
-  message: string;
-}
+export type FigureIssue = FigureError;
 
 /** Largest figure the editor lets one draw (the core accepts 16 rods; more is shown as an error). */
 export const EDITOR_MAX_RODS = 24;

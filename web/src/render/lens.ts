@@ -10,21 +10,13 @@
  */
 import type * as Pkg from '@core/evomotion_core.js';
 import { parseCatalog, type Catalog, type ConfigJson } from '../app/catalog';
+import type { GenomeLayout } from '../generated/core-types';
+import { parseLayout } from '../wasm/core-json';
 import { parseTrace, type Trace } from './trace';
 
-export type LensModule = Pick<typeof Pkg, 'Core' | 'presets_json' | 'algorithm_presets_json' | 'invalid_reason' | 'physics_version'>;
+export type { GenomeLayout };
 
-/** The genome layout as `Core.layout_json` describes it. */
-export interface GenomeLayout {
-  rules: number;
-  senses: number;
-  joints: number;
-  rods: number;
-  jointRods: number[];
-  jointLimits: [number, number][];
-  ruleLen: number;
-  senseNames: string[];
-}
+export type LensModule = Pick<typeof Pkg, 'Core' | 'presets_json' | 'algorithm_presets_json' | 'invalid_reason' | 'physics_version'>;
 
 export interface ConfigFacts {
   layout: GenomeLayout;
@@ -66,7 +58,7 @@ export function createLens(mod: LensModule, maxCached = 8): Lens {
     e = {
       core,
       facts: {
-        layout: JSON.parse(core.layout_json()) as GenomeLayout,
+        layout: parseLayout(core.layout_json()),
         fitnessText: core.describe_fitness(),
         nodes: core.initial_nodes(),
         rods: core.rod_nodes(),

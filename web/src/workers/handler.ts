@@ -17,6 +17,8 @@ import {
   type RunStatus,
 } from './protocol';
 import { canonicalJson } from '../config/canonical';
+import type { Presets } from '../generated/core-types';
+import { parsePresets } from '../wasm/core-json';
 
 export { canonicalJson };
 
@@ -31,7 +33,7 @@ type TracerInstance = ReturnType<CoreInstance['tracer']>;
  */
 export function presetFigureName(presetsJson: string, configJson: string): string | null {
   try {
-    const presets = JSON.parse(presetsJson) as { figures?: { name?: unknown; figure?: unknown }[] };
+    const presets = parsePresets(presetsJson) as Partial<Presets>;
     const config = JSON.parse(configJson) as { figure?: { name?: unknown } };
     if (typeof config.figure?.name === 'string' && config.figure.name) return config.figure.name;
     const wanted = canonicalJson(config.figure);

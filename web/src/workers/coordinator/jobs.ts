@@ -4,13 +4,14 @@
  */
 import { CATALOGUE } from '../../generated/catalogue';
 import type { ArchiveElite } from '../../config/archive';
-import type { AlgorithmJson, RunSpec } from '../../config/run';
+import type { RunSpec } from '../../config/run';
+import type { AlgorithmChoice } from '../../config/schema';
 
 /** The best motion found for one cell of a behaviour grid. */
 export type Elite = ArchiveElite;
 
-/** A run as the coordinator passes it on: the configuration and grid are the core's business. */
-export type RunSpecJson = RunSpec<unknown, AlgorithmJson> & { grid?: unknown };
+/** A run as the coordinator passes it on: the configuration is the core's business. */
+export type RunSpecJson = RunSpec<unknown, AlgorithmChoice>;
 
 export interface RunJob {
   id: string;
