@@ -10,7 +10,7 @@ import { CUSTOM_FIGURE, CUSTOM_PROBLEM } from '../../web/src/app/editor';
 import { replayNotice, sharedPartsChanged, sharedStateOf } from '../../web/src/app/sharing';
 import { initialState, update, type AppState } from '../../web/src/app/state';
 import { canonicalJson } from '../../web/src/config/canonical';
-import type { Figure, Fitness } from '../../web/src/config/schema';
+import type { Figure, Fitness, SharedState } from '../../web/src/config/schema';
 import type { FigureCheck } from '../../web/src/editor/check';
 import { CLEARANCE, catalog, JUMP, LAMP, ready, run } from '../support/app-state';
 import { PHYSICS, sampleState, STAR_MAN } from '../support/shared-state';
@@ -109,7 +109,7 @@ describe('opening a shared state', () => {
   it('selects the presets it is, takes its physics, seed, budget and algorithm, and shows its figure afresh', () => {
     const start = run(ready(), { type: 'editor-figure', figure: tripod(), check: LOOP });
     const shared = sampleState({ algorithm: { preset: 'sphc-1' }, seed: 7, budget: 400 });
-    shared.config.fitness = JUMP as Fitness;
+    shared.config.fitness = JUMP as SharedState['config']['fitness'];
     shared.config.physics = { ...PHYSICS, dt: 0.001 };
     const s = update(start, { type: 'share-open', shared, at: 5 });
     expect(s.evolve.form).toMatchObject({ figure: 'star-man', problem: 'jump', algorithm: 'SPHC-1', seed: 7, budget: 400 });
