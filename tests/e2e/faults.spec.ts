@@ -5,24 +5,18 @@
  * explained.
  */
 import { expect, test, type Page } from '@playwright/test';
+import type { PhysicsSettings } from '../../web/src/config/schema';
+import type { TestHooks } from '../../web/src/ui/test-hooks';
 import { ARTIFACTS, collectErrors, debug, nodeCore, nodeRun, openApp, startRun } from './helpers';
 
-type TestHooks = {
-  crashWorker(index: number): boolean;
-  watch(genome: number[], label?: string, physics?: Record<string, unknown>): void;
-};
 const hooks = (page: Page) => ({
   crash: (i: number) => page.evaluate((i) => (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.crashWorker(i), i),
-  watch: (genome: number[], label: string, physics: Record<string, unknown> = {}) =>
-    page.evaluate(
-      ([g, l, p]) =>
-        (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.watch(
-          g as number[],
-          l as string,
-          p as Record<string, unknown>,
-        ),
-      [genome, label, physics] as const,
-    ),
+  watch: (genome: number[], label: string, physics: PhysicsSettings = {}) =>
+    page.evaluate(([g, l, p]) => (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.watch(g, l, p), [
+      genome,
+      label,
+      physics,
+    ] as const),
 });
 
 test('a worker that crashes mid-run is replaced, shown, and the run ends with the same result', async ({ page }) => {

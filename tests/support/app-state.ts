@@ -1,6 +1,7 @@
 /** An app state with the core and a small catalogue known, for tests of the editing and sharing state. */
 import { parseCatalog, type Catalog } from '../../web/src/app/catalog';
 import { initialState, update, type Action, type AppState } from '../../web/src/app/state';
+import type { Fitness } from '../../web/src/config/schema';
 import { PHYSICS, STAR_MAN } from './shared-state';
 
 export const LAMP = {
@@ -8,8 +9,8 @@ export const LAMP = {
   name: 'Lamp',
   rods: STAR_MAN.rods.map((r, i) => (i === 0 ? { ...r, length: 0.8 } : r)),
 };
-export const JUMP = { terms: [{ term: 'maxHeight', weight: 1 }] };
-export const CLEARANCE = { terms: [{ term: 'clearance', weight: 1 }] };
+export const JUMP = { terms: [{ term: 'maxHeight', weight: 1 }] } satisfies Fitness;
+export const CLEARANCE = { terms: [{ term: 'clearance', weight: 1 }] } satisfies Fitness;
 
 export const catalog: Catalog = parseCatalog(
   JSON.stringify({

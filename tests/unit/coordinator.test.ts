@@ -1,5 +1,6 @@
 /** Pure helpers of the coordinator (the worker-driven behaviour is tested in tests/wasm/parallel.test.ts). */
 import { describe, expect, it } from 'vitest';
+import type { AlgorithmChoice } from '../../web/src/config/schema';
 import { checkpointCounts, checkpointsOf, Coordinator, defaultParallelism, joinMigrants } from '../../web/src/workers/coordinator';
 
 describe('coordinator helpers', () => {
@@ -22,7 +23,7 @@ describe('coordinator helpers', () => {
   });
 
   it('chooses the parallelism by algorithm', () => {
-    const s = (algorithm: Record<string, unknown>) => ({ config: {}, algorithm: algorithm as { preset: string }, budget: 1, seed: 0 });
+    const s = (algorithm: AlgorithmChoice) => ({ config: {}, algorithm, budget: 1, seed: 0 });
     expect(defaultParallelism(s({ preset: 'dga-4' }))).toBe('demes');
     expect(defaultParallelism(s({ algorithm: 'gga', population: 3 }))).toBe('sliced');
     expect(defaultParallelism(s({ preset: 'CMA-ES' }))).toBe('sliced');

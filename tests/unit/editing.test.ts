@@ -10,7 +10,7 @@ import { CUSTOM_FIGURE, CUSTOM_PROBLEM } from '../../web/src/app/editor';
 import { replayNotice, sharedPartsChanged, sharedStateOf } from '../../web/src/app/sharing';
 import { initialState, update, type AppState } from '../../web/src/app/state';
 import { canonicalJson } from '../../web/src/config/canonical';
-import type { Figure, Fitness, SharedState } from '../../web/src/config/schema';
+import type { Figure, Fitness } from '../../web/src/config/schema';
 import type { FigureCheck } from '../../web/src/editor/check';
 import { CLEARANCE, catalog, JUMP, LAMP, ready, run } from '../support/app-state';
 import { PHYSICS, sampleState, STAR_MAN } from '../support/shared-state';
@@ -22,13 +22,13 @@ const LOOP: FigureCheck = {
     { kind: 'cycle', rod: 3, node: null, message: 'Rod 3 closes a loop: nodes 2 and 3 are already connected. Figures must be trees.' },
   ],
 };
-const tripod = (name = 'Tripod'): Figure => ({ ...structuredClone(STAR_MAN), name, rods: STAR_MAN.rods.slice(0, 3) }) as Figure;
+const tripod = (name = 'Tripod'): Figure => ({ ...structuredClone(STAR_MAN), name, rods: STAR_MAN.rods.slice(0, 3) });
 const airtime: Fitness = {
   terms: [
     { term: 'clearance', weight: 1 },
     { term: 'airtime', weight: 0.5 },
   ],
-} as Fitness;
+};
 
 const entry = (s: AppState, id: string) => s.catalog!.figures.find((f) => f.id === id);
 const problem = (s: AppState, id: string) => s.catalog!.problems.find((p) => p.id === id);
@@ -68,7 +68,7 @@ describe('editor state', () => {
 
   it('selects a problem preset for a fitness that is one (in any key order), else a custom problem', () => {
     const start = ready();
-    let s = run(start, { type: 'editor-fitness', fitness: { terms: [{ weight: 1, term: 'maxHeight' }] } as Fitness });
+    let s = run(start, { type: 'editor-fitness', fitness: { terms: [{ weight: 1, term: 'maxHeight' }] } });
     expect(s.evolve.form.problem).toBe('jump');
     expect(s.catalog).toBe(start.catalog);
     expect(s.editor.fitness).toEqual({ json: JUMP, custom: false, byEditor: true });
@@ -109,7 +109,7 @@ describe('opening a shared state', () => {
   it('selects the presets it is, takes its physics, seed, budget and algorithm, and shows its figure afresh', () => {
     const start = run(ready(), { type: 'editor-figure', figure: tripod(), check: LOOP });
     const shared = sampleState({ algorithm: { preset: 'sphc-1' }, seed: 7, budget: 400 });
-    shared.config.fitness = JUMP as SharedState['config']['fitness'];
+    shared.config.fitness = JUMP;
     shared.config.physics = { ...PHYSICS, dt: 0.001 };
     const s = update(start, { type: 'share-open', shared, at: 5 });
     expect(s.evolve.form).toMatchObject({ figure: 'star-man', problem: 'jump', algorithm: 'SPHC-1', seed: 7, budget: 400 });

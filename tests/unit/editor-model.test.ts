@@ -28,7 +28,7 @@ import { STAR_MAN } from '../support/shared-state';
 import type { Figure } from '../../web/src/config/schema';
 
 const close = (a: number, b: number, eps = 1e-9): void => expect(Math.abs(a - b)).toBeLessThan(eps);
-const star = (): Figure => structuredClone(STAR_MAN) as Figure;
+const star = (): Figure => structuredClone(STAR_MAN);
 
 /** A small chain drawn by hand: node 0 on the ground, rods going up and right. */
 function chain(): EditorDoc {

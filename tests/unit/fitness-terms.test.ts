@@ -1,6 +1,6 @@
 /** The fitness catalogue's words, new terms and preset matching (no DOM). */
 import { describe, expect, it } from 'vitest';
-import { parseFitness, type Fitness } from '../../web/src/config/schema';
+import { parseFitness } from '../../web/src/config/schema';
 import { DEFAULT_PROBLEMS, matchProblem } from '../../web/src/editor/fitness-editor';
 import { describeFitness, explainFitness, newTerm, TERM_CATALOGUE, withKind } from '../../web/src/editor/terms';
 import { checkFigure, offenders, readCheck } from '../../web/src/editor/check';
@@ -28,7 +28,7 @@ describe('fitness terms', () => {
   });
 
   it('says the fitness in words', () => {
-    const walk = DEFAULT_PROBLEMS[1]!.fitness as Fitness;
+    const walk = DEFAULT_PROBLEMS[1]!.fitness;
     expect(describeFitness(walk)).toBe(
       '1 × distance travelled to the right (m) − 0.5 × seconds a must-not-touch node spends on the ground',
     );

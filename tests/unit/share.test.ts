@@ -152,7 +152,7 @@ describe('share links', () => {
       depthGuard: _d,
       speedGuard: _g,
       ...kept
-    } = sampleState().config.physics as Record<string, unknown>;
+    } = sampleState().config.physics;
     const old = {
       ...kept,
       contact: 'implicit',

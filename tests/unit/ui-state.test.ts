@@ -9,6 +9,7 @@ import { parsePageParams } from '../../web/src/app/params';
 import { initialState, update } from '../../web/src/app/state';
 import { initialWatch, snapSpeed, updateWatch, type WatchState } from '../../web/src/app/watch';
 import type { Trace } from '../../web/src/render/trace';
+import { sampleState } from '../support/shared-state';
 
 const catalog = parseCatalog(
   JSON.stringify({
@@ -22,7 +23,7 @@ const catalog = parseCatalog(
   ]),
 );
 
-const spec = { config: { figure: {}, physics: {}, fitness: {} }, algorithm: { preset: 'SPHC-1' }, budget: 100, seed: 3 };
+const spec = { config: sampleState().config, algorithm: { preset: 'SPHC-1' }, budget: 100, seed: 3 };
 const result = (over: Partial<JobResult> = {}): JobResult => ({
   id: 'run-1',
   curve: Float64Array.from({ length: 100 }, (_, i) => i / 100),

@@ -242,9 +242,9 @@ describe('the drawn pose is the initial pose', () => {
   });
 
   it("the editor's messages are the core's where both can judge", () => {
-    let doc = figureToDoc(
-      parseFigure(presets.figures[0]!.figure).ok ? (parseFigure(presets.figures[0]!.figure) as { value: Figure }).value : ({} as Figure),
-    );
+    const star = parseFigure(presets.figures[0]!.figure);
+    if (!star.ok) throw new Error(star.error);
+    let doc = figureToDoc(star.value);
     doc = addRod(doc, 2, 3); // arm tip to arm tip: a loop
     const figure = docToFigure(doc);
     const mine = checkFigure(doc, figure);

@@ -151,8 +151,8 @@ export function updateAtlas(state: AtlasState, action: AtlasAction): AtlasState 
       const shown: AtlasShown = {
         id: `file-${action.at}`,
         title: action.title,
-        config: a.config as unknown as ConfigJson,
-        algorithm: a.algorithm as RunSpecJson['algorithm'],
+        config: a.config,
+        algorithm: a.algorithm,
         budget: a.budget,
         seed: a.seed,
         grid: a.grid,

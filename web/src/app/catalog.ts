@@ -3,27 +3,22 @@
  * read from its JSON (`presets_json()`, `algorithm_presets_json()`), and the run
  * specifications built from a choice. Pure: no DOM, no WASM.
  */
-import type { AlgorithmChoice } from '../config/schema';
+import type { AlgorithmSpec, Config, Figure, Fitness, PhysicsSettings } from '../config/schema';
 import type { RunSpec } from '../config/run';
 import { CATALOGUE } from '../generated/catalogue';
-import type { AlgorithmPreset as CoreAlgorithmPreset, Presets } from '../generated/core-types';
 import { parseAlgorithmPresets, parsePresets } from '../wasm/core-json';
 import * as fmt from './format';
 
-/** A run with the configuration as the core wrote it. */
-export type RunSpecJson = RunSpec<ConfigJson, AlgorithmChoice>;
+/** A run of a configuration the app built from the catalogue (or opened). */
+export type RunSpecJson = RunSpec<ConfigJson>;
 
-/** `{figure, physics, fitness}`, kept as the core wrote it. */
-export interface ConfigJson {
-  figure: Record<string, unknown>;
-  physics: Record<string, unknown>;
-  fitness: Record<string, unknown>;
-}
+/** `{figure, physics, fitness}` as the core takes it; the app gives it the catalogue's physics (or a link's). */
+export type ConfigJson = Config;
 
 export interface FigurePreset {
   id: string;
   name: string;
-  figure: Record<string, unknown>;
+  figure: Figure;
   rods: number;
 }
 
@@ -32,14 +27,14 @@ export interface ProblemPreset {
   name: string;
   /** The fitness in words, as the core describes it. */
   description: string;
-  fitness: Record<string, unknown>;
+  fitness: Fitness;
 }
 
 export interface AlgorithmPreset {
   name: string;
   /** The algorithm id ("sphc", "ssga", …). */
-  algorithm: string;
-  spec: Record<string, unknown>;
+  algorithm: AlgorithmSpec['algorithm'];
+  spec: AlgorithmSpec;
   /** One line for menus: "SPHC-1 — hill climbing, population 10, reseed every 100". */
   summary: string;
   /** Preset group for menus and colours. */
@@ -50,7 +45,8 @@ export interface Catalog {
   figures: FigurePreset[];
   problems: ProblemPreset[];
   algorithms: AlgorithmPreset[];
-  physics: Record<string, unknown>;
+  /** The core's default physics, every setting given. */
+  physics: PhysicsSettings;
 }
 
 /** The presets of Table 2 of the study and the RGT baseline (the core's list). */
@@ -76,14 +72,14 @@ const FAMILY_NAMES: Record<string, string> = {
 export const familyName = (algorithm: string): string => FAMILY_NAMES[algorithm] ?? algorithm.toUpperCase();
 
 const isRecord = (v: unknown): v is Record<string, unknown> => typeof v === 'object' && v !== null && !Array.isArray(v);
-const str = (v: unknown, what: string): string => {
+const str = <T>(v: T, what: string): T & string => {
   if (typeof v !== 'string' || !v) throw new Error(`catalog: ${what} is not a string`);
   return v;
 };
 
 /** One line on what a preset does, from its parameters. */
-export function summarizeAlgorithm(name: string, spec: Record<string, unknown>): string {
-  const a = String(spec.algorithm ?? '');
+export function summarizeAlgorithm(name: string, spec: AlgorithmSpec): string {
+  const a = spec.algorithm;
   const parts: string[] = [];
   const n = spec.population;
   if (a === 'dga' && typeof n === 'number') parts.push(`${spec.demes ?? '?'} demes × ${n}`);
@@ -103,8 +99,8 @@ export function summarizeAlgorithm(name: string, spec: Record<string, unknown>):
 /** Reads the core's two catalogue JSON texts. Throws with a clear message if either is malformed. */
 export function parseCatalog(presetsJson: string, algorithmsJson: string): Catalog {
   // Typed as the core writes them, and checked all the same: a text that is not fails here.
-  const presets = parsePresets(presetsJson) as Partial<Presets> | null;
-  const algos = parseAlgorithmPresets(algorithmsJson) as Partial<CoreAlgorithmPreset>[] | null;
+  const presets = parsePresets(presetsJson);
+  const algos = parseAlgorithmPresets(algorithmsJson);
   if (!isRecord(presets) || !Array.isArray(presets.figures) || !Array.isArray(presets.problems)) {
     throw new Error('catalog: presets_json has no figures or problems');
   }

@@ -17,7 +17,7 @@ export const CUSTOM_PROBLEM = 'custom-fitness';
 
 export interface EditedFigure {
   /** The last valid figure, which the Evolve form evolves: the catalogue's own object. */
-  json: Record<string, unknown>;
+  json: Figure;
   /** The rod editor's check of its drawing at the last edit; null while it shows `json` as given. */
   check: FigureCheck | null;
   /** True when `json` is the catalogue's custom entry (drawn here, or opened). */
@@ -28,7 +28,7 @@ export interface EditedFigure {
 
 export interface EditedFitness {
   /** The fitness the Evolve form uses: the catalogue's own object (the editor reports only valid ones). */
-  json: Record<string, unknown>;
+  json: Fitness;
   /** True when `json` is the catalogue's custom entry; false for a problem preset. */
   custom: boolean;
   /** True when the fitness editor made it; otherwise the editor shows it afresh. */
@@ -57,19 +57,18 @@ export interface Editing {
 }
 
 /** The catalogue's figure with id `id`. */
-export const figureOf = (catalog: Catalog | null, id: string): Record<string, unknown> | null =>
-  catalog?.figures.find((f) => f.id === id)?.figure ?? null;
+export const figureOf = (catalog: Catalog | null, id: string): Figure | null => catalog?.figures.find((f) => f.id === id)?.figure ?? null;
 
 /** The catalogue's fitness of the problem with id `id`. */
-export const fitnessOf = (catalog: Catalog | null, id: string): Record<string, unknown> | null =>
+export const fitnessOf = (catalog: Catalog | null, id: string): Fitness | null =>
   catalog?.problems.find((p) => p.id === id)?.fitness ?? null;
 
 /** The problem preset (not the custom entry) whose fitness is `fitness`. */
-export const problemPresetOf = (catalog: Catalog, fitness: unknown): ProblemPreset | undefined =>
+export const problemPresetOf = (catalog: Catalog, fitness: Fitness): ProblemPreset | undefined =>
   catalog.problems.find((p) => p.id !== CUSTOM_PROBLEM && canonicalJson(p.fitness) === canonicalJson(fitness));
 
 /** The figure preset (not the custom entry) that is `figure`. */
-export const figurePresetOf = (catalog: Catalog, figure: unknown): FigurePreset | undefined =>
+export const figurePresetOf = (catalog: Catalog, figure: Figure): FigurePreset | undefined =>
   catalog.figures.find((p) => p.id !== CUSTOM_FIGURE && canonicalJson(p.figure) === canonicalJson(figure));
 
 /** The catalogue with `figure` as its custom entry (added, or replacing the one there). */
@@ -77,7 +76,7 @@ export function withCustomFigure(catalog: Catalog, figure: Figure): Catalog {
   const entry: FigurePreset = {
     id: CUSTOM_FIGURE,
     name: figure.name ? `${figure.name} (edited)` : 'Edited figure',
-    figure: structuredClone(figure) as unknown as Record<string, unknown>,
+    figure: structuredClone(figure),
     rods: figure.rods.length,
   };
   return { ...catalog, figures: withEntry(catalog.figures, entry) };
@@ -89,7 +88,7 @@ export function withCustomProblem(catalog: Catalog, fitness: Fitness): Catalog {
     id: CUSTOM_PROBLEM,
     name: 'Custom fitness',
     description: describeFitness(fitness),
-    fitness: structuredClone(fitness) as unknown as Record<string, unknown>,
+    fitness: structuredClone(fitness),
   };
   return { ...catalog, problems: withEntry(catalog.problems, entry) };
 }

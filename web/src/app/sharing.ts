@@ -124,7 +124,8 @@ export function sharedStateOf(state: AppState, withGenome: boolean): SharedState
   if (!cat || !state.core) return null;
   const physicsVersion = state.core.physicsVersion;
   const run = matchingRun(state);
-  let draft: Record<string, unknown>;
+  // The app's configuration is the core's; the schema's is stricter (a direction of exactly ±1), so it checks the draft.
+  let draft: Omit<SharedState, 'config'> & { config: ConfigJson };
   if (run) {
     draft = {
       v: SCHEMA_VERSION,

@@ -27,11 +27,7 @@ export function openShared(deps: OpenDeps, shared: SharedState, how: string): vo
   const catalog = getState().catalog;
   if (!shared.genome || !catalog) return;
   const { figure, fitness } = shared.config;
-  const config: ConfigJson = {
-    figure: figure as unknown as Record<string, unknown>,
-    physics: catalog.physics,
-    fitness: fitness as unknown as Record<string, unknown>,
-  };
+  const config: ConfigJson = { figure, physics: catalog.physics, fitness };
   const replay = deps.session.watch(
     {
       origin: 'link',

@@ -16,7 +16,7 @@ import { canonicalJson } from '../config/canonical';
 export interface ProblemOption {
   id: string;
   name: string;
-  fitness: unknown;
+  fitness: Fitness;
 }
 
 export interface FitnessEditorOptions {
@@ -205,7 +205,7 @@ export function mountFitnessEditor(container: HTMLElement, opts: FitnessEditorOp
         return;
       }
       rowErrors.delete(i);
-      update({ ...terms[i]!, weight: w } as FitnessTerm);
+      update({ ...terms[i]!, weight: w });
     });
     const kind = h(
       'select',

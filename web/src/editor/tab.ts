@@ -39,7 +39,7 @@ const card = (title: string, hint: string): HTMLElement =>
 function layoutOf(lens: Lens | null, state: AppState, figure: Figure): LayoutInfo | null {
   if (!lens || !state.catalog) return null;
   const facts = lens.facts({
-    figure: figure as unknown as Record<string, unknown>,
+    figure,
     physics: state.catalog.physics,
     fitness: fitnessOf(state.catalog, state.evolve.form.problem) ?? { terms: [{ term: 'maxHeight', weight: 1 }] },
   });
@@ -57,7 +57,7 @@ function layoutOf(lens: Lens | null, state: AppState, figure: Figure): LayoutInf
 function fitnessTextOf(lens: Lens | null, state: AppState, fitness: Fitness): string {
   const figure = figureOf(state.catalog, state.evolve.form.figure);
   if (!lens || !state.catalog || !figure) return describeFitness(fitness);
-  return lens.facts({ figure, physics: state.catalog.physics, fitness: fitness as unknown as Record<string, unknown> }).fitnessText;
+  return lens.facts({ figure, physics: state.catalog.physics, fitness }).fitnessText;
 }
 
 /** Mounts the editors into `#editor-mount`; null when the page has none or the state has no valid figure and fitness yet. */

@@ -68,7 +68,7 @@ export function newTerm(kind: TermKind): FitnessTerm {
     case 'rotation':
       return { term: 'rotation', weight, direction: 1, uprightOnly: false, uprightTolerance: Math.PI / 4 };
     default:
-      return { term: kind, weight } as FitnessTerm;
+      return { term: kind, weight };
   }
 }
 

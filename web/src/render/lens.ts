@@ -54,7 +54,7 @@ export function createLens(mod: LensModule, maxCached = 8): Lens {
       return e;
     }
     const core = new mod.Core(key);
-    const noTouch = Array.isArray(config.figure.noTouch) ? (config.figure.noTouch as number[]) : [];
+    const noTouch = config.figure.noTouch ?? [];
     e = {
       core,
       facts: {

@@ -233,8 +233,8 @@ export function createAtlasView(deps: ViewDeps): Part {
     archiveFileJson({
       physicsVersion: deps.getState().core?.physicsVersion ?? CATALOGUE.physicsVersion,
       title: s.title,
-      config: s.config as unknown as SharedState['config'],
-      algorithm: s.algorithm as SharedState['algorithm'],
+      config: s.config,
+      algorithm: s.algorithm,
       budget: s.budget,
       seed: s.seed,
       grid: s.grid,

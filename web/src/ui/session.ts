@@ -54,7 +54,7 @@ export function createSession(deps: {
 
   const notice = (level: 'info' | 'warn' | 'error', text: string): void => dispatch({ type: 'notice', level, text, at: now() });
 
-  const noTouchOf = (config: ConfigJson): number[] => (Array.isArray(config.figure.noTouch) ? (config.figure.noTouch as number[]) : []);
+  const noTouchOf = (config: ConfigJson): number[] => config.figure.noTouch ?? [];
 
   // A trace too long for the page runs in the trace worker: one at a time. A newer best
   // of the run being traced waits for it (so some best is always shown); anything else

@@ -4,6 +4,7 @@
  */
 import { configFor } from '../app/catalog';
 import type { Action, AppState } from '../app/state';
+import type { PhysicsSettings } from '../config/schema';
 import type { WorkerTracker } from './engine';
 import type { Session } from './session';
 
@@ -11,7 +12,7 @@ export interface TestHooks {
   /** Kills worker `index` as a crash would; false if there is none. */
   crashWorker(index: number): boolean;
   /** Replays `genome` on the Evolve form's figure and problem, physics settings patched by `physics`. */
-  watch(genome: number[], label?: string, physics?: Record<string, unknown>): void;
+  watch(genome: number[], label?: string, physics?: PhysicsSettings): void;
 }
 
 declare global {
