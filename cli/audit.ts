@@ -11,7 +11,7 @@
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { decodeGenome } from '../web/src/config/base64url';
-import { SCHEMA_VERSION, type SharedState } from '../web/src/config/schema';
+import { parseSharedState, SCHEMA_VERSION } from '../web/src/config/schema';
 import { encodeShareUrl, ShareEncodeError } from '../web/src/config/share';
 import type { Audit, Variant } from '../web/src/generated/core-types';
 import { parseAudit } from '../web/src/wasm/core-json';
@@ -80,21 +80,21 @@ export function auditStudy(
 
 /** The share link fragment of a run's best motion (null when the state cannot be shared). */
 function shareFragment(study: Study, r: RunRecord, genome: ArrayLike<number>): string | null {
+  // The study's configuration is the core's; a link takes only what the schema does (a direction of ±1, short names…).
+  const shared = parseSharedState({
+    v: SCHEMA_VERSION,
+    physicsVersion: study.physicsVersion,
+    title: `${study.title}: ${r.preset} run ${r.run}`,
+    config: study.config,
+    algorithm: { preset: r.preset },
+    budget: study.evals,
+    seed: r.seed,
+    genome: Array.from(genome),
+    fitness: Number.isFinite(r.best) ? r.best : null,
+  });
+  if (!shared.ok) return null;
   try {
-    return encodeShareUrl(
-      {
-        v: SCHEMA_VERSION,
-        physicsVersion: study.physicsVersion,
-        title: `${study.title}: ${r.preset} run ${r.run}`,
-        config: study.config as SharedState['config'],
-        algorithm: { preset: r.preset },
-        budget: study.evals,
-        seed: r.seed,
-        genome: Array.from(genome),
-        fitness: Number.isFinite(r.best) ? r.best : null,
-      },
-      '',
-    );
+    return encodeShareUrl(shared.value, '');
   } catch (error) {
     if (error instanceof ShareEncodeError) return null;
     throw error;

@@ -50,7 +50,7 @@ import {
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
 import { archiveFileJson, GridSchema, parseArchiveFile, type Grid } from '../web/src/config/archive';
-import { parseWith, type AlgorithmChoice, type Config } from '../web/src/config/schema';
+import { parseWith, type AlgorithmSpec, type Config } from '../web/src/config/schema';
 import { renderAtlasSvg } from '../web/src/report/atlas-svg';
 import type { ArchiveReport } from '../web/src/workers/coordinator';
 import { CATALOGUE } from '../web/src/generated/catalogue';
@@ -125,14 +125,24 @@ function parseJsonFile(path: string): unknown {
 const isUrlLike = (s: string): boolean => /^[a-z][a-z0-9+.-]*:\/\//i.test(s) || s.includes('#share=') || /^v\d+\./.test(s);
 
 interface ConfigChoice {
-  config: unknown;
+  config: Config;
   title: string;
   budget?: number;
 }
 
+/** Refuses what the core does not take; what it takes is a {@link Config} (it refuses any other shape, unknown fields too). */
+function assertCoreConfig(core: CoreAll, config: unknown): asserts config is Config {
+  try {
+    new core.Core(JSON.stringify(config)).free();
+  } catch (error) {
+    throw new UsageError(`the configuration is not valid: ${(error as Error).message}`);
+  }
+}
+
 async function loadConfig(core: CoreAll, opts: { config?: string; figure?: string; problem?: string }): Promise<ConfigChoice> {
   const presets = parseCorePresets(core.presets_json());
-  let choice: ConfigChoice;
+  // A file's configuration is checked by the core below, as are the others.
+  let choice: Omit<ConfigChoice, 'config'> & { config: unknown };
   if (opts.config !== undefined) {
     if (opts.figure || opts.problem) throw new UsageError('use either --config or --figure/--problem, not both');
     if (isUrlLike(opts.config)) {
@@ -144,10 +154,9 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
       }
       const decoded = share.decodeShareUrl(opts.config);
       if (!decoded.ok) throw new UsageError(`the share link cannot be used: ${decoded.error}`);
-      const figName = (decoded.value.config.figure as { name?: string }).name;
       choice = {
         config: decoded.value.config,
-        title: decoded.value.title ?? figName ?? 'shared configuration',
+        title: decoded.value.title ?? decoded.value.config.figure.name,
         budget: decoded.value.budget,
       };
     } else {
@@ -173,15 +182,12 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
     if (!prob) throw new UsageError(`unknown problem "${probId}"; known problems: ${presets.problems.map((p) => p.id).join(', ')}`);
     choice = {
       config: { figure: fig.figure, physics: presets.physics, fitness: prob.fitness },
-      title: `${fig.figure.name ?? figId} / ${prob.name}`,
+      title: `${fig.figure.name} / ${prob.name}`,
     };
   }
-  try {
-    new core.Core(JSON.stringify(choice.config)).free();
-  } catch (error) {
-    throw new UsageError(`the configuration is not valid: ${(error as Error).message}`);
-  }
-  return choice;
+  const { config } = choice;
+  assertCoreConfig(core, config);
+  return { ...choice, config };
 }
 
 /**
@@ -277,8 +283,8 @@ function writeArchives(out: string, study: Study, records: RunRecord[], archives
     const file = archiveFileJson({
       physicsVersion: study.physicsVersion,
       title,
-      config: study.config as Config,
-      algorithm: { preset: r.preset } as AlgorithmChoice,
+      config: study.config,
+      algorithm: { preset: r.preset },
       budget: study.evals,
       seed: r.seed,
       grid: study.grid as Grid,
@@ -329,7 +335,7 @@ function ablationNamed(name: string, value: unknown): { name: string; value: unk
 /** The study's record of an ablation: every preset's spec with the option set. */
 function ablationOf(core: CoreAll, a: { name: string; value: unknown }, presets: string[]): NonNullable<Study['ablation']> {
   const all = parseAlgorithmPresets(core.algorithm_presets_json());
-  const specs: Record<string, unknown> = {};
+  const specs: Record<string, AlgorithmSpec> = {};
   for (const p of presets) specs[p] = { ...all.find((x) => x.name === p)!.spec, [a.name]: a.value };
   return { name: a.name, value: a.value, specs };
 }

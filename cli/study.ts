@@ -8,7 +8,7 @@
 import { holmMatrix, MIN_RUNS_FOR_TESTS, mannWhitneyU, meanCI, summarize, type Summary, varghaDelaneyA } from '../web/src/stats/index';
 import { renderComparisonSvg, type ComparisonData } from '../web/src/report/comparison-svg';
 import { checkpointCounts, type RunSpecJson } from '../web/src/workers/coordinator';
-import type { Grid } from '../web/src/generated/core-types';
+import type { AlgorithmSpec, Config, Grid } from '../web/src/generated/core-types';
 
 /** Format version of study.json and the CSV layouts. */
 export const STUDY_FORMAT = 2;
@@ -17,7 +17,8 @@ export interface Study {
   format: number;
   /** A label for titles (e.g. "Mr. Star-Man / jump"). */
   title: string;
-  config: unknown;
+  /** The configuration as the core took it. */
+  config: Config;
   presets: string[];
   runs: number;
   evals: number;
@@ -30,7 +31,7 @@ export interface Study {
    * An ablation of one of the study's defaults (docs/MODEL.md §5.8): its option and value,
    * and the spec each preset runs with (the preset's parameters plus the option).
    */
-  ablation?: { name: string; value: unknown; specs: Record<string, unknown> };
+  ablation?: { name: string; value: unknown; specs: Record<string, AlgorithmSpec> };
 }
 
 export interface Job {
@@ -119,7 +120,7 @@ export function shardFromScheduler(env: Record<string, string | undefined>): Sha
 }
 
 export function runSpec(study: Study, job: Job): RunSpecJson {
-  const algorithm = (study.ablation?.specs[job.preset] as RunSpecJson['algorithm'] | undefined) ?? { preset: job.preset };
+  const algorithm = study.ablation?.specs[job.preset] ?? { preset: job.preset };
   const spec: RunSpecJson = { config: study.config, algorithm, budget: study.evals, seed: job.seed };
   if (study.grid !== undefined) spec.grid = study.grid;
   return spec;

@@ -23,11 +23,12 @@ import {
 import { encodeGenome } from '../../web/src/config/base64url';
 import { mergeDirs, UsageError, writeStudyOutputs } from '../../cli/experiment';
 import { checkpointCounts } from '../../web/src/workers/coordinator';
+import { STAR_MAN } from '../support/shared-state';
 
 const study: Study = {
   format: STUDY_FORMAT,
   title: 'test',
-  config: { figure: {}, fitness: {} },
+  config: { figure: STAR_MAN, fitness: { terms: [{ term: 'maxHeight', weight: 1 }] } },
   presets: ['RGT', 'SSGA-1', 'SPHC-1'],
   runs: 5,
   evals: 250,
