@@ -13,10 +13,11 @@ import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { main } from '../../cli/experiment';
 import { main as audit } from '../../cli/audit';
 import { decodeShareUrl, encodeShareUrl } from '../../web/src/config/share';
-import { SCHEMA_VERSION } from '../../web/src/config/schema';
+import { parseSharedState, SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeGenome } from '../../web/src/config/base64url';
 import { parseArchiveFile } from '../../web/src/config/archive';
 import { loadCoreNode } from '../../web/src/wasm/node';
+import { parseCoreConfig } from '../../web/src/wasm/core-json';
 import type { SearchModule } from '../../web/src/wasm/core';
 
 const root = mkdtempSync(join(tmpdir(), 'evomotion-cli-'));
@@ -25,19 +26,20 @@ let configFile = '';
 let shareUrl = '';
 
 beforeAll(() => {
-  const c = JSON.parse(core.default_config_json()) as { physics: { duration: number } };
+  const c = parseCoreConfig(core.default_config_json());
   c.physics.duration = 0.3;
   configFile = join(root, 'config.json');
   writeFileSync(configFile, JSON.stringify(c, null, 2));
-  const state = {
+  const state = parseSharedState({
     v: SCHEMA_VERSION,
     physicsVersion: core.physics_version(),
     config: c,
     algorithm: { preset: 'SHC' },
     budget: 200,
     seed: 0,
-  };
-  shareUrl = encodeShareUrl(state as unknown as Parameters<typeof encodeShareUrl>[0], 'https://example.org/app/');
+  });
+  if (!state.ok) throw new Error(state.error);
+  shareUrl = encodeShareUrl(state.value, 'https://example.org/app/');
 });
 afterAll(() => rmSync(root, { recursive: true, force: true }));
 

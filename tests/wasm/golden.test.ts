@@ -8,7 +8,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../web/src/wasm/node';
 import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
 import type { Presets } from '../../web/src/generated/core-types';
-import { parseGrid, parsePresets } from '../../web/src/wasm/core-json';
+import { parseCoreConfig, parseGrid, parsePresets } from '../../web/src/wasm/core-json';
 import { f64Bits, fnv1aF64 } from '../support/fnv';
 
 interface GoldenCase {
@@ -82,7 +82,7 @@ describe('determinism goldens (same file as cargo test)', () => {
 
 describe('search goldens (same file as cargo test): every preset, a short run on the default problem', () => {
   it.each(searchGolden.runs.map((r) => [r.preset, r] as const))('%s', (_, r) => {
-    const config = JSON.parse(core.default_config_json());
+    const config = parseCoreConfig(core.default_config_json());
     const run = new core.SearchRun(
       JSON.stringify({ config, algorithm: { preset: r.preset }, budget: searchGolden.budget, seed: searchGolden.seed }),
     );
@@ -99,7 +99,7 @@ describe('search goldens (same file as cargo test): every preset, a short run on
 
 describe('atlas goldens (same file as cargo test): runs mapped on a behaviour grid', () => {
   it.each(searchGolden.atlas.map((r) => [r.name, r] as const))('%s, stepped and batch by batch', (_, r) => {
-    const config = JSON.parse(core.default_config_json());
+    const config = parseCoreConfig(core.default_config_json());
     const spec = JSON.stringify({
       config,
       algorithm: r.algorithm,

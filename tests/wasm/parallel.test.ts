@@ -8,6 +8,8 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { Worker } from 'node:worker_threads';
 import { loadCoreNode } from '../../web/src/wasm/node';
+import { parseCoreConfig } from '../../web/src/wasm/core-json';
+import type { Config } from '../../web/src/config/schema';
 import type { Grid } from '../../web/src/generated/core-types';
 import type { CoreModule, SearchModule } from '../../web/src/wasm/core';
 import {
@@ -23,14 +25,14 @@ import { NODE_WORKER_URL, nodeWorkerEndpoint, startCoreNodeWorker } from '../../
 import type { WorkerEndpoint } from '../../web/src/workers/endpoint';
 
 let core: CoreModule & SearchModule;
-let config: Record<string, unknown>;
+let config: Config;
 const coordinators = new Map<number, Coordinator>();
 
 beforeAll(async () => {
   core = loadCoreNode() as CoreModule & SearchModule;
-  const c = JSON.parse(core.default_config_json()) as { physics: { duration: number } };
+  const c = parseCoreConfig(core.default_config_json());
   c.physics.duration = 0.5; // short motions keep the test fast; results are still exact
-  config = c as unknown as Record<string, unknown>;
+  config = c;
   for (const n of [1, 2, 4]) {
     const co = new Coordinator(() => startCoreNodeWorker(), n);
     await co.start();

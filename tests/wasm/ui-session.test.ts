@@ -6,6 +6,8 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import * as pkg from '@core/evomotion_core.js';
 import { loadCoreNode } from '../../web/src/wasm/node';
+import { parseCoreConfig } from '../../web/src/wasm/core-json';
+import type { Config } from '../../web/src/config/schema';
 import { createLens, type Lens } from '../../web/src/render/lens';
 import { rulesOf } from '../../web/src/app/controller';
 import { initialState, update, type Action, type AppState } from '../../web/src/app/state';
@@ -46,7 +48,7 @@ describe('lens (the page core)', () => {
   });
 
   it('traces the golden genome to the golden fitness, with 10 ms frames over 5 s', () => {
-    const config = JSON.parse(pkg.default_config_json());
+    const config = parseCoreConfig(pkg.default_config_json());
     const genome = lens.randomGenome(config, 1);
     const trace = lens.trace(config, genome);
     expect(trace.fitness).toBe(goldenFitness());
@@ -63,7 +65,7 @@ describe('lens (the page core)', () => {
   });
 
   it('shows a physics-invalid genome as invalid with the reason in words', () => {
-    const config = JSON.parse(pkg.default_config_json());
+    const config = parseCoreConfig(pkg.default_config_json());
     const genome = lens.randomGenome(config, 1);
     genome[3] = NaN;
     const trace = lens.trace(config, genome);
@@ -102,7 +104,7 @@ describe('session on the real coordinator', () => {
       await until(() => state.evolve.run?.status === 'done');
 
       const alone = new pkg.SearchRun(
-        JSON.stringify({ config: JSON.parse(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 300, seed: 2 }),
+        JSON.stringify({ config: parseCoreConfig(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 300, seed: 2 }),
       );
       alone.step(300);
       const run = state.evolve.run!;
@@ -183,7 +185,7 @@ describe('session on the real coordinator', () => {
       tracker.crash(1);
       await until(() => state.evolve.run?.status === 'done');
       const alone = new pkg.SearchRun(
-        JSON.stringify({ config: JSON.parse(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 600, seed: 5 }),
+        JSON.stringify({ config: parseCoreConfig(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 600, seed: 5 }),
       );
       alone.step(600);
       expect(state.evolve.run!.bestFitness).toBe(alone.best_fitness());
@@ -202,7 +204,7 @@ describe('session on the real coordinator', () => {
     const dispatch = (a: Action): void => {
       state = update(state, a);
     };
-    const config = JSON.parse(pkg.default_config_json());
+    const config = parseCoreConfig(pkg.default_config_json());
     let best: ((b: { genome: Float64Array; fitness: number; evaluations: number }) => void) | null = null;
     let finish: ((r: JobResult) => void) | null = null;
     const handle = {
@@ -245,8 +247,8 @@ describe('session on the real coordinator', () => {
 
 describe('replays too long for the page', () => {
   // 20 s at 0.1 ms: 200,000 steps, twice what the page traces itself.
-  const heavy = (): ReturnType<typeof JSON.parse> => {
-    const config = JSON.parse(pkg.default_config_json());
+  const heavy = (): Config => {
+    const config = parseCoreConfig(pkg.default_config_json());
     config.physics = { ...config.physics, dt: 0.0001, duration: 20 };
     return config;
   };
@@ -284,7 +286,7 @@ describe('replays too long for the page', () => {
     };
     dispatch({ type: 'catalog', catalog: lens.catalog });
     const session = createSession({ getState: () => state, dispatch, search: () => null, lens: () => lens, traces: () => traces });
-    const light = JSON.parse(pkg.default_config_json());
+    const light = parseCoreConfig(pkg.default_config_json());
     await session.watch({
       origin: 'first',
       label: 'first',

@@ -13,8 +13,8 @@ export const parsePresets = (json: string): Presets => parse(json);
 /** `algorithm_presets_json()`: every algorithm preset with its parameters. */
 export const parseAlgorithmPresets = (json: string): AlgorithmPreset[] => parse(json);
 
-/** `default_config_json()`: the default configuration, every field given. */
-export const parseCoreConfig = (json: string): Config => parse(json);
+/** `default_config_json()`: the default configuration, every field given (`physics` too, which a `Config` may omit). */
+export const parseCoreConfig = (json: string): Required<Config> => parse(json);
 
 /** `Core.layout_json()`: the genome layout of the configuration's figure. */
 export const parseLayout = (json: string): GenomeLayout => parse(json);
