@@ -9,6 +9,11 @@
  * - with `--targets`, the fixed-target view: per preset and target the runs that reach it,
  *   their median evaluations and the expected running time (ERT); with `--ecdf FILE.svg`
  *   also IOHprofiler's ECDF over the targets as a figure;
+ * - the plateau, if one holds many runs: per preset the runs that reached it, escaped it
+ *   (and how long they stayed), ended on it, passed it or stayed below;
+ * - with `--baseline BASE_DIR`, for an ablation study: each ablated preset against its base
+ *   runs of the same seeds, and the ranking of all presets with the ablated ones
+ *   substituted (which orderings the option changes);
  * - when the directory holds an audit (`npm run audit`), the ranking by the fitness
  *   re-simulated at the finer step.
  */
@@ -16,15 +21,32 @@ import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { renderEcdfSvg } from '../web/src/report/ecdf-svg';
-import { effectMagnitude, fixedTarget, holm, mannWhitneyU, mean, median, targetEcdf, varghaDelaneyA } from '../web/src/stats/index';
-import { parseRecords, type StudySummary } from './study';
+import {
+  compareAblation,
+  effectMagnitude,
+  findPlateau,
+  fixedTarget,
+  holm,
+  mannWhitneyU,
+  mean,
+  median,
+  plateauEscapes,
+  type Trajectory,
+  targetEcdf,
+  varghaDelaneyA,
+} from '../web/src/stats/index';
+import { parseRecords, type RunRecord, type Study, type StudySummary } from './study';
 import { parseOptions, runCommand, UsageError } from './usage';
 
 function report(argv: string[]): void {
-  const { values, positionals } = parseOptions(argv, { targets: { type: 'string' }, ecdf: { type: 'string' } }, true);
+  const { values, positionals } = parseOptions(
+    argv,
+    { targets: { type: 'string' }, ecdf: { type: 'string' }, baseline: { type: 'string' } },
+    true,
+  );
   const dir = positionals[0];
   if (!dir || positionals.length > 1)
-    throw new UsageError('usage: tsx cli/report-tables.ts RESULTS_DIR [--targets A,B,… [--ecdf FILE.svg]]');
+    throw new UsageError('usage: tsx cli/report-tables.ts RESULTS_DIR [--targets A,B,… [--ecdf FILE.svg]] [--baseline BASE_DIR]');
   const targets = (values.targets ?? '')
     .split(',')
     .filter((t) => t.trim() !== '')
@@ -37,7 +59,7 @@ function report(argv: string[]): void {
     v === '-Infinity' ? -Infinity : v === 'Infinity' ? Infinity : v,
   ) as StudySummary;
   const study = JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as { evals: number; checkpoint: number };
-  const records = parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
+  const records = readRecords(dir);
   const finals = (preset: string): number[] => records.filter((r) => r.preset === preset).map((r) => r.best);
   const f = (v: number, d = 4): string => (Number.isFinite(v) ? v.toFixed(d) : String(v));
   const p = (v: number | null | undefined): string => (v === null || v === undefined ? '–' : v < 0.001 ? '<0.001' : v.toFixed(3));
@@ -113,20 +135,21 @@ function report(argv: string[]): void {
     console.log(`significantly behind RGT after Holm: ${others.filter((n) => sig(n) && mean_(n) < rgtMean).join(', ') || 'none'}`);
   }
 
+  // Each preset's runs as trajectories on the checkpoint grid.
+  const counts = checkpointCounts(study.evals, study.checkpoint);
+  const trajectories = new Map<string, Trajectory[]>(
+    summary.ranking.map((name) => [
+      name,
+      records.filter((r) => r.preset === name).map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations })),
+    ]),
+  );
+
   if (targets.length > 0) {
-    const counts = checkpointCounts(study.evals, study.checkpoint);
     console.log(
       `\nFixed targets (from the checkpoints, every ${study.checkpoint} evaluations): runs reaching the target, median evaluations to reach it, ERT.\n`,
     );
     console.log(`| preset | ${targets.map((t) => `≥ ${t}: runs | median | ERT`).join(' | ')} |`);
     console.log(`|---|${targets.map(() => '---:|---:|---:').join('|')}|`);
-    // Each preset's runs as trajectories on the checkpoint grid, for the table and the ECDF.
-    const trajectories = new Map(
-      summary.ranking.map((name) => [
-        name,
-        records.filter((r) => r.preset === name).map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations })),
-      ]),
-    );
     for (const name of summary.ranking) {
       const cells = fixedTarget(trajectories.get(name)!, targets).map(
         (t) =>
@@ -152,6 +175,23 @@ function report(argv: string[]): void {
       console.log(`\n(ECDF written to ${values.ecdf})`);
     }
   }
+
+  const plateau = findPlateau(records.map((r) => r.best));
+  if (plateau) {
+    console.log(
+      `\nThe plateau: ${plateau.runs} of ${records.length} runs end at ${f(plateau.value)} (within ${plateau.tolerance} relative). Per preset: runs on it at a checkpoint, of those the ones that left it (escape rate) and the median evaluations they stayed, the ones that ended on it, and the runs never seen on it, ending above it (passed) or below.\n`,
+    );
+    console.log('| preset | runs | reached | escaped | escape rate | median stay | stuck | passed | below |');
+    console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|');
+    for (const name of summary.ranking) {
+      const e = plateauEscapes(plateau, trajectories.get(name)!);
+      const rate = e.escapeRate === null ? '–' : `${Math.round(100 * e.escapeRate)}%`;
+      const stay = e.medianStay === null ? '–' : e.medianStay.toLocaleString('en-US');
+      console.log(`| ${name} | ${e.runs} | ${e.reached} | ${e.escaped} | ${rate} | ${stay} | ${e.stuck} | ${e.passed} | ${e.below} |`);
+    }
+  }
+
+  if (values.baseline !== undefined) ablationTables(values.baseline, dir, records, f, p, a);
 
   // The same presets ranked by their best controllers re-simulated at the audit's finer step.
   const auditPath = join(dir, 'audit.json');
@@ -189,6 +229,43 @@ function report(argv: string[]): void {
       `\nPairs different at ${fine} after Holm: ${significant.length} of ${pairs.length}${significant.length ? ` (${significant.join(', ')})` : ''}`,
     );
   }
+}
+
+/** A results directory's runs. */
+function readRecords(dir: string): RunRecord[] {
+  return parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
+}
+
+/** An ablation study's runs against the base study in `baseDir` (same seeds). */
+function ablationTables(
+  baseDir: string,
+  dir: string,
+  records: RunRecord[],
+  f: (v: number) => string,
+  p: (v: number) => string,
+  a: (v: number) => string,
+): void {
+  const ablation = (JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as Study).ablation;
+  const option = ablation ? `${ablation.name}=${String(ablation.value)}` : 'the changed option';
+  let c: ReturnType<typeof compareAblation>;
+  try {
+    c = compareAblation(readRecords(baseDir), records);
+  } catch (e) {
+    throw new UsageError(`--baseline ${baseDir}: ${(e as Error).message}`);
+  }
+  console.log(
+    `\nAblation ${option} against ${baseDir}, seeds ${c.seeds[0]}–${c.seeds[c.seeds.length - 1]} (${c.seeds.length} runs each):\n`,
+  );
+  console.log('| preset | base mean | ablated mean | base median | ablated median | p | Holm | A12 (ablated > base) |');
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|');
+  for (const x of c.presets)
+    console.log(
+      `| ${x.preset} | ${f(x.base.mean)} | ${f(x.ablated.mean)} | ${f(x.base.median)} | ${f(x.ablated.median)} | ${p(x.p)} | ${p(x.holm)} | ${a(x.a12)} |`,
+    );
+  const moves = c.moved.map((m) => `${m.preset} ${m.from}→${m.to}`).join(', ');
+  console.log(
+    `\nRanking of all ${c.baseRanking.length} presets by mean on these seeds, with the ablated ones substituted: ${moves ? `moved ${moves}` : 'unchanged'}; Kendall τ-b with the base ordering ${f(c.tau)}.`,
+  );
 }
 
 void runCommand('report-tables', async () => {

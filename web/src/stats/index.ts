@@ -268,3 +268,6 @@ export const MIN_RUNS_FOR_TESTS = 5;
 export { holm, holmMatrix } from './holm';
 export { effectMagnitude, varghaDelaneyA } from './effect';
 export { fixedTarget, hittingTime, targetEcdf, type TargetResult, type Trajectory } from './fixed-target';
+export { kendallTauB } from './kendall';
+export { findPlateau, onPlateau, type Plateau, type PlateauEscapes, type PlateauFate, plateauEscapes, plateauFate } from './plateau';
+export { type AblatedPreset, type AblationComparison, compareAblation, type RankChange, type RunFinal } from './ablation';
