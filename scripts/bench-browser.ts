@@ -10,12 +10,16 @@
  *   live chart, replay and progress are included;
  * - "Compare, 2 workers": `compare-runs` runs of `compare-budget` from the Compare view.
  * Each beside the core's single-thread rate in Node: the same runs stepped by a
- * `SearchRun` in this process (direct evaluation, no coordinator, no workers).
- * Every workload runs `reps` times, interleaved; the best rate of each counts (the machine
- * is shared). Also printed: the page's main-thread task time during each run (Chrome's
- * `Performance.getMetrics`), and the messages per 1,000 evaluations of each parallelism on
- * the Node coordinator. The browser's best fitness must equal the direct run's, or the
- * benchmark fails; the rates themselves never fail it.
+ * `SearchRun` in this process (direct evaluation, no coordinator, no workers), measured
+ * right before and right after each browser run, so a ratio compares rates of the same
+ * minutes on a shared machine whose speed drifts. Every workload runs `reps` times; each
+ * rep's ratio is printed, and the best rates. Also printed: the page's main-thread task
+ * time during each run (Chrome's `Performance.getMetrics`), the messages per 1,000
+ * evaluations of each parallelism on the Node coordinator, and the speed goals (a
+ * 40,000-evaluation run in under 2 s; the study's Figure 10, 19 presets × 10 runs ×
+ * 40,000, in under 5 minutes, extrapolated from the Compare view's rate). The browser's
+ * best fitness must equal the direct run's, or the benchmark fails; the rates themselves
+ * never fail it.
  */
 import { existsSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -187,19 +191,45 @@ const browser = await chromium.launch({
 });
 type Key = 'direct' | 'evolve1' | 'evolve2' | 'directCompare' | 'compare2';
 const samples: Record<Key, Sample[]> = { direct: [], evolve1: [], evolve2: [], directCompare: [], compare2: [] };
+/** Per browser workload and rep: its rate over the mean of the direct rates measured right before and after. */
+type BrowserKey = 'evolve1' | 'evolve2' | 'compare2';
+const ratios: Record<BrowserKey, number[]> = { evolve1: [], evolve2: [], compare2: [] };
+const bracket = (k: BrowserKey, before: Sample, browserSample: Sample, after: Sample): void => {
+  ratios[k].push(browserSample.evalsPerSecond / ((before.evalsPerSecond + after.evalsPerSecond) / 2));
+};
 const profiles: { mode: Parallelism; workers: number; messages: number; bytes: number; rate: number }[] = [];
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  // Each browser run between two direct runs: D E1 D E2 D, then Dc C2 Dc.
+  const direct = (): Sample => {
+    const s = nodeDirect(1, budget);
+    samples.direct.push(s);
+    return s;
+  };
+  const directCompare = (): Sample => {
+    const s = nodeDirect(compareRuns, compareBudget);
+    samples.directCompare.push(s);
+    return s;
+  };
   for (let rep = 0; rep < reps; rep++) {
-    samples.direct.push(nodeDirect(1, budget));
-    samples.evolve1.push(await browserEvolve(page, 1));
-    samples.evolve2.push(await browserEvolve(page, 2));
-    samples.directCompare.push(nodeDirect(compareRuns, compareBudget));
-    samples.compare2.push(await browserCompare(page, 2));
-    const r = (k: Key): number => Math.round(samples[k][rep]!.evalsPerSecond);
+    const d0 = direct();
+    const e1 = await browserEvolve(page, 1);
+    const d1 = direct();
+    const e2 = await browserEvolve(page, 2);
+    const d2 = direct();
+    const c0 = directCompare();
+    const c2 = await browserCompare(page, 2);
+    const c1 = directCompare();
+    samples.evolve1.push(e1);
+    samples.evolve2.push(e2);
+    samples.compare2.push(c2);
+    bracket('evolve1', d0, e1, d1);
+    bracket('evolve2', d1, e2, d2);
+    bracket('compare2', c0, c2, c1);
+    const r = (s: Sample): number => Math.round(s.evalsPerSecond);
     console.error(
-      `rep ${rep + 1}: direct ${r('direct')}, Evolve 1 worker ${r('evolve1')}, 2 workers ${r('evolve2')}; ` +
-        `direct ×${compareRuns} ${r('directCompare')}, Compare 2 workers ${r('compare2')} evaluations/s`,
+      `rep ${rep + 1}: direct ${r(d0)}, Evolve 1 worker ${r(e1)}, direct ${r(d1)}, 2 workers ${r(e2)}, direct ${r(d2)}; ` +
+        `direct ×${compareRuns} ${r(c0)}, Compare 2 workers ${r(c2)}, direct ×${compareRuns} ${r(c1)} evaluations/s`,
     );
   }
   // Messages per parallelism, on the Node coordinator (a shorter run: the counts scale).
@@ -236,23 +266,30 @@ for (const s of samples.compare2) {
 }
 
 const n = (v: number): string => Math.round(v).toLocaleString('en-US');
-const x = (a: number, b: number): string => `${(a / b).toFixed(2)}×`;
 const pct = (v: number | undefined): string => (v === undefined ? '–' : `${Math.round(100 * v)} %`);
 console.log(`## Browser throughput\n`);
 console.log(
   `Command: \`npm run bench:browser\` (${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC): ${cpus()[0]?.model ?? 'CPU'}, ${availableParallelism()} hardware threads; Chromium ${browser.version()} (headless), Node ${process.version}; Mr. Star-Man jump, ${PRESET}; best of ${reps}.\n`,
 );
-console.log('| workload | Chromium (eval/s) | Node direct, 1 thread (eval/s) | Chromium / Node | page main thread busy | target |');
+console.log(
+  '| workload | Chromium, best (eval/s) | Node direct, 1 thread, best (eval/s) | Chromium / Node, each rep (direct before and after) | page main thread busy | target |',
+);
 console.log('|---|---:|---:|---:|---:|---:|');
-const row = (what: string, k: Key, ref: Key, target: string): void => {
+const row = (what: string, k: BrowserKey, ref: Key, target: string): void => {
   const s = best(k);
   console.log(
-    `| ${what} | ${n(s.evalsPerSecond)} | ${n(best(ref).evalsPerSecond)} | ${x(s.evalsPerSecond, best(ref).evalsPerSecond)} | ${pct(s.mainThread)} | ${target} |`,
+    `| ${what} | ${n(s.evalsPerSecond)} | ${n(best(ref).evalsPerSecond)} | ${ratios[k].map((v) => `${v.toFixed(2)}×`).join(', ')} | ${pct(s.mainThread)} | ${target} |`,
   );
 };
 row(`Evolve, 1 worker: one run of ${n(budget)}`, 'evolve1', 'direct', '≥ 0.90×');
 row(`Evolve, 2 workers: one run of ${n(budget)}`, 'evolve2', 'direct', '≥ 1.70×');
 row(`Compare, 2 workers: ${compareRuns} runs of ${n(compareBudget)}`, 'compare2', 'directCompare', '–');
+const figure10 = 19 * 10 * 40_000;
+console.log(
+  `\nGoals: one 40,000-evaluation run on 2 workers took ${(40_000 / best('evolve2').evalsPerSecond).toFixed(1)} s (goal: under 2 s); ` +
+    `Figure 10 (19 presets × 10 runs × 40,000 = ${n(figure10)} evaluations) at the Compare view's best rate would take ` +
+    `${(figure10 / best('compare2').evalsPerSecond / 60).toFixed(1)} min (goal: under 5 min; extrapolated, not run).`,
+);
 console.log(`\nBest fitness identical in Chromium and in the direct runs: ${agree ? 'yes' : 'NO'}.`);
 console.log(`\nMessages on the Node coordinator (one ${PRESET} run; both directions; typed-array bytes moved):\n`);
 console.log('| parallelism | workers | messages per 1,000 evaluations | kB per 1,000 evaluations | eval/s |');
