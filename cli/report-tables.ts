@@ -18,7 +18,7 @@
  *   re-simulated at the finer step.
  */
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { join, resolve } from 'node:path';
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { renderEcdfSvg } from '../web/src/report/ecdf-svg';
 import {
@@ -55,6 +55,8 @@ function report(argv: string[]): void {
       if (!Number.isFinite(v)) throw new UsageError(`--targets: "${t}" is not a number`);
       return v;
     });
+  requireStudy(dir);
+  if (values.baseline !== undefined) requireStudy(values.baseline);
   const summary = JSON.parse(readFileSync(join(dir, 'summary.json'), 'utf8'), (_k, v: unknown) =>
     v === '-Infinity' ? -Infinity : v === 'Infinity' ? Infinity : v,
   ) as StudySummary;
@@ -231,6 +233,16 @@ function report(argv: string[]): void {
   }
 }
 
+/** Refuse, in one line, a directory that is not a whole study (a shard, a typo). */
+function requireStudy(dir: string): void {
+  const missing = ['study.json', 'summary.json', 'runs.csv', 'finals.csv'].filter((f) => !existsSync(join(dir, f)));
+  if (missing.length === 0) return;
+  const shard = existsSync(join(dir, 'shard.json'));
+  throw new UsageError(
+    `${dir} is not a study's results directory (no ${missing.join(', ')})${shard ? ': it is one shard; merge the shards first (npm run experiment -- merge DIR… --out DIR)' : ''}`,
+  );
+}
+
 /** A results directory's runs. */
 function readRecords(dir: string): RunRecord[] {
   return parseRecords(readFileSync(join(dir, 'runs.csv'), 'utf8'), readFileSync(join(dir, 'finals.csv'), 'utf8'), dir);
@@ -268,7 +280,15 @@ function ablationTables(
   );
 }
 
-void runCommand('report-tables', async () => {
-  report(process.argv.slice(2));
-  return 0;
-}).then((code) => process.exit(code));
+/** The command: prints the tables to stdout; exit code 0, or 2 with one line for bad input. */
+export async function main(argv: string[]): Promise<number> {
+  return runCommand('report-tables', async () => {
+    report(argv);
+    return 0;
+  });
+}
+
+const isEntry = process.argv[1] && resolve(process.argv[1]).endsWith(join('cli', 'report-tables.ts'));
+if (isEntry) {
+  void main(process.argv.slice(2)).then((code) => process.exit(code));
+}

@@ -12,6 +12,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { main } from '../../cli/experiment';
 import { main as audit } from '../../cli/audit';
+import { main as reportTables } from '../../cli/report-tables';
 import { decodeShareUrl, encodeShareUrl } from '../../web/src/config/share';
 import { parseSharedState, SCHEMA_VERSION } from '../../web/src/config/schema';
 import { decodeGenome } from '../../web/src/config/base64url';
@@ -404,4 +405,52 @@ describe('experiment CLI: ablations', () => {
       expect(r.err.join('\n')).toMatch(message);
     }
   }, 60_000);
+
+  it('report-tables compares an ablation with its base study on the same seeds', async () => {
+    const base = join(root, 'ablation-base');
+    const ablated = join(root, 'ablation-shc');
+    const common = ['--config', configFile, '--runs', '3', '--evals', '300', '--quiet'];
+    expect((await cli([...common, '--presets', 'RGT,SHC,SPHC-1', '--out', base])).code).toBe(0);
+    expect((await cli([...common, '--presets', 'SHC,SPHC-1', '--ablation', 'acceptEqual=true', '--out', ablated])).code).toBe(0);
+    const printed = async (args: string[]): Promise<{ code: number; out: string; err: string }> => {
+      const out: string[] = [];
+      const err: string[] = [];
+      const log = vi.spyOn(console, 'log').mockImplementation((...a: unknown[]) => void out.push(a.join(' ')));
+      const error = vi.spyOn(console, 'error').mockImplementation((...a: unknown[]) => void err.push(a.join(' ')));
+      try {
+        return { code: await reportTables(args), out: out.join('\n'), err: err.join('\n') };
+      } finally {
+        log.mockRestore();
+        error.mockRestore();
+      }
+    };
+    const r = await printed([ablated, '--baseline', base]);
+    expect(r.code).toBe(0);
+    expect(r.out).toMatch(/Ablation acceptEqual=true against .*ablation-base, seeds 0–2 \(3 runs each\)/);
+    // One row per ablated preset, with its base runs' mean as the base study's finals give it.
+    const finals = readFileSync(join(base, 'finals.csv'), 'utf8')
+      .trim()
+      .split('\n')
+      .slice(1)
+      .map((l) => l.split(','));
+    const baseMean = (p: string): number => {
+      const xs = finals.filter((c) => c[0] === p).map((c) => Number(c[4]));
+      return xs.reduce((a, b) => a + b, 0) / xs.length;
+    };
+    for (const p of ['SHC', 'SPHC-1']) expect(r.out).toContain(`| ${p} | ${baseMean(p).toFixed(4)} |`);
+    expect(r.out).toMatch(
+      /Ranking of all 3 presets by mean on these seeds, with the ablated ones substituted: (unchanged|moved .*); Kendall τ-b/,
+    );
+    // A shard, or a base study without the ablation's seeds, is refused in one line.
+    const wrongSeeds = join(root, 'ablation-seeds');
+    expect(
+      (await cli([...common, '--seed-base', '7', '--presets', 'SHC', '--ablation', 'acceptEqual=true', '--out', wrongSeeds])).code,
+    ).toBe(0);
+    const refused = await printed([wrongSeeds, '--baseline', base]);
+    expect(refused.code).toBe(2);
+    expect(refused.err).toMatch(/^report-tables: --baseline .*: the base study has 0 of the 3 runs of SHC on seeds 7, 8, 9$/);
+    const missing = await printed([join(root, 'no-such-study')]);
+    expect(missing.code).toBe(2);
+    expect(missing.err).toMatch(/is not a study's results directory \(no study.json/);
+  }, 120_000);
 });
