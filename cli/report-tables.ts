@@ -257,26 +257,47 @@ function ablationTables(
   p: (v: number) => string,
   a: (v: number) => string,
 ): void {
-  const ablation = (JSON.parse(readFileSync(join(dir, 'study.json'), 'utf8')) as Study).ablation;
+  const studyOf = (d: string): Study => JSON.parse(readFileSync(join(d, 'study.json'), 'utf8')) as Study;
+  const ablation = studyOf(dir).ablation;
   const option = ablation ? `${ablation.name}=${String(ablation.value)}` : 'the changed option';
+  const baseRecords = readRecords(baseDir);
   let c: ReturnType<typeof compareAblation>;
   try {
-    c = compareAblation(readRecords(baseDir), records);
+    c = compareAblation(baseRecords, records);
   } catch (e) {
     throw new UsageError(`--baseline ${baseDir}: ${(e as Error).message}`);
   }
+  // The base study's plateau, and each side's escapes from it on the compared seeds.
+  const plateau = findPlateau(baseRecords.map((r) => r.best));
+  const escapes = (d: string, runs: RunRecord[], preset: string): string => {
+    if (!plateau) return '–';
+    const st = studyOf(d);
+    const counts = checkpointCounts(st.evals, st.checkpoint);
+    const mine = runs.filter((r) => r.preset === preset && c.seeds.includes(r.seed));
+    const e = plateauEscapes(
+      plateau,
+      mine.map((r) => ({ evaluations: counts, best: r.checkpoints, budget: r.evaluations })),
+    );
+    return `${e.escaped}/${e.reached}`;
+  };
   console.log(
     `\nAblation ${option} against ${baseDir}, seeds ${c.seeds[0]}–${c.seeds[c.seeds.length - 1]} (${c.seeds.length} runs each):\n`,
   );
-  console.log('| preset | base mean | ablated mean | base median | ablated median | p | Holm | A12 (ablated > base) |');
-  console.log('|---|---:|---:|---:|---:|---:|---:|---:|');
+  const plateauHead = plateau ? `plateau ${f(plateau.value)}: escaped/reached, base → ablated` : 'plateau';
+  console.log(`| preset | base mean | ablated mean | base median | ablated median | p | Holm | A12 (ablated > base) | ${plateauHead} |`);
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const x of c.presets)
     console.log(
-      `| ${x.preset} | ${f(x.base.mean)} | ${f(x.ablated.mean)} | ${f(x.base.median)} | ${f(x.ablated.median)} | ${p(x.p)} | ${p(x.holm)} | ${a(x.a12)} |`,
+      `| ${x.preset} | ${f(x.base.mean)} | ${f(x.ablated.mean)} | ${f(x.base.median)} | ${f(x.ablated.median)} | ${p(x.p)} | ${p(x.holm)} | ${a(x.a12)} | ${escapes(baseDir, baseRecords, x.preset)} → ${escapes(dir, records, x.preset)} |`,
     );
   const moves = c.moved.map((m) => `${m.preset} ${m.from}→${m.to}`).join(', ');
   console.log(
     `\nRanking of all ${c.baseRanking.length} presets by mean on these seeds, with the ablated ones substituted: ${moves ? `moved ${moves}` : 'unchanged'}; Kendall τ-b with the base ordering ${f(c.tau)}.`,
+  );
+  const word = (v: string | null): string => v ?? 'no difference';
+  const changed = c.verdicts.map((v) => `${v.pair.join('–')}: ${word(v.base)} → ${word(v.ablated)}`).join('; ');
+  console.log(
+    `Pairs significant after Holm over all ${c.significant.pairs} pairs (these seeds): ${c.significant.base} in the base runs, ${c.significant.ablated} with the ablation${changed ? `; verdicts changed: ${changed}` : '; no verdict changed'}.`,
   );
 }
 

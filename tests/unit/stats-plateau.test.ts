@@ -117,6 +117,27 @@ describe('ablation against its base study', () => {
     expect(c.presets.map((x) => x.holm)).toEqual(Array.from(holm(raw)));
   });
 
+  it('names the pairs whose significant verdict the ablation changes', () => {
+    const range = (from: number): number[] => Array.from({ length: 8 }, (_, i) => from + i);
+    const eight = [...study('A', range(10)), ...study('B', range(0)), ...study('C', range(20))];
+    // B ablated lands among A's runs: A–B loses its verdict, B–C keeps C ahead.
+    const c = compareAblation(
+      eight,
+      study(
+        'B',
+        range(10).map((v, i) => v + (i % 2 ? 0.5 : -0.5)),
+      ),
+    );
+    expect(c.significant).toEqual({ base: 3, ablated: 2, pairs: 3 });
+    expect(c.verdicts).toEqual([{ pair: ['A', 'B'], base: 'A', ablated: null }]);
+    // Ablated above everything: the verdict turns round.
+    const turned = compareAblation(eight, study('B', range(30)));
+    expect(turned.verdicts).toEqual([
+      { pair: ['A', 'B'], base: 'A', ablated: 'B' },
+      { pair: ['B', 'C'], base: 'C', ablated: 'B' },
+    ]);
+  });
+
   it('refuses seeds or presets the base study does not hold', () => {
     expect(() => compareAblation(base, study('C', [1, 2], 7))).toThrow(/0 of the 2 runs of C on seeds 7, 8/);
     expect(() => compareAblation(base, study('D', [1]))).toThrow(/runs of D/);

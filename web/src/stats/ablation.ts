@@ -45,6 +45,33 @@ export interface AblationComparison {
   moved: RankChange[];
   /** Kendall's τ-b between the two orderings' means (1: nothing moved). */
   tau: number;
+  /**
+   * Pairs of presets whose verdict differs (Mann–Whitney, Holm over all pairs, adjusted
+   * p < 0.05, and which side is ahead by median) between the base and the substituted runs.
+   */
+  verdicts: VerdictChange[];
+  /** Pairs significant after Holm, in the base runs and with the ablation. */
+  significant: { base: number; ablated: number; pairs: number };
+}
+
+/** One pair's verdict before and with the ablation: the preset ahead, or null for no difference. */
+export interface VerdictChange {
+  pair: [string, string];
+  base: string | null;
+  ablated: string | null;
+}
+
+/** Per pair of `names` (i < j): the preset significantly ahead after Holm, or null. */
+function verdictsOf(names: string[], finals: (name: string) => number[]): (string | null)[] {
+  const pairs: [number, number][] = [];
+  names.forEach((_, i) => {
+    for (let j = i + 1; j < names.length; j++) pairs.push([i, j]);
+  });
+  const adjusted = holm(pairs.map(([i, j]) => mannWhitneyU(finals(names[i]!), finals(names[j]!)).p));
+  return pairs.map(([i, j], k) => {
+    if (!(adjusted[k]! < 0.05)) return null;
+    return median(finals(names[i]!)) >= median(finals(names[j]!)) ? names[i]! : names[j]!;
+  });
 }
 
 /**
@@ -87,5 +114,23 @@ export function compareAblation(base: readonly RunFinal[], ablated: readonly Run
     .map((preset) => ({ preset, from: baseRanking.indexOf(preset) + 1, to: ablatedRanking.indexOf(preset) + 1 }))
     .filter((c) => c.from !== c.to)
     .sort((x, y) => x.to - y.to);
-  return { seeds, presets, baseRanking, ablatedRanking, moved, tau: kendallTauB(baseMeans, ablatedMeans) };
+  const substituted = (n: string): number[] => (ablatedNames.includes(n) ? finals(ablated, n) : finals(base, n));
+  const before = verdictsOf(names, (n) => finals(base, n));
+  const after = verdictsOf(names, substituted);
+  const pairNames: [string, string][] = [];
+  names.forEach((x, i) => {
+    for (const y of names.slice(i + 1)) pairNames.push([x, y]);
+  });
+  const verdicts = pairNames.map((pair, k) => ({ pair, base: before[k]!, ablated: after[k]! })).filter((v) => v.base !== v.ablated);
+  const count = (v: (string | null)[]): number => v.filter((x) => x !== null).length;
+  return {
+    seeds,
+    presets,
+    baseRanking,
+    ablatedRanking,
+    moved,
+    tau: kendallTauB(baseMeans, ablatedMeans),
+    verdicts,
+    significant: { base: count(before), ablated: count(after), pairs: pairNames.length },
+  };
 }

@@ -270,4 +270,11 @@ export { effectMagnitude, varghaDelaneyA } from './effect';
 export { fixedTarget, hittingTime, targetEcdf, type TargetResult, type Trajectory } from './fixed-target';
 export { kendallTauB } from './kendall';
 export { findPlateau, onPlateau, type Plateau, type PlateauEscapes, type PlateauFate, plateauEscapes, plateauFate } from './plateau';
-export { type AblatedPreset, type AblationComparison, compareAblation, type RankChange, type RunFinal } from './ablation';
+export {
+  type AblatedPreset,
+  type AblationComparison,
+  compareAblation,
+  type RankChange,
+  type RunFinal,
+  type VerdictChange,
+} from './ablation';
