@@ -1,7 +1,7 @@
 /**
  * Plateaus: a fitness value that many runs of a study stop at, exactly. On the jump it is a
- * neutral network (one rule active for the whole evaluation, every target at a joint limit,
- * τ at its floor, the other rules' genes unused; docs/MODEL.md §6): a search either
+ * neutral network (mostly one rule active for the whole evaluation with every target at a
+ * joint limit, the other rules' genes unused; docs/MODEL.md §6): a search either
  * leaves it or spends its budget there, and how often each algorithm escapes tells more
  * than its mean. The plateau is found from the data, not given, so every problem and
  * figure gets the same analysis.
