@@ -32,14 +32,21 @@ pub struct Timing {
 /// pass, until at least `min_seconds` have passed; fitness values go into a black box so the
 /// work cannot be optimised away.
 pub fn timed_passes(pool: &[Vec<f64>], min_seconds: f64, mut evaluate: impl FnMut(&[f64]) -> f64) -> Timing {
+    timed(min_seconds, || {
+        pool.iter().map(|g| evaluate(std::hint::black_box(g))).fold((0, 0.0), |(n, s), f| (n + 1, s + f))
+    })
+}
+
+/// Run `pass` (which returns how many evaluations it made and their summed fitness) again
+/// and again until at least `min_seconds` have passed.
+pub fn timed(min_seconds: f64, mut pass: impl FnMut() -> (u64, f64)) -> Timing {
     let (mut evals, mut passes, mut sink) = (0u64, 0u64, 0.0);
     let cpu0 = cpu_seconds();
     let t0 = std::time::Instant::now();
     loop {
-        for g in pool {
-            sink += evaluate(std::hint::black_box(g));
-            evals += 1;
-        }
+        let (n, s) = pass();
+        evals += n;
+        sink += s;
         passes += 1;
         if t0.elapsed().as_secs_f64() >= min_seconds {
             break;

@@ -1,7 +1,9 @@
 //! Native evaluation throughput of the default problem (Mr. Star-Man jump, default
 //! physics), single thread: `cargo run --release --example bench_native -- [--genomes N]
-//! [--min-seconds S] [--dt SECONDS]` (`--dt` replaces the default step, to compare the cost
-//! of a step across physics versions at equal step counts). The genomes are `Scenario::random_genome(seed)` for seeds 0..N,
+//! [--min-seconds S] [--dt SECONDS] [--lanes]` (`--dt` replaces the default step, to compare
+//! the cost of a step across physics versions at equal step counts; `--lanes` evaluates
+//! batches of 100 genomes two at a time in SIMD lanes, `Scenario::evaluate_batch`, instead of
+//! one genome at a time with `Scenario::evaluate`). The genomes are `Scenario::random_genome(seed)` for seeds 0..N,
 //! made before the clock starts; the whole set is evaluated again and again until at least
 //! S seconds have passed. Prints one JSON line (read by `scripts/bench.mjs`) with the
 //! wall-clock rate and, for a busy machine, the rate per CPU-second of this process.
@@ -10,7 +12,10 @@ use evomotion_core::scenario::{fnv1a_f64, Config, Scenario};
 
 #[path = "../../bench/shared/cli.rs"]
 mod cli;
-use cli::{arg, timed_passes, Timing};
+use cli::{arg, timed, timed_passes, Timing};
+
+/// Genomes per `evaluate_batch` call with `--lanes` (as `scripts/bench.mjs` batches the WASM core).
+const BATCH: usize = 100;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -27,11 +32,29 @@ fn main() {
     let mean = valid.iter().sum::<f64>() / valid.len().max(1) as f64;
     let best = valid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
 
-    let Timing { evals, passes, seconds, cpu } =
-        timed_passes(&pool, min_seconds, |g| std::hint::black_box(scenario.evaluate(g)).fitness);
+    let lanes = args.iter().any(|a| a == "--lanes");
+    let rows: Vec<&[f64]> = pool.iter().map(|g| g.as_slice()).collect();
+    let batch_pass = || {
+        let mut sum = 0.0;
+        for chunk in rows.chunks(BATCH) {
+            sum += std::hint::black_box(scenario.evaluate_batch(chunk)).iter().map(|e| e.fitness).sum::<f64>();
+        }
+        (rows.len() as u64, sum)
+    };
+    if lanes {
+        let batched: Vec<f64> =
+            rows.chunks(BATCH).flat_map(|c| scenario.evaluate_batch(c)).map(|e| e.fitness).collect();
+        assert_eq!(fnv1a_f64(&batched), fnv1a_f64(&fits), "lanes and scalar evaluations differ");
+    }
+    let Timing { evals, passes, seconds, cpu } = if lanes {
+        timed(min_seconds, batch_pass)
+    } else {
+        timed_passes(&pool, min_seconds, |g| std::hint::black_box(scenario.evaluate(g)).fitness)
+    };
     let p = &scenario.config.physics;
     println!(
-        "{{\"engine\":\"native\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{:.2},\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{:.2},\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{},\"dt\":{},\"duration\":{},\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{},\"fitnessHash\":\"{:016x}\"}}",
+        "{{\"engine\":\"{}\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{:.2},\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{:.2},\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{},\"dt\":{},\"duration\":{},\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{},\"fitnessHash\":\"{:016x}\"}}",
+        if lanes { "native (lanes)" } else { "native" },
         evals as f64 / seconds,
         evals as f64 / cpu,
         p.steps(),

@@ -158,7 +158,8 @@ impl Core {
         Ok(out)
     }
 
-    /// Evaluate many genomes laid end to end; returns one flat evaluation per genome.
+    /// Evaluate many genomes laid end to end, two at a time in SIMD lanes (the same bits as
+    /// [`evaluate`](Self::evaluate) one by one); returns one flat evaluation per genome.
     pub fn evaluate_batch(&self, genomes: &[f64]) -> Result<Vec<f64>, JsError> {
         let dim = self.genome_len();
         if !genomes.len().is_multiple_of(dim) {
@@ -168,8 +169,9 @@ impl Core {
             )));
         }
         let mut out = Vec::with_capacity(genomes.len() / dim * self.eval_stride());
-        for g in genomes.chunks_exact(dim) {
-            self.scenario.evaluate(g).write_flat(&mut out);
+        let rows: Vec<&[f64]> = genomes.chunks_exact(dim).collect();
+        for eval in self.scenario.evaluate_batch(&rows) {
+            eval.write_flat(&mut out);
         }
         Ok(out)
     }

@@ -85,7 +85,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
             stats.landing_impulse = stats.landing_impulse.max(total / weight);
         }
         step += 1;
-        if w.state.sweeps > 0 {
+        if w.scratch.sweeps > 0 {
             stats.unsettled_steps += 1;
         }
         if touching {

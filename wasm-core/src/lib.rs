@@ -7,6 +7,7 @@
 
 pub mod api;
 pub mod audit;
+pub mod batch;
 pub mod catalogue;
 pub mod controller;
 pub mod experiment;

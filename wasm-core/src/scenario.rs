@@ -6,7 +6,7 @@ use crate::controller::{Controller, GenomeLayout, GenomeOps};
 use crate::figure::{Figure, FigureError, Topology};
 use crate::fitness::descriptors::describe;
 use crate::fitness::{Fitness, Recorder, Term, DESCRIPTOR_COUNT};
-use crate::physics::{Invalid, PhysicsSettings, World};
+use crate::physics::{Invalid, PhysicsSettings, World, WorldView};
 use crate::rng::Rng;
 use crate::search::Operators;
 use serde::{Deserialize, Serialize};
@@ -185,7 +185,7 @@ impl Scenario {
         let mut sim = Simulation::new(self, genome, true, |_, _, _| {});
         sim.advance(self, usize::MAX, |_, _, _| {}, |_| {});
         let eval = sim.finish(self);
-        let descriptors = if eval.invalid.is_none() { describe(&sim.rec) } else { [f64::NAN; DESCRIPTOR_COUNT] };
+        let descriptors = sim.descriptors(&eval);
         (eval, descriptors)
     }
 
@@ -269,45 +269,45 @@ impl Frame {
 #[derive(Clone, Debug)]
 pub struct Simulation {
     world: World,
+    progress: Progress,
+}
+
+/// An evaluation's controller and records, apart from its world (which may be a lane of
+/// a [`LaneWorld`](crate::physics::LaneWorld), `batch.rs`).
+#[derive(Clone, Debug)]
+pub(crate) struct Progress {
     /// None when the genome was refused (the evaluation is then already over).
-    controller: Option<Controller>,
-    rec: Recorder,
-    sense: Vec<f64>,
-    steps_done: usize,
+    pub(crate) controller: Option<Controller>,
+    pub(crate) rec: Recorder,
+    pub(crate) sense: Vec<f64>,
+    pub(crate) steps_done: usize,
     until_tick: usize,
-    invalid: Option<Invalid>,
+    pub(crate) invalid: Option<Invalid>,
     no_touch: bool,
     need_effort: bool,
     need_airborne: bool,
     need_lowest: bool,
 }
 
-impl Simulation {
+impl Progress {
+    /// `genome` decoded, sensing the world at t = 0 (`scenario`'s initial world);
     /// `describe`: gather what the behaviour descriptors need too (airborne steps).
-    fn new(
-        scenario: &Scenario,
-        genome: &[f64],
-        describe: bool,
-        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
-    ) -> Simulation {
+    pub(crate) fn new(scenario: &Scenario, genome: &[f64], describe: bool) -> Progress {
         let fitness = &scenario.config.fitness;
-        let mut world = scenario.world0.clone();
+        let world = &scenario.world0;
         let mut sense = vec![0.0; scenario.layout.senses];
         let (controller, invalid) = match Controller::new(&scenario.layout, genome) {
             Ok(mut controller) => {
                 controller.prepare(scenario.config.physics.dt);
-                scenario.senses.measure(&world, &mut sense);
-                world.open_force_window();
-                on_tick(&world, &controller, &sense);
+                scenario.senses.measure(world, &mut sense);
                 (Some(controller), None)
             }
             Err(reason) => (None, Some(reason)),
         };
         // What only some terms need is gathered only for them.
         let uses = |term: fn(&Term) -> bool| fitness.terms.iter().any(|t| term(&t.term));
-        Simulation {
-            rec: Recorder::new(&world),
-            world,
+        Progress {
+            rec: Recorder::new(world),
             controller,
             sense,
             steps_done: 0,
@@ -320,68 +320,54 @@ impl Simulation {
         }
     }
 
-    /// Steps simulated so far.
-    pub fn steps_done(&self) -> usize {
-        self.steps_done
-    }
-
     /// True when the motion is over: every step taken, or ended as invalid.
-    pub fn done(&self, scenario: &Scenario) -> bool {
+    pub(crate) fn done(&self, scenario: &Scenario) -> bool {
         self.invalid.is_some() || self.steps_done >= scenario.config.physics.steps()
     }
 
-    /// Simulate up to `max_steps` more steps; `on_tick` sees every control tick, `on_step`
-    /// every step. Returns [`done`](Self::done).
-    pub fn advance(
-        &mut self,
-        scenario: &Scenario,
-        max_steps: usize,
-        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
-        mut on_step: impl FnMut(&World),
-    ) -> bool {
-        let steps = scenario.config.physics.steps();
-        let per_tick = scenario.config.physics.steps_per_tick();
-        let no_touch: &[usize] = if self.no_touch { &scenario.config.figure.no_touch } else { &[] };
-        let Some(controller) = self.controller.as_mut() else {
-            return true;
+    /// The must-not-touch nodes, if a term reads them.
+    #[inline(always)]
+    pub(crate) fn no_touch<'a>(&self, scenario: &'a Scenario) -> &'a [usize] {
+        if self.no_touch {
+            &scenario.config.figure.no_touch
+        } else {
+            &[]
+        }
+    }
+
+    /// Record a step that moved the centre of mass from `prev_x`, with the positions the
+    /// step used.
+    #[inline(always)]
+    pub(crate) fn record(&mut self, world: &impl WorldView, prev_x: f64, no_touch: &[usize]) {
+        // Lowest node (only when a term needs it) at the positions the step used.
+        let lowest = if self.need_lowest {
+            (0..world.node_count()).map(|i| world.node_y(i)).fold(f64::INFINITY, f64::min)
+        } else {
+            0.0
         };
-        if self.invalid.is_some() {
-            return true;
+        let airborne = self.need_airborne && !world.touching();
+        let rate_sum = if self.need_effort { world.rate_sum() } else { 0.0 };
+        self.rec.record(world, prev_x, lowest, airborne, rate_sum, no_touch);
+    }
+
+    /// Count down to the next control tick; at a tick (true), sense `world` and select the
+    /// rule. The caller then opens the world's next force window.
+    #[inline(always)]
+    pub(crate) fn tick(&mut self, scenario: &Scenario, world: &impl WorldView, per_tick: usize) -> bool {
+        self.until_tick -= 1;
+        if self.until_tick != 0 {
+            return false;
         }
-        let world = &mut self.world;
-        let end = steps.min(self.steps_done.saturating_add(max_steps));
-        while self.steps_done < end {
-            self.steps_done += 1;
-            world.servo(controller.active_targets(), controller.active_approach());
-            let prev_x = world.state.com.x;
-            if let Err(reason) = world.step() {
-                self.invalid = Some(reason);
-                break;
-            }
-            // Lowest node (only when a term needs it) at the positions the step used.
-            let lowest = if self.need_lowest {
-                (0..world.node_count()).map(|i| world.node(i).y).fold(f64::INFINITY, f64::min)
-            } else {
-                0.0
-            };
-            let airborne = self.need_airborne && !world.touching();
-            let rate_sum = if self.need_effort { world.rate_sum() } else { 0.0 };
-            self.rec.record(world, prev_x, lowest, airborne, rate_sum, no_touch);
-            on_step(world);
-            self.until_tick -= 1;
-            if self.until_tick == 0 {
-                self.until_tick = per_tick;
-                scenario.senses.measure(world, &mut self.sense);
-                world.open_force_window();
-                controller.select(&self.sense);
-                on_tick(world, controller, &self.sense);
-            }
+        self.until_tick = per_tick;
+        scenario.senses.measure(world, &mut self.sense);
+        if let Some(controller) = self.controller.as_mut() {
+            controller.select(&self.sense);
         }
-        self.done(scenario)
+        true
     }
 
     /// The evaluation of the motion so far (call when [`done`](Self::done)).
-    pub fn finish(&self, scenario: &Scenario) -> Evaluation {
+    pub(crate) fn finish(&self, scenario: &Scenario) -> Evaluation {
         let fitness = &scenario.config.fitness;
         let mut values = Vec::with_capacity(fitness.terms.len());
         if self.controller.is_none() {
@@ -396,6 +382,101 @@ impl Simulation {
             }
             None => Evaluation { fitness: score, invalid: None, terms: values },
         }
+    }
+
+    /// The behaviour descriptors of the finished motion (NaN when it is invalid).
+    pub(crate) fn descriptors(&self, eval: &Evaluation) -> [f64; DESCRIPTOR_COUNT] {
+        if eval.invalid.is_none() {
+            describe(&self.rec)
+        } else {
+            [f64::NAN; DESCRIPTOR_COUNT]
+        }
+    }
+}
+
+impl Simulation {
+    /// `describe`: gather what the behaviour descriptors need too (airborne steps).
+    fn new(
+        scenario: &Scenario,
+        genome: &[f64],
+        describe: bool,
+        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
+    ) -> Simulation {
+        let progress = Progress::new(scenario, genome, describe);
+        let mut world = scenario.world0.clone();
+        world.open_force_window();
+        if let Some(controller) = &progress.controller {
+            on_tick(&world, controller, &progress.sense);
+        }
+        Simulation { world, progress }
+    }
+
+    /// A simulation that continues `progress` from `world` (a lane's state moved to a world
+    /// of its own).
+    pub(crate) fn resume(world: World, progress: Progress) -> Simulation {
+        Simulation { world, progress }
+    }
+
+    /// The controller and records, without the world.
+    pub(crate) fn into_progress(self) -> Progress {
+        self.progress
+    }
+
+    /// Steps simulated so far.
+    pub fn steps_done(&self) -> usize {
+        self.progress.steps_done
+    }
+
+    /// True when the motion is over: every step taken, or ended as invalid.
+    pub fn done(&self, scenario: &Scenario) -> bool {
+        self.progress.done(scenario)
+    }
+
+    /// Simulate up to `max_steps` more steps; `on_tick` sees every control tick, `on_step`
+    /// every step. Returns [`done`](Self::done).
+    pub fn advance(
+        &mut self,
+        scenario: &Scenario,
+        max_steps: usize,
+        mut on_tick: impl FnMut(&World, &Controller, &[f64]),
+        mut on_step: impl FnMut(&World),
+    ) -> bool {
+        let steps = scenario.config.physics.steps();
+        let per_tick = scenario.config.physics.steps_per_tick();
+        let progress = &mut self.progress;
+        let no_touch = progress.no_touch(scenario);
+        if progress.controller.is_none() || progress.invalid.is_some() {
+            return true;
+        }
+        let world = &mut self.world;
+        let end = steps.min(progress.steps_done.saturating_add(max_steps));
+        while progress.steps_done < end {
+            progress.steps_done += 1;
+            let controller = progress.controller.as_ref().expect("a decoded genome");
+            world.servo(controller.active_targets(), controller.active_approach());
+            let prev_x = world.state.com.x;
+            if let Err(reason) = world.step() {
+                progress.invalid = Some(reason);
+                break;
+            }
+            progress.record(&*world, prev_x, no_touch);
+            on_step(world);
+            if progress.tick(scenario, &*world, per_tick) {
+                world.open_force_window();
+                on_tick(world, progress.controller.as_ref().expect("a decoded genome"), &progress.sense);
+            }
+        }
+        self.done(scenario)
+    }
+
+    /// The evaluation of the motion so far (call when [`done`](Self::done)).
+    pub fn finish(&self, scenario: &Scenario) -> Evaluation {
+        self.progress.finish(scenario)
+    }
+
+    /// The behaviour descriptors of the finished motion (NaN when `eval` is invalid).
+    fn descriptors(&self, eval: &Evaluation) -> [f64; DESCRIPTOR_COUNT] {
+        self.progress.descriptors(eval)
     }
 }
 

@@ -92,6 +92,7 @@ impl Controller {
 
     /// One control tick: the highest-scoring rule with score ≥ 0 becomes active (lowest
     /// index on ties); if no rule scores ≥ 0 the active rule stays. Returns it.
+    #[inline(always)]
     pub fn select(&mut self, sense: &[f64]) -> usize {
         let sense = &sense[..self.senses];
         let mut best = 0.0; // a rule must score at least 0 (S inside its box)

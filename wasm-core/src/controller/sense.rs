@@ -2,7 +2,7 @@
 //! joint angles, contact forces at the nodes, centre-of-mass height and vertical speed.
 
 use crate::math::{clamp, wrap_angle};
-use crate::physics::World;
+use crate::physics::WorldView;
 
 /// Scale of the centre-of-mass height sense, in figure extents (y / (1.5 L_max)).
 pub const HEIGHT_SCALE: f64 = 1.5;
@@ -34,11 +34,11 @@ impl Senses {
 
     /// Write S(t) into `out` (length 2n + 2). Contact forces are the averages over the
     /// world's force window (the last control interval).
-    pub fn measure(&self, world: &World, out: &mut [f64]) {
+    #[inline(always)]
+    pub fn measure(&self, world: &impl WorldView, out: &mut [f64]) {
         let (angles, rest) = out.split_at_mut(self.joint_rods.len());
-        let theta = world.theta();
         for (o, &r) in angles.iter_mut().zip(&self.joint_rods) {
-            let a = theta[r];
+            let a = world.theta(r);
             // Inside (−3, 3) the wrap is the identity, exactly; skip its floor.
             let a = if a.abs() < 3.0 { a } else { wrap_angle(a) };
             *o = (a + core::f64::consts::PI) * INV_TAU;
@@ -47,7 +47,7 @@ impl Senses {
         for (i, o) in forces.iter_mut().enumerate() {
             *o = (world.window_force(i) * self.inv_force).min(1.0);
         }
-        rest[0] = clamp(world.state.com.y * self.inv_height, 0.0, 1.0);
-        rest[1] = clamp((world.state.vel.y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);
+        rest[0] = clamp(world.com().y * self.inv_height, 0.0, 1.0);
+        rest[1] = clamp((world.vel().y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);
     }
 }

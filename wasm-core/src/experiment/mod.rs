@@ -167,17 +167,18 @@ impl Run {
 
 /// Outcomes of genomes laid end to end (`dim` genes each): per row the fitness, then its
 /// behaviour descriptors when `describe` (what [`Run::report`] takes from any worker).
+/// Evaluated two at a time in SIMD lanes ([`Scenario::evaluate_batch`]).
 pub fn evaluate_rows(scenario: &Scenario, genes: &[f64], dim: usize, describe: bool) -> Vec<f64> {
     let stride = if describe { 1 + crate::fitness::DESCRIPTOR_COUNT } else { 1 };
     let mut out = Vec::with_capacity(genes.len() / dim.max(1) * stride);
-    for g in genes.chunks_exact(dim.max(1)) {
-        if describe {
-            let (eval, d) = scenario.evaluate_described(g);
+    let rows: Vec<&[f64]> = genes.chunks_exact(dim.max(1)).collect();
+    if describe {
+        for (eval, d) in scenario.evaluate_batch_described(&rows) {
             out.push(eval.fitness);
             out.extend_from_slice(&d);
-        } else {
-            out.push(scenario.evaluate(g).fitness);
         }
+    } else {
+        out.extend(scenario.evaluate_batch(&rows).iter().map(|e| e.fitness));
     }
     out
 }

@@ -1,6 +1,6 @@
 //! Quantities of the motion that fitness terms are computed from, gathered every step.
 
-use crate::physics::World;
+use crate::physics::{World, WorldView};
 
 /// Running statistics of one simulated motion. The evaluation loop skips what no term of
 /// its fitness reads (effort, no-touch time, airtime and leap), so those fields stay 0 there.
@@ -60,20 +60,21 @@ impl Recorder {
     /// height of the lowest node (m), `airborne` true when no node touched the ground,
     /// `rate_sum` = Σ |θ̇| over the joints (rad/s). A caller whose fitness lacks the terms
     /// that need them may pass 0, false and an empty `no_touch`.
-    #[inline]
+    #[inline(always)]
     pub fn record(
         &mut self,
-        world: &World,
+        world: &impl WorldView,
         prev_x: f64,
         lowest: f64,
         airborne: bool,
         rate_sum: f64,
         no_touch: &[usize],
     ) {
-        let dt = world.settings.dt;
-        let dx = world.state.com.x - prev_x;
-        if world.state.com.y > self.max_height {
-            self.max_height = world.state.com.y;
+        let dt = world.dt();
+        let com = world.com();
+        let dx = com.x - prev_x;
+        if com.y > self.max_height {
+            self.max_height = com.y;
         }
         if lowest > self.max_clearance {
             self.max_clearance = lowest;
@@ -90,16 +91,13 @@ impl Recorder {
         }
         self.path_x += dx.abs();
         self.effort += rate_sum * dt;
-        if !no_touch.is_empty() {
-            let normal = world.normal_impulse();
-            for &k in no_touch {
-                if normal[k] > 0.0 {
-                    self.no_touch_time += dt;
-                }
+        for &k in no_touch {
+            if world.normal_impulse(k) > 0.0 {
+                self.no_touch_time += dt;
             }
         }
-        self.final_x = world.state.com.x;
-        self.final_phi = world.state.phi;
+        self.final_x = com.x;
+        self.final_phi = world.phi();
         self.duration += dt;
     }
 }

@@ -3,50 +3,73 @@
 //! native and WebAssembly builds produce bit-identical results.
 
 pub mod eigen;
+pub mod lanes;
+
+pub use lanes::{F64x2, M64x2, Mask, Real, Select};
 
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
-/// A 2D vector (metres, m/s or newtons depending on use). x to the right, y up.
+/// A 2D vector (metres, m/s or newtons depending on use). x to the right, y up. Its
+/// components are `f64`, or [`F64x2`] for two evaluations side by side ([`lanes`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Vec2 {
+pub struct Vec2<T = f64> {
     /// Horizontal component.
-    pub x: f64,
+    pub x: T,
     /// Vertical component (up is positive).
-    pub y: f64,
+    pub y: T,
+}
+
+impl<T: Real> Vec2<T> {
+    /// The zero vector.
+    pub const ZERO: Vec2<T> = Vec2 { x: T::ZERO, y: T::ZERO };
+    /// A vector from components.
+    #[inline(always)]
+    pub const fn new(x: T, y: T) -> Self {
+        Vec2 { x, y }
+    }
+    /// Dot product.
+    #[inline(always)]
+    pub fn dot(self, o: Vec2<T>) -> T {
+        self.x * o.x + self.y * o.y
+    }
+    /// 2D cross product (z component of the 3D cross product).
+    #[inline(always)]
+    pub fn cross(self, o: Vec2<T>) -> T {
+        self.x * o.y - self.y * o.x
+    }
+    /// Counter-clockwise perpendicular, (−y, x).
+    #[inline(always)]
+    pub fn perp(self) -> Vec2<T> {
+        Vec2 { x: -self.y, y: self.x }
+    }
+    /// Squared length.
+    #[inline(always)]
+    pub fn length_squared(self) -> T {
+        self.dot(self)
+    }
+    /// Both components scaled by the same `s` in every lane.
+    #[inline(always)]
+    pub fn scale(self, s: f64) -> Vec2<T> {
+        Vec2 { x: self.x * s, y: self.y * s }
+    }
+    /// Lane `l` (for `f64`, the vector itself).
+    #[inline(always)]
+    pub fn lane(self, l: usize) -> Vec2 {
+        Vec2 { x: self.x.lane(l), y: self.y.lane(l) }
+    }
+    /// Set lane `l` to `v`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, l: usize, v: Vec2) {
+        self.x.set_lane(l, v.x);
+        self.y.set_lane(l, v.y);
+    }
 }
 
 impl Vec2 {
-    /// The zero vector.
-    pub const ZERO: Vec2 = Vec2 { x: 0.0, y: 0.0 };
-    /// A vector from components.
-    #[inline]
-    pub const fn new(x: f64, y: f64) -> Self {
-        Vec2 { x, y }
-    }
     /// Unit vector at angle `a` (radians, counter-clockwise from +x).
     #[inline]
     pub fn from_angle(a: f64) -> Self {
         Vec2 { x: cos(a), y: sin(a) }
-    }
-    /// Dot product.
-    #[inline]
-    pub fn dot(self, o: Vec2) -> f64 {
-        self.x * o.x + self.y * o.y
-    }
-    /// 2D cross product (z component of the 3D cross product).
-    #[inline]
-    pub fn cross(self, o: Vec2) -> f64 {
-        self.x * o.y - self.y * o.x
-    }
-    /// Counter-clockwise perpendicular, (−y, x).
-    #[inline]
-    pub fn perp(self) -> Vec2 {
-        Vec2 { x: -self.y, y: self.x }
-    }
-    /// Squared length.
-    #[inline]
-    pub fn length_squared(self) -> f64 {
-        self.dot(self)
     }
     /// Length.
     #[inline]
@@ -60,44 +83,51 @@ impl Vec2 {
     }
 }
 
-impl Add for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn add(self, o: Vec2) -> Vec2 {
+impl<M: Copy, T: Select<M>> Select<M> for Vec2<T> {
+    #[inline(always)]
+    fn select(m: M, a: Self, b: Self) -> Self {
+        Vec2 { x: T::select(m, a.x, b.x), y: T::select(m, a.y, b.y) }
+    }
+}
+
+impl<T: Real> Add for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn add(self, o: Vec2<T>) -> Vec2<T> {
         Vec2::new(self.x + o.x, self.y + o.y)
     }
 }
-impl Sub for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn sub(self, o: Vec2) -> Vec2 {
+impl<T: Real> Sub for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn sub(self, o: Vec2<T>) -> Vec2<T> {
         Vec2::new(self.x - o.x, self.y - o.y)
     }
 }
-impl Mul<f64> for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn mul(self, s: f64) -> Vec2 {
+impl<T: Real> Mul<T> for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn mul(self, s: T) -> Vec2<T> {
         Vec2::new(self.x * s, self.y * s)
     }
 }
-impl Neg for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn neg(self) -> Vec2 {
+impl<T: Real> Neg for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn neg(self) -> Vec2<T> {
         Vec2::new(-self.x, -self.y)
     }
 }
-impl AddAssign for Vec2 {
-    #[inline]
-    fn add_assign(&mut self, o: Vec2) {
+impl<T: Real> AddAssign for Vec2<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Vec2<T>) {
         self.x += o.x;
         self.y += o.y;
     }
 }
-impl SubAssign for Vec2 {
-    #[inline]
-    fn sub_assign(&mut self, o: Vec2) {
+impl<T: Real> SubAssign for Vec2<T> {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Vec2<T>) {
         self.x -= o.x;
         self.y -= o.y;
     }
@@ -129,15 +159,9 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Clamp `x` to [lo, hi]; NaN stays NaN so the guards can catch it.
-#[inline]
-pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    if x < lo {
-        lo
-    } else if x > hi {
-        hi
-    } else {
-        x
-    }
+#[inline(always)]
+pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
+    R::select(x.lt(lo), lo, R::select(x.gt(hi), hi, x))
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@
 //! is removed by a separate displacement (split impulse) that moves the body but adds no
 //! velocity.
 
-use crate::math::{clamp, Vec2};
+use crate::math::{clamp, F64x2, M64x2, Mask, Real, Select, Vec2};
 
 /// One node on, in, or about to reach the ground.
 #[derive(Clone, Copy, Debug, Default)]
@@ -62,7 +62,7 @@ const ALL_AT_ONCE_PASSES: u32 = 4;
 /// place this formula is written; the contact rows, the join test and
 /// [`World::node_velocity`](super::World::node_velocity) use it.
 #[inline(always)]
-pub fn point_velocity(u: [f64; 3], r: Vec2, s: Vec2) -> Vec2 {
+pub fn point_velocity<R: Real>(u: [R; 3], r: Vec2<R>, s: Vec2<R>) -> Vec2<R> {
     Vec2::new(u[0] - u[2] * r.y + s.x, u[1] + u[2] * r.x + s.y)
 }
 
@@ -82,13 +82,14 @@ impl Contact {
     }
 }
 
-/// The body's mass properties and the solver's settings for one step.
+/// The body's mass properties and the solver's settings for one step (the inertia per
+/// lane for [`solve_modes_lanes`]).
 #[derive(Clone, Copy, Debug)]
-pub struct Body {
+pub struct Body<R = f64> {
     /// 1 / total mass, 1/kg.
     pub inv_mass: f64,
     /// 1 / inertia about the centre of mass, 1/(kg·m²).
-    pub inv_inertia: f64,
+    pub inv_inertia: R,
     /// Friction coefficient μ.
     pub mu: f64,
     /// Step, s.
@@ -381,6 +382,317 @@ pub fn separate(contacts: &[Contact], body: &Body) -> [f64; 3] {
         }
     }
     w
+}
+
+impl Body<F64x2> {
+    /// Lane `l`'s body.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Body {
+        Body {
+            inv_mass: self.inv_mass,
+            inv_inertia: self.inv_inertia.lane(l),
+            mu: self.mu,
+            dt: self.dt,
+            tolerance: self.tolerance,
+            sweeps: self.sweeps,
+            compliance: self.compliance,
+        }
+    }
+}
+
+/// One contact slot of two evaluations side by side (docs/physics.md §9): lane l holds the
+/// l-th evaluation's contact of that index, so each lane lists its own contacts in its own
+/// order. [`solve_modes_lanes`] solves both lanes at once.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneContact {
+    /// Node index per lane.
+    pub node: [u8; 2],
+    /// Position relative to the centre of mass, m.
+    pub r: Vec2<F64x2>,
+    /// Shape velocity of the node relative to the centre of mass, m/s.
+    pub s: Vec2<F64x2>,
+    /// Height of the node at the start of the step, m.
+    pub y: F64x2,
+    /// The lowest normal velocity allowed, −max(y, 0)/dt, m/s (the scalar solve's own
+    /// expression, per lane: `f64::max` stays scalar).
+    pub floor: F64x2,
+    /// Normal impulse over the step, N·s.
+    pub normal: F64x2,
+    /// Friction impulse over the step, N·s.
+    pub tangent: F64x2,
+    // Active-set mode per lane, as the number of its scalar code; whether the lane has a
+    // contact in this slot; the mode the last pass proposed, and how strongly.
+    mode: F64x2,
+    present: M64x2,
+    proposal: F64x2,
+    strength: F64x2,
+}
+
+impl LaneContact {
+    /// A slot with nothing in either lane.
+    pub const EMPTY: LaneContact = LaneContact {
+        node: [0; 2],
+        r: Vec2::ZERO,
+        s: Vec2::ZERO,
+        y: F64x2::ZERO,
+        floor: F64x2::ZERO,
+        normal: F64x2::ZERO,
+        tangent: F64x2::ZERO,
+        mode: F64x2::ZERO,
+        present: M64x2::NONE,
+        proposal: F64x2::ZERO,
+        strength: F64x2::ZERO,
+    };
+
+    /// Both lanes: node `node` at heights `y` with offsets `r` and shape velocities `s`,
+    /// warm-started with `impulses` (normal, tangent); `inv_dt` = 1/dt.
+    #[inline(always)]
+    pub fn set(
+        &mut self,
+        node: usize,
+        r: Vec2<F64x2>,
+        s: Vec2<F64x2>,
+        y: F64x2,
+        impulses: (F64x2, F64x2),
+        inv_dt: f64,
+    ) {
+        self.node = [node as u8; 2];
+        (self.r, self.s, self.y) = (r, s, y);
+        self.floor = y.map(|y| -y.max(0.0) * inv_dt);
+        (self.normal, self.tangent) = impulses;
+    }
+
+    /// Set lane `l` to the scalar contact `ct`; `inv_dt` = 1/dt.
+    #[inline(always)]
+    pub fn set_lane(&mut self, l: usize, ct: &Contact, inv_dt: f64) {
+        self.node[l & 1] = ct.node as u8;
+        self.r.set_lane(l, ct.r);
+        self.s.set_lane(l, ct.s);
+        self.y.set_lane(l, ct.y);
+        self.floor.set_lane(l, -ct.y.max(0.0) * inv_dt);
+        self.normal.set_lane(l, ct.normal);
+        self.tangent.set_lane(l, ct.tangent);
+    }
+
+    /// Lane `l` as a scalar contact (impulses included), for the scalar stages.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Contact {
+        Contact::new(
+            self.node[l & 1] as usize,
+            self.r.lane(l),
+            self.s.lane(l),
+            self.y.lane(l),
+            self.normal.lane(l),
+            self.tangent.lane(l),
+        )
+    }
+}
+
+const fn mode_code(mode: u8) -> f64 {
+    mode as f64
+}
+
+#[inline(always)]
+fn code(mode: u8) -> F64x2 {
+    F64x2::splat(mode_code(mode))
+}
+
+/// [`landing_mode`] per lane.
+#[inline(always)]
+fn landing_modes(vt: F64x2, slack: f64) -> F64x2 {
+    F64x2::select(
+        vt.gt(F64x2::splat(slack)),
+        code(SLIDE_POS),
+        F64x2::select(vt.lt(F64x2::splat(-slack)), code(SLIDE_NEG), code(STICK)),
+    )
+}
+
+/// [`solve3`] per lane: the pivots are chosen per lane, the rows swapped by selects.
+#[inline(always)]
+fn solve3_lanes(a: [[F64x2; 3]; 3], b: [F64x2; 3]) -> [F64x2; 3] {
+    let [r0, r1, r2] = a;
+    let [b0, b1, b2] = b;
+    // Column 0: the first row with the strictly largest magnitude is the pivot.
+    let one = r1[0].abs().gt(r0[0].abs());
+    let largest = F64x2::select(one, r1[0].abs(), r0[0].abs());
+    let two = r2[0].abs().gt(largest);
+    let one = one & !two;
+    let (r0, r1, r2) = (
+        <[F64x2; 3]>::select(two, r2, <[F64x2; 3]>::select(one, r1, r0)),
+        <[F64x2; 3]>::select(one, r0, r1),
+        <[F64x2; 3]>::select(two, r0, r2),
+    );
+    let (b0, b1, b2) =
+        (F64x2::select(two, b2, F64x2::select(one, b1, b0)), F64x2::select(one, b0, b1), F64x2::select(two, b0, b2));
+    let (mut r1, mut r2, mut b1, mut b2) = (r1, r2, b1, b2);
+    let inv = F64x2::splat(1.0) / r0[0];
+    let f = r1[0] * inv;
+    (r1[1], r1[2], b1) = (r1[1] - f * r0[1], r1[2] - f * r0[2], b1 - f * b0);
+    let f = r2[0] * inv;
+    (r2[1], r2[2], b2) = (r2[1] - f * r0[1], r2[2] - f * r0[2], b2 - f * b0);
+    // Column 1.
+    let swap = r2[1].abs().gt(r1[1].abs());
+    let (r1, r2) = (<[F64x2; 3]>::select(swap, r2, r1), <[F64x2; 3]>::select(swap, r1, r2));
+    let (b1, b2) = (F64x2::select(swap, b2, b1), F64x2::select(swap, b1, b2));
+    let f = r2[1] * (F64x2::splat(1.0) / r1[1]);
+    let (r22, b2) = (r2[2] - f * r1[2], b2 - f * b1);
+    let x2 = b2 / r22;
+    let x1 = (b1 - r1[2] * x2) / r1[1];
+    let x0 = (b0 - r0[1] * x1 - r0[2] * x2) / r0[0];
+    [x0, x1, x2]
+}
+
+/// [`solve_modes`] for two evaluations at once, bit for bit (docs/physics.md §9): lane l
+/// solves its first `count[l]` contacts, only in the lanes of `active`; the others keep
+/// their impulses. Every branch of the scalar solve is a lane select between sides computed
+/// by its own operations, and a lane that settles stops changing. Returns the velocities
+/// (for the active lanes) and the lanes whose modes settled.
+#[inline(always)]
+pub fn solve_modes_lanes(
+    contacts: &mut [LaneContact],
+    count: [usize; 2],
+    active: M64x2,
+    body: &Body<F64x2>,
+    u: [F64x2; 3],
+) -> ([F64x2; 3], M64x2) {
+    let zero = F64x2::ZERO;
+    let eps = body.compliance;
+    let inv_eps = 1.0 / eps;
+    let (im, ii, mu) = (body.inv_mass, body.inv_inertia, body.mu);
+    let slack = body.tolerance * im;
+    // The first guess, as the scalar solve makes it.
+    for (k, ct) in contacts.iter_mut().enumerate() {
+        ct.present = M64x2::new(k < count[0], k < count[1]);
+        let edge = ct.normal * mu * (1.0 - 1e-9);
+        let kept = F64x2::select(
+            ct.tangent.ge(edge),
+            code(SLIDE_NEG),
+            F64x2::select(ct.tangent.le(-edge), code(SLIDE_POS), code(STICK)),
+        );
+        let v = point_velocity(u, ct.r, ct.s);
+        let landing = F64x2::select(v.y.lt(ct.floor), landing_modes(v.x, slack), code(APART));
+        ct.mode = F64x2::select(ct.normal.gt(zero), kept, landing);
+    }
+    let mut out = u;
+    let mut running = active;
+    let mut settled = M64x2::NONE;
+    for pass in 0..MAX_PASSES {
+        let mut g = [[F64x2::splat(eps), zero, zero], [zero, F64x2::splat(eps), zero], [zero, zero, F64x2::splat(eps)]];
+        let mut z = [zero; 3];
+        for ct in contacts.iter() {
+            let row = ct.present & ct.mode.ne(code(APART));
+            if !row.any() {
+                continue;
+            }
+            let (rx, ry) = (ct.r.x, ct.r.y);
+            // Normal row a = (0, 1, rₓ); its impulse direction d = a − σμ(1, 0, −r_y).
+            let rn = ct.floor - ct.s.y - (u[1] + u[2] * rx);
+            let sm = F64x2::select(
+                ct.mode.eq(code(SLIDE_POS)),
+                F64x2::splat(mu),
+                F64x2::select(ct.mode.eq(code(SLIDE_NEG)), F64x2::splat(-mu), zero),
+            );
+            let v = [-sm * im, F64x2::splat(im), (rx + sm * ry) * ii]; // M⁻¹ d
+            for (row_g, vp) in g.iter_mut().zip(v) {
+                row_g[1] = F64x2::select(row, row_g[1] + vp, row_g[1]);
+                row_g[2] = F64x2::select(row, row_g[2] + vp * rx, row_g[2]);
+            }
+            for (zp, vp) in z.iter_mut().zip(v) {
+                *zp = F64x2::select(row, *zp + vp * rn, *zp);
+            }
+            let stick = row & ct.mode.eq(code(STICK));
+            if stick.any() {
+                // Tangent row a = d = (1, 0, −r_y).
+                let rt = -ct.s.x - (u[0] - u[2] * ry);
+                let v = [F64x2::splat(im), zero, -ry * ii];
+                for (row_g, vp) in g.iter_mut().zip(v) {
+                    row_g[0] = F64x2::select(stick, row_g[0] + vp, row_g[0]);
+                    row_g[2] = F64x2::select(stick, row_g[2] - vp * ry, row_g[2]);
+                }
+                for (zp, vp) in z.iter_mut().zip(v) {
+                    *zp = F64x2::select(stick, *zp + vp * rt, *zp);
+                }
+            }
+        }
+        let du = solve3_lanes(g, z);
+        let next = [u[0] + du[0], u[1] + du[1], u[2] + du[2]];
+        out = <[F64x2; 3]>::select(running, next, out);
+        // Each contact's impulses under the guess, and the change of mode it asks for with
+        // how strongly (in N·s); every side of the scalar code, selected per lane.
+        let mut wanted = M64x2::NONE;
+        for ct in contacts.iter_mut() {
+            let (rx, ry) = (ct.r.x, ct.r.y);
+            let floor = ct.floor;
+            let vn = next[1] + next[2] * rx + ct.s.y;
+            let vt = next[0] - next[2] * ry + ct.s.x;
+            let apart = ct.mode.eq(code(APART));
+            let stick = ct.mode.eq(code(STICK));
+            // Apart: lands if the node would go below its floor.
+            let lands = vn.lt(floor - slack);
+            let landing = (
+                F64x2::select(lands, landing_modes(vt, slack), ct.mode),
+                F64x2::select(lands, (floor - vn) / im, zero),
+            );
+            // In contact: a pulling normal impulse lets go.
+            let rn = floor - ct.s.y - (u[1] + u[2] * rx);
+            let normal = (rn - (du[1] + du[2] * rx)) * inv_eps;
+            let pulls = normal.lt(zero);
+            // Sticking: friction would leave the cone, the node slides against it.
+            let rt = -ct.s.x - (u[0] - u[2] * ry);
+            let held = (rt - (du[0] - du[2] * ry)) * inv_eps;
+            let cone = normal * mu;
+            let leaves = held.abs().gt(cone);
+            let sticking = (
+                F64x2::select(leaves, F64x2::select(held.gt(zero), code(SLIDE_NEG), code(SLIDE_POS)), ct.mode),
+                F64x2::select(leaves, held.abs() - cone, zero),
+            );
+            // Sliding: the slide would reverse, friction holds the node instead.
+            let sigma = F64x2::select(ct.mode.eq(code(SLIDE_POS)), F64x2::splat(1.0), F64x2::splat(-1.0));
+            let slid = -sigma * mu * normal;
+            let reverses = (sigma * vt).lt(F64x2::splat(-slack));
+            let sliding =
+                (F64x2::select(reverses, code(STICK), ct.mode), F64x2::select(reverses, -sigma * vt / im, zero));
+            let proposal = <(F64x2, F64x2)>::select(
+                apart,
+                landing,
+                <(F64x2, F64x2)>::select(
+                    pulls,
+                    (code(APART), -normal),
+                    <(F64x2, F64x2)>::select(stick, sticking, sliding),
+                ),
+            );
+            let released = apart | pulls;
+            let write = ct.present & running;
+            ct.normal = F64x2::select(write, F64x2::select(released, zero, normal), ct.normal);
+            ct.tangent =
+                F64x2::select(write, F64x2::select(released, zero, F64x2::select(stick, held, slid)), ct.tangent);
+            (ct.proposal, ct.strength) = proposal;
+            wanted = wanted | (ct.present & proposal.0.ne(ct.mode));
+        }
+        settled = settled | (running & !wanted);
+        running = running & wanted;
+        if !running.any() {
+            break;
+        }
+        // First every contact changes at once; if that has not settled after a few passes
+        // (modes can chase each other), only the most violated one changes per pass.
+        let one_at_a_time = pass >= ALL_AT_ONCE_PASSES;
+        let mut strongest = zero;
+        let mut largest = contacts[0].strength;
+        for (k, ct) in contacts.iter().enumerate() {
+            let stronger = ct.present & ct.proposal.ne(ct.mode) & ct.strength.gt(largest);
+            largest = F64x2::select(stronger, ct.strength, largest);
+            strongest = F64x2::select(stronger, F64x2::splat(k as f64), strongest);
+        }
+        for (k, ct) in contacts.iter_mut().enumerate() {
+            let mut change = running & ct.present & ct.proposal.ne(ct.mode);
+            if one_at_a_time {
+                change = change & strongest.eq(F64x2::splat(k as f64));
+            }
+            ct.mode = F64x2::select(change, ct.proposal, ct.mode);
+        }
+    }
+    (out, settled)
 }
 
 #[cfg(test)]

@@ -6,12 +6,43 @@
 //! angular momentum about the centre of mass are conserved exactly, whatever the joints do.
 
 pub mod contact;
+pub mod lanes;
 pub mod rotation;
 pub mod settings;
 pub mod world;
 
+pub use lanes::{LaneView, LaneWorld};
 pub use settings::{PhysicsModel, PhysicsSettings};
 pub use world::World;
+
+use crate::math::Vec2;
+
+/// What the evaluation loop reads of one evaluation's world after a step (the senses, the
+/// fitness recorder): a [`World`], or one lane of a [`LaneWorld`].
+pub trait WorldView {
+    /// Step, s.
+    fn dt(&self) -> f64;
+    /// Number of nodes.
+    fn node_count(&self) -> usize;
+    /// Centre of mass position, m.
+    fn com(&self) -> Vec2;
+    /// Centre of mass velocity, m/s.
+    fn vel(&self) -> Vec2;
+    /// Absolute angle of the reference rod, rad, unwrapped.
+    fn phi(&self) -> f64;
+    /// Joint angle of rod `r` relative to its parent, rad.
+    fn theta(&self, r: usize) -> f64;
+    /// Height of node `i` at the start of the last step, m (what [`World::node`] gives).
+    fn node_y(&self, i: usize) -> f64;
+    /// True if any node pushed on the ground in the last step.
+    fn touching(&self) -> bool;
+    /// Σ |θ̇| over the rods in rod order, rad/s.
+    fn rate_sum(&self) -> f64;
+    /// Normal ground impulse on node `i` over the last step, N·s.
+    fn normal_impulse(&self, i: usize) -> f64;
+    /// Normal ground force on node `i` averaged over the force window, N.
+    fn window_force(&self, i: usize) -> f64;
+}
 
 /// Why an evaluation was ended as invalid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -5,7 +5,7 @@
 //! per step, which is most of the per-step work otherwise. Pure + and × keep it
 //! bit-identical across platforms.
 
-use crate::math::Vec2;
+use crate::math::{Mask, Real, Select, Vec2};
 
 /// Below this step angle (rad) the Taylor series is used; its error there is a few ulp.
 const TAYLOR_LIMIT: f64 = 0.25;
@@ -29,34 +29,66 @@ const C12: f64 = 1.0 / 132.0;
 pub fn small_sin_cos(d: f64) -> (f64, f64) {
     let a = d.abs();
     if a < SHORT_LIMIT {
-        // Joint steps are mostly this small; four terms each reach full precision.
-        let d2 = d * d;
-        let s = d * (1.0 - d2 * S3 * (1.0 - d2 * S5 * (1.0 - d2 * S7)));
-        let c = 1.0 - d2 * C2 * (1.0 - d2 * C4 * (1.0 - d2 * C6 * (1.0 - d2 * C8)));
-        (s, c)
+        short_series(d)
     } else if a < TAYLOR_LIMIT {
-        let d2 = d * d;
-        // Horner form with reciprocal constants: a division costs ~15 cycles on the
-        // dependency chain, a multiplication ~4.
-        let s = d * (1.0 - d2 * S3 * (1.0 - d2 * S5 * (1.0 - d2 * S7 * (1.0 - d2 * S9 * (1.0 - d2 * S11)))));
-        let c =
-            1.0 - d2 * C2 * (1.0 - d2 * C4 * (1.0 - d2 * C6 * (1.0 - d2 * C8 * (1.0 - d2 * C10 * (1.0 - d2 * C12)))));
-        (s, c)
+        long_series(d)
     } else {
         (libm::sin(d), libm::cos(d))
+    }
+}
+
+/// Joint steps are mostly this small; four terms each reach full precision.
+#[inline(always)]
+fn short_series<R: Real>(d: R) -> (R, R) {
+    let d2 = d * d;
+    let one = R::splat(1.0);
+    let s = d * (one - d2 * S3 * (one - d2 * S5 * (one - d2 * S7)));
+    let c = one - d2 * C2 * (one - d2 * C4 * (one - d2 * C6 * (one - d2 * C8)));
+    (s, c)
+}
+
+/// Horner form with reciprocal constants: a division costs ~15 cycles on the dependency
+/// chain, a multiplication ~4.
+#[inline(always)]
+fn long_series<R: Real>(d: R) -> (R, R) {
+    let d2 = d * d;
+    let one = R::splat(1.0);
+    let s = d * (one - d2 * S3 * (one - d2 * S5 * (one - d2 * S7 * (one - d2 * S9 * (one - d2 * S11)))));
+    let c = one - d2 * C2 * (one - d2 * C4 * (one - d2 * C6 * (one - d2 * C8 * (one - d2 * C10 * (one - d2 * C12)))));
+    (s, c)
+}
+
+/// [`small_sin_cos`] in every lane: the series in lanes when every lane takes the same one,
+/// otherwise lane by lane.
+#[inline(always)]
+fn small_sin_cos_lanes<R: Real>(d: R) -> (R, R) {
+    let a = d.abs();
+    if a.lt(R::splat(SHORT_LIMIT)).all() {
+        short_series(d)
+    } else if (a.ge(R::splat(SHORT_LIMIT)) & a.lt(R::splat(TAYLOR_LIMIT))).all() {
+        long_series(d)
+    } else {
+        let (mut s, mut c) = (d, d);
+        for l in 0..R::LANES {
+            let (sl, cl) = small_sin_cos(d.lane(l));
+            s.set_lane(l, sl);
+            c.set_lane(l, cl);
+        }
+        (s, c)
     }
 }
 
 /// Rotate the unit vector `dir` by `delta` radians and pull it back to unit length
 /// (one Newton step, no square root), so rounding never accumulates into its length.
 #[inline(always)]
-pub fn rotate(dir: Vec2, delta: f64) -> Vec2 {
-    if delta == 0.0 {
+pub fn rotate<R: Real>(dir: Vec2<R>, delta: R) -> Vec2<R> {
+    let still = delta.eq(R::ZERO);
+    if still.all() {
         return dir;
     }
-    let (s, c) = small_sin_cos(delta);
+    let (s, c) = small_sin_cos_lanes(delta);
     let r = Vec2::new(dir.x * c - dir.y * s, dir.x * s + dir.y * c);
-    r * (1.5 - 0.5 * r.length_squared())
+    Vec2::select(still, dir, r * (R::splat(1.5) - r.length_squared() * 0.5))
 }
 
 #[cfg(test)]

@@ -6,13 +6,13 @@
 
 use super::contact::{self, Body, Contact};
 use super::rotation::rotate;
-use super::{Invalid, PhysicsSettings};
+use super::{Invalid, PhysicsSettings, WorldView};
 use crate::figure::{Figure, Topology, MAX_RODS};
-use crate::math::{clamp, Vec2};
+use crate::math::{clamp, Mask, Real, Vec2};
 
 /// Array slots for rods and nodes (a power of two above `MAX_RODS + 1`).
 pub const SLOTS: usize = 32;
-const MASK: usize = SLOTS - 1;
+pub(super) const MASK: usize = SLOTS - 1;
 const _: () = assert!(MAX_RODS < SLOTS);
 
 /// Fraction of the way to its target that a servoed joint covers in one step of `dt`
@@ -25,71 +25,258 @@ pub fn approach_fraction(dt: f64, tau: f64) -> f64 {
 /// changes, what the next step starts from, and what each step derives).
 #[derive(Clone, Debug)]
 pub struct BodyData {
-    rods: usize,
-    order: [u8; SLOTS],  // rods in tree order, reference first
-    joints: [u8; SLOTS], // the rods other than the reference, in index order
-    parent: [u8; SLOTS], // per rod
-    base: [u8; SLOTS],   // per rod: node shared with the parent
-    tip: [u8; SLOTS],    // per rod: the other node
-    length: [f64; SLOTS],
-    half_length: [f64; SLOTS],
-    rod_mass: [f64; SLOTS],
-    rod_inertia: [f64; SLOTS], // about the rod centre, m L² / 12
-    rod_inertia_sum: f64,
+    pub(super) rods: usize,
+    pub(super) order: [u8; SLOTS],  // rods in tree order, reference first
+    pub(super) joints: [u8; SLOTS], // the rods other than the reference, in index order
+    pub(super) parent: [u8; SLOTS], // per rod
+    pub(super) base: [u8; SLOTS],   // per rod: node shared with the parent
+    pub(super) tip: [u8; SLOTS],    // per rod: the other node
+    pub(super) length: [f64; SLOTS],
+    pub(super) half_length: [f64; SLOTS],
+    pub(super) rod_mass: [f64; SLOTS],
+    pub(super) rod_inertia: [f64; SLOTS], // about the rod centre, m L² / 12
+    pub(super) rod_inertia_sum: f64,
     /// Total mass, kg.
     pub mass: f64,
-    reference: usize,
-    limits: [(f64, f64); SLOTS],
-    extent: f64,
-    depth_limit: f64, // m below ground
-    speed_limit: f64, // m/s
+    pub(super) reference: usize,
+    pub(super) limits: [(f64, f64); SLOTS],
+    pub(super) extent: f64,
+    pub(super) depth_limit: f64, // m below ground
+    pub(super) speed_limit: f64, // m/s
 }
 
-/// The dynamic state: everything the next step starts from.
+/// The dynamic state: everything the next step starts from. One evaluation's (`f64`) or
+/// two side by side ([`F64x2`](crate::math::F64x2), docs/physics.md §9).
 #[derive(Clone, Debug)]
-pub struct State {
+pub struct State<R: Real = f64> {
     /// Simulated time, s.
-    pub time: f64,
-    theta: [f64; SLOTS],    // joint angle per rod relative to its parent (reference: 0)
-    rel_dir: [Vec2; SLOTS], // (cos θ, sin θ) per rod
+    pub time: R,
+    pub(super) theta: [R; SLOTS], // joint angle per rod relative to its parent (reference: 0)
+    pub(super) rel_dir: [Vec2<R>; SLOTS], // (cos θ, sin θ) per rod
     /// Absolute angle of the reference rod, rad, unwrapped (counts whole turns).
-    pub phi: f64,
-    ref_dir: Vec2,
+    pub phi: R,
+    pub(super) ref_dir: Vec2<R>,
     /// Centre of mass position, m.
-    pub com: Vec2,
+    pub com: Vec2<R>,
     /// Centre of mass velocity, m/s.
-    pub vel: Vec2,
+    pub vel: Vec2<R>,
     /// Angular momentum about the centre of mass, kg·m²/s (counter-clockwise positive).
-    pub ang_mom: f64,
-    rates: [f64; SLOTS],
-    normal_impulse: [f64; SLOTS],  // per node, N·s, last step (the warm start)
-    tangent_impulse: [f64; SLOTS], // per node, N·s, last step
-    window_impulse: [f64; SLOTS],  // per node, N·s, summed since the force window opened
-    window_time: f64,              // s since the force window opened
-    /// Contact solver sweeps in the last step (0 in flight).
-    pub sweeps: u32,
+    pub ang_mom: R,
+    pub(super) rates: [R; SLOTS],
+    pub(super) normal_impulse: [R; SLOTS], // per node, N·s, last step (the warm start)
+    pub(super) tangent_impulse: [R; SLOTS], // per node, N·s, last step
+    pub(super) window_impulse: [R; SLOTS], // per node, N·s, summed since the force window opened
+    pub(super) window_time: R,             // s since the force window opened
+}
+
+/// The shape's kinematics, derived from the state at the start of every step.
+#[derive(Clone, Debug)]
+pub struct Shape<R: Real = f64> {
+    abs_dir: [Vec2<R>; SLOTS],
+    beta_dot: [R; SLOTS],
+    pub(super) q: [Vec2<R>; SLOTS], // node positions relative to the reference rod's base node
+    pub(super) w: [Vec2<R>; SLOTS], // node velocities from shape change alone (reference rod not turning)
+    acc: [Vec2<R>; SLOTS],          // node accelerations from shape change at constant joint rates
+    pub(super) shape_com: Vec2<R>,
+    pub(super) shape_com_vel: Vec2<R>,
+    /// Inertia about the centre of mass at the current shape, kg·m².
+    pub inertia: R,
+    /// Angular momentum of the shape change alone, kg·m²/s.
+    pub shape_mom: R,
+    inertia_rate: R,   // dI/dt at constant joint rates, kg·m²/s
+    shape_mom_rate: R, // dh/dt at constant joint rates, kg·m²/s²
+}
+
+impl<R: Real> Shape<R> {
+    pub(super) const ZERO: Shape<R> = Shape {
+        abs_dir: [Vec2::ZERO; SLOTS],
+        beta_dot: [R::ZERO; SLOTS],
+        q: [Vec2::ZERO; SLOTS],
+        w: [Vec2::ZERO; SLOTS],
+        acc: [Vec2::ZERO; SLOTS],
+        shape_com: Vec2::ZERO,
+        shape_com_vel: Vec2::ZERO,
+        inertia: R::ZERO,
+        shape_mom: R::ZERO,
+        inertia_rate: R::ZERO,
+        shape_mom_rate: R::ZERO,
+    };
 }
 
 /// Values derived from the state every step (kinematics of the shape, the contacts).
 #[derive(Clone, Debug)]
 pub struct Scratch {
-    abs_dir: [Vec2; SLOTS],
-    beta_dot: [f64; SLOTS],
-    q: [Vec2; SLOTS],   // node positions relative to the reference rod's base node
-    w: [Vec2; SLOTS],   // node velocities from shape change alone (reference rod not turning)
-    acc: [Vec2; SLOTS], // node accelerations from shape change at constant joint rates
-    shape_com: Vec2,
-    shape_com_vel: Vec2,
-    /// Inertia about the centre of mass at the current shape, kg·m².
-    pub inertia: f64,
-    /// Angular momentum of the shape change alone, kg·m²/s.
-    pub shape_mom: f64,
-    inertia_rate: f64,   // dI/dt at constant joint rates, kg·m²/s
-    shape_mom_rate: f64, // dh/dt at constant joint rates, kg·m²/s²
+    /// The shape's kinematics at the step's start.
+    pub shape: Shape,
     /// Angular velocity of the reference rod over the last step, rad/s.
     pub omega: f64,
+    /// Contact solver sweeps in the last step (0 in flight).
+    pub sweeps: u32,
     contacts: [Contact; SLOTS],
     contact_count: usize,
+}
+
+impl<R: Real> State<R> {
+    /// Joint rates the servo applies this step. The servo law θ̇ = (θ⁰ − θ)/τ is
+    /// integrated exactly over the step: the joint covers the fraction
+    /// `approach` = 1 − e^(−dt/τ) of its distance to the target (see
+    /// [`approach_fraction`]). That rate is then capped at ω_max, kept within α_max·dt of
+    /// the last step's rate, slowed so that braking at α_max stops the joint at its limits,
+    /// and finally stopped at the limits. `target(r)`: the target angle of rod `r`.
+    #[inline(always)]
+    pub(super) fn servo(
+        &mut self,
+        body: &BodyData,
+        settings: &PhysicsSettings,
+        target: impl Fn(usize) -> R,
+        approach: R,
+    ) {
+        let dt = settings.dt;
+        let inv_dt = 1.0 / dt;
+        let cap = settings.omega_max;
+        let alpha = settings.alpha_max;
+        let change = alpha * dt;
+        for j in 0..body.rods - 1 {
+            let r = body.joints[j & MASK] as usize;
+            let target = target(r);
+            let r = r & MASK;
+            let theta = self.theta[r];
+            let last = self.rates[r];
+            let rate = clamp((target - theta) * approach * inv_dt, R::splat(-cap), R::splat(cap));
+            let rate = clamp(rate, last - change, last + change);
+            let (lo, hi) = body.limits[r];
+            // Stepping down by α_max·dt per step from rate v covers v (v + α_max·dt) / 2α_max
+            // before it stops; no faster than the rate for which that is the distance left.
+            // Toward the upper limit (rate > 0) or the lower one (rate < 0); x + (−c) is x − c.
+            let up = rate.gt(R::ZERO);
+            let moving = up | rate.lt(R::ZERO);
+            let room = R::select(up, R::splat(hi) - theta, theta - lo);
+            let brake =
+                moving & (rate * (rate + R::select(up, R::splat(change), R::splat(-change)))).gt(room * (2.0 * alpha));
+            let rate = if brake.any() {
+                let speed = (R::splat(change * change) + room.map(|x| x.max(0.0)) * (8.0 * alpha)).sqrt() - change;
+                R::select(brake, R::select(up, speed * 0.5, speed * -0.5), rate)
+            } else {
+                rate
+            };
+            let next = clamp(theta + rate * dt, R::splat(lo), R::splat(hi));
+            self.rates[r] = (next - theta) * inv_dt;
+        }
+    }
+
+    /// Shape kinematics at the current angles and rates: node positions, shape
+    /// velocities and accelerations (at constant rates) in the reference frame, centre of
+    /// mass, inertia and the angular momentum of the shape change, with the time
+    /// derivatives of inertia and shape momentum that the second-order flight rotation uses.
+    #[inline(always)]
+    pub(super) fn shape(&self, body: &BodyData, out: &mut Shape<R>) {
+        let r0 = body.reference & MASK;
+        out.abs_dir[r0] = self.ref_dir;
+        out.beta_dot[r0] = R::ZERO;
+        let b0 = body.base[r0] as usize & MASK;
+        out.q[b0] = Vec2::ZERO;
+        out.w[b0] = Vec2::ZERO;
+        out.acc[b0] = Vec2::ZERO;
+        // Tree walk: positions, shape velocities and accelerations of the nodes, and
+        // mass-weighted sums over the rod centres (m·c, m·ċ, m·c̈, m·c×ċ, m·c×c̈, m·c·ċ,
+        // m·|c|²) for the parallel-axis terms. The reference rod comes first in the order and
+        // does not turn against itself.
+        let (mut mc, mut mcv, mut mca) = (Vec2::<R>::ZERO, Vec2::<R>::ZERO, Vec2::<R>::ZERO);
+        let (mut m_cross, mut m_cross_a, mut m_dot, mut m_sq, mut spin) = (R::ZERO, R::ZERO, R::ZERO, R::ZERO, R::ZERO);
+        for k in 0..body.rods {
+            let r = body.order[k & MASK] as usize & MASK;
+            if k > 0 {
+                let p = body.parent[r] as usize & MASK;
+                let (u, c) = (out.abs_dir[p], self.rel_dir[r]);
+                out.abs_dir[r] = Vec2::new(u.x * c.x - u.y * c.y, u.x * c.y + u.y * c.x);
+                out.beta_dot[r] = out.beta_dot[p] + self.rates[r];
+            }
+            let u = out.abs_dir[r];
+            let beta_dot = out.beta_dot[r];
+            let (b, t) = (body.base[r] as usize & MASK, body.tip[r] as usize & MASK);
+            let (qb, wb, ab) = (out.q[b], out.w[b], out.acc[b]);
+            let half = u.scale(body.half_length[r]);
+            let half_v = half.perp() * beta_dot;
+            let half_a = half * (-beta_dot * beta_dot);
+            out.q[t] = qb + half + half;
+            out.w[t] = wb + half_v + half_v;
+            out.acc[t] = ab + half_a + half_a;
+            let (c, cv, ca) = (qb + half, wb + half_v, ab + half_a);
+            let m = body.rod_mass[r];
+            mc += c.scale(m);
+            mcv += cv.scale(m);
+            mca += ca.scale(m);
+            m_cross += c.cross(cv) * m;
+            m_cross_a += c.cross(ca) * m;
+            m_dot += c.dot(cv) * m;
+            m_sq += c.length_squared() * m;
+            spin += beta_dot * body.rod_inertia[r];
+        }
+        let inv_m = 1.0 / body.mass;
+        let c = mc.scale(inv_m);
+        let cv = mcv.scale(inv_m);
+        let ca = mca.scale(inv_m);
+        out.shape_com = c;
+        out.shape_com_vel = cv;
+        // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross and dot terms.
+        out.inertia = R::splat(body.rod_inertia_sum) + m_sq - c.length_squared() * body.mass;
+        out.shape_mom = spin + m_cross - c.cross(cv) * body.mass;
+        out.inertia_rate = (m_dot - c.dot(cv) * body.mass) * 2.0;
+        out.shape_mom_rate = m_cross_a - c.cross(ca) * body.mass;
+    }
+
+    /// The end of a step: the body velocities `u` = (vₓ, v_y, ω) found by the contact solve
+    /// (or the free ones in flight) move the positions (semi-implicit Euler), plus the
+    /// split-impulse displacement `shift` of any penetration; `contact` is true where
+    /// contacts were solved. In flight the reference rod turns by ω·dt + ½·ω̇·dt², second
+    /// order in the shape change. False where the state is no longer finite.
+    #[inline(always)]
+    pub(super) fn integrate(
+        &mut self,
+        body: &BodyData,
+        dt: f64,
+        shape: &Shape<R>,
+        u: [R; 3],
+        shift: [R; 3],
+        contact: R::Mask,
+    ) -> R::Mask {
+        self.window_time = self.window_time + dt;
+        self.vel = Vec2::new(u[0], u[1]);
+        // The contact changed L; in flight it is untouched, so it is conserved exactly,
+        // not up to rounding. In flight ω = (L − h)/I changes with the shape within the
+        // step: its Taylor term.
+        let (mut ang_mom, mut turn) = (self.ang_mom, R::ZERO);
+        if contact.any() {
+            ang_mom = R::select(contact, shape.inertia * u[2] + shape.shape_mom, ang_mom);
+            turn = (u[2] + shift[2]) * dt;
+        }
+        if !contact.all() {
+            let omega_rate = -(shape.shape_mom_rate + u[2] * shape.inertia_rate) / shape.inertia;
+            turn = R::select(contact, turn, (u[2] + omega_rate * 0.5 * dt) * dt);
+        }
+        self.ang_mom = ang_mom;
+        self.com += Vec2::new(u[0] + shift[0], u[1] + shift[1]).scale(dt);
+        self.phi += turn;
+        self.ref_dir = rotate(self.ref_dir, turn);
+        for j in 0..body.rods - 1 {
+            let r = body.joints[j & MASK] as usize & MASK;
+            let d = self.rates[r] * dt;
+            let moved = d.ne(R::ZERO);
+            if moved.any() {
+                let (lo, hi) = body.limits[r];
+                let theta = clamp(self.theta[r] + d, R::splat(lo), R::splat(hi));
+                self.theta[r] = R::select(moved, theta, self.theta[r]);
+                self.rel_dir[r] = rotate(self.rel_dir[r], d);
+            }
+        }
+        self.time = self.time + dt;
+        self.com.x.is_finite()
+            & self.com.y.is_finite()
+            & self.vel.x.is_finite()
+            & self.vel.y.is_finite()
+            & self.ang_mom.is_finite()
+            & u[2].is_finite()
+    }
 }
 
 /// A figure in the world: its settings, constant body data, dynamic state, and scratch.
@@ -146,21 +333,11 @@ impl World {
                 tangent_impulse: [0.0; SLOTS],
                 window_impulse: [0.0; SLOTS],
                 window_time: 0.0,
-                sweeps: 0,
             },
             scratch: Scratch {
-                abs_dir: [Vec2::ZERO; SLOTS],
-                beta_dot: [0.0; SLOTS],
-                q: [Vec2::ZERO; SLOTS],
-                w: [Vec2::ZERO; SLOTS],
-                acc: [Vec2::ZERO; SLOTS],
-                shape_com: Vec2::ZERO,
-                shape_com_vel: Vec2::ZERO,
-                inertia: 0.0,
-                shape_mom: 0.0,
-                inertia_rate: 0.0,
-                shape_mom_rate: 0.0,
+                shape: Shape::ZERO,
                 omega: 0.0,
+                sweeps: 0,
                 contacts: [Contact::default(); SLOTS],
                 contact_count: 0,
             },
@@ -203,7 +380,7 @@ impl World {
         let nodes = figure.initial_nodes(topo);
         w.kinematics();
         let b = topo.base[reference];
-        w.state.com = nodes[b] - w.scratch.q[b] + w.scratch.shape_com;
+        w.state.com = nodes[b] - w.scratch.shape.q[b] + w.scratch.shape.shape_com;
         w
     }
 
@@ -285,15 +462,15 @@ impl World {
     /// gives the positions at the start of the step it took; see [`refresh`](Self::refresh)).
     #[inline]
     pub fn node(&self, i: usize) -> Vec2 {
-        self.state.com + self.scratch.q[i & MASK] - self.scratch.shape_com
+        self.state.com + self.scratch.shape.q[i & MASK] - self.scratch.shape.shape_com
     }
 
     /// World velocity of node `i` over the last step, m/s.
     #[inline]
     pub fn node_velocity(&self, i: usize) -> Vec2 {
-        let r = self.scratch.q[i & MASK] - self.scratch.shape_com;
+        let r = self.scratch.shape.q[i & MASK] - self.scratch.shape.shape_com;
         let u = [self.state.vel.x, self.state.vel.y, self.scratch.omega];
-        contact::point_velocity(u, r, self.scratch.w[i & MASK] - self.scratch.shape_com_vel)
+        contact::point_velocity(u, r, self.scratch.shape.w[i & MASK] - self.scratch.shape.shape_com_vel)
     }
 
     /// Joint rates the servo applies this step. The servo law θ̇ = (θ⁰ − θ)/τ is
@@ -304,37 +481,8 @@ impl World {
     /// and finally stopped at the limits. `targets` per rod (reference entry ignored).
     #[inline(always)]
     pub fn servo(&mut self, targets: &[f64], approach: f64) {
-        let dt = self.settings.dt;
-        let inv_dt = 1.0 / dt;
-        let cap = self.settings.omega_max;
-        let alpha = self.settings.alpha_max;
-        let change = alpha * dt;
         let targets = &targets[..self.body.rods];
-        for j in 0..self.body.rods - 1 {
-            let r = self.body.joints[j & MASK] as usize;
-            let target = targets[r];
-            let r = r & MASK;
-            let theta = self.state.theta[r];
-            let last = self.state.rates[r];
-            let rate = clamp((target - theta) * approach * inv_dt, -cap, cap);
-            let mut rate = clamp(rate, last - change, last + change);
-            let (lo, hi) = self.body.limits[r];
-            // Stepping down by α_max·dt per step from rate v covers v (v + α_max·dt) / 2α_max
-            // before it stops; no faster than the rate for which that is the distance left.
-            if rate > 0.0 {
-                let room = hi - theta;
-                if rate * (rate + change) > 2.0 * alpha * room {
-                    rate = 0.5 * (libm::sqrt(change * change + 8.0 * alpha * room.max(0.0)) - change);
-                }
-            } else if rate < 0.0 {
-                let room = theta - lo;
-                if rate * (rate - change) > 2.0 * alpha * room {
-                    rate = -0.5 * (libm::sqrt(change * change + 8.0 * alpha * room.max(0.0)) - change);
-                }
-            }
-            let next = clamp(theta + rate * dt, lo, hi);
-            self.state.rates[r] = (next - theta) * inv_dt;
-        }
+        self.state.servo(&self.body, &self.settings, |r| targets[r], approach);
     }
 
     /// Hold every joint still (a passive figure).
@@ -349,65 +497,10 @@ impl World {
         }
     }
 
-    /// Shape kinematics at the current angles and rates: node positions, shape
-    /// velocities and accelerations (at constant rates) in the reference frame, centre of
-    /// mass, inertia and the angular momentum of the shape change, with the time
-    /// derivatives of inertia and shape momentum that the second-order flight rotation uses.
+    /// Shape kinematics at the current angles and rates ([`State::shape`]).
     #[inline(always)]
     fn kinematics(&mut self) {
-        let r0 = self.body.reference & MASK;
-        self.scratch.abs_dir[r0] = self.state.ref_dir;
-        self.scratch.beta_dot[r0] = 0.0;
-        let b0 = self.body.base[r0] as usize & MASK;
-        self.scratch.q[b0] = Vec2::ZERO;
-        self.scratch.w[b0] = Vec2::ZERO;
-        self.scratch.acc[b0] = Vec2::ZERO;
-        // Tree walk: positions, shape velocities and accelerations of the nodes, and
-        // mass-weighted sums over the rod centres (m·c, m·ċ, m·c̈, m·c×ċ, m·c×c̈, m·c·ċ,
-        // m·|c|²) for the parallel-axis terms. The reference rod comes first in the order and
-        // does not turn against itself.
-        let (mut mc, mut mcv, mut mca) = (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO);
-        let (mut m_cross, mut m_cross_a, mut m_dot, mut m_sq, mut spin) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for k in 0..self.body.rods {
-            let r = self.body.order[k & MASK] as usize & MASK;
-            if k > 0 {
-                let p = self.body.parent[r] as usize & MASK;
-                let (u, c) = (self.scratch.abs_dir[p], self.state.rel_dir[r]);
-                self.scratch.abs_dir[r] = Vec2::new(u.x * c.x - u.y * c.y, u.x * c.y + u.y * c.x);
-                self.scratch.beta_dot[r] = self.scratch.beta_dot[p] + self.state.rates[r];
-            }
-            let u = self.scratch.abs_dir[r];
-            let beta_dot = self.scratch.beta_dot[r];
-            let (b, t) = (self.body.base[r] as usize & MASK, self.body.tip[r] as usize & MASK);
-            let (qb, wb, ab) = (self.scratch.q[b], self.scratch.w[b], self.scratch.acc[b]);
-            let half = u * self.body.half_length[r];
-            let half_v = half.perp() * beta_dot;
-            let half_a = half * (-beta_dot * beta_dot);
-            self.scratch.q[t] = qb + half + half;
-            self.scratch.w[t] = wb + half_v + half_v;
-            self.scratch.acc[t] = ab + half_a + half_a;
-            let (c, cv, ca) = (qb + half, wb + half_v, ab + half_a);
-            let m = self.body.rod_mass[r];
-            mc += c * m;
-            mcv += cv * m;
-            mca += ca * m;
-            m_cross += m * c.cross(cv);
-            m_cross_a += m * c.cross(ca);
-            m_dot += m * c.dot(cv);
-            m_sq += m * c.length_squared();
-            spin += self.body.rod_inertia[r] * beta_dot;
-        }
-        let inv_m = 1.0 / self.body.mass;
-        let c = mc * inv_m;
-        let cv = mcv * inv_m;
-        let ca = mca * inv_m;
-        self.scratch.shape_com = c;
-        self.scratch.shape_com_vel = cv;
-        // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross and dot terms.
-        self.scratch.inertia = self.body.rod_inertia_sum + m_sq - self.body.mass * c.length_squared();
-        self.scratch.shape_mom = spin + m_cross - self.body.mass * c.cross(cv);
-        self.scratch.inertia_rate = 2.0 * (m_dot - self.body.mass * c.dot(cv));
-        self.scratch.shape_mom_rate = m_cross_a - self.body.mass * c.cross(ca);
+        self.state.shape(&self.body, &mut self.scratch.shape);
     }
 
     /// Advance one step of `settings.dt` with the joint rates set by [`servo`](Self::servo),
@@ -424,9 +517,9 @@ impl World {
     pub fn step(&mut self) -> Result<(), Invalid> {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
-        self.state.sweeps = 0;
+        self.scratch.sweeps = 0;
         self.kinematics();
-        let omega0 = (self.state.ang_mom - self.scratch.shape_mom) / self.scratch.inertia;
+        let omega0 = (self.state.ang_mom - self.scratch.shape.shape_mom) / self.scratch.shape.inertia;
         let free = [self.state.vel.x, self.state.vel.y - g * dt, omega0];
         // Guards on the state entering the step, and the nodes that gravity alone would
         // take into the ground (or that are in it): the first contact candidates.
@@ -436,8 +529,8 @@ impl World {
         let mut listed: u32 = 0; // bit i: node i is a contact
         for i in 0..=self.body.rods {
             let i = i & MASK;
-            let r = self.scratch.q[i] - self.scratch.shape_com;
-            let s = self.scratch.w[i] - self.scratch.shape_com_vel;
+            let r = self.scratch.shape.q[i] - self.scratch.shape.shape_com;
+            let s = self.scratch.shape.w[i] - self.scratch.shape.shape_com_vel;
             let y = self.state.com.y + r.y;
             let v = Vec2::new(self.state.vel.x - omega0 * r.y + s.x, self.state.vel.y + omega0 * r.x + s.y);
             if v.length_squared() > cap2 {
@@ -468,7 +561,7 @@ impl World {
                     // The modes kept changing: projected Gauss–Seidel finishes from there.
                     let (solved, sweeps) = contact::solve(contacts, &body, free);
                     u = solved;
-                    self.state.sweeps += sweeps;
+                    self.scratch.sweeps += sweeps;
                 }
                 // A node the contact impulses swing into the ground joins, and the solve
                 // repeats from the impulses found (each node joins at most once).
@@ -478,8 +571,8 @@ impl World {
                     if listed & (1 << i) != 0 {
                         continue;
                     }
-                    let r = self.scratch.q[i] - self.scratch.shape_com;
-                    let s = self.scratch.w[i] - self.scratch.shape_com_vel;
+                    let r = self.scratch.shape.q[i] - self.scratch.shape.shape_com;
+                    let s = self.scratch.shape.w[i] - self.scratch.shape.shape_com_vel;
                     let y = self.state.com.y + r.y;
                     if y + dt * contact::point_velocity(u, r, s).y < 0.0 {
                         self.scratch.contacts[count & MASK] = Contact::new(i, r, s, y, 0.0, 0.0);
@@ -502,38 +595,8 @@ impl World {
             }
         }
         self.scratch.contact_count = count;
-        self.state.window_time += dt;
-        // Semi-implicit update: the new velocities move the positions.
-        self.state.vel = Vec2::new(u[0], u[1]);
         self.scratch.omega = u[2];
-        let turn = if count > 0 {
-            // The contact changed L; in flight it is untouched, so it is conserved exactly,
-            // not up to rounding.
-            self.state.ang_mom = self.scratch.inertia * u[2] + self.scratch.shape_mom;
-            (u[2] + shift[2]) * dt
-        } else {
-            // In flight ω = (L − h)/I changes with the shape within the step: its Taylor term.
-            let omega_rate = -(self.scratch.shape_mom_rate + u[2] * self.scratch.inertia_rate) / self.scratch.inertia;
-            (u[2] + 0.5 * omega_rate * dt) * dt
-        };
-        self.state.com += Vec2::new(u[0] + shift[0], u[1] + shift[1]) * dt;
-        self.state.phi += turn;
-        self.state.ref_dir = rotate(self.state.ref_dir, turn);
-        for j in 0..self.body.rods - 1 {
-            let r = self.body.joints[j & MASK] as usize & MASK;
-            let d = self.state.rates[r] * dt;
-            if d != 0.0 {
-                let (lo, hi) = self.body.limits[r];
-                self.state.theta[r] = clamp(self.state.theta[r] + d, lo, hi);
-                self.state.rel_dir[r] = rotate(self.state.rel_dir[r], d);
-            }
-        }
-        self.state.time += dt;
-        if !(self.state.com.is_finite()
-            && self.state.vel.is_finite()
-            && self.state.ang_mom.is_finite()
-            && self.scratch.omega.is_finite())
-        {
+        if !self.state.integrate(&self.body, dt, &self.scratch.shape, u, shift, count > 0) {
             return Err(Invalid::NonFinite);
         }
         Ok(())
@@ -554,10 +617,11 @@ impl World {
             w.state.rates[r] = 1.0;
             w.kinematics();
             for (m, &p) in stance.iter().enumerate() {
-                column[k][m] = (w.scratch.w[p & MASK] - w.scratch.shape_com_vel).y;
+                column[k][m] = (w.scratch.shape.w[p & MASK] - w.scratch.shape.shape_com_vel).y;
             }
         }
-        let rx: Vec<f64> = stance.iter().map(|&p| (w.scratch.q[p & MASK] - w.scratch.shape_com).x).collect();
+        let rx: Vec<f64> =
+            stance.iter().map(|&p| (w.scratch.shape.q[p & MASK] - w.scratch.shape.shape_com).x).collect();
         let cap = self.settings.omega_max;
         let one = |a: usize| cap * (rx[a].abs() + column.iter().map(|c| c[a].abs()).sum::<f64>());
         let mut best = f64::INFINITY;
@@ -586,7 +650,7 @@ impl World {
         let dt = self.settings.dt;
         Body {
             inv_mass: 1.0 / self.body.mass,
-            inv_inertia: 1.0 / self.scratch.inertia,
+            inv_inertia: 1.0 / self.scratch.shape.inertia,
             mu: self.settings.friction,
             dt,
             tolerance: self.settings.contact_tolerance * self.body.mass * self.settings.gravity.max(9.81) * dt,
@@ -622,14 +686,62 @@ impl World {
     /// gravitational; rigid contact stores none. Call after [`refresh`](Self::refresh).
     pub fn energy(&self) -> f64 {
         let mut ke = 0.5 * self.body.mass * self.state.vel.length_squared();
-        let omega = (self.state.ang_mom - self.scratch.shape_mom) / self.scratch.inertia;
+        let omega = (self.state.ang_mom - self.scratch.shape.shape_mom) / self.scratch.shape.inertia;
         for r in 0..self.body.rods {
             let (b, t) = (self.body.base[r] as usize, self.body.tip[r] as usize);
-            let rc = (self.scratch.q[b] + self.scratch.q[t]) * 0.5 - self.scratch.shape_com;
-            let vc = rc.perp() * omega + (self.scratch.w[b] + self.scratch.w[t]) * 0.5 - self.scratch.shape_com_vel;
-            let spin = omega + self.scratch.beta_dot[r];
+            let rc = (self.scratch.shape.q[b] + self.scratch.shape.q[t]) * 0.5 - self.scratch.shape.shape_com;
+            let vc = rc.perp() * omega + (self.scratch.shape.w[b] + self.scratch.shape.w[t]) * 0.5
+                - self.scratch.shape.shape_com_vel;
+            let spin = omega + self.scratch.shape.beta_dot[r];
             ke += 0.5 * self.body.rod_mass[r] * vc.length_squared() + 0.5 * self.body.rod_inertia[r] * spin * spin;
         }
         ke + self.body.mass * self.settings.gravity * self.state.com.y
+    }
+}
+
+impl WorldView for World {
+    #[inline(always)]
+    fn dt(&self) -> f64 {
+        self.settings.dt
+    }
+    #[inline(always)]
+    fn node_count(&self) -> usize {
+        World::node_count(self)
+    }
+    #[inline(always)]
+    fn com(&self) -> Vec2 {
+        self.state.com
+    }
+    #[inline(always)]
+    fn vel(&self) -> Vec2 {
+        self.state.vel
+    }
+    #[inline(always)]
+    fn phi(&self) -> f64 {
+        self.state.phi
+    }
+    #[inline(always)]
+    fn theta(&self, r: usize) -> f64 {
+        World::theta(self)[r]
+    }
+    #[inline(always)]
+    fn node_y(&self, i: usize) -> f64 {
+        self.node(i).y
+    }
+    #[inline(always)]
+    fn touching(&self) -> bool {
+        World::touching(self)
+    }
+    #[inline(always)]
+    fn rate_sum(&self) -> f64 {
+        World::rate_sum(self)
+    }
+    #[inline(always)]
+    fn normal_impulse(&self, i: usize) -> f64 {
+        World::normal_impulse(self)[i]
+    }
+    #[inline(always)]
+    fn window_force(&self, i: usize) -> f64 {
+        World::window_force(self, i)
     }
 }
