@@ -1,7 +1,7 @@
 //! The sense vector S(t) of Table 1 of the study, normalised to [0, 1] (MODEL.md §3):
 //! joint angles, contact forces at the nodes, centre-of-mass height and vertical speed.
 
-use crate::math::{clamp, wrap_angle};
+use crate::math::{at_most, clamp, wrap_angle};
 use crate::physics::WorldView;
 
 /// Scale of the centre-of-mass height sense, in figure extents (y / (1.5 L_max)).
@@ -45,7 +45,7 @@ impl Senses {
         }
         let (forces, rest) = rest.split_at_mut(world.node_count());
         for (i, o) in forces.iter_mut().enumerate() {
-            *o = (world.window_force(i) * self.inv_force).min(1.0);
+            *o = at_most(world.window_force(i) * self.inv_force, 1.0);
         }
         rest[0] = clamp(world.com().y * self.inv_height, 0.0, 1.0);
         rest[1] = clamp((world.vel().y + SPEED_HALF_RANGE) / (2.0 * SPEED_HALF_RANGE), 0.0, 1.0);

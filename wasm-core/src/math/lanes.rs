@@ -200,6 +200,18 @@ impl<M: Copy, T: Select<M>, const N: usize> Select<M> for [T; N] {
 
 pub use lanes2::{F64x2, M64x2};
 
+/// A mask that is true in every lane, known at compile time: a select by it is its first
+/// side, so lane code written over a mask type runs without selects where the lanes agree.
+#[derive(Clone, Copy, Debug)]
+pub struct Every;
+
+impl Select<Every> for F64x2 {
+    #[inline(always)]
+    fn select(_: Every, a: F64x2, _: F64x2) -> F64x2 {
+        a
+    }
+}
+
 /// Two f64 lanes in one simd128 register.
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod lanes2 {

@@ -5,7 +5,7 @@
 pub mod eigen;
 pub mod lanes;
 
-pub use lanes::{F64x2, M64x2, Mask, Real, Select};
+pub use lanes::{Every, F64x2, M64x2, Mask, Real, Select};
 
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
@@ -158,6 +158,22 @@ pub fn wrap_angle(a: f64) -> f64 {
     }
 }
 
+/// The larger of `x` and the number `lo` as libm's `fmax(x, lo)` gives it (IEEE 754-2008
+/// maxNum): `lo` where x < lo or x is NaN, else x (so −0 stays −0 against +0). Written as a
+/// comparison, the same for one lane and two: in WebAssembly `f64::max` is a call to `fmax`,
+/// which spills every register around it, and LLVM may hoist it out of a branch.
+#[inline(always)]
+pub fn at_least<R: Real>(x: R, lo: R) -> R {
+    R::select(x.ge(lo), x, lo)
+}
+
+/// The smaller of `x` and the number `hi` as libm's `fmin(x, hi)` gives it: x where x < hi,
+/// else `hi` (NaN included). See [`at_least`].
+#[inline(always)]
+pub fn at_most<R: Real>(x: R, hi: R) -> R {
+    R::select(x.lt(hi), x, hi)
+}
+
 /// Clamp `x` to [lo, hi]; NaN stays NaN so the guards can catch it.
 #[inline(always)]
 pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
@@ -167,6 +183,20 @@ pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn at_least_and_at_most_give_the_bits_of_fmax_and_fmin() {
+        // libm's fmax and fmin are what f64::max and f64::min call in WebAssembly.
+        let values = [0.0, -0.0, 1.0, -1.0, 1e-310, -1e-310, 2.5, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for x in values {
+            for bound in values.into_iter().filter(|b| !b.is_nan()) {
+                assert_eq!(at_least(x, bound).to_bits(), libm::fmax(x, bound).to_bits(), "max({x}, {bound})");
+                assert_eq!(at_most(x, bound).to_bits(), libm::fmin(x, bound).to_bits(), "min({x}, {bound})");
+                let lanes = at_least(F64x2::new(x, bound), F64x2::splat(bound));
+                assert_eq!(lanes.lane(0).to_bits(), at_least(x, bound).to_bits());
+            }
+        }
+    }
     #[test]
     fn wrap_stays_in_range() {
         for i in -1000..1000 {

@@ -23,7 +23,7 @@
 //! is removed by a separate displacement (split impulse) that moves the body but adds no
 //! velocity.
 
-use crate::math::{clamp, F64x2, M64x2, Mask, Real, Select, Vec2};
+use crate::math::{at_least, clamp, Every, F64x2, M64x2, Mask, Real, Select, Vec2};
 
 /// One node on, in, or about to reach the ground.
 #[derive(Clone, Copy, Debug, Default)]
@@ -84,7 +84,7 @@ impl Contact {
 
 /// The body's mass properties and the solver's settings for one step (the inertia per
 /// lane for [`solve_modes_lanes`]).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Body<R = f64> {
     /// 1 / total mass, 1/kg.
     pub inv_mass: f64,
@@ -189,7 +189,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
             } else {
                 STICK
             }
-        } else if ct.velocity(u).y < -ct.y.max(0.0) * inv_dt {
+        } else if ct.velocity(u).y < -at_least(ct.y, 0.0) * inv_dt {
             landing_mode(ct.velocity(u).x, slack)
         } else {
             APART
@@ -205,7 +205,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
             }
             let (rx, ry) = (ct.r.x, ct.r.y);
             // Normal row a = (0, 1, rₓ); its impulse direction d = a − σμ(1, 0, −r_y).
-            let rn = -ct.y.max(0.0) * inv_dt - ct.s.y - (u[1] + u[2] * rx);
+            let rn = -at_least(ct.y, 0.0) * inv_dt - ct.s.y - (u[1] + u[2] * rx);
             let sm = match ct.mode {
                 SLIDE_POS => mu,
                 SLIDE_NEG => -mu,
@@ -240,7 +240,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
         let mut wanted = 0;
         for (k, ct) in contacts.iter_mut().enumerate() {
             let (rx, ry) = (ct.r.x, ct.r.y);
-            let floor = -ct.y.max(0.0) * inv_dt;
+            let floor = -at_least(ct.y, 0.0) * inv_dt;
             let vn = out[1] + out[2] * rx + ct.s.y;
             let vt = out[0] - out[2] * ry + ct.s.x;
             let proposal = &mut proposals[k & 31];
@@ -329,9 +329,9 @@ pub fn solve(contacts: &mut [Contact], body: &Body, mut u: [f64; 3]) -> ([f64; 3
         let mut largest: f64 = 0.0;
         for ct in contacts.iter_mut() {
             // Normal row: v_y ≥ −max(y, 0)/dt.
-            let floor = -ct.y.max(0.0) * inv_dt;
+            let floor = -at_least(ct.y, 0.0) * inv_dt;
             let vn = ct.velocity(u).y;
-            let next = (ct.normal - (vn - floor) * ct.mass_n).max(0.0);
+            let next = at_least(ct.normal - (vn - floor) * ct.mass_n, 0.0);
             let dn = next - ct.normal;
             ct.normal = next;
             // Tangent row: stop the slip within the cone μ λₙ.
@@ -341,7 +341,7 @@ pub fn solve(contacts: &mut [Contact], body: &Body, mut u: [f64; 3]) -> ([f64; 3
             let dt_ = next_t - ct.tangent;
             ct.tangent = next_t;
             apply(&mut u, body, ct.r, dn, dt_);
-            largest = largest.max(dn.abs()).max(dt_.abs());
+            largest = at_least(dt_.abs(), at_least(dn.abs(), largest));
         }
         if largest <= body.tolerance {
             break;
@@ -368,14 +368,14 @@ pub fn separate(contacts: &[Contact], body: &Body) -> [f64; 3] {
         sweep += 1;
         let mut largest: f64 = 0.0;
         for (k, ct) in contacts.iter().enumerate() {
-            let floor = (-ct.y).max(0.0) * inv_dt;
+            let floor = at_least(-ct.y, 0.0) * inv_dt;
             let vn = w[1] + w[2] * ct.r.x;
             let p = &mut pushes[k & 31];
-            let next = (*p - (vn - floor) * masses[k & 31]).max(0.0);
+            let next = at_least(*p - (vn - floor) * masses[k & 31], 0.0);
             let dn = next - *p;
             *p = next;
             apply(&mut w, body, ct.r, dn, 0.0);
-            largest = largest.max(dn.abs());
+            largest = at_least(dn.abs(), largest);
         }
         if largest <= body.tolerance {
             break;
@@ -384,19 +384,66 @@ pub fn separate(contacts: &[Contact], body: &Body) -> [f64; 3] {
     w
 }
 
-impl Body<F64x2> {
-    /// Lane `l`'s body.
+/// [`separate`] for two evaluations at once, bit for bit, in the lanes of `active`, on the
+/// contacts of the last [`solve_modes_lanes`] (the same slots and counts); zero elsewhere.
+/// A lane stops at its own last sweep.
+#[inline(always)]
+pub fn separate_lanes(contacts: &mut [LaneContact], active: M64x2, body: &Body<F64x2>) -> [F64x2; 3] {
+    let zero = F64x2::ZERO;
+    let mut w = [zero; 3];
+    let inv_dt = 1.0 / body.dt;
+    let (im, ii) = (body.inv_mass, body.inv_inertia);
+    for ct in contacts.iter_mut() {
+        ct.mass = F64x2::splat(1.0) / (F64x2::splat(im) + ct.r.x * ct.r.x * ii);
+        ct.lift = at_least(-ct.y, zero) * inv_dt;
+        ct.push = zero;
+    }
+    // What `apply` adds without a tangent impulse: 0·M⁻¹ to vₓ, and −0·r_y in the turn.
+    let still = F64x2::splat(0.0 * im);
+    let mut running = active;
+    let mut sweep = 0;
+    while sweep < body.sweeps {
+        sweep += 1;
+        let mut largest = zero;
+        for ct in contacts.iter_mut() {
+            let row = ct.present & running;
+            let vn = w[1] + w[2] * ct.r.x;
+            let next = at_least(ct.push - (vn - ct.lift) * ct.mass, zero);
+            let dn = next - ct.push;
+            ct.push = F64x2::select(row, next, ct.push);
+            let moved = [w[0] + still, w[1] + dn * im, w[2] + (dn * ct.r.x - ct.r.y * 0.0) * ii];
+            w = <[F64x2; 3]>::select(row, moved, w);
+            largest = F64x2::select(row, at_least(dn.abs(), largest), largest);
+        }
+        running = running & !largest.le(F64x2::splat(body.tolerance));
+        if !running.any() {
+            break;
+        }
+    }
+    w
+}
+
+impl<R> Body<R> {
+    /// The same body with the inverse inertia `inv_inertia` (of one lane or two).
     #[inline(always)]
-    pub fn lane(&self, l: usize) -> Body {
+    pub fn with_inertia<S>(&self, inv_inertia: S) -> Body<S> {
         Body {
             inv_mass: self.inv_mass,
-            inv_inertia: self.inv_inertia.lane(l),
+            inv_inertia,
             mu: self.mu,
             dt: self.dt,
             tolerance: self.tolerance,
             sweeps: self.sweeps,
             compliance: self.compliance,
         }
+    }
+}
+
+impl Body<F64x2> {
+    /// Lane `l`'s body.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Body {
+        self.with_inertia(self.inv_inertia.lane(l))
     }
 }
 
@@ -413,8 +460,7 @@ pub struct LaneContact {
     pub s: Vec2<F64x2>,
     /// Height of the node at the start of the step, m.
     pub y: F64x2,
-    /// The lowest normal velocity allowed, −max(y, 0)/dt, m/s (the scalar solve's own
-    /// expression, per lane: `f64::max` stays scalar).
+    /// The lowest normal velocity allowed, −max(y, 0)/dt, m/s.
     pub floor: F64x2,
     /// Normal impulse over the step, N·s.
     pub normal: F64x2,
@@ -426,6 +472,13 @@ pub struct LaneContact {
     present: M64x2,
     proposal: F64x2,
     strength: F64x2,
+    // The right-hand sides of the normal and tangent rows at the free velocities.
+    rn: F64x2,
+    rt: F64x2,
+    // The separation's row: its lift per unit time, effective mass and impulse.
+    lift: F64x2,
+    mass: F64x2,
+    push: F64x2,
 }
 
 impl LaneContact {
@@ -442,6 +495,11 @@ impl LaneContact {
         present: M64x2::NONE,
         proposal: F64x2::ZERO,
         strength: F64x2::ZERO,
+        rn: F64x2::ZERO,
+        rt: F64x2::ZERO,
+        lift: F64x2::ZERO,
+        mass: F64x2::ZERO,
+        push: F64x2::ZERO,
     };
 
     /// Both lanes: node `node` at heights `y` with offsets `r` and shape velocities `s`,
@@ -458,7 +516,7 @@ impl LaneContact {
     ) {
         self.node = [node as u8; 2];
         (self.r, self.s, self.y) = (r, s, y);
-        self.floor = y.map(|y| -y.max(0.0) * inv_dt);
+        self.floor = -at_least(y, F64x2::ZERO) * inv_dt;
         (self.normal, self.tangent) = impulses;
     }
 
@@ -469,7 +527,7 @@ impl LaneContact {
         self.r.set_lane(l, ct.r);
         self.s.set_lane(l, ct.s);
         self.y.set_lane(l, ct.y);
-        self.floor.set_lane(l, -ct.y.max(0.0) * inv_dt);
+        self.floor.set_lane(l, -at_least(ct.y, 0.0) * inv_dt);
         self.normal.set_lane(l, ct.normal);
         self.tangent.set_lane(l, ct.tangent);
     }
@@ -507,39 +565,74 @@ fn landing_modes(vt: F64x2, slack: f64) -> F64x2 {
     )
 }
 
-/// [`solve3`] per lane: the pivots are chosen per lane, the rows swapped by selects.
+/// Rows `a` and `b` swapped in the lanes of `m` (a plain swap when that is every lane).
+#[inline(always)]
+fn swap_rows(m: M64x2, a: &mut ([F64x2; 3], F64x2), b: &mut ([F64x2; 3], F64x2)) {
+    if m.all() {
+        core::mem::swap(a, b);
+    } else if m.any() {
+        let (x, y) = (*a, *b);
+        *a = <([F64x2; 3], F64x2)>::select(m, y, x);
+        *b = <([F64x2; 3], F64x2)>::select(m, x, y);
+    }
+}
+
+/// [`solve3`] per lane: the pivots are chosen per lane, the rows swapped per lane.
 #[inline(always)]
 fn solve3_lanes(a: [[F64x2; 3]; 3], b: [F64x2; 3]) -> [F64x2; 3] {
-    let [r0, r1, r2] = a;
-    let [b0, b1, b2] = b;
+    let (mut e0, mut e1, mut e2) = ((a[0], b[0]), (a[1], b[1]), (a[2], b[2]));
     // Column 0: the first row with the strictly largest magnitude is the pivot.
-    let one = r1[0].abs().gt(r0[0].abs());
-    let largest = F64x2::select(one, r1[0].abs(), r0[0].abs());
-    let two = r2[0].abs().gt(largest);
-    let one = one & !two;
-    let (r0, r1, r2) = (
-        <[F64x2; 3]>::select(two, r2, <[F64x2; 3]>::select(one, r1, r0)),
-        <[F64x2; 3]>::select(one, r0, r1),
-        <[F64x2; 3]>::select(two, r0, r2),
-    );
-    let (b0, b1, b2) =
-        (F64x2::select(two, b2, F64x2::select(one, b1, b0)), F64x2::select(one, b0, b1), F64x2::select(two, b0, b2));
-    let (mut r1, mut r2, mut b1, mut b2) = (r1, r2, b1, b2);
+    let one = e1.0[0].abs().gt(e0.0[0].abs());
+    let two = e2.0[0].abs().gt(F64x2::select(one, e1.0[0].abs(), e0.0[0].abs()));
+    swap_rows(one & !two, &mut e0, &mut e1);
+    swap_rows(two, &mut e0, &mut e2);
+    let ((r0, b0), (mut r1, mut b1), (mut r2, mut b2)) = (e0, e1, e2);
     let inv = F64x2::splat(1.0) / r0[0];
     let f = r1[0] * inv;
     (r1[1], r1[2], b1) = (r1[1] - f * r0[1], r1[2] - f * r0[2], b1 - f * b0);
     let f = r2[0] * inv;
     (r2[1], r2[2], b2) = (r2[1] - f * r0[1], r2[2] - f * r0[2], b2 - f * b0);
     // Column 1.
-    let swap = r2[1].abs().gt(r1[1].abs());
-    let (r1, r2) = (<[F64x2; 3]>::select(swap, r2, r1), <[F64x2; 3]>::select(swap, r1, r2));
-    let (b1, b2) = (F64x2::select(swap, b2, b1), F64x2::select(swap, b1, b2));
+    let (mut e1, mut e2) = ((r1, b1), (r2, b2));
+    swap_rows(e2.0[1].abs().gt(e1.0[1].abs()), &mut e1, &mut e2);
+    let ((r1, b1), (r2, b2)) = (e1, e2);
     let f = r2[1] * (F64x2::splat(1.0) / r1[1]);
     let (r22, b2) = (r2[2] - f * r1[2], b2 - f * b1);
     let x2 = b2 / r22;
     let x1 = (b1 - r1[2] * x2) / r1[1];
     let x0 = (b0 - r0[1] * x1 - r0[2] * x2) / r0[0];
     [x0, x1, x2]
+}
+
+/// A normal row's terms (impulse direction `v` = M⁻¹d, right-hand side `rn`) added to the
+/// active-set system in the lanes of `m`.
+#[inline(always)]
+fn add_normal_row<M: Copy>(g: &mut [[F64x2; 3]; 3], z: &mut [F64x2; 3], m: M, v: [F64x2; 3], rx: F64x2, rn: F64x2)
+where
+    F64x2: Select<M>,
+{
+    for (row, vp) in g.iter_mut().zip(v) {
+        row[1] = F64x2::select(m, row[1] + vp, row[1]);
+        row[2] = F64x2::select(m, row[2] + vp * rx, row[2]);
+    }
+    for (zp, vp) in z.iter_mut().zip(v) {
+        *zp = F64x2::select(m, *zp + vp * rn, *zp);
+    }
+}
+
+/// A tangent row's terms added to the active-set system in the lanes of `m`.
+#[inline(always)]
+fn add_tangent_row<M: Copy>(g: &mut [[F64x2; 3]; 3], z: &mut [F64x2; 3], m: M, v: [F64x2; 3], ry: F64x2, rt: F64x2)
+where
+    F64x2: Select<M>,
+{
+    for (row, vp) in g.iter_mut().zip(v) {
+        row[0] = F64x2::select(m, row[0] + vp, row[0]);
+        row[2] = F64x2::select(m, row[2] - vp * ry, row[2]);
+    }
+    for (zp, vp) in z.iter_mut().zip(v) {
+        *zp = F64x2::select(m, *zp + vp * rt, *zp);
+    }
 }
 
 /// [`solve_modes`] for two evaluations at once, bit for bit (docs/physics.md §9): lane l
@@ -563,15 +656,24 @@ pub fn solve_modes_lanes(
     // The first guess, as the scalar solve makes it.
     for (k, ct) in contacts.iter_mut().enumerate() {
         ct.present = M64x2::new(k < count[0], k < count[1]);
-        let edge = ct.normal * mu * (1.0 - 1e-9);
-        let kept = F64x2::select(
-            ct.tangent.ge(edge),
-            code(SLIDE_NEG),
-            F64x2::select(ct.tangent.le(-edge), code(SLIDE_POS), code(STICK)),
+        let (normal, tangent, r, s, floor) = (ct.normal, ct.tangent, ct.r, ct.s, ct.floor);
+        // The scalar solve computes these in every pass, from the same operands.
+        ct.rn = floor - s.y - (u[1] + u[2] * r.x);
+        ct.rt = -s.x - (u[0] - u[2] * r.y);
+        ct.mode = normal.gt(zero).branch(
+            || {
+                let edge = normal * mu * (1.0 - 1e-9);
+                F64x2::select(
+                    tangent.ge(edge),
+                    code(SLIDE_NEG),
+                    F64x2::select(tangent.le(-edge), code(SLIDE_POS), code(STICK)),
+                )
+            },
+            || {
+                let v = point_velocity(u, r, s);
+                F64x2::select(v.y.lt(floor), landing_modes(v.x, slack), code(APART))
+            },
         );
-        let v = point_velocity(u, ct.r, ct.s);
-        let landing = F64x2::select(v.y.lt(ct.floor), landing_modes(v.x, slack), code(APART));
-        ct.mode = F64x2::select(ct.normal.gt(zero), kept, landing);
     }
     let mut out = u;
     let mut running = active;
@@ -586,31 +688,28 @@ pub fn solve_modes_lanes(
             }
             let (rx, ry) = (ct.r.x, ct.r.y);
             // Normal row a = (0, 1, rₓ); its impulse direction d = a − σμ(1, 0, −r_y).
-            let rn = ct.floor - ct.s.y - (u[1] + u[2] * rx);
-            let sm = F64x2::select(
-                ct.mode.eq(code(SLIDE_POS)),
-                F64x2::splat(mu),
-                F64x2::select(ct.mode.eq(code(SLIDE_NEG)), F64x2::splat(-mu), zero),
-            );
+            let rn = ct.rn;
+            let (pos, neg) = (ct.mode.eq(code(SLIDE_POS)), ct.mode.eq(code(SLIDE_NEG)));
+            let sm = if (pos | neg).any() {
+                F64x2::select(pos, F64x2::splat(mu), F64x2::select(neg, F64x2::splat(-mu), zero))
+            } else {
+                zero
+            };
             let v = [-sm * im, F64x2::splat(im), (rx + sm * ry) * ii]; // M⁻¹ d
-            for (row_g, vp) in g.iter_mut().zip(v) {
-                row_g[1] = F64x2::select(row, row_g[1] + vp, row_g[1]);
-                row_g[2] = F64x2::select(row, row_g[2] + vp * rx, row_g[2]);
-            }
-            for (zp, vp) in z.iter_mut().zip(v) {
-                *zp = F64x2::select(row, *zp + vp * rn, *zp);
+            if row.all() {
+                add_normal_row(&mut g, &mut z, Every, v, rx, rn);
+            } else {
+                add_normal_row(&mut g, &mut z, row, v, rx, rn);
             }
             let stick = row & ct.mode.eq(code(STICK));
             if stick.any() {
                 // Tangent row a = d = (1, 0, −r_y).
-                let rt = -ct.s.x - (u[0] - u[2] * ry);
+                let rt = ct.rt;
                 let v = [F64x2::splat(im), zero, -ry * ii];
-                for (row_g, vp) in g.iter_mut().zip(v) {
-                    row_g[0] = F64x2::select(stick, row_g[0] + vp, row_g[0]);
-                    row_g[2] = F64x2::select(stick, row_g[2] - vp * ry, row_g[2]);
-                }
-                for (zp, vp) in z.iter_mut().zip(v) {
-                    *zp = F64x2::select(stick, *zp + vp * rt, *zp);
+                if stick.all() {
+                    add_tangent_row(&mut g, &mut z, Every, v, ry, rt);
+                } else {
+                    add_tangent_row(&mut g, &mut z, stick, v, ry, rt);
                 }
             }
         }
@@ -621,53 +720,53 @@ pub fn solve_modes_lanes(
         // how strongly (in N·s); every side of the scalar code, selected per lane.
         let mut wanted = M64x2::NONE;
         for ct in contacts.iter_mut() {
-            let (rx, ry) = (ct.r.x, ct.r.y);
-            let floor = ct.floor;
-            let vn = next[1] + next[2] * rx + ct.s.y;
-            let vt = next[0] - next[2] * ry + ct.s.x;
-            let apart = ct.mode.eq(code(APART));
-            let stick = ct.mode.eq(code(STICK));
-            // Apart: lands if the node would go below its floor.
-            let lands = vn.lt(floor - slack);
-            let landing = (
-                F64x2::select(lands, landing_modes(vt, slack), ct.mode),
-                F64x2::select(lands, (floor - vn) / im, zero),
+            let (rx, ry, s, mode, floor, rn, rt) = (ct.r.x, ct.r.y, ct.s, ct.mode, ct.floor, ct.rn, ct.rt);
+            let vn = next[1] + next[2] * rx + s.y;
+            let vt = next[0] - next[2] * ry + s.x;
+            // ((proposed mode, strength), (normal, tangent)) from the side of the scalar code
+            // that each lane takes.
+            let (proposal, impulses) = mode.eq(code(APART)).branch(
+                || {
+                    // Apart: lands if the node would go below its floor.
+                    let lands = vn.lt(floor - slack);
+                    let landing = F64x2::select(lands, landing_modes(vt, slack), mode);
+                    ((landing, F64x2::select(lands, (floor - vn) / im, zero)), (zero, zero))
+                },
+                || {
+                    let normal = (rn - (du[1] + du[2] * rx)) * inv_eps;
+                    let (kept, tangent) = mode.eq(code(STICK)).branch(
+                        || {
+                            // Sticking: friction would leave the cone, the node slides against it.
+                            let held = (rt - (du[0] - du[2] * ry)) * inv_eps;
+                            let cone = normal * mu;
+                            let leaves = held.abs().gt(cone);
+                            let slide = F64x2::select(held.gt(zero), code(SLIDE_NEG), code(SLIDE_POS));
+                            ((F64x2::select(leaves, slide, mode), F64x2::select(leaves, held.abs() - cone, zero)), held)
+                        },
+                        || {
+                            // Sliding: the slide would reverse, friction holds the node instead.
+                            let sigma = F64x2::select(mode.eq(code(SLIDE_POS)), F64x2::splat(1.0), F64x2::splat(-1.0));
+                            let reverses = (sigma * vt).lt(F64x2::splat(-slack));
+                            let kept = (
+                                F64x2::select(reverses, code(STICK), mode),
+                                F64x2::select(reverses, -sigma * vt / im, zero),
+                            );
+                            (kept, -sigma * mu * normal)
+                        },
+                    );
+                    // A pulling normal impulse lets go.
+                    normal.lt(zero).branch(|| ((code(APART), -normal), (zero, zero)), || (kept, (normal, tangent)))
+                },
             );
-            // In contact: a pulling normal impulse lets go.
-            let rn = floor - ct.s.y - (u[1] + u[2] * rx);
-            let normal = (rn - (du[1] + du[2] * rx)) * inv_eps;
-            let pulls = normal.lt(zero);
-            // Sticking: friction would leave the cone, the node slides against it.
-            let rt = -ct.s.x - (u[0] - u[2] * ry);
-            let held = (rt - (du[0] - du[2] * ry)) * inv_eps;
-            let cone = normal * mu;
-            let leaves = held.abs().gt(cone);
-            let sticking = (
-                F64x2::select(leaves, F64x2::select(held.gt(zero), code(SLIDE_NEG), code(SLIDE_POS)), ct.mode),
-                F64x2::select(leaves, held.abs() - cone, zero),
-            );
-            // Sliding: the slide would reverse, friction holds the node instead.
-            let sigma = F64x2::select(ct.mode.eq(code(SLIDE_POS)), F64x2::splat(1.0), F64x2::splat(-1.0));
-            let slid = -sigma * mu * normal;
-            let reverses = (sigma * vt).lt(F64x2::splat(-slack));
-            let sliding =
-                (F64x2::select(reverses, code(STICK), ct.mode), F64x2::select(reverses, -sigma * vt / im, zero));
-            let proposal = <(F64x2, F64x2)>::select(
-                apart,
-                landing,
-                <(F64x2, F64x2)>::select(
-                    pulls,
-                    (code(APART), -normal),
-                    <(F64x2, F64x2)>::select(stick, sticking, sliding),
-                ),
-            );
-            let released = apart | pulls;
             let write = ct.present & running;
-            ct.normal = F64x2::select(write, F64x2::select(released, zero, normal), ct.normal);
-            ct.tangent =
-                F64x2::select(write, F64x2::select(released, zero, F64x2::select(stick, held, slid)), ct.tangent);
+            if write.all() {
+                (ct.normal, ct.tangent) = impulses;
+            } else {
+                ct.normal = F64x2::select(write, impulses.0, ct.normal);
+                ct.tangent = F64x2::select(write, impulses.1, ct.tangent);
+            }
             (ct.proposal, ct.strength) = proposal;
-            wanted = wanted | (ct.present & proposal.0.ne(ct.mode));
+            wanted = wanted | (ct.present & proposal.0.ne(mode));
         }
         settled = settled | (running & !wanted);
         running = running & wanted;

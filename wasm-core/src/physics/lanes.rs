@@ -135,8 +135,9 @@ impl LaneWorld {
     }
 
     /// [`World::step`] in both lanes: per lane, the reason if its state became invalid
-    /// (that lane's state is then of no further use).
-    #[inline(always)]
+    /// (that lane's state is then of no further use). Not inlined: V8 compiles a function of
+    /// this many SIMD values worse inside the evaluation loop.
+    #[inline(never)]
     pub fn step(&mut self) -> [Option<Invalid>; 2] {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
@@ -151,7 +152,7 @@ impl LaneWorld {
         let mut fault = [None; 2];
         let mut count = [0usize; 2];
         let mut in_ground = M64x2::NONE;
-        let mut listed = [0u32; 2]; // per lane, bit i: node i is a contact
+        let mut listed = [M64x2::NONE; SLOTS]; // per node: the lanes where it is a contact
         for i in 0..=body.rods {
             let i = i & MASK;
             let r = shape.q[i] - shape.shape_com;
@@ -180,18 +181,16 @@ impl LaneWorld {
                 if candidate.all() && count[0] == count[1] {
                     // The same slot in both lanes: one write of both.
                     self.contacts[count[0] & MASK].set(i, r, s, y, impulses, inv_dt);
-                    for (l, n) in count.iter_mut().enumerate() {
-                        listed[l] |= 1 << i;
-                        *n += 1;
-                    }
+                    listed[i] = candidate;
+                    count = count.map(|n| n + 1);
                 } else {
                     for l in (0..2).filter(|&l| candidate.lane(l)) {
                         let ct =
                             Contact::new(i, r.lane(l), s.lane(l), y.lane(l), impulses.0.lane(l), impulses.1.lane(l));
                         self.contacts[count[l] & MASK].set_lane(l, &ct, inv_dt);
-                        listed[l] |= 1 << i;
                         count[l] += 1;
                     }
+                    listed[i] = candidate;
                 }
             }
         }
@@ -200,8 +199,10 @@ impl LaneWorld {
         }
         let mut u = free;
         let mut shift = [F64x2::ZERO; 3];
-        self.state.normal_impulse = [F64x2::ZERO; SLOTS];
-        self.state.tangent_impulse = [F64x2::ZERO; SLOTS];
+        for i in 0..=self.body.rods {
+            self.state.normal_impulse[i & MASK] = F64x2::ZERO;
+            self.state.tangent_impulse[i & MASK] = F64x2::ZERO;
+        }
         let contact = M64x2::new(count[0] > 0, count[1] > 0);
         self.touching = [false; 2];
         if contact.any() {
@@ -225,7 +226,7 @@ impl LaneWorld {
                 let (state, shape) = (&self.state, &self.shape);
                 for i in 0..=self.body.rods {
                     let i = i & MASK;
-                    let unlisted = M64x2::new(listed[0] & (1 << i) == 0, listed[1] & (1 << i) == 0);
+                    let unlisted = !listed[i];
                     if !(solving & unlisted).any() {
                         continue;
                     }
@@ -236,9 +237,9 @@ impl LaneWorld {
                     for l in (0..2).filter(|&l| joins.lane(l)) {
                         let ct = Contact::new(i, r.lane(l), s.lane(l), y.lane(l), 0.0, 0.0);
                         self.contacts[count[l] & MASK].set_lane(l, &ct, inv_dt);
-                        listed[l] |= 1 << i;
                         count[l] += 1;
                     }
+                    listed[i] = listed[i] | joins;
                 }
                 solving = solving & M64x2::new(count[0] != before[0], count[1] != before[1]);
                 if !solving.any() {
@@ -246,11 +247,9 @@ impl LaneWorld {
                 }
             }
             let separating = contact & in_ground;
-            for l in (0..2).filter(|&l| separating.lane(l)) {
-                let w = contact::separate(self.lane_contacts(l, count[l]), &body.lane(l));
-                for (sh, w) in shift.iter_mut().zip(w) {
-                    sh.set_lane(l, w);
-                }
+            if separating.any() {
+                let slots = count[0].max(count[1]);
+                shift = contact::separate_lanes(&mut self.contacts[..slots], separating, &body);
             }
             let both = count[0].min(count[1]);
             let mut touching = M64x2::NONE;
@@ -308,16 +307,7 @@ impl LaneWorld {
     /// [`World::contact_body`] per lane.
     #[inline(always)]
     fn contact_body(&self) -> Body<F64x2> {
-        let dt = self.settings.dt;
-        Body {
-            inv_mass: 1.0 / self.body.mass,
-            inv_inertia: F64x2::splat(1.0) / self.shape.inertia,
-            mu: self.settings.friction,
-            dt,
-            tolerance: self.settings.contact_tolerance * self.body.mass * self.settings.gravity.max(9.81) * dt,
-            sweeps: self.settings.contact_sweeps,
-            compliance: self.settings.contact_compliance / self.body.mass,
-        }
+        self.body.contact.with_inertia(F64x2::splat(1.0) / self.shape.inertia)
     }
 }
 

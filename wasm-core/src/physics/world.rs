@@ -8,7 +8,7 @@ use super::contact::{self, Body, Contact};
 use super::rotation::rotate;
 use super::{Invalid, PhysicsSettings, WorldView};
 use crate::figure::{Figure, Topology, MAX_RODS};
-use crate::math::{clamp, Mask, Real, Vec2};
+use crate::math::{at_least, clamp, Mask, Real, Vec2};
 
 /// Array slots for rods and nodes (a power of two above `MAX_RODS + 1`).
 pub const SLOTS: usize = 32;
@@ -43,6 +43,7 @@ pub struct BodyData {
     pub(super) extent: f64,
     pub(super) depth_limit: f64, // m below ground
     pub(super) speed_limit: f64, // m/s
+    pub(super) contact: Body,    // the contact solve's constants (its inertia is the step's)
 }
 
 /// The dynamic state: everything the next step starts from. One evaluation's (`f64`) or
@@ -154,7 +155,7 @@ impl<R: Real> State<R> {
             let brake =
                 moving & (rate * (rate + R::select(up, R::splat(change), R::splat(-change)))).gt(room * (2.0 * alpha));
             let rate = if brake.any() {
-                let speed = (R::splat(change * change) + room.map(|x| x.max(0.0)) * (8.0 * alpha)).sqrt() - change;
+                let speed = (R::splat(change * change) + at_least(room, R::ZERO) * (8.0 * alpha)).sqrt() - change;
                 R::select(brake, R::select(up, speed * 0.5, speed * -0.5), rate)
             } else {
                 rate
@@ -318,6 +319,7 @@ impl World {
                 extent: 0.0,
                 depth_limit: 0.0,
                 speed_limit: 0.0,
+                contact: Body::default(),
             },
             state: State {
                 time: 0.0,
@@ -376,6 +378,16 @@ impl World {
         w.body.speed_limit =
             settings.speed_guard * (settings.omega_max * w.body.extent + libm::sqrt(2.0 * g * w.body.extent));
         w.body.rod_inertia_sum = w.body.rod_inertia[..n].iter().sum();
+        let dt = settings.dt;
+        w.body.contact = Body {
+            inv_mass: 1.0 / w.body.mass,
+            inv_inertia: 0.0,
+            mu: settings.friction,
+            dt,
+            tolerance: settings.contact_tolerance * w.body.mass * settings.gravity.max(9.81) * dt,
+            sweeps: settings.contact_sweeps,
+            compliance: settings.contact_compliance / w.body.mass,
+        };
         // Place the centre of mass where the standing pose puts it.
         let nodes = figure.initial_nodes(topo);
         w.kinematics();
@@ -647,16 +659,7 @@ impl World {
     /// The body's mass properties and the solver settings for this step's contact solve.
     #[inline(always)]
     fn contact_body(&self) -> Body {
-        let dt = self.settings.dt;
-        Body {
-            inv_mass: 1.0 / self.body.mass,
-            inv_inertia: 1.0 / self.scratch.shape.inertia,
-            mu: self.settings.friction,
-            dt,
-            tolerance: self.settings.contact_tolerance * self.body.mass * self.settings.gravity.max(9.81) * dt,
-            sweeps: self.settings.contact_sweeps,
-            compliance: self.settings.contact_compliance / self.body.mass,
-        }
+        self.body.contact.with_inertia(1.0 / self.scratch.shape.inertia)
     }
 
     /// Move the whole figure by `offset` (m), keeping its velocities. For tests and tools.
