@@ -85,7 +85,8 @@ pub trait Real:
     fn ne(self, o: Self) -> Self::Mask;
     /// |self| (clears the sign bit).
     fn abs(self) -> Self;
-    /// Correctly rounded square root (the bits of `libm::sqrt`).
+    /// Correctly rounded square root (IEEE 754: the bits of `libm::sqrt`, in one instruction
+    /// where libm would run its software square root, as in WebAssembly).
     fn sqrt(self) -> Self;
     /// True where finite.
     fn is_finite(self) -> Self::Mask;
@@ -169,7 +170,7 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn sqrt(self) -> f64 {
-        libm::sqrt(self)
+        f64::sqrt(self)
     }
     #[inline(always)]
     fn is_finite(self) -> bool {
@@ -618,7 +619,7 @@ mod lanes2 {
         }
         #[inline(always)]
         fn sqrt(self) -> F64x2 {
-            each(self, libm::sqrt)
+            each(self, f64::sqrt)
         }
         #[inline(always)]
         fn is_finite(self) -> M64x2 {
@@ -655,6 +656,7 @@ mod tests {
                 same(-x, -a, -b);
                 same(Real::abs(x), a.abs(), b.abs());
                 same(Real::sqrt(x), libm::sqrt(a), libm::sqrt(b));
+                same(F64x2::new(Real::sqrt(a), Real::sqrt(b)), libm::sqrt(a), libm::sqrt(b));
                 let m = x.lt(y);
                 assert_eq!((m.lane(0), m.lane(1)), (a < b, b < a));
                 let m = x.ge(y);
@@ -664,6 +666,16 @@ mod tests {
                 same(F64x2::select(M64x2::new(true, false), x, y), a, a);
                 same(F64x2::select(M64x2::new(false, true), x, y), b, b);
             }
+        }
+    }
+
+    #[test]
+    fn the_square_root_instruction_gives_libms_bits() {
+        // Random bit patterns over the whole positive range, subnormals included.
+        let mut rng = crate::rng::Rng::new(11);
+        for _ in 0..200_000 {
+            let x = f64::from_bits(rng.next_u64() >> 1);
+            assert_eq!(Real::sqrt(x).to_bits(), libm::sqrt(x).to_bits(), "{x:e}");
         }
     }
 

@@ -23,6 +23,7 @@ pub struct LaneWorld {
     shape: Shape<F64x2>,
     contacts: [LaneContact; SLOTS],
     scalar: [Contact; SLOTS], // one lane's contacts, for the scalar stages
+    listed: [M64x2; SLOTS],   // per node: the lanes where it is a contact this step
     touching: [bool; 2],
 }
 
@@ -98,6 +99,7 @@ impl LaneWorld {
             shape: Shape::ZERO,
             contacts: [LaneContact::EMPTY; SLOTS],
             scalar: [Contact::default(); SLOTS],
+            listed: [M64x2::NONE; SLOTS],
             touching: [false; 2],
         }
     }
@@ -122,7 +124,7 @@ impl LaneWorld {
 
     /// Start a new force window in lane `l` ([`World::open_force_window`]).
     pub fn open_force_window(&mut self, l: usize) {
-        for v in &mut self.state.window_impulse {
+        for v in &mut self.state.window_impulse[..=self.body.rods] {
             v.set_lane(l, 0.0);
         }
         self.state.window_time.set_lane(l, 0.0);
@@ -152,7 +154,6 @@ impl LaneWorld {
         let mut fault = [None; 2];
         let mut count = [0usize; 2];
         let mut in_ground = M64x2::NONE;
-        let mut listed = [M64x2::NONE; SLOTS]; // per node: the lanes where it is a contact
         for i in 0..=body.rods {
             let i = i & MASK;
             let r = shape.q[i] - shape.shape_com;
@@ -176,12 +177,12 @@ impl LaneWorld {
                 }
             }
             in_ground = in_ground | (candidate & y.lt(F64x2::ZERO));
+            self.listed[i] = candidate;
             if candidate.any() {
                 let impulses = (state.normal_impulse[i], state.tangent_impulse[i]);
                 if candidate.all() && count[0] == count[1] {
                     // The same slot in both lanes: one write of both.
                     self.contacts[count[0] & MASK].set(i, r, s, y, impulses, inv_dt);
-                    listed[i] = candidate;
                     count = count.map(|n| n + 1);
                 } else {
                     for l in (0..2).filter(|&l| candidate.lane(l)) {
@@ -190,7 +191,6 @@ impl LaneWorld {
                         self.contacts[count[l] & MASK].set_lane(l, &ct, inv_dt);
                         count[l] += 1;
                     }
-                    listed[i] = candidate;
                 }
             }
         }
@@ -226,7 +226,7 @@ impl LaneWorld {
                 let (state, shape) = (&self.state, &self.shape);
                 for i in 0..=self.body.rods {
                     let i = i & MASK;
-                    let unlisted = !listed[i];
+                    let unlisted = !self.listed[i];
                     if !(solving & unlisted).any() {
                         continue;
                     }
@@ -239,7 +239,7 @@ impl LaneWorld {
                         self.contacts[count[l] & MASK].set_lane(l, &ct, inv_dt);
                         count[l] += 1;
                     }
-                    listed[i] = listed[i] | joins;
+                    self.listed[i] = self.listed[i] | joins;
                 }
                 solving = solving & M64x2::new(count[0] != before[0], count[1] != before[1]);
                 if !solving.any() {

@@ -461,7 +461,7 @@ impl World {
     /// Start a new averaging window for [`window_force`](Self::window_force).
     #[inline]
     pub fn open_force_window(&mut self) {
-        self.state.window_impulse = [0.0; SLOTS];
+        self.state.window_impulse[..=self.body.rods].fill(0.0);
         self.state.window_time = 0.0;
     }
 
@@ -561,8 +561,11 @@ impl World {
         }
         let mut u = free;
         let mut shift = [0.0; 3];
-        self.state.normal_impulse = [0.0; SLOTS];
-        self.state.tangent_impulse = [0.0; SLOTS];
+        // Only the nodes' slots: the others are never written.
+        for i in 0..=self.body.rods {
+            self.state.normal_impulse[i & MASK] = 0.0;
+            self.state.tangent_impulse[i & MASK] = 0.0;
+        }
         if count > 0 {
             let body = self.contact_body();
             loop {
