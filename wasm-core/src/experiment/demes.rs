@@ -117,13 +117,18 @@ impl DemeGroup {
         let first = deme.evaluations();
         let mut fitness = Vec::with_capacity(batch.len());
         let mut cut = false;
+        // The rows within the budget, evaluated together in lanes.
+        let index = |r: usize| self.params.evaluation_index(deme.index(), first + r);
+        let rows: Vec<&[f64]> =
+            batch.rows().enumerate().filter(|&(r, _)| index(r) < self.budget).map(|(_, g)| g).collect();
+        let mut evaluated = self.scenario.evaluate_batch(&rows).into_iter();
         for (r, genes) in batch.rows().enumerate() {
-            let index = self.params.evaluation_index(deme.index(), first + r);
+            let index = index(r);
             if index >= self.budget {
                 cut = true;
                 continue;
             }
-            let f = self.scenario.evaluate(genes).fitness;
+            let f = evaluated.next().expect("one evaluation per row within the budget").fitness;
             let f = if f.is_finite() { f } else { f64::NEG_INFINITY };
             if f > self.best_fitness || (f == self.best_fitness && f != f64::NEG_INFINITY && index < self.best_index) {
                 self.best_fitness = f;

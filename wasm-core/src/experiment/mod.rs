@@ -150,11 +150,13 @@ impl Run {
     }
 
     /// Evaluate shard `shard` of `shards`'s rows over up to `max_rounds` lineage-independent
-    /// rounds ahead, without moving the run ([`Driver::climb`]).
+    /// rounds ahead, without moving the run ([`Driver::climb`]); each round's rows in lanes.
     pub fn climb(&mut self, shard: usize, shards: usize, max_rounds: usize) -> Result<Climb, String> {
         let ops = self.scenario.ops().clone();
         let scenario = &self.scenario;
-        self.driver.climb(&ops, shard, shards, max_rounds, &mut |g| scenario.evaluate(g).fitness)
+        self.driver.climb_rows(&ops, shard, shards, max_rounds, &mut |rows| {
+            scenario.evaluate_batch(rows).iter().map(|e| e.fitness).collect()
+        })
     }
 
     /// Move the run over a climb's rounds with every shard's fitness

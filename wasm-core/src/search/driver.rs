@@ -371,6 +371,19 @@ impl Driver {
         max_rounds: usize,
         evaluate: &mut dyn FnMut(&[f64]) -> f64,
     ) -> Result<Climb, String> {
+        self.climb_rows(ops, shard, shards, max_rounds, &mut |rows| rows.iter().map(|g| evaluate(g)).collect())
+    }
+
+    /// [`climb`](Self::climb) that hands `evaluate` each round's rows of this shard at once
+    /// (one fitness per row, in order), so that they can be evaluated together.
+    pub fn climb_rows(
+        &mut self,
+        ops: &dyn Operators,
+        shard: usize,
+        shards: usize,
+        max_rounds: usize,
+        evaluate: &mut dyn FnMut(&[&[f64]]) -> Vec<f64>,
+    ) -> Result<Climb, String> {
         if self.pending.is_some() {
             return Err("climb: a batch is handed out and not reported".into());
         }
@@ -393,8 +406,13 @@ impl Driver {
                 batch.truncate(remaining);
             }
             let mut told = vec![f64::NEG_INFINITY; batch.len()];
-            for i in shard_rows(asked, batch.len(), shard, shards) {
-                let f = evaluate(batch.row(i));
+            let mine = shard_rows(asked, batch.len(), shard, shards);
+            let rows: Vec<&[f64]> = mine.clone().map(|i| batch.row(i)).collect();
+            let values = evaluate(&rows);
+            if values.len() != rows.len() {
+                return Err(format!("climb: {} values for {} rows", values.len(), rows.len()));
+            }
+            for (i, f) in mine.zip(values) {
                 told[i] = if f.is_finite() { f } else { f64::NEG_INFINITY };
                 fitness.push(told[i]);
                 hash = hash_rows(hash, batch.row(i));
