@@ -1,8 +1,11 @@
 #!/usr/bin/env node
 // `npm run bench`: evaluations per second of the default problem (Mr. Star-Man jump,
 // default physics) in one run, for
-//   1. the native core        (wasm-core/examples/bench_native.rs, cargo --release),
-//   2. the WASM core in Node   (wasm-core/pkg, `Core.evaluate` and `Core.evaluate_batch`),
+//   1. the native core        (wasm-core/examples/bench_native.rs, cargo --release): one
+//                               genome at a time (scalar), and batches evaluated two at a
+//                               time in SIMD lanes (`--lanes`, docs/physics.md §9),
+//   2. the WASM core in Node   (wasm-core/pkg): `Core.evaluate`, one genome per call
+//                               (scalar), and `Core.evaluate_batch`, batches in lanes,
 //   3. rapier2d-f64            (bench/rapier-star, the same figure and controller in a
 //                               general engine; rapier's default solver, and one tuned
 //                               for joint tracking),
@@ -177,6 +180,11 @@ async function wasmBench() {
   // tiered the module up from its baseline compiler (Liftoff) to TurboFan; wasm has no
   // on-stack replacement, so a long call started in Liftoff code stays there.
   const fits = genomes.map((g) => core.evaluate(g)[0]);
+  const batchFits = batches.flatMap((b) => {
+    const out = core.evaluate_batch(b);
+    return Array.from({ length: out.length / stride }, (_, k) => out[k * stride] ?? Number.NaN);
+  });
+  if (fnv1a(batchFits) !== fnv1a(fits)) throw new Error('WASM: evaluate_batch (lanes) and evaluate (scalar) differ');
   for (const warm of [
     () =>
       genomes.forEach((g) => {
@@ -215,13 +223,13 @@ async function wasmBench() {
       return { evaluations: evals, seconds, passes, evalsPerSec: evals / seconds, cpuSeconds, evalsPerCpuSec: evals / cpuSeconds };
     });
 
-  say(`WASM in Node ${process.version}: Core.evaluate, one genome per call`);
+  say(`WASM in Node ${process.version}: Core.evaluate, one genome per call (scalar)`);
   const single = timed('evaluate', () => {
     let sink = 0;
     for (const g of genomes) sink += core.evaluate(g)[0];
     return { sink, evals: genomes.length };
   });
-  say(`WASM in Node: Core.evaluate_batch, ${BATCH} genomes per call`);
+  say(`WASM in Node: Core.evaluate_batch, ${BATCH} genomes per call (two at a time in SIMD lanes)`);
   const batch = timed('evaluate_batch', () => {
     let sink = 0;
     let evals = 0;
@@ -243,7 +251,13 @@ async function wasmBench() {
   };
   return [
     { engine: 'wasm (evaluate)', ...single.result, ...common, otherLoad: single.otherLoad, nicedLoad: single.nicedLoad },
-    { engine: `wasm (evaluate_batch ×${BATCH})`, ...batch.result, ...common, otherLoad: batch.otherLoad, nicedLoad: batch.nicedLoad },
+    {
+      engine: `wasm (evaluate_batch ×${BATCH}, lanes)`,
+      ...batch.result,
+      ...common,
+      otherLoad: batch.otherLoad,
+      nicedLoad: batch.nicedLoad,
+    },
   ];
 }
 
@@ -278,9 +292,12 @@ const args = ['--genomes', String(GENOMES), '--min-seconds', String(MIN_SECONDS)
 
 /** One round: every engine once, in the same order. */
 async function round() {
-  say('native core');
+  say('native core, one genome at a time (scalar)');
   const nativeRun = sampled(() => runJson(NATIVE_BIN, args));
-  const native = { ...nativeRun.result, engine: 'native', otherLoad: nativeRun.otherLoad, nicedLoad: nativeRun.nicedLoad };
+  const native = { ...nativeRun.result, otherLoad: nativeRun.otherLoad, nicedLoad: nativeRun.nicedLoad };
+  say('native core, batches in SIMD lanes');
+  const lanesRun = sampled(() => runJson(NATIVE_BIN, [...args, '--lanes']));
+  const nativeLanes = { ...lanesRun.result, otherLoad: lanesRun.otherLoad, nicedLoad: lanesRun.nicedLoad };
   const [wasm, wasmBatch] = await wasmBench();
   const rapier = [];
   if (RAPIER_BIN) {
@@ -291,7 +308,7 @@ async function round() {
     const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
     rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
   }
-  return { native, wasm, wasmBatch, rapier };
+  return { native, nativeLanes, wasm, wasmBatch, rapier };
 }
 
 const rounds = [];
@@ -318,6 +335,7 @@ function acrossRounds(pick) {
   };
 }
 const native = acrossRounds((r) => r.native);
+const nativeLanes = acrossRounds((r) => r.nativeLanes);
 const wasm = acrossRounds((r) => r.wasm);
 const wasmBatch = acrossRounds((r) => r.wasmBatch);
 const rapier = rounds[0].rapier.map((_, i) => acrossRounds((r) => r.rapier[i]));
@@ -326,9 +344,10 @@ const load1 = os.loadavg();
 // --- report -----------------------------------------------------------------------------
 
 const rows = [
-  { label: 'native core', ...native },
-  { label: 'WASM core, evaluate', ...wasm },
-  { label: `WASM core, evaluate_batch ×${BATCH}`, ...wasmBatch },
+  { label: 'native core, scalar', ...native },
+  { label: 'native core, lanes', ...nativeLanes },
+  { label: 'WASM core, evaluate (scalar)', ...wasm },
+  { label: `WASM core, evaluate_batch ×${BATCH} (lanes)`, ...wasmBatch },
   ...rapier,
 ];
 const rapierDefault = rapier[0];
@@ -340,12 +359,16 @@ function ratioAcross(a, b, key = 'evalsPerSec') {
 }
 const R = {
   native: (r) => r.native,
+  nativeLanes: (r) => r.nativeLanes,
   wasm: (r) => r.wasm,
   wasmBatch: (r) => r.wasmBatch,
   rapier: (r) => r.rapier[0],
   rapierTuned: (r) => r.rapier[1],
 };
 const ratioDetail = {
+  wasmLanesOverScalar: ratioAcross(R.wasmBatch, R.wasm),
+  nativeLanesOverScalar: ratioAcross(R.nativeLanes, R.native),
+  wasmLanesOverRapier: ratioAcross(R.wasmBatch, R.rapier),
   wasmOverNative: ratioAcross(R.wasm, R.native),
   wasmBatchOverNative: ratioAcross(R.wasmBatch, R.native),
   wasmOverRapier: ratioAcross(R.wasm, R.rapier),
@@ -356,19 +379,30 @@ const ratioDetail = {
 const ratios = Object.fromEntries(Object.entries(ratioDetail).map(([k, v]) => [k, v ? v.median : null]));
 const ratiosPerCpuSecond = Object.fromEntries(
   Object.entries({
+    wasmLanesOverScalar: ratioAcross(R.wasmBatch, R.wasm, 'evalsPerCpuSec'),
+    nativeLanesOverScalar: ratioAcross(R.nativeLanes, R.native, 'evalsPerCpuSec'),
     wasmOverNative: ratioAcross(R.wasm, R.native, 'evalsPerCpuSec'),
     wasmOverRapier: ratioAcross(R.wasm, R.rapier, 'evalsPerCpuSec'),
     nativeOverRapier: ratioAcross(R.native, R.rapier, 'evalsPerCpuSec'),
   }).map(([k, v]) => [k, v ? v.median : null]),
 );
+// The targets are the product's path: batches in lanes (searches evaluate batches).
 const targets = {
-  wasmEvalsPerSec: { target: TARGET_WASM_EVALS, value: wasm.evalsPerSec, met: wasm.evalsPerSec >= TARGET_WASM_EVALS },
+  wasmEvalsPerSec: {
+    target: TARGET_WASM_EVALS,
+    value: wasmBatch.evalsPerSec,
+    met: wasmBatch.evalsPerSec >= TARGET_WASM_EVALS,
+  },
   wasmOverRapier:
-    ratios.wasmOverRapier === null
+    ratios.wasmLanesOverRapier === null
       ? null
-      : { target: TARGET_RAPIER_RATIO, value: ratios.wasmOverRapier, met: ratios.wasmOverRapier >= TARGET_RAPIER_RATIO },
+      : {
+          target: TARGET_RAPIER_RATIO,
+          value: ratios.wasmLanesOverRapier,
+          met: ratios.wasmLanesOverRapier >= TARGET_RAPIER_RATIO,
+        },
 };
-const sameFitness = rounds.every((r) => r.native.fitnessHash === r.wasm.fitnessHash);
+const sameFitness = rounds.every((r) => [r.nativeLanes, r.wasm, r.wasmBatch].every((e) => e.fitnessHash === r.native.fitnessHash));
 
 const fmt = (x, d = 0) =>
   x === null || x === undefined || Number.isNaN(x)
@@ -396,6 +430,9 @@ for (const r of rows) {
 }
 lines.push('');
 const rounded = (d, digits) => (d ? `${fmt(d.median, digits)}× (rounds: ${d.perRound.map((x) => fmt(x, digits)).join(', ')})` : '—');
+lines.push(`lanes / scalar, WASM     ${rounded(ratioDetail.wasmLanesOverScalar, 2)}`);
+lines.push(`lanes / scalar, native   ${rounded(ratioDetail.nativeLanesOverScalar, 2)}`);
+lines.push(`WASM lanes / rapier2d    ${rounded(ratioDetail.wasmLanesOverRapier, 1)}`);
 lines.push(`WASM / native            ${rounded(ratioDetail.wasmOverNative, 2)}; batch: ${rounded(ratioDetail.wasmBatchOverNative, 2)}`);
 lines.push(
   `WASM / rapier2d          ${rounded(ratioDetail.wasmOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.wasmOverRapierTuned, 1)}`,
@@ -404,17 +441,19 @@ lines.push(
   `native / rapier2d        ${rounded(ratioDetail.nativeOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.nativeOverRapierTuned, 1)}`,
 );
 lines.push(
-  `per CPU-second           WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`,
+  `per CPU-second           lanes/scalar WASM ${fmt(ratiosPerCpuSecond.wasmLanesOverScalar, 2)}×, native ${fmt(ratiosPerCpuSecond.nativeLanesOverScalar, 2)}×; WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`,
 );
-lines.push(`native and WASM fitness  ${sameFitness ? 'bit-identical' : `DIFFER (${native.fitnessHash} vs ${wasm.fitnessHash})`}`);
+lines.push(
+  `fitness, every path      ${sameFitness ? 'bit-identical (native and WASM, scalar and lanes)' : `DIFFER (native ${native.fitnessHash}, WASM ${wasm.fitnessHash})`}`,
+);
 lines.push('');
 const verdict = (ok) => (ok ? 'MET' : 'NOT MET');
 lines.push(
-  `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasm.evalsPerSec)}/s)`,
+  `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasmBatch.evalsPerSec)}/s, lanes)`,
 );
 if (targets.wasmOverRapier) {
   lines.push(
-    `target: WASM ≥ ${TARGET_RAPIER_RATIO}× rapier2d             ${verdict(targets.wasmOverRapier.met)} (${fmt(ratios.wasmOverRapier, 1)}×)`,
+    `target: WASM ≥ ${TARGET_RAPIER_RATIO}× rapier2d             ${verdict(targets.wasmOverRapier.met)} (${fmt(ratios.wasmLanesOverRapier, 1)}×, lanes)`,
   );
 }
 if (rapier.length) {

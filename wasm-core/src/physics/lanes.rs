@@ -137,9 +137,8 @@ impl LaneWorld {
     }
 
     /// [`World::step`] in both lanes: per lane, the reason if its state became invalid
-    /// (that lane's state is then of no further use). Not inlined: V8 compiles a function of
-    /// this many SIMD values worse inside the evaluation loop.
-    #[inline(never)]
+    /// (that lane's state is then of no further use).
+    #[inline(always)]
     pub fn step(&mut self) -> [Option<Invalid>; 2] {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
