@@ -50,10 +50,11 @@ import {
 import { checkpointCounts } from '../web/src/workers/coordinator';
 import { encodeGenome } from '../web/src/config/base64url';
 import { archiveFileJson, GridSchema, parseArchiveFile, type Grid } from '../web/src/config/archive';
-import { parseWith, type AlgorithmChoice, type Config } from '../web/src/config/schema';
+import { parseWith, type AlgorithmSpec, type Config } from '../web/src/config/schema';
 import { renderAtlasSvg } from '../web/src/report/atlas-svg';
 import type { ArchiveReport } from '../web/src/workers/coordinator';
 import { CATALOGUE } from '../web/src/generated/catalogue';
+import { parseAlgorithmPresets, parsePresets as parseCorePresets } from '../web/src/wasm/core-json';
 import { intOption, parseOptions, runCommand as run, UsageError } from './usage';
 
 export { UsageError };
@@ -124,18 +125,24 @@ function parseJsonFile(path: string): unknown {
 const isUrlLike = (s: string): boolean => /^[a-z][a-z0-9+.-]*:\/\//i.test(s) || s.includes('#share=') || /^v\d+\./.test(s);
 
 interface ConfigChoice {
-  config: unknown;
+  config: Config;
   title: string;
   budget?: number;
 }
 
+/** Refuses what the core does not take; what it takes is a {@link Config} (it refuses any other shape, unknown fields too). */
+function assertCoreConfig(core: CoreAll, config: unknown): asserts config is Config {
+  try {
+    new core.Core(JSON.stringify(config)).free();
+  } catch (error) {
+    throw new UsageError(`the configuration is not valid: ${(error as Error).message}`);
+  }
+}
+
 async function loadConfig(core: CoreAll, opts: { config?: string; figure?: string; problem?: string }): Promise<ConfigChoice> {
-  const presets = JSON.parse(core.presets_json()) as {
-    figures: { id: string; figure: { name?: string } }[];
-    problems: { id: string; name: string; fitness: unknown }[];
-    physics: unknown;
-  };
-  let choice: ConfigChoice;
+  const presets = parseCorePresets(core.presets_json());
+  // A file's configuration is checked by the core below, as are the others.
+  let choice: Omit<ConfigChoice, 'config'> & { config: unknown };
   if (opts.config !== undefined) {
     if (opts.figure || opts.problem) throw new UsageError('use either --config or --figure/--problem, not both');
     if (isUrlLike(opts.config)) {
@@ -147,10 +154,9 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
       }
       const decoded = share.decodeShareUrl(opts.config);
       if (!decoded.ok) throw new UsageError(`the share link cannot be used: ${decoded.error}`);
-      const figName = (decoded.value.config.figure as { name?: string }).name;
       choice = {
         config: decoded.value.config,
-        title: decoded.value.title ?? figName ?? 'shared configuration',
+        title: decoded.value.title ?? decoded.value.config.figure.name,
         budget: decoded.value.budget,
       };
     } else {
@@ -176,15 +182,12 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
     if (!prob) throw new UsageError(`unknown problem "${probId}"; known problems: ${presets.problems.map((p) => p.id).join(', ')}`);
     choice = {
       config: { figure: fig.figure, physics: presets.physics, fitness: prob.fitness },
-      title: `${fig.figure.name ?? figId} / ${prob.name}`,
+      title: `${fig.figure.name} / ${prob.name}`,
     };
   }
-  try {
-    new core.Core(JSON.stringify(choice.config)).free();
-  } catch (error) {
-    throw new UsageError(`the configuration is not valid: ${(error as Error).message}`);
-  }
-  return choice;
+  const { config } = choice;
+  assertCoreConfig(core, config);
+  return { ...choice, config };
 }
 
 /**
@@ -192,7 +195,7 @@ async function loadConfig(core: CoreAll, opts: { config?: string; figure?: strin
  * default list that take it, and a named preset that does not is refused.
  */
 function parsePresets(core: CoreAll, text: string | undefined, only?: readonly string[]): string[] {
-  const all = JSON.parse(core.algorithm_presets_json()) as { name: string; spec: { algorithm: string } }[];
+  const all = parseAlgorithmPresets(core.algorithm_presets_json());
   const known = all.map((p) => p.name);
   const takes = (name: string): boolean => !only || only.includes(all.find((p) => p.name === name)?.spec.algorithm ?? '');
   if (text === undefined) return DEFAULT_PRESETS.filter((p) => known.includes(p) && takes(p));
@@ -280,8 +283,8 @@ function writeArchives(out: string, study: Study, records: RunRecord[], archives
     const file = archiveFileJson({
       physicsVersion: study.physicsVersion,
       title,
-      config: study.config as Config,
-      algorithm: { preset: r.preset } as AlgorithmChoice,
+      config: study.config,
+      algorithm: { preset: r.preset },
       budget: study.evals,
       seed: r.seed,
       grid: study.grid as Grid,
@@ -331,8 +334,8 @@ function ablationNamed(name: string, value: unknown): { name: string; value: unk
 
 /** The study's record of an ablation: every preset's spec with the option set. */
 function ablationOf(core: CoreAll, a: { name: string; value: unknown }, presets: string[]): NonNullable<Study['ablation']> {
-  const all = JSON.parse(core.algorithm_presets_json()) as { name: string; spec: Record<string, unknown> }[];
-  const specs: Record<string, unknown> = {};
+  const all = parseAlgorithmPresets(core.algorithm_presets_json());
+  const specs: Record<string, AlgorithmSpec> = {};
   for (const p of presets) specs[p] = { ...all.find((x) => x.name === p)!.spec, [a.name]: a.value };
   return { name: a.name, value: a.value, specs };
 }
@@ -404,7 +407,13 @@ async function runCommand(argv: string[]): Promise<number> {
   const checkpoint = base ? base.checkpoint : intOption('checkpoint', values.checkpoint, Math.min(100, evals), 1, evals);
   const workers = intOption('workers', values.workers, Math.max(1, availableParallelism()), 1, 256);
   const qd = presets.some((p) => CATALOGUE.presets.find((x) => x.name === p)?.algorithm === 'mapelites');
-  const grid: unknown = base ? base.grid : values.grid !== undefined ? parseGrid(values.grid) : qd ? CATALOGUE.grid.default : undefined;
+  const grid: Grid | undefined = base
+    ? base.grid
+    : values.grid !== undefined
+      ? parseGrid(values.grid)
+      : qd
+        ? CATALOGUE.grid.default
+        : undefined;
   let shard: Shard | null = null;
   if (values.shard === 'auto') {
     try {

@@ -1,6 +1,6 @@
 /** The rod editor's document: drawing ↔ figure, edits, structure checks, undo. */
 import { describe, expect, it } from 'vitest';
-import { History } from '../../web/src/editor/history';
+import { canRedo, canUndo, record, redo, timeline, undo } from '../../web/src/editor/history';
 import { hitTest } from '../../web/src/editor/hit';
 import {
   addRod,
@@ -28,7 +28,7 @@ import { STAR_MAN } from '../support/shared-state';
 import type { Figure } from '../../web/src/config/schema';
 
 const close = (a: number, b: number, eps = 1e-9): void => expect(Math.abs(a - b)).toBeLessThan(eps);
-const star = (): Figure => structuredClone(STAR_MAN) as Figure;
+const star = (): Figure => structuredClone(STAR_MAN);
 
 /** A small chain drawn by hand: node 0 on the ground, rods going up and right. */
 function chain(): EditorDoc {
@@ -176,17 +176,18 @@ describe('edits', () => {
 
 describe('history and hits', () => {
   it('undoes and redoes', () => {
-    const h = new History(1);
-    h.push(2);
-    h.push(3);
-    expect(h.undo()).toBe(2);
-    expect(h.undo()).toBe(1);
-    expect(h.canUndo).toBe(false);
-    expect(h.redo()).toBe(2);
-    h.push(5);
-    expect(h.canRedo).toBe(false);
-    h.push(5);
-    expect(h.undo()).toBe(2);
+    let h = record(record(timeline(1), 2), 3);
+    h = undo(h);
+    expect(h.present).toBe(2);
+    h = undo(h);
+    expect(h.present).toBe(1);
+    expect(canUndo(h)).toBe(false);
+    h = redo(h);
+    expect(h.present).toBe(2);
+    h = record(h, 5);
+    expect(canRedo(h)).toBe(false);
+    h = record(h, 5);
+    expect(undo(h).present).toBe(2);
   });
 
   it('finds nodes before rods', () => {

@@ -3,23 +3,22 @@
  * read from its JSON (`presets_json()`, `algorithm_presets_json()`), and the run
  * specifications built from a choice. Pure: no DOM, no WASM.
  */
-import type { AlgorithmJson, RunSpec } from '../config/run';
+import type { AlgorithmSpec, Config, Figure, Fitness, PhysicsSettings } from '../config/schema';
+import type { RunSpec } from '../config/run';
 import { CATALOGUE } from '../generated/catalogue';
+import { parseAlgorithmPresets, parsePresets } from '../wasm/core-json';
+import * as fmt from './format';
 
-/** A run with the configuration as the core wrote it. */
-export type RunSpecJson = RunSpec<ConfigJson, AlgorithmJson>;
+/** A run of a configuration the app built from the catalogue (or opened). */
+export type RunSpecJson = RunSpec<ConfigJson>;
 
-/** `{figure, physics, fitness}`, kept as the core wrote it. */
-export interface ConfigJson {
-  figure: Record<string, unknown>;
-  physics: Record<string, unknown>;
-  fitness: Record<string, unknown>;
-}
+/** `{figure, physics, fitness}` as the core takes it; the app gives it the catalogue's physics (or a link's). */
+export type ConfigJson = Config;
 
 export interface FigurePreset {
   id: string;
   name: string;
-  figure: Record<string, unknown>;
+  figure: Figure;
   rods: number;
 }
 
@@ -28,14 +27,14 @@ export interface ProblemPreset {
   name: string;
   /** The fitness in words, as the core describes it. */
   description: string;
-  fitness: Record<string, unknown>;
+  fitness: Fitness;
 }
 
 export interface AlgorithmPreset {
   name: string;
   /** The algorithm id ("sphc", "ssga", …). */
-  algorithm: string;
-  spec: Record<string, unknown>;
+  algorithm: AlgorithmSpec['algorithm'];
+  spec: AlgorithmSpec;
   /** One line for menus: "SPHC-1 — hill climbing, population 10, reseed every 100". */
   summary: string;
   /** Preset group for menus and colours. */
@@ -46,7 +45,8 @@ export interface Catalog {
   figures: FigurePreset[];
   problems: ProblemPreset[];
   algorithms: AlgorithmPreset[];
-  physics: Record<string, unknown>;
+  /** The core's default physics, every setting given. */
+  physics: PhysicsSettings;
 }
 
 /** The presets of Table 2 of the study and the RGT baseline (the core's list). */
@@ -72,14 +72,14 @@ const FAMILY_NAMES: Record<string, string> = {
 export const familyName = (algorithm: string): string => FAMILY_NAMES[algorithm] ?? algorithm.toUpperCase();
 
 const isRecord = (v: unknown): v is Record<string, unknown> => typeof v === 'object' && v !== null && !Array.isArray(v);
-const str = (v: unknown, what: string): string => {
+const str = <T>(v: T, what: string): T & string => {
   if (typeof v !== 'string' || !v) throw new Error(`catalog: ${what} is not a string`);
   return v;
 };
 
 /** One line on what a preset does, from its parameters. */
-export function summarizeAlgorithm(name: string, spec: Record<string, unknown>): string {
-  const a = String(spec.algorithm ?? '');
+export function summarizeAlgorithm(name: string, spec: AlgorithmSpec): string {
+  const a = spec.algorithm;
   const parts: string[] = [];
   const n = spec.population;
   if (a === 'dga' && typeof n === 'number') parts.push(`${spec.demes ?? '?'} demes × ${n}`);
@@ -98,18 +98,19 @@ export function summarizeAlgorithm(name: string, spec: Record<string, unknown>):
 
 /** Reads the core's two catalogue JSON texts. Throws with a clear message if either is malformed. */
 export function parseCatalog(presetsJson: string, algorithmsJson: string): Catalog {
-  const presets = JSON.parse(presetsJson) as unknown;
-  const algos = JSON.parse(algorithmsJson) as unknown;
+  // Typed as the core writes them, and checked all the same: a text that is not fails here.
+  const presets = parsePresets(presetsJson);
+  const algos = parseAlgorithmPresets(algorithmsJson);
   if (!isRecord(presets) || !Array.isArray(presets.figures) || !Array.isArray(presets.problems)) {
     throw new Error('catalog: presets_json has no figures or problems');
   }
   if (!Array.isArray(algos)) throw new Error('catalog: algorithm_presets_json is not a list');
-  const figures = presets.figures.map((f: unknown, i): FigurePreset => {
+  const figures = presets.figures.map((f, i): FigurePreset => {
     if (!isRecord(f) || !isRecord(f.figure)) throw new Error(`catalog: figure ${i} is malformed`);
     const rods = Array.isArray(f.figure.rods) ? f.figure.rods.length : 0;
     return { id: str(f.id, `figure ${i} id`), name: str(f.name, `figure ${i} name`), figure: f.figure, rods };
   });
-  const problems = presets.problems.map((p: unknown, i): ProblemPreset => {
+  const problems = presets.problems.map((p, i): ProblemPreset => {
     if (!isRecord(p) || !isRecord(p.fitness)) throw new Error(`catalog: problem ${i} is malformed`);
     return {
       id: str(p.id, `problem ${i} id`),
@@ -118,7 +119,7 @@ export function parseCatalog(presetsJson: string, algorithmsJson: string): Catal
       fitness: p.fitness,
     };
   });
-  const algorithms = algos.map((a: unknown, i): AlgorithmPreset => {
+  const algorithms = algos.map((a, i): AlgorithmPreset => {
     if (!isRecord(a) || !isRecord(a.spec)) throw new Error(`catalog: algorithm preset ${i} is malformed`);
     const name = str(a.name, `algorithm preset ${i} name`);
     const algorithm = str(a.spec.algorithm, `algorithm preset ${name} id`);
@@ -168,3 +169,7 @@ export function parseWhole(text: string, lo: number, hi: number): number | null 
   const n = Number(t);
   return Number.isSafeInteger(n) && n >= lo && n <= hi ? n : null;
 }
+
+/** Why a whole-number field was refused. */
+export const wholeNumberError = (what: string, lo: number, hi: number): string =>
+  `${what} must be a whole number from ${fmt.count(lo)} to ${fmt.count(hi)}.`;
