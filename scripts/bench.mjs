@@ -5,7 +5,11 @@
 //                               genome at a time (scalar), and batches evaluated two at a
 //                               time in SIMD lanes (`--lanes`, docs/physics.md §9),
 //   2. the WASM core in Node   (wasm-core/pkg): `Core.evaluate`, one genome per call
-//                               (scalar), and `Core.evaluate_batch`, batches in lanes,
+//                               (scalar), and `Core.evaluate_batch`, batches in lanes; and
+//                               `Core.evaluate` of the v3 scalar core as it was before the
+//                               lane work (commit BASELINE_COMMIT, built once from `git
+//                               archive` into the cargo target dir; the lanes' bar is twice
+//                               its rate),
 //   3. rapier2d-f64            (bench/rapier-star, the same figure and controller in a
 //                               general engine; rapier's default solver, and one tuned
 //                               for joint tracking),
@@ -32,7 +36,7 @@
 // (background jobs, which yield to the benchmark but share caches and memory bandwidth).
 
 import { execFileSync, spawnSync } from 'node:child_process';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, renameSync, rmSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -47,6 +51,8 @@ const TARGET_WASM_EVALS = 5000; // evaluations/s, one core, default settings
 const TARGET_RAPIER_RATIO = 50; // WASM ÷ rapier2d at the same settings
 const BATCH = 100; // genomes per evaluate_batch call
 const WARM_UP_SECONDS = 1; // untimed WASM calls before measuring
+const BASELINE_COMMIT = '78647e7'; // main before evaluation in lanes: the v3 scalar core
+const TARGET_LANES_OVER_BASELINE = 2; // WASM lanes ÷ the v3 scalar core
 
 function option(name, fallback) {
   const i = process.argv.indexOf(name);
@@ -131,12 +137,39 @@ function targetDir(cwd) {
 say('building the native bench (cargo --release)');
 cargo(['build', '--release', '--locked', '--example', 'bench_native'], CORE_DIR);
 const NATIVE_BIN = path.join(targetDir(CORE_DIR), 'release', 'examples', 'bench_native');
+const BASELINE_PKG = baselinePkg();
 let RAPIER_BIN = null;
 if (WITH_RAPIER) {
   say('building the rapier2d bench (cargo --release; the first build takes a few minutes)');
   // No --locked: the lock file also pins the core's dependencies, which may move on.
   cargo(['build', '--release'], RAPIER_DIR);
   RAPIER_BIN = path.join(targetDir(RAPIER_DIR), 'release', 'rapier-star');
+}
+
+/** The WASM package of the core at BASELINE_COMMIT, built as scripts/build-wasm.sh builds it
+ * (wasm-pack, then wasm-opt -O3) on the first run and kept in the target dir. */
+function baselinePkg() {
+  const dir = path.join(targetDir(CORE_DIR), `baseline-${BASELINE_COMMIT}`);
+  const pkg = path.join(dir, 'wasm-core', 'pkg');
+  if (existsSync(path.join(pkg, 'evomotion_core_bg.wasm'))) return pkg;
+  say(`building the v3 scalar core of ${BASELINE_COMMIT} to WebAssembly (once; cached in ${path.relative(ROOT, dir)})`);
+  // Built aside and moved in at the end, so that an interrupted build is not taken for one.
+  const work = `${dir}.partial`;
+  rmSync(work, { recursive: true, force: true });
+  mkdirSync(work, { recursive: true });
+  execFileSync('bash', ['-c', `git -C "${ROOT}" archive ${BASELINE_COMMIT} wasm-core | tar -x -C "${work}"`], { env });
+  const wasmPack = ['--log-level', 'warn', 'build', 'wasm-core', '--release', '--target', 'web', '--out-dir', 'pkg'];
+  const r = spawnSync('wasm-pack', [...wasmPack, '--out-name', 'evomotion_core', '--', '--locked'], {
+    cwd: work,
+    env,
+    stdio: ['ignore', 'inherit', 'inherit'],
+  });
+  if (r.status !== 0) throw new Error(`wasm-pack failed for ${BASELINE_COMMIT}`);
+  const wasm = path.join(work, 'wasm-core', 'pkg', 'evomotion_core_bg.wasm');
+  execFileSync(path.join(ROOT, 'node_modules', '.bin', 'wasm-opt'), ['-O3', wasm, '-o', wasm], { env });
+  rmSync(dir, { recursive: true, force: true });
+  renameSync(work, dir);
+  return pkg;
 }
 
 // --- measurements -----------------------------------------------------------------------
@@ -158,10 +191,16 @@ function fnv1a(values) {
   return h.toString(16).padStart(16, '0');
 }
 
+/** A `Core` of the default problem from the WASM package in `dir`. */
+async function loadCore(dir) {
+  const pkg = await import(pathToFileURL(path.join(dir, 'evomotion_core.js')).href);
+  pkg.initSync({ module: readFileSync(path.join(dir, 'evomotion_core_bg.wasm')) });
+  return { pkg, core: new pkg.Core(pkg.default_config_json()) };
+}
+
 async function wasmBench() {
-  const pkg = await import(pathToFileURL(path.join(PKG_DIR, 'evomotion_core.js')).href);
-  pkg.initSync({ module: readFileSync(path.join(PKG_DIR, 'evomotion_core_bg.wasm')) });
-  const core = new pkg.Core(pkg.default_config_json());
+  const { pkg, core } = await loadCore(PKG_DIR);
+  const { core: baseline } = await loadCore(BASELINE_PKG);
   const config = JSON.parse(pkg.default_config_json());
   const stride = core.eval_stride();
   const dim = core.genome_len();
@@ -180,12 +219,18 @@ async function wasmBench() {
   // tiered the module up from its baseline compiler (Liftoff) to TurboFan; wasm has no
   // on-stack replacement, so a long call started in Liftoff code stays there.
   const fits = genomes.map((g) => core.evaluate(g)[0]);
+  const baselineFits = genomes.map((g) => baseline.evaluate(g)[0]);
+  if (fnv1a(baselineFits) !== fnv1a(fits)) throw new Error(`WASM: evaluate differs from the core of ${BASELINE_COMMIT}`);
   const batchFits = batches.flatMap((b) => {
     const out = core.evaluate_batch(b);
     return Array.from({ length: out.length / stride }, (_, k) => out[k * stride] ?? Number.NaN);
   });
   if (fnv1a(batchFits) !== fnv1a(fits)) throw new Error('WASM: evaluate_batch (lanes) and evaluate (scalar) differ');
   for (const warm of [
+    () =>
+      genomes.forEach((g) => {
+        baseline.evaluate(g);
+      }),
     () =>
       genomes.forEach((g) => {
         core.evaluate(g);
@@ -223,7 +268,13 @@ async function wasmBench() {
       return { evaluations: evals, seconds, passes, evalsPerSec: evals / seconds, cpuSeconds, evalsPerCpuSec: evals / cpuSeconds };
     });
 
-  say(`WASM in Node ${process.version}: Core.evaluate, one genome per call (scalar)`);
+  say(`WASM in Node ${process.version}: Core.evaluate of ${BASELINE_COMMIT}, one genome per call (the v3 scalar core)`);
+  const before = timed('evaluate (v3)', () => {
+    let sink = 0;
+    for (const g of genomes) sink += baseline.evaluate(g)[0];
+    return { sink, evals: genomes.length };
+  });
+  say('WASM in Node: Core.evaluate, one genome per call (scalar)');
   const single = timed('evaluate', () => {
     let sink = 0;
     for (const g of genomes) sink += core.evaluate(g)[0];
@@ -250,6 +301,14 @@ async function wasmBench() {
     fitnessHash: fnv1a(fits),
   };
   return [
+    {
+      engine: `wasm ${BASELINE_COMMIT} (evaluate, v3 scalar core)`,
+      ...before.result,
+      ...common,
+      fitnessHash: fnv1a(baselineFits),
+      otherLoad: before.otherLoad,
+      nicedLoad: before.nicedLoad,
+    },
     { engine: 'wasm (evaluate)', ...single.result, ...common, otherLoad: single.otherLoad, nicedLoad: single.nicedLoad },
     {
       engine: `wasm (evaluate_batch ×${BATCH}, lanes)`,
@@ -298,7 +357,7 @@ async function round() {
   say('native core, batches in SIMD lanes');
   const lanesRun = sampled(() => runJson(NATIVE_BIN, [...args, '--lanes']));
   const nativeLanes = { ...lanesRun.result, otherLoad: lanesRun.otherLoad, nicedLoad: lanesRun.nicedLoad };
-  const [wasm, wasmBatch] = await wasmBench();
+  const [wasmBaseline, wasm, wasmBatch] = await wasmBench();
   const rapier = [];
   if (RAPIER_BIN) {
     say('rapier2d-f64, default solver');
@@ -308,7 +367,7 @@ async function round() {
     const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
     rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
   }
-  return { native, nativeLanes, wasm, wasmBatch, rapier };
+  return { native, nativeLanes, wasmBaseline, wasm, wasmBatch, rapier };
 }
 
 const rounds = [];
@@ -336,6 +395,7 @@ function acrossRounds(pick) {
 }
 const native = acrossRounds((r) => r.native);
 const nativeLanes = acrossRounds((r) => r.nativeLanes);
+const wasmBaseline = acrossRounds((r) => r.wasmBaseline);
 const wasm = acrossRounds((r) => r.wasm);
 const wasmBatch = acrossRounds((r) => r.wasmBatch);
 const rapier = rounds[0].rapier.map((_, i) => acrossRounds((r) => r.rapier[i]));
@@ -346,6 +406,7 @@ const load1 = os.loadavg();
 const rows = [
   { label: 'native core, scalar', ...native },
   { label: 'native core, lanes', ...nativeLanes },
+  { label: `WASM core of ${BASELINE_COMMIT}, evaluate (v3 scalar)`, ...wasmBaseline },
   { label: 'WASM core, evaluate (scalar)', ...wasm },
   { label: `WASM core, evaluate_batch ×${BATCH} (lanes)`, ...wasmBatch },
   ...rapier,
@@ -360,6 +421,7 @@ function ratioAcross(a, b, key = 'evalsPerSec') {
 const R = {
   native: (r) => r.native,
   nativeLanes: (r) => r.nativeLanes,
+  wasmBaseline: (r) => r.wasmBaseline,
   wasm: (r) => r.wasm,
   wasmBatch: (r) => r.wasmBatch,
   rapier: (r) => r.rapier[0],
@@ -367,6 +429,8 @@ const R = {
 };
 const ratioDetail = {
   wasmLanesOverScalar: ratioAcross(R.wasmBatch, R.wasm),
+  wasmLanesOverBaseline: ratioAcross(R.wasmBatch, R.wasmBaseline),
+  wasmScalarOverBaseline: ratioAcross(R.wasm, R.wasmBaseline),
   nativeLanesOverScalar: ratioAcross(R.nativeLanes, R.native),
   wasmLanesOverRapier: ratioAcross(R.wasmBatch, R.rapier),
   wasmOverNative: ratioAcross(R.wasm, R.native),
@@ -380,6 +444,7 @@ const ratios = Object.fromEntries(Object.entries(ratioDetail).map(([k, v]) => [k
 const ratiosPerCpuSecond = Object.fromEntries(
   Object.entries({
     wasmLanesOverScalar: ratioAcross(R.wasmBatch, R.wasm, 'evalsPerCpuSec'),
+    wasmLanesOverBaseline: ratioAcross(R.wasmBatch, R.wasmBaseline, 'evalsPerCpuSec'),
     nativeLanesOverScalar: ratioAcross(R.nativeLanes, R.native, 'evalsPerCpuSec'),
     wasmOverNative: ratioAcross(R.wasm, R.native, 'evalsPerCpuSec'),
     wasmOverRapier: ratioAcross(R.wasm, R.rapier, 'evalsPerCpuSec'),
@@ -388,6 +453,11 @@ const ratiosPerCpuSecond = Object.fromEntries(
 );
 // The targets are the product's path: batches in lanes (searches evaluate batches).
 const targets = {
+  wasmLanesOverBaseline: {
+    target: TARGET_LANES_OVER_BASELINE,
+    value: ratios.wasmLanesOverBaseline,
+    met: ratios.wasmLanesOverBaseline >= TARGET_LANES_OVER_BASELINE,
+  },
   wasmEvalsPerSec: {
     target: TARGET_WASM_EVALS,
     value: wasmBatch.evalsPerSec,
@@ -402,7 +472,9 @@ const targets = {
           met: ratios.wasmLanesOverRapier >= TARGET_RAPIER_RATIO,
         },
 };
-const sameFitness = rounds.every((r) => [r.nativeLanes, r.wasm, r.wasmBatch].every((e) => e.fitnessHash === r.native.fitnessHash));
+const sameFitness = rounds.every((r) =>
+  [r.nativeLanes, r.wasmBaseline, r.wasm, r.wasmBatch].every((e) => e.fitnessHash === r.native.fitnessHash),
+);
 
 const fmt = (x, d = 0) =>
   x === null || x === undefined || Number.isNaN(x)
@@ -431,6 +503,9 @@ for (const r of rows) {
 lines.push('');
 const rounded = (d, digits) => (d ? `${fmt(d.median, digits)}× (rounds: ${d.perRound.map((x) => fmt(x, digits)).join(', ')})` : '—');
 lines.push(`lanes / scalar, WASM     ${rounded(ratioDetail.wasmLanesOverScalar, 2)}`);
+lines.push(
+  `lanes / v3 scalar, WASM  ${rounded(ratioDetail.wasmLanesOverBaseline, 2)}; scalar / v3 scalar ${rounded(ratioDetail.wasmScalarOverBaseline, 2)}`,
+);
 lines.push(`lanes / scalar, native   ${rounded(ratioDetail.nativeLanesOverScalar, 2)}`);
 lines.push(`WASM lanes / rapier2d    ${rounded(ratioDetail.wasmLanesOverRapier, 1)}`);
 lines.push(`WASM / native            ${rounded(ratioDetail.wasmOverNative, 2)}; batch: ${rounded(ratioDetail.wasmBatchOverNative, 2)}`);
@@ -441,13 +516,16 @@ lines.push(
   `native / rapier2d        ${rounded(ratioDetail.nativeOverRapier, 1)}; against rapier with 4 PGS iterations: ${rounded(ratioDetail.nativeOverRapierTuned, 1)}`,
 );
 lines.push(
-  `per CPU-second           lanes/scalar WASM ${fmt(ratiosPerCpuSecond.wasmLanesOverScalar, 2)}×, native ${fmt(ratiosPerCpuSecond.nativeLanesOverScalar, 2)}×; WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`,
+  `per CPU-second           lanes/scalar WASM ${fmt(ratiosPerCpuSecond.wasmLanesOverScalar, 2)}×, lanes/v3 scalar WASM ${fmt(ratiosPerCpuSecond.wasmLanesOverBaseline, 2)}×, native ${fmt(ratiosPerCpuSecond.nativeLanesOverScalar, 2)}×; WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`,
 );
 lines.push(
-  `fitness, every path      ${sameFitness ? 'bit-identical (native and WASM, scalar and lanes)' : `DIFFER (native ${native.fitnessHash}, WASM ${wasm.fitnessHash})`}`,
+  `fitness, every path      ${sameFitness ? `bit-identical (native and WASM, scalar and lanes, and the core of ${BASELINE_COMMIT})` : `DIFFER (native ${native.fitnessHash}, WASM ${wasm.fitnessHash})`}`,
 );
 lines.push('');
 const verdict = (ok) => (ok ? 'MET' : 'NOT MET');
+lines.push(
+  `target: WASM lanes ≥ ${TARGET_LANES_OVER_BASELINE}× v3 scalar     ${verdict(targets.wasmLanesOverBaseline.met)} (${fmt(ratios.wasmLanesOverBaseline, 2)}×; against this build's scalar ${fmt(ratios.wasmLanesOverScalar, 2)}×)`,
+);
 lines.push(
   `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasmBatch.evalsPerSec)}/s, lanes)`,
 );
