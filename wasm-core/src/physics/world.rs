@@ -77,15 +77,12 @@ pub struct Shape<R: Real = f64> {
     beta_dot: [R; SLOTS],
     pub(super) q: [Vec2<R>; SLOTS], // node positions relative to the reference rod's base node
     pub(super) w: [Vec2<R>; SLOTS], // node velocities from shape change alone (reference rod not turning)
-    acc: [Vec2<R>; SLOTS],          // node accelerations from shape change at constant joint rates
     pub(super) shape_com: Vec2<R>,
     pub(super) shape_com_vel: Vec2<R>,
     /// Inertia about the centre of mass at the current shape, kg·m².
     pub inertia: R,
     /// Angular momentum of the shape change alone, kg·m²/s.
     pub shape_mom: R,
-    inertia_rate: R,   // dI/dt at constant joint rates, kg·m²/s
-    shape_mom_rate: R, // dh/dt at constant joint rates, kg·m²/s²
 }
 
 impl<R: Real> Shape<R> {
@@ -94,13 +91,10 @@ impl<R: Real> Shape<R> {
         beta_dot: [R::ZERO; SLOTS],
         q: [Vec2::ZERO; SLOTS],
         w: [Vec2::ZERO; SLOTS],
-        acc: [Vec2::ZERO; SLOTS],
         shape_com: Vec2::ZERO,
         shape_com_vel: Vec2::ZERO,
         inertia: R::ZERO,
         shape_mom: R::ZERO,
-        inertia_rate: R::ZERO,
-        shape_mom_rate: R::ZERO,
     };
 }
 
@@ -165,10 +159,9 @@ impl<R: Real> State<R> {
         }
     }
 
-    /// Shape kinematics at the current angles and rates: node positions, shape
-    /// velocities and accelerations (at constant rates) in the reference frame, centre of
-    /// mass, inertia and the angular momentum of the shape change, with the time
-    /// derivatives of inertia and shape momentum that the second-order flight rotation uses.
+    /// Shape kinematics at the current angles and rates: node positions and shape
+    /// velocities in the reference frame, centre of mass, inertia and the angular momentum
+    /// of the shape change. What only a step in flight needs is [`shape_rates`](Self::shape_rates).
     #[inline(always)]
     pub(super) fn shape(&self, body: &BodyData, out: &mut Shape<R>) {
         let r0 = body.reference & MASK;
@@ -177,13 +170,11 @@ impl<R: Real> State<R> {
         let b0 = body.base[r0] as usize & MASK;
         out.q[b0] = Vec2::ZERO;
         out.w[b0] = Vec2::ZERO;
-        out.acc[b0] = Vec2::ZERO;
-        // Tree walk: positions, shape velocities and accelerations of the nodes, and
-        // mass-weighted sums over the rod centres (m·c, m·ċ, m·c̈, m·c×ċ, m·c×c̈, m·c·ċ,
-        // m·|c|²) for the parallel-axis terms. The reference rod comes first in the order and
-        // does not turn against itself.
-        let (mut mc, mut mcv, mut mca) = (Vec2::<R>::ZERO, Vec2::<R>::ZERO, Vec2::<R>::ZERO);
-        let (mut m_cross, mut m_cross_a, mut m_dot, mut m_sq, mut spin) = (R::ZERO, R::ZERO, R::ZERO, R::ZERO, R::ZERO);
+        // Tree walk: positions and shape velocities of the nodes, and mass-weighted sums
+        // over the rod centres (m·c, m·ċ, m·c×ċ, m·|c|²) for the parallel-axis terms. The
+        // reference rod comes first in the order and does not turn against itself.
+        let (mut mc, mut mcv) = (Vec2::<R>::ZERO, Vec2::<R>::ZERO);
+        let (mut m_cross, mut m_sq, mut spin) = (R::ZERO, R::ZERO, R::ZERO);
         for k in 0..body.rods {
             let r = body.order[k & MASK] as usize & MASK;
             if k > 0 {
@@ -192,38 +183,57 @@ impl<R: Real> State<R> {
                 out.abs_dir[r] = Vec2::new(u.x * c.x - u.y * c.y, u.x * c.y + u.y * c.x);
                 out.beta_dot[r] = out.beta_dot[p] + self.rates[r];
             }
-            let u = out.abs_dir[r];
             let beta_dot = out.beta_dot[r];
             let (b, t) = (body.base[r] as usize & MASK, body.tip[r] as usize & MASK);
-            let (qb, wb, ab) = (out.q[b], out.w[b], out.acc[b]);
-            let half = u.scale(body.half_length[r]);
+            let (qb, wb) = (out.q[b], out.w[b]);
+            let half = out.abs_dir[r].scale(body.half_length[r]);
             let half_v = half.perp() * beta_dot;
-            let half_a = half * (-beta_dot * beta_dot);
             out.q[t] = qb + half + half;
             out.w[t] = wb + half_v + half_v;
-            out.acc[t] = ab + half_a + half_a;
-            let (c, cv, ca) = (qb + half, wb + half_v, ab + half_a);
+            let (c, cv) = (qb + half, wb + half_v);
             let m = body.rod_mass[r];
             mc += c.scale(m);
             mcv += cv.scale(m);
-            mca += ca.scale(m);
             m_cross += c.cross(cv) * m;
-            m_cross_a += c.cross(ca) * m;
-            m_dot += c.dot(cv) * m;
             m_sq += c.length_squared() * m;
             spin += beta_dot * body.rod_inertia[r];
         }
         let inv_m = 1.0 / body.mass;
         let c = mc.scale(inv_m);
         let cv = mcv.scale(inv_m);
-        let ca = mca.scale(inv_m);
         out.shape_com = c;
         out.shape_com_vel = cv;
-        // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross and dot terms.
+        // Σ m |cᵣ − c|² = Σ m |cᵣ|² − M |c|²; likewise for the cross term.
         out.inertia = R::splat(body.rod_inertia_sum) + m_sq - c.length_squared() * body.mass;
         out.shape_mom = spin + m_cross - c.cross(cv) * body.mass;
-        out.inertia_rate = (m_dot - c.dot(cv) * body.mass) * 2.0;
-        out.shape_mom_rate = m_cross_a - c.cross(ca) * body.mass;
+    }
+
+    /// The time derivatives of the inertia and of the shape momentum at constant joint
+    /// rates (dI/dt in kg·m²/s, dh/dt in kg·m²/s²), which the second-order flight rotation
+    /// uses: the tree walk of [`shape`](Self::shape) again over its positions and
+    /// velocities, with the node accelerations and the sums m·c̈, m·c×c̈ and m·c·ċ. Apart
+    /// from `shape`, and out of line, since most steps touch the ground and never read them.
+    #[inline(never)]
+    fn shape_rates(&self, body: &BodyData, shape: &Shape<R>) -> (R, R) {
+        let mut acc = [Vec2::<R>::ZERO; SLOTS]; // node accelerations, in the reference frame
+        let (mut mca, mut m_cross_a, mut m_dot) = (Vec2::<R>::ZERO, R::ZERO, R::ZERO);
+        for k in 0..body.rods {
+            let r = body.order[k & MASK] as usize & MASK;
+            let beta_dot = shape.beta_dot[r];
+            let (b, t) = (body.base[r] as usize & MASK, body.tip[r] as usize & MASK);
+            let half = shape.abs_dir[r].scale(body.half_length[r]);
+            let half_v = half.perp() * beta_dot;
+            let half_a = half * (-beta_dot * beta_dot);
+            let ab = acc[b];
+            acc[t] = ab + half_a + half_a;
+            let (c, cv, ca) = (shape.q[b] + half, shape.w[b] + half_v, ab + half_a);
+            let m = body.rod_mass[r];
+            mca += ca.scale(m);
+            m_cross_a += c.cross(ca) * m;
+            m_dot += c.dot(cv) * m;
+        }
+        let (c, cv, ca) = (shape.shape_com, shape.shape_com_vel, mca.scale(1.0 / body.mass));
+        ((m_dot - c.dot(cv) * body.mass) * 2.0, m_cross_a - c.cross(ca) * body.mass)
     }
 
     /// The end of a step: the body velocities `u` = (vₓ, v_y, ω) found by the contact solve
@@ -252,7 +262,8 @@ impl<R: Real> State<R> {
             turn = (u[2] + shift[2]) * dt;
         }
         if !contact.all() {
-            let omega_rate = -(shape.shape_mom_rate + u[2] * shape.inertia_rate) / shape.inertia;
+            let (inertia_rate, shape_mom_rate) = self.shape_rates(body, shape);
+            let omega_rate = -(shape_mom_rate + u[2] * inertia_rate) / shape.inertia;
             turn = R::select(contact, turn, (u[2] + omega_rate * 0.5 * dt) * dt);
         }
         self.ang_mom = ang_mom;
