@@ -3,50 +3,73 @@
 //! native and WebAssembly builds produce bit-identical results.
 
 pub mod eigen;
+pub mod lanes;
+
+pub use lanes::{Every, F64x2, M64x2, Mask, Real, Select};
 
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
-/// A 2D vector (metres, m/s or newtons depending on use). x to the right, y up.
+/// A 2D vector (metres, m/s or newtons depending on use). x to the right, y up. Its
+/// components are `f64`, or [`F64x2`] for two evaluations side by side ([`lanes`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Vec2 {
+pub struct Vec2<T = f64> {
     /// Horizontal component.
-    pub x: f64,
+    pub x: T,
     /// Vertical component (up is positive).
-    pub y: f64,
+    pub y: T,
+}
+
+impl<T: Real> Vec2<T> {
+    /// The zero vector.
+    pub const ZERO: Vec2<T> = Vec2 { x: T::ZERO, y: T::ZERO };
+    /// A vector from components.
+    #[inline(always)]
+    pub const fn new(x: T, y: T) -> Self {
+        Vec2 { x, y }
+    }
+    /// Dot product.
+    #[inline(always)]
+    pub fn dot(self, o: Vec2<T>) -> T {
+        self.x * o.x + self.y * o.y
+    }
+    /// 2D cross product (z component of the 3D cross product).
+    #[inline(always)]
+    pub fn cross(self, o: Vec2<T>) -> T {
+        self.x * o.y - self.y * o.x
+    }
+    /// Counter-clockwise perpendicular, (−y, x).
+    #[inline(always)]
+    pub fn perp(self) -> Vec2<T> {
+        Vec2 { x: -self.y, y: self.x }
+    }
+    /// Squared length.
+    #[inline(always)]
+    pub fn length_squared(self) -> T {
+        self.dot(self)
+    }
+    /// Both components scaled by the same `s` in every lane.
+    #[inline(always)]
+    pub fn scale(self, s: f64) -> Vec2<T> {
+        Vec2 { x: self.x * s, y: self.y * s }
+    }
+    /// Lane `l` (for `f64`, the vector itself).
+    #[inline(always)]
+    pub fn lane(self, l: usize) -> Vec2 {
+        Vec2 { x: self.x.lane(l), y: self.y.lane(l) }
+    }
+    /// Set lane `l` to `v`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, l: usize, v: Vec2) {
+        self.x.set_lane(l, v.x);
+        self.y.set_lane(l, v.y);
+    }
 }
 
 impl Vec2 {
-    /// The zero vector.
-    pub const ZERO: Vec2 = Vec2 { x: 0.0, y: 0.0 };
-    /// A vector from components.
-    #[inline]
-    pub const fn new(x: f64, y: f64) -> Self {
-        Vec2 { x, y }
-    }
     /// Unit vector at angle `a` (radians, counter-clockwise from +x).
     #[inline]
     pub fn from_angle(a: f64) -> Self {
         Vec2 { x: cos(a), y: sin(a) }
-    }
-    /// Dot product.
-    #[inline]
-    pub fn dot(self, o: Vec2) -> f64 {
-        self.x * o.x + self.y * o.y
-    }
-    /// 2D cross product (z component of the 3D cross product).
-    #[inline]
-    pub fn cross(self, o: Vec2) -> f64 {
-        self.x * o.y - self.y * o.x
-    }
-    /// Counter-clockwise perpendicular, (−y, x).
-    #[inline]
-    pub fn perp(self) -> Vec2 {
-        Vec2 { x: -self.y, y: self.x }
-    }
-    /// Squared length.
-    #[inline]
-    pub fn length_squared(self) -> f64 {
-        self.dot(self)
     }
     /// Length.
     #[inline]
@@ -60,44 +83,51 @@ impl Vec2 {
     }
 }
 
-impl Add for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn add(self, o: Vec2) -> Vec2 {
+impl<M: Copy, T: Select<M>> Select<M> for Vec2<T> {
+    #[inline(always)]
+    fn select(m: M, a: Self, b: Self) -> Self {
+        Vec2 { x: T::select(m, a.x, b.x), y: T::select(m, a.y, b.y) }
+    }
+}
+
+impl<T: Real> Add for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn add(self, o: Vec2<T>) -> Vec2<T> {
         Vec2::new(self.x + o.x, self.y + o.y)
     }
 }
-impl Sub for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn sub(self, o: Vec2) -> Vec2 {
+impl<T: Real> Sub for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn sub(self, o: Vec2<T>) -> Vec2<T> {
         Vec2::new(self.x - o.x, self.y - o.y)
     }
 }
-impl Mul<f64> for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn mul(self, s: f64) -> Vec2 {
+impl<T: Real> Mul<T> for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn mul(self, s: T) -> Vec2<T> {
         Vec2::new(self.x * s, self.y * s)
     }
 }
-impl Neg for Vec2 {
-    type Output = Vec2;
-    #[inline]
-    fn neg(self) -> Vec2 {
+impl<T: Real> Neg for Vec2<T> {
+    type Output = Vec2<T>;
+    #[inline(always)]
+    fn neg(self) -> Vec2<T> {
         Vec2::new(-self.x, -self.y)
     }
 }
-impl AddAssign for Vec2 {
-    #[inline]
-    fn add_assign(&mut self, o: Vec2) {
+impl<T: Real> AddAssign for Vec2<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Vec2<T>) {
         self.x += o.x;
         self.y += o.y;
     }
 }
-impl SubAssign for Vec2 {
-    #[inline]
-    fn sub_assign(&mut self, o: Vec2) {
+impl<T: Real> SubAssign for Vec2<T> {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Vec2<T>) {
         self.x -= o.x;
         self.y -= o.y;
     }
@@ -128,21 +158,45 @@ pub fn wrap_angle(a: f64) -> f64 {
     }
 }
 
+/// The larger of `x` and the number `lo` as libm's `fmax(x, lo)` gives it (IEEE 754-2008
+/// maxNum): `lo` where x < lo or x is NaN, else x (so −0 stays −0 against +0). Written as a
+/// comparison, the same for one lane and two: in WebAssembly `f64::max` is a call to `fmax`,
+/// which spills every register around it, and LLVM may hoist it out of a branch.
+#[inline(always)]
+pub fn at_least<R: Real>(x: R, lo: R) -> R {
+    R::select(x.ge(lo), x, lo)
+}
+
+/// The smaller of `x` and the number `hi` as libm's `fmin(x, hi)` gives it: x where x < hi,
+/// else `hi` (NaN included). See [`at_least`].
+#[inline(always)]
+pub fn at_most<R: Real>(x: R, hi: R) -> R {
+    R::select(x.lt(hi), x, hi)
+}
+
 /// Clamp `x` to [lo, hi]; NaN stays NaN so the guards can catch it.
-#[inline]
-pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    if x < lo {
-        lo
-    } else if x > hi {
-        hi
-    } else {
-        x
-    }
+#[inline(always)]
+pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
+    R::select(x.lt(lo), lo, R::select(x.gt(hi), hi, x))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn at_least_and_at_most_give_the_bits_of_fmax_and_fmin() {
+        // libm's fmax and fmin are what f64::max and f64::min call in WebAssembly.
+        let values = [0.0, -0.0, 1.0, -1.0, 1e-310, -1e-310, 2.5, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for x in values {
+            for bound in values.into_iter().filter(|b| !b.is_nan()) {
+                assert_eq!(at_least(x, bound).to_bits(), libm::fmax(x, bound).to_bits(), "max({x}, {bound})");
+                assert_eq!(at_most(x, bound).to_bits(), libm::fmin(x, bound).to_bits(), "min({x}, {bound})");
+                let lanes = at_least(F64x2::new(x, bound), F64x2::splat(bound));
+                assert_eq!(lanes.lane(0).to_bits(), at_least(x, bound).to_bits());
+            }
+        }
+    }
     #[test]
     fn wrap_stays_in_range() {
         for i in -1000..1000 {
