@@ -2,40 +2,15 @@
 //! random physics settings. Nothing may panic, and nothing non-finite may be scored as a
 //! valid evaluation. Run with `cargo test --release --test fuzz`.
 
-use evomotion_core::figure::{Figure, Rod};
+mod common;
+
 use evomotion_core::fitness::{Fitness, Term, WeightedTerm};
 use evomotion_core::physics::PhysicsSettings;
 use evomotion_core::rng::Rng;
 use evomotion_core::scenario::{Config, Scenario};
-use std::f64::consts::PI;
 
 const FIGURES: u64 = 1_000;
 const GENOMES_PER_FIGURE: u64 = 100;
-
-fn random_figure(rng: &mut Rng) -> Figure {
-    let n = 1 + rng.below(16);
-    let mut rods = Vec::with_capacity(n);
-    for k in 0..n {
-        // Rod k joins an existing node to the new node k + 1: always a tree.
-        let old = rng.below(k + 1);
-        let (a, b) = if rng.chance(0.5) { (old, k + 1) } else { (k + 1, old) };
-        let lo = rng.range(-PI, PI - 0.01);
-        let hi = rng.range(lo, (lo + 2.0 * PI).min(PI + 2.0));
-        rods.push(Rod {
-            a,
-            b,
-            length: libm::exp(rng.range(libm::log(0.05), libm::log(3.0))),
-            mass: libm::exp(rng.range(libm::log(0.05), libm::log(30.0))),
-            angle: rng.range(lo, hi),
-            min: lo,
-            max: hi,
-        });
-    }
-    let reference = rng.below(n);
-    rods[reference].angle = rng.range(-PI, PI);
-    let no_touch = (0..=n).filter(|_| rng.chance(0.2)).collect();
-    Figure { name: "fuzz".into(), rods, reference, no_touch }
-}
 
 fn random_fitness(rng: &mut Rng) -> Fitness {
     let all = [
@@ -86,7 +61,7 @@ fn hundred_thousand_random_genomes_never_panic_or_score_nan_as_valid() {
     let mut reasons = [0u64; 5];
     for _ in 0..FIGURES {
         let config = Config {
-            figure: random_figure(&mut rng),
+            figure: common::random_figure(&mut rng, "fuzz"),
             physics: random_physics(&mut rng),
             fitness: random_fitness(&mut rng),
         };

@@ -4,13 +4,14 @@
 //! `tests/golden/evolved.json`, garbage genomes, guards that end motions early, and random
 //! figures with random physics. Run with `cargo test --release --test lanes`.
 
-use evomotion_core::figure::{presets, Figure, Rod};
+mod common;
+
+use evomotion_core::figure::{presets, Figure};
 use evomotion_core::fitness::{problems, Fitness, Term, WeightedTerm};
 use evomotion_core::physics::{Invalid, PhysicsSettings};
 use evomotion_core::rng::Rng;
 use evomotion_core::scenario::{Config, Evaluation, Scenario};
 use serde_json::Value;
-use std::f64::consts::PI;
 
 /// Tallies of what the lanes were checked on.
 #[derive(Default, Debug)]
@@ -133,31 +134,6 @@ fn every_figure_and_the_guards_give_the_scalar_bits_in_lanes() {
     assert!(seen.valid > 1_000, "{seen:?}");
 }
 
-/// A random valid tree of 1–16 rods (as tests/fuzz.rs makes them).
-fn random_figure(rng: &mut Rng) -> Figure {
-    let n = 1 + rng.below(16);
-    let mut rods = Vec::with_capacity(n);
-    for k in 0..n {
-        let old = rng.below(k + 1);
-        let (a, b) = if rng.chance(0.5) { (old, k + 1) } else { (k + 1, old) };
-        let lo = rng.range(-PI, PI - 0.01);
-        let hi = rng.range(lo, (lo + 2.0 * PI).min(PI + 2.0));
-        rods.push(Rod {
-            a,
-            b,
-            length: libm::exp(rng.range(libm::log(0.05), libm::log(3.0))),
-            mass: libm::exp(rng.range(libm::log(0.05), libm::log(30.0))),
-            angle: rng.range(lo, hi),
-            min: lo,
-            max: hi,
-        });
-    }
-    let reference = rng.below(n);
-    rods[reference].angle = rng.range(-PI, PI);
-    let no_touch = (0..=n).filter(|_| rng.chance(0.2)).collect();
-    Figure { name: "random".into(), rods, reference, no_touch }
-}
-
 #[test]
 fn random_figures_and_physics_give_the_scalar_bits_in_lanes() {
     let mut rng = Rng::new(20261215);
@@ -183,7 +159,7 @@ fn random_figures_and_physics_give_the_scalar_bits_in_lanes() {
                 .map(|_| WeightedTerm { weight: rng.range(-5.0, 5.0), term: terms[rng.below(terms.len())].clone() })
                 .collect(),
         };
-        let s = scenario(random_figure(&mut rng), physics, fitness);
+        let s = scenario(common::random_figure(&mut rng, "random"), physics, fitness);
         check(&s, &genomes(&s, 7 + rng.below(8), rng.next_u64(), 4), &format!("random case {case}"), &mut seen);
     }
     println!("{seen:?}");
