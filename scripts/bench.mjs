@@ -53,6 +53,8 @@ const BATCH = 100; // genomes per evaluate_batch call
 const WARM_UP_SECONDS = 1; // untimed WASM calls before measuring
 const BASELINE_COMMIT = '78647e7'; // main before evaluation in lanes: the v3 scalar core
 const TARGET_LANES_OVER_BASELINE = 2; // WASM lanes ÷ the v3 scalar core
+const SEARCH_PRESET = 'SPHC-1'; // the search workload: the Evolve view's default run
+const SEARCH_BUDGET = 2000; // evaluations per timed search run (seed 0)
 
 function option(name, fallback) {
   const i = process.argv.indexOf(name);
@@ -200,7 +202,7 @@ async function loadCore(dir) {
 
 async function wasmBench() {
   const { pkg, core } = await loadCore(PKG_DIR);
-  const { core: baseline } = await loadCore(BASELINE_PKG);
+  const { pkg: baselinePkgModule, core: baseline } = await loadCore(BASELINE_PKG);
   const config = JSON.parse(pkg.default_config_json());
   const stride = core.eval_stride();
   const dim = core.genome_len();
@@ -291,6 +293,22 @@ async function wasmBench() {
     }
     return { sink, evals };
   });
+  // The product's workload: a search, whose children are near copies of their parents, so
+  // the two lanes part ways less often than with random genomes.
+  const searchSpec = JSON.stringify({ config, algorithm: { preset: SEARCH_PRESET }, budget: SEARCH_BUDGET, seed: 0 });
+  const search = (module) => {
+    const run = new module.SearchRun(searchSpec);
+    while (!run.done()) run.step(1000);
+    const best = run.best_fitness();
+    run.free();
+    return best;
+  };
+  if (search(baselinePkgModule) !== search(pkg))
+    throw new Error(`WASM: the ${SEARCH_PRESET} run differs from the core of ${BASELINE_COMMIT}`);
+  say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations, core of ${BASELINE_COMMIT} (v3 scalar)`);
+  const searchBefore = timed('search (v3)', () => ({ sink: search(baselinePkgModule), evals: SEARCH_BUDGET }));
+  say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations (its generations in lanes)`);
+  const searchLanes = timed('search', () => ({ sink: search(pkg), evals: SEARCH_BUDGET }));
   const common = {
     genomes: GENOMES,
     stepsPerEval: Math.round(config.physics.duration / config.physics.dt),
@@ -316,6 +334,24 @@ async function wasmBench() {
       ...common,
       otherLoad: batch.otherLoad,
       nicedLoad: batch.nicedLoad,
+    },
+    {
+      engine: `wasm ${BASELINE_COMMIT} (${SEARCH_PRESET} run, v3 scalar core)`,
+      ...searchBefore.result,
+      ...common,
+      meanFitness: Number.NaN,
+      fitnessHash: null,
+      otherLoad: searchBefore.otherLoad,
+      nicedLoad: searchBefore.nicedLoad,
+    },
+    {
+      engine: `wasm (${SEARCH_PRESET} run, lanes)`,
+      ...searchLanes.result,
+      ...common,
+      meanFitness: Number.NaN,
+      fitnessHash: null,
+      otherLoad: searchLanes.otherLoad,
+      nicedLoad: searchLanes.nicedLoad,
     },
   ];
 }
@@ -357,7 +393,7 @@ async function round() {
   say('native core, batches in SIMD lanes');
   const lanesRun = sampled(() => runJson(NATIVE_BIN, [...args, '--lanes']));
   const nativeLanes = { ...lanesRun.result, otherLoad: lanesRun.otherLoad, nicedLoad: lanesRun.nicedLoad };
-  const [wasmBaseline, wasm, wasmBatch] = await wasmBench();
+  const [wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes] = await wasmBench();
   const rapier = [];
   if (RAPIER_BIN) {
     say('rapier2d-f64, default solver');
@@ -367,7 +403,7 @@ async function round() {
     const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
     rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
   }
-  return { native, nativeLanes, wasmBaseline, wasm, wasmBatch, rapier };
+  return { native, nativeLanes, wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, rapier };
 }
 
 const rounds = [];
@@ -398,6 +434,8 @@ const nativeLanes = acrossRounds((r) => r.nativeLanes);
 const wasmBaseline = acrossRounds((r) => r.wasmBaseline);
 const wasm = acrossRounds((r) => r.wasm);
 const wasmBatch = acrossRounds((r) => r.wasmBatch);
+const searchBaseline = acrossRounds((r) => r.searchBaseline);
+const searchLanes = acrossRounds((r) => r.searchLanes);
 const rapier = rounds[0].rapier.map((_, i) => acrossRounds((r) => r.rapier[i]));
 const load1 = os.loadavg();
 
@@ -409,6 +447,8 @@ const rows = [
   { label: `WASM core of ${BASELINE_COMMIT}, evaluate (v3 scalar)`, ...wasmBaseline },
   { label: 'WASM core, evaluate (scalar)', ...wasm },
   { label: `WASM core, evaluate_batch ×${BATCH} (lanes)`, ...wasmBatch },
+  { label: `WASM core of ${BASELINE_COMMIT}, a ${SEARCH_PRESET} run (v3 scalar)`, ...searchBaseline },
+  { label: `WASM core, a ${SEARCH_PRESET} run (lanes)`, ...searchLanes },
   ...rapier,
 ];
 const rapierDefault = rapier[0];
@@ -424,6 +464,8 @@ const R = {
   wasmBaseline: (r) => r.wasmBaseline,
   wasm: (r) => r.wasm,
   wasmBatch: (r) => r.wasmBatch,
+  searchBaseline: (r) => r.searchBaseline,
+  searchLanes: (r) => r.searchLanes,
   rapier: (r) => r.rapier[0],
   rapierTuned: (r) => r.rapier[1],
 };
@@ -431,6 +473,7 @@ const ratioDetail = {
   wasmLanesOverScalar: ratioAcross(R.wasmBatch, R.wasm),
   wasmLanesOverBaseline: ratioAcross(R.wasmBatch, R.wasmBaseline),
   wasmScalarOverBaseline: ratioAcross(R.wasm, R.wasmBaseline),
+  searchLanesOverBaseline: ratioAcross(R.searchLanes, R.searchBaseline),
   nativeLanesOverScalar: ratioAcross(R.nativeLanes, R.native),
   wasmLanesOverRapier: ratioAcross(R.wasmBatch, R.rapier),
   wasmOverNative: ratioAcross(R.wasm, R.native),
@@ -506,6 +549,7 @@ lines.push(`lanes / scalar, WASM     ${rounded(ratioDetail.wasmLanesOverScalar, 
 lines.push(
   `lanes / v3 scalar, WASM  ${rounded(ratioDetail.wasmLanesOverBaseline, 2)}; scalar / v3 scalar ${rounded(ratioDetail.wasmScalarOverBaseline, 2)}`,
 );
+lines.push(`${SEARCH_PRESET} run, lanes / v3 scalar, WASM  ${rounded(ratioDetail.searchLanesOverBaseline, 2)}`);
 lines.push(`lanes / scalar, native   ${rounded(ratioDetail.nativeLanesOverScalar, 2)}`);
 lines.push(`WASM lanes / rapier2d    ${rounded(ratioDetail.wasmLanesOverRapier, 1)}`);
 lines.push(`WASM / native            ${rounded(ratioDetail.wasmOverNative, 2)}; batch: ${rounded(ratioDetail.wasmBatchOverNative, 2)}`);
