@@ -257,8 +257,9 @@ mod lanes2 {
         }
     }
 
+    /// `F64x2 op F64x2` and `F64x2 op f64` (the scalar in both lanes).
     macro_rules! binary {
-        ($trait:ident, $method:ident, $assign:ident, $assign_method:ident, $op:ident) => {
+        ($trait:ident, $method:ident, $op:ident) => {
             impl $trait for F64x2 {
                 type Output = F64x2;
                 #[inline(always)]
@@ -273,6 +274,11 @@ mod lanes2 {
                     F64x2($op(self.0, f64x2_splat(o)))
                 }
             }
+        };
+    }
+    /// `F64x2 op= F64x2`.
+    macro_rules! assign {
+        ($assign:ident, $assign_method:ident, $op:ident) => {
             impl $assign for F64x2 {
                 #[inline(always)]
                 fn $assign_method(&mut self, o: F64x2) {
@@ -281,36 +287,12 @@ mod lanes2 {
             }
         };
     }
-    binary!(Add, add, AddAssign, add_assign, f64x2_add);
-    binary!(Sub, sub, SubAssign, sub_assign, f64x2_sub);
-    impl Mul for F64x2 {
-        type Output = F64x2;
-        #[inline(always)]
-        fn mul(self, o: F64x2) -> F64x2 {
-            F64x2(f64x2_mul(self.0, o.0))
-        }
-    }
-    impl Mul<f64> for F64x2 {
-        type Output = F64x2;
-        #[inline(always)]
-        fn mul(self, o: f64) -> F64x2 {
-            F64x2(f64x2_mul(self.0, f64x2_splat(o)))
-        }
-    }
-    impl Div for F64x2 {
-        type Output = F64x2;
-        #[inline(always)]
-        fn div(self, o: F64x2) -> F64x2 {
-            F64x2(f64x2_div(self.0, o.0))
-        }
-    }
-    impl Div<f64> for F64x2 {
-        type Output = F64x2;
-        #[inline(always)]
-        fn div(self, o: f64) -> F64x2 {
-            F64x2(f64x2_div(self.0, f64x2_splat(o)))
-        }
-    }
+    binary!(Add, add, f64x2_add);
+    binary!(Sub, sub, f64x2_sub);
+    binary!(Mul, mul, f64x2_mul);
+    binary!(Div, div, f64x2_div);
+    assign!(AddAssign, add_assign, f64x2_add);
+    assign!(SubAssign, sub_assign, f64x2_sub);
     impl Neg for F64x2 {
         type Output = F64x2;
         #[inline(always)]
