@@ -269,10 +269,14 @@ function ablationTables(
   }
   // The base study's plateau, and each side's escapes from it on the compared seeds.
   const plateau = findPlateau(baseRecords.map((r) => r.best));
+  const grid = (d: string): number[] => {
+    const st = studyOf(d);
+    return checkpointCounts(st.evals, st.checkpoint);
+  };
+  const grids = new Map([baseDir, dir].map((d) => [d, grid(d)]));
   const escapes = (d: string, runs: RunRecord[], preset: string): string => {
     if (!plateau) return '–';
-    const st = studyOf(d);
-    const counts = checkpointCounts(st.evals, st.checkpoint);
+    const counts = grids.get(d)!;
     const mine = runs.filter((r) => r.preset === preset && c.seeds.includes(r.seed));
     const e = plateauEscapes(
       plateau,
