@@ -172,7 +172,8 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
   }
   const f = rows.map(fineChange);
   const c = rows.map(spread);
-  const share = (xs: number[], limit: number): string => `${Math.round((100 * xs.filter((x) => x < limit).length) / xs.length)}%`;
+  // A count, not a rounded share: one run in 630 is 100% rounded, and it may be the best one.
+  const share = (xs: number[], limit: number): string => `${xs.filter((x) => x < limit).length} of ${xs.length}`;
   out.push('');
   out.push(
     `All ${rows.length} runs: at ${fine} the median change is ${pct(median(f))} (${share(f, 0.03)} under 3%); with the contact parameters ×¼ and ×4 ` +

@@ -8,7 +8,13 @@
  *   from the Evolve view's own controls (parallelism left on Automatic), dist/ served by
  *   `vite preview`, `?workers=N`; timed by the page from Start to the end, so the page's
  *   live chart, replay and progress are included;
- * - "Compare, 2 workers": `compare-runs` runs of `compare-budget` from the Compare view.
+ * - "Compare, 2 workers": `compare-runs` runs of `compare-budget` from the Compare view;
+ * - in Node, on 2 worker_threads through the coordinator: the same run of `budget` twice
+ *   at once (`runJobs`, whole runs: what two threads give this core on this host, the
+ *   ceiling for any 2-worker run), and the run once in lineages (the Evolve view's mode);
+ * - what the lineage split itself costs, timed in this one thread: two replicas each
+ *   climbing its half of the rows (five of SPHC-1's ten, two lane pairs and one alone)
+ *   against one climbing all ten, and how unequal the two halves' climbs are.
  * Each beside the core's single-thread rate in Node: the same runs stepped by a
  * `SearchRun` in this process (direct evaluation, no coordinator, no workers), measured
  * right before and right after each browser run, so a ratio compares rates of the same
@@ -126,6 +132,69 @@ async function messageProfile(mode: Parallelism, workers: number, b: number): Pr
   }
 }
 
+// ---------- Node, 2 worker threads through the coordinator ----------
+/** The run twice at once (whole runs), or once in lineages; worker start-up is not timed. */
+async function nodeThreads(kind: 'pair' | 'lineages'): Promise<Sample> {
+  const c = new Coordinator(startCoreNodeWorker, 2);
+  await c.start();
+  try {
+    const t0 = performance.now();
+    const results =
+      kind === 'pair'
+        ? await c.runJobs([0, 1].map((i) => ({ id: `pair-${i}`, spec: spec(0, budget) })))
+        : [await c.runSearch({ id: 'lineages', spec: spec(0, budget) }, 'lineages').result];
+    const ms = performance.now() - t0;
+    return { evalsPerSecond: (results.length * budget) / (ms / 1000), best: [results[0]!.bestFitness] };
+  } finally {
+    c.close();
+  }
+}
+
+// ---------- the lineage split, in this thread ----------
+/**
+ * Two replicas climb their shares of every exchange of the run one after the other, and a
+ * third climbs the whole rows; `share` is the whole climb's time over the mean share's ×2
+ * (below 1 when half the rows use the lanes worse), `imbalance` the sum of each exchange's
+ * slower share over the sum of its mean share. Their product's inverse is the speed-up
+ * 2 workers could give on ideal cores.
+ */
+function lineageSplit(b: number, rounds: number): { share: number; imbalance: number; exchanges: number } {
+  const json = JSON.stringify(spec(0, b));
+  const replicas = [new core.SearchRun(json), new core.SearchRun(json)];
+  const whole = new core.SearchRun(json);
+  let slower = 0;
+  let mean = 0;
+  let alone = 0;
+  let exchanges = 0;
+  try {
+    while (!replicas[0]!.done()) {
+      const ms: number[] = [];
+      const parts = replicas.map((r, shard) => {
+        const t0 = performance.now();
+        const f = r.climb(shard, 2, rounds);
+        ms.push(performance.now() - t0);
+        return f;
+      });
+      const climbed = replicas[0]!.climbed_rounds();
+      const lengths = Uint32Array.from(parts, (f) => f.length);
+      const flat = new Float64Array(lengths[0]! + lengths[1]!);
+      flat.set(parts[0]!);
+      flat.set(parts[1]!, lengths[0]);
+      for (const r of replicas) r.replay_climbed(climbed, flat, lengths);
+      const t0 = performance.now();
+      const f = whole.climb(0, 1, climbed);
+      alone += performance.now() - t0;
+      whole.replay_climbed(climbed, f, Uint32Array.of(f.length));
+      slower += Math.max(ms[0]!, ms[1]!);
+      mean += (ms[0]! + ms[1]!) / 2;
+      exchanges++;
+    }
+  } finally {
+    for (const r of [...replicas, whole]) r.free();
+  }
+  return { share: alone / (2 * mean), imbalance: slower / mean, exchanges };
+}
+
 // ---------- Chromium, through the app's UI ----------
 interface PageDebug {
   evolve: { status: string; evaluations: number; bestFitness: number; elapsedMs: number } | null;
@@ -189,18 +258,21 @@ const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update'],
 });
-type Key = 'direct' | 'evolve1' | 'evolve2' | 'directCompare' | 'compare2';
-const samples: Record<Key, Sample[]> = { direct: [], evolve1: [], evolve2: [], directCompare: [], compare2: [] };
-/** Per browser workload and rep: its rate over the mean of the direct rates measured right before and after. */
-type BrowserKey = 'evolve1' | 'evolve2' | 'compare2';
-const ratios: Record<BrowserKey, number[]> = { evolve1: [], evolve2: [], compare2: [] };
+type Key = 'direct' | 'evolve1' | 'evolve2' | 'pair' | 'lineages' | 'directCompare' | 'compare2';
+const samples: Record<Key, Sample[]> = { direct: [], evolve1: [], evolve2: [], pair: [], lineages: [], directCompare: [], compare2: [] };
+/** Per bracketed workload and rep: its rate over the mean of the direct rates measured right before and after. */
+type BrowserKey = 'evolve1' | 'evolve2' | 'pair' | 'lineages' | 'compare2';
+const ratios: Record<BrowserKey, number[]> = { evolve1: [], evolve2: [], pair: [], lineages: [], compare2: [] };
 const bracket = (k: BrowserKey, before: Sample, browserSample: Sample, after: Sample): void => {
   ratios[k].push(browserSample.evalsPerSecond / ((before.evalsPerSecond + after.evalsPerSecond) / 2));
 };
+/** Per rep: the Evolve view's 2-worker ratio over the two-threads ratio. */
+const ceiling: number[] = [];
+let split: ReturnType<typeof lineageSplit> | undefined;
 const profiles: { mode: Parallelism; workers: number; messages: number; bytes: number; rate: number }[] = [];
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
-  // Each browser run between two direct runs: D E1 D E2 D, then Dc C2 Dc.
+  // Each run between two direct runs: D E1 D E2 D P D L D, then Dc C2 Dc.
   const direct = (): Sample => {
     const s = nodeDirect(1, budget);
     samples.direct.push(s);
@@ -217,21 +289,34 @@ try {
     const d1 = direct();
     const e2 = await browserEvolve(page, 2);
     const d2 = direct();
+    const p2 = await nodeThreads('pair');
+    const d3 = direct();
+    const l2 = await nodeThreads('lineages');
+    const d4 = direct();
     const c0 = directCompare();
     const c2 = await browserCompare(page, 2);
     const c1 = directCompare();
     samples.evolve1.push(e1);
     samples.evolve2.push(e2);
+    samples.pair.push(p2);
+    samples.lineages.push(l2);
     samples.compare2.push(c2);
     bracket('evolve1', d0, e1, d1);
     bracket('evolve2', d1, e2, d2);
+    bracket('pair', d2, p2, d3);
+    bracket('lineages', d3, l2, d4);
+    // The browser's 2 workers against two threads' ceiling, each at its own minutes.
+    ceiling.push(ratios.evolve2.at(-1)! / ratios.pair.at(-1)!);
     bracket('compare2', c0, c2, c1);
     const r = (s: Sample): number => Math.round(s.evalsPerSecond);
     console.error(
-      `rep ${rep + 1}: direct ${r(d0)}, Evolve 1 worker ${r(e1)}, direct ${r(d1)}, 2 workers ${r(e2)}, direct ${r(d2)}; ` +
+      `rep ${rep + 1}: direct ${r(d0)}, Evolve 1 worker ${r(e1)}, direct ${r(d1)}, 2 workers ${r(e2)}, direct ${r(d2)}, ` +
+        `Node pair ${r(p2)}, direct ${r(d3)}, Node lineages ${r(l2)}, direct ${r(d4)}; ` +
         `direct ×${compareRuns} ${r(c0)}, Compare 2 workers ${r(c2)}, direct ×${compareRuns} ${r(c1)} evaluations/s`,
     );
   }
+  // The lineage split: ~40 rounds (about 100 ms of a worker's work) per exchange.
+  split = lineageSplit(Math.min(budget, 20_000), 40);
   // Messages per parallelism, on the Node coordinator (a shorter run: the counts scale).
   const profileBudget = Math.min(budget, 10_000);
   for (const [mode, workers] of [
@@ -250,7 +335,7 @@ const best = (k: Key): Sample => samples[k].reduce((a, b) => (b.evalsPerSecond >
 let agree = true;
 const same = (a: number[], b: number[]): boolean => a.length === b.length && a.every((v, i) => Object.is(v, b[i]));
 const directMean = samples.directCompare[0]!.best.reduce((a, b) => a + b, 0) / compareRuns;
-for (const k of ['evolve1', 'evolve2'] as const) {
+for (const k of ['evolve1', 'evolve2', 'pair', 'lineages'] as const) {
   for (const s of samples[k]) {
     if (!same(s.best, samples.direct[0]!.best)) {
       agree = false;
@@ -284,12 +369,28 @@ const row = (what: string, k: BrowserKey, ref: Key, target: string): void => {
 row(`Evolve, 1 worker: one run of ${n(budget)}`, 'evolve1', 'direct', '≥ 0.90×');
 row(`Evolve, 2 workers: one run of ${n(budget)}`, 'evolve2', 'direct', '≥ 1.70×');
 row(`Compare, 2 workers: ${compareRuns} runs of ${n(compareBudget)}`, 'compare2', 'directCompare', '–');
+row(`Node, 2 worker threads: the run of ${n(budget)} twice at once`, 'pair', 'direct', '–');
+row(`Node, 2 worker threads: the run of ${n(budget)} in lineages`, 'lineages', 'direct', '–');
+console.log(
+  `\nTwo threads at once, with no exchange at all, give this core ${ratios.pair.map((v) => `${v.toFixed(2)}×`).join(', ')} ` +
+    `its single-thread rate in Node (two runs on 2 worker threads) and ${ratios.compare2.map((v) => `${v.toFixed(2)}×`).join(', ')} ` +
+    `in Chromium (the Compare view): that is the most a 2-worker run can reach on this host. The Evolve view's 2 workers reach ` +
+    `${ceiling.map((v) => `${Math.round(100 * v)} %`).join(', ')} of the Node pair and ` +
+    `${ratios.evolve2.map((v, i) => `${Math.round((100 * v) / ratios.compare2[i]!)} %`).join(', ')} of the Compare view.`,
+);
 const figure10 = 19 * 10 * 40_000;
 console.log(
   `\nGoals: one 40,000-evaluation run on 2 workers took ${(40_000 / best('evolve2').evalsPerSecond).toFixed(1)} s (goal: under 2 s); ` +
     `Figure 10 (19 presets × 10 runs × 40,000 = ${n(figure10)} evaluations) at the Compare view's best rate would take ` +
     `${(figure10 / best('compare2').evalsPerSecond / 60).toFixed(1)} min (goal: under 5 min; extrapolated, not run).`,
 );
+if (split)
+  console.log(
+    `\nThe lineage split itself (one thread, ${split.exchanges} exchanges of 40 rounds): all ten rows climbed by one replica take ` +
+      `${split.share.toFixed(3)}× twice a half's time (a half is two lane pairs and one evaluation alone), and the slower half of ` +
+      `an exchange takes ${split.imbalance.toFixed(3)}× the mean half: on ideal cores 2 workers would give ` +
+      `${((split.share / split.imbalance) * 2).toFixed(2)}×.`,
+  );
 console.log(`\nBest fitness identical in Chromium and in the direct runs: ${agree ? 'yes' : 'NO'}.`);
 console.log(`\nMessages on the Node coordinator (one ${PRESET} run; both directions; typed-array bytes moved):\n`);
 console.log('| parallelism | workers | messages per 1,000 evaluations | kB per 1,000 evaluations | eval/s |');

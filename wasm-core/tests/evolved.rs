@@ -1,6 +1,6 @@
 //! The physics on the motions the search produces (docs/physics.md §7): the best controller
-//! of every algorithm preset of the committed studies (`results/star-man-jump`,
-//! `results/star-man-walk`: Mr. Star-Man, 40,000 evaluations per run, 10 runs per preset),
+//! of every algorithm preset of the committed studies ([`STUDIES`]: Mr. Star-Man, 40,000
+//! evaluations per run, 30 runs per preset on the jump and 10 on the walk),
 //! re-simulated at dt/10 and with every contact parameter scaled by ¼ and 4, with their
 //! push-off forces and take-off speeds. A study made with another physics version (one
 //! still to be re-run) is replaced by the controllers of `tests/golden/evolved.json`
@@ -21,6 +21,9 @@ struct Case {
     problem: String,
     audit: Audit,
 }
+
+/// The studies audited, by problem: directories under `results/`.
+const STUDIES: [(&str, &str); 2] = [("jump", "star-man-jump-30"), ("walk", "star-man-walk")];
 
 fn top() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -98,9 +101,9 @@ fn fixture(problem: &str) -> Vec<Controller> {
 
 fn cases() -> Vec<Case> {
     let mut cases = vec![];
-    for problem in ["jump", "walk"] {
-        let controllers = study_bests(&top().join(format!("results/star-man-{problem}")), problem).unwrap_or_else(|| {
-            println!("results/star-man-{problem} is of another physics version: the fixture's {problem} controllers instead");
+    for (problem, dir) in STUDIES {
+        let controllers = study_bests(&top().join("results").join(dir), problem).unwrap_or_else(|| {
+            println!("results/{dir} is of another physics version: the fixture's {problem} controllers instead");
             fixture(problem)
         });
         for c in controllers {
