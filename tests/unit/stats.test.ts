@@ -19,6 +19,7 @@ import {
   quantile,
   ranks,
   sd,
+  snapTies,
   summarize,
   targetEcdf,
   tQuantile,
@@ -129,6 +130,34 @@ describe('Holm adjustment (reference: statsmodels 0.15.0 multipletests(p, method
     expect(m[1]![2]).toBeCloseTo(0.06, 15);
     expect(m[2]![0]).toBeCloseTo(0.06, 15);
     expect(m[1]![1]).toBeNull();
+  });
+});
+
+describe('ties up to rounding', () => {
+  // The jump's plateau as runs end on it: the same motion, its height rounded differently.
+  const plateau = [0.6577168188550239, 0.6577168188550238, 0.6577168188556075, 0.6577168188550236];
+  const above = [0.6577168188550239, 0.6597, 0.7058, 1.5];
+
+  it('groups values within the tolerance of their group’s smallest, keeps −∞ and real differences', () => {
+    const [a, b] = snapTies([plateau, [0.65771682, -Infinity, 0.6577168188550236]]);
+    expect(Array.from(a!)).toEqual([0.6577168188550236, 0.6577168188550236, 0.6577168188550236, 0.6577168188550236]);
+    // 0.65771682 is 1.7e-9 relative above the group: its own value.
+    expect(Array.from(b!)).toEqual([0.65771682, -Infinity, 0.6577168188550236]);
+    // A chain of small steps does not drift: each is measured from the group's first value.
+    const chain = Array.from(snapTies([[1, 1 + 6e-10, 1 + 12e-10, 1 + 18e-10]])[0]!);
+    expect(chain).toEqual([1, 1, 1 + 12e-10, 1 + 12e-10]);
+  });
+
+  it('the rank test and A12 tie them; tolerance 0 orders them as scipy does', () => {
+    const other = [0.6577168188550239, 0.6577168188550239, 0.6577168188550239, 0.6577168188550239];
+    expect(mannWhitneyU(plateau, other).p).toBe(1);
+    expect(varghaDelaneyA(plateau, other)).toBe(0.5);
+    // Exact comparison: ...0239 ties, the rest order by their last bits.
+    expect(mannWhitneyU(plateau, other, 0).p).toBeLessThan(1);
+    expect(varghaDelaneyA(plateau, other, 0)).toBeCloseTo(0.375, 15);
+    // Real differences count as before.
+    // The first of `above` ties all four (2 of 16), the other three beat all four (12 of 16).
+    expect(varghaDelaneyA(above, plateau)).toBe(14 / 16);
   });
 });
 

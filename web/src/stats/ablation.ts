@@ -8,6 +8,7 @@ import { varghaDelaneyA } from './effect';
 import { holm } from './holm';
 import { mannWhitneyU, mean, median } from './index';
 import { kendallTauB } from './kendall';
+import { snapTies } from './ties';
 
 /** A run's final best, as a study stores it. */
 export interface RunFinal {
@@ -102,8 +103,10 @@ export function compareAblation(base: readonly RunFinal[], ablated: readonly Run
       a12: varghaDelaneyA(a, b),
     };
   });
-  const baseMeans = names.map((n) => mean(finals(base, n)));
-  const ablatedMeans = names.map((n, i) => (ablatedNames.includes(n) ? mean(finals(ablated, n)) : baseMeans[i]!));
+  // Means equal up to rounding tie (presets whose runs all end on one plateau).
+  const rawBase = names.map((n) => mean(finals(base, n)));
+  const baseMeans = Array.from(snapTies([rawBase])[0]!);
+  const ablatedMeans = Array.from(snapTies([names.map((n, i) => (ablatedNames.includes(n) ? mean(finals(ablated, n)) : rawBase[i]!))])[0]!);
   const ranking = (means: number[]): string[] =>
     names
       .map((n, i) => ({ n, m: means[i]! }))

@@ -5,10 +5,15 @@
  * no effect; the paper's thresholds for |A − 0.5| are 0.06 (small), 0.14 (medium) and 0.21
  * (large).
  */
+import { snapTies, TIE_TOLERANCE } from './ties';
 
-/** A₁₂ of `x` over `y` (NaN when either is empty). −∞ counts as the lowest value. */
-export function varghaDelaneyA(x: ArrayLike<number>, y: ArrayLike<number>): number {
-  if (x.length === 0 || y.length === 0) return Number.NaN;
+/**
+ * A₁₂ of `x` over `y` (NaN when either is empty). −∞ counts as the lowest value; values
+ * equal up to rounding tie ({@link snapTies}; `tolerance` 0: only equal values).
+ */
+export function varghaDelaneyA(xs: ArrayLike<number>, ys: ArrayLike<number>, tolerance = TIE_TOLERANCE): number {
+  if (xs.length === 0 || ys.length === 0) return Number.NaN;
+  const [x, y] = snapTies([xs, ys], tolerance) as [Float64Array, Float64Array];
   let wins = 0;
   for (let i = 0; i < x.length; i++) {
     for (let j = 0; j < y.length; j++) {

@@ -5,8 +5,9 @@
  * method='asymptotic')` computes). Runtime-agnostic, no dependencies.
  *
  * Values may include −∞ (a run that found nothing valid): order statistics and ranks
- * handle it; means then are −∞.
+ * handle it; means then are −∞. The rank tests tie values equal up to rounding (ties.ts).
  */
+import { snapTies, TIE_TOLERANCE } from './ties';
 
 export function mean(xs: ArrayLike<number>): number {
   if (xs.length === 0) return NaN;
@@ -227,15 +228,17 @@ export interface MannWhitney {
 /**
  * Mann–Whitney U test of `x` against `y`, two-sided, normal approximation with the tie
  * correction of the variance and a continuity correction of 0.5 (scipy.stats.mannwhitneyu
- * with method='asymptotic', use_continuity=True).
+ * with method='asymptotic', use_continuity=True), values equal up to rounding tied
+ * ({@link snapTies}; `tolerance` 0 ties only equal values, as scipy does).
  */
-export function mannWhitneyU(x: ArrayLike<number>, y: ArrayLike<number>): MannWhitney {
+export function mannWhitneyU(x: ArrayLike<number>, y: ArrayLike<number>, tolerance = TIE_TOLERANCE): MannWhitney {
   const n1 = x.length;
   const n2 = y.length;
   if (n1 === 0 || n2 === 0) return { u: NaN, z: NaN, p: NaN };
+  const [xs, ys] = snapTies([x, y], tolerance) as [Float64Array, Float64Array];
   const all = new Float64Array(n1 + n2);
-  for (let i = 0; i < n1; i++) all[i] = x[i]!;
-  for (let i = 0; i < n2; i++) all[n1 + i] = y[i]!;
+  all.set(xs);
+  all.set(ys, n1);
   // −∞ ranks below everything; compare as numbers (−∞ − −∞ is NaN, handled by ===).
   const r = ranks(all);
   let r1 = 0;
@@ -266,6 +269,7 @@ export function mannWhitneyU(x: ArrayLike<number>, y: ArrayLike<number>): MannWh
 export const MIN_RUNS_FOR_TESTS = 5;
 
 export { holm, holmMatrix } from './holm';
+export { snapTies, TIE_TOLERANCE } from './ties';
 export { effectMagnitude, varghaDelaneyA } from './effect';
 export { fixedTarget, hittingTime, targetEcdf, type TargetResult, type Trajectory } from './fixed-target';
 export { kendallTauB } from './kendall';
