@@ -155,8 +155,8 @@ async function nodeThreads(kind: 'pair' | 'lineages'): Promise<Sample> {
  * Two replicas climb their shares of every exchange of the run one after the other, and a
  * third climbs the whole rows; `share` is the whole climb's time over the mean share's ×2
  * (below 1 when half the rows use the lanes worse), `imbalance` the sum of each exchange's
- * slower share over the sum of its mean share. Their product's inverse is the speed-up
- * 2 workers could give on ideal cores.
+ * slower share over the sum of its mean share; 2 · share / imbalance is the speed-up 2
+ * workers could give on ideal cores.
  */
 function lineageSplit(b: number, rounds: number): { share: number; imbalance: number; exchanges: number } {
   const json = JSON.stringify(spec(0, b));
