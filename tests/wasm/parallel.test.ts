@@ -202,7 +202,7 @@ describe('a crashed worker is replaced and its work redone', () => {
     ['GGA-1', 'sliced', 'runBatch', 0, 3], // the holder
     ['GGA-1', 'sliced', 'evaluateRows', 1, 3], // a slice
     ['SPHC-1', 'lineages', 'runClimb', 1, 3], // a replica while climbing
-    ['SPHC-1', 'lineages', 'runSync', 0, 2], // the reporting replica while others sync
+    ['SPHC-1', 'lineages', 'runClimb', 0, 2], // the reporting replica while it replays the last climb
     ['DGA-1', 'demes', 'demeEpoch', 1, 3],
   ] as [string, Parallelism, string, number, number][])(
     '%s %s: %s on worker %i crashes → same result',
@@ -330,6 +330,33 @@ describe('pause, resume, stop', () => {
     run.step(0xffffffff);
     expect(Array.from(r.curve)).toEqual(Array.from(run.curve_from(0)));
     run.free();
+  }, 60_000);
+
+  it('a lineage run paused stands still where its replicas agree, and resumed ends as if never paused', async () => {
+    const c = coordinators.get(2)!;
+    const s = spec('SPHC-1', 8000, 3);
+    const h = c.runSearch({ id: 'pause-lineages', spec: s }, 'lineages');
+    let seen = 0;
+    let curveEnd = 0;
+    h.onProgress((p) => {
+      seen = p.evaluations;
+    });
+    h.onCurve((start, values) => {
+      curveEnd = start + values.length;
+    });
+    await new Promise((r) => setTimeout(r, 150));
+    h.pause();
+    await new Promise((r) => setTimeout(r, 400));
+    const paused = seen;
+    await new Promise((r) => setTimeout(r, 300));
+    expect(seen).toBe(paused); // nothing moves while paused
+    expect(curveEnd).toBe(paused); // and what was climbed is shown
+    expect(paused).toBeGreaterThan(0);
+    expect(paused).toBeLessThan(8000);
+    h.resume();
+    const r = await h.result;
+    expect(r.stopped).toBe(false);
+    expectSame(r, reference(s), 'SPHC-1 lineages paused and resumed');
   }, 60_000);
 
   it('an aborted comparison resolves every job as stopped', async () => {

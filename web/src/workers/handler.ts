@@ -8,6 +8,7 @@ import { CoreLoadError, errorMessage, type CoreInstance, type CoreModule, type S
 import {
   makeResult,
   transferablesOf,
+  type ClimbSync,
   type CoreInfo,
   type FailureInfo,
   type FromWorker,
@@ -15,6 +16,7 @@ import {
   type RequestMessage,
   type ResultOf,
   type RunStatus,
+  type SyncedStatus,
 } from './protocol';
 import { canonicalJson } from '../config/canonical';
 import type { Presets } from '../generated/core-types';
@@ -110,6 +112,10 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
     }
     return status;
   };
+  const syncClimb = (key: string, run: SearchRunInstance, { rounds, parts, lengths, curveFrom }: ClimbSync): SyncedStatus => {
+    const fitness = run.replay_climbed(rounds, parts, lengths);
+    return { ...statusOf(key, run, curveFrom), fitness };
+  };
   const replace = <T extends { free(): void }>(map: Map<string, T>, key: string, value: T): void => {
     map.get(key)?.free();
     map.set(key, value);
@@ -196,15 +202,15 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
       }
       return { ...statusOf(key, run, curveFrom), genes };
     },
-    runClimb({ key, shard, shards, maxRounds }) {
+    runClimb({ key, shard, shards, maxRounds, sync }) {
       const run = keyed(runs, key, 'run');
+      const synced = sync ? syncClimb(key, run, sync) : undefined;
+      if (run.done()) return { rounds: 0, fitness: new Float64Array(0), ...(synced && { synced }) };
       const fitness = run.climb(shard, shards, Math.max(1, Math.min(maxRounds, 0xffffffff)));
-      return { rounds: run.climbed_rounds(), fitness };
+      return { rounds: run.climbed_rounds(), fitness, ...(synced && { synced }) };
     },
-    runSync({ key, rounds, parts, lengths, curveFrom }) {
-      const run = keyed(runs, key, 'run');
-      const fitness = run.replay_climbed(rounds, parts, lengths);
-      return { ...statusOf(key, run, curveFrom), fitness };
+    runSync({ key, ...sync }) {
+      return syncClimb(key, keyed(runs, key, 'run'), sync);
     },
     runClose({ key }) {
       const run = keyed(runs, key, 'run');

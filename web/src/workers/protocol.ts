@@ -66,23 +66,18 @@ export interface CoreMethods {
     result: RunStatus & { genes: Float64Array };
   };
   /**
-   * Lineage runs: evaluate shard `shard` of `shards`'s rows of up to `maxRounds` of the
-   * run's lineage-independent rounds ahead (SPHC's climbers between reseeds), without
-   * moving the run. Every shard climbing from the same point climbs the same `rounds`.
+   * Lineage runs: first move the run over the last climb when `sync` is given (as
+   * `runSync` does; its status in `synced`), then evaluate shard `shard` of `shards`'s rows
+   * of up to `maxRounds` of the run's lineage-independent rounds ahead (SPHC's climbers
+   * between reseeds), without moving the run; no rounds once the run is done. Every shard
+   * climbing from the same point climbs the same `rounds`. One round trip per exchange.
    */
   runClimb: {
-    params: { key: string; shard: number; shards: number; maxRounds: number };
-    result: { rounds: number; fitness: Float64Array };
+    params: { key: string; shard: number; shards: number; maxRounds: number; sync?: ClimbSync };
+    result: { rounds: number; fitness: Float64Array; synced?: SyncedStatus };
   };
-  /**
-   * Move the run over the `rounds` climbed with every shard's fitness (`parts`: the
-   * shards' `fitness` end to end, `lengths` theirs); the status, with the rounds' fitness
-   * in evaluation order.
-   */
-  runSync: {
-    params: { key: string; rounds: number; parts: Float64Array; lengths: Uint32Array; curveFrom: number };
-    result: RunStatus & { fitness: Float64Array };
-  };
+  /** Move the run over the last climb (before a pause or the end, with no climb after it). */
+  runSync: { params: { key: string } & ClimbSync; result: SyncedStatus };
   /** The run's best genome and final counts; frees the run. */
   runClose: { params: { key: string }; result: RunFinal };
   /** Build a core for a configuration, to evaluate rows of other workers' batches. */
@@ -139,6 +134,20 @@ export interface RunStatus {
    */
   archive?: { elites: Float64Array; coverage: number; qdScore: number };
 }
+
+/**
+ * A lineage climb to replay: its `rounds`, every shard's fitness end to end (`parts`,
+ * `lengths` theirs), and where the status's curve starts.
+ */
+export interface ClimbSync {
+  rounds: number;
+  parts: Float64Array;
+  lengths: Uint32Array;
+  curveFrom: number;
+}
+
+/** The status after a replayed climb, with the climb's fitness in evaluation order. */
+export type SyncedStatus = RunStatus & { fitness: Float64Array };
 
 export interface RunFinal {
   evaluations: number;

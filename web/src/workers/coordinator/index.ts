@@ -32,9 +32,10 @@
  *     contiguous row slices, one per worker, evaluated there (`evaluateRows`), and the
  *     fitness collected by row index is reported back (gga, ep1, pga, cmaes).
  *   - `'lineages'`: every worker holds a replica of the run and evaluates its share of the
- *     rows over the run's lineage-independent rounds (sphc between reseeds, rgt), ~`stepMs`
- *     at a time; then every replica replays those rounds with all the shares (`runClimb`,
- *     `runSync`; the core's `Driver::climb`).
+ *     rows over the run's lineage-independent rounds (sphc between reseeds, rgt), ~3 ×
+ *     `stepMs` at a time; then every replica replays those rounds with all the shares as
+ *     it starts its next climb (`runClimb`; `runSync` before a pause or the end; the core's
+ *     `Driver::climb`).
  *   With a single worker, `'sliced'` and `'lineages'` run as `'whole'` (the same result,
  *   without the exchanges).
  *   - `'demes'`: dga with demes spread over the workers (deme d on worker d mod k); each
@@ -53,7 +54,7 @@
  *   run's holder is rebuilt by replaying the fitness values so far, a slice is evaluated
  *   again, a deme run restarts. After `maxRetries` crashes of one job it fails.
  * - Messages: a whole run steps ~`stepMs` (100 ms) of evaluations per round trip, a
- *   lineage run climbs ~`stepMs` per exchange, a sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
+ *   lineage run climbs ~3 × `stepMs` per exchange (one round trip), a sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
  *   Progress, curve and best callbacks fire at most every ~`stepMs` (and at the end). A
  *   worker sends the best genome only with a step reply after the best improved.
  * - `onBest` hears strictly better bests only (the last one is the result's best, genome

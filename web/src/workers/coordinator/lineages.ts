@@ -2,14 +2,22 @@
  * Lineage runs: every worker holds a replica of the `SearchRun`. Over the run's
  * lineage-independent rounds (SPHC's hill climbers between reseeds, RG&T's samples) each
  * worker evaluates its contiguous share of every round's rows (`runClimb`), then every
- * replica replays those rounds with all the shares (`runSync`) and is in step again. One
- * exchange per ~`stepMs` of work instead of one per generation; the core checks that the
- * rows replayed are those climbed. Replica 0 reports the status.
+ * replica replays those rounds with all the shares, at the start of its next climb (or
+ * with `runSync` before a pause or the end), and is in step again. One round trip per
+ * ~`EXCHANGE_STEPS` × `stepMs` of work instead of one per generation; the core checks
+ * that the rows replayed are those climbed. Replica 0 reports the status.
  */
-import type { RunStatus } from '../protocol';
+import type { ClimbSync, RunStatus, SyncedStatus } from '../protocol';
 import { nextKey, now, progressOf, type Control, type Sink } from './control';
 import type { JobResult, RunJob } from './jobs';
 import type { Slot, Workers } from './workers';
+
+/**
+ * Steps of work per exchange: every worker waits for the slowest at each exchange, so
+ * exchanges are longer than a whole run's steps (SPHC-1's reseeds, every 100 rounds,
+ * cut them anyway).
+ */
+const EXCHANGE_STEPS = 3;
 
 export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: Sink): Promise<JobResult> {
   const first = await w.acquire();
@@ -34,14 +42,46 @@ export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: S
           : w
               .call(s, 'runOpen', logged > 0 ? { key, specJson, replay: log.slice(0, logged) } : { key, specJson })
               .then(() => s.opened.add(key));
+      // The last climb's shares: every replica replays them with its next climb, so an
+      // exchange is one round trip.
+      let climbed: { rounds: number; parts: Float64Array; lengths: Uint32Array } | null = null;
+      const syncOf = (i: number): ClimbSync => ({
+        rounds: climbed!.rounds,
+        parts: climbed!.parts.slice(),
+        lengths: climbed!.lengths.slice(),
+        // Only replica 0 sends the curve; the others' curves are the same.
+        curveFrom: i === 0 ? logged : job.spec.budget,
+      });
+      const apply = (next: SyncedStatus | undefined, force = false): void => {
+        if (!next) throw new Error('lineages: replica 0 sent no status for the replayed climb');
+        log.set(next.fitness, logged);
+        sink.accept(logged, next.curve);
+        logged = next.evaluations;
+        if (next.bestGenome) sink.improve(next.bestFitness, next.bestGenome, next.bestAt ?? logged);
+        status = next;
+        sink.flush(progressOf(next), force);
+      };
       try {
         while (true) {
+          if (climbed && (ctl.paused || ctl.stopped)) {
+            // Stand in step with the last climb before waiting or closing.
+            const synced = await Promise.all(slots.map((s, i) => w.call(s, 'runSync', { key, ...syncOf(i) })));
+            climbed = null;
+            apply(synced[0], true); // a paused run shows where it stands
+          }
           await ctl.gate();
           if (ctl.stopped || status?.done) break;
           await Promise.all(slots.map(open));
           const t0 = now();
           const k = slots.length;
-          const climbs = await Promise.all(slots.map((s, shard) => w.call(s, 'runClimb', { key, shard, shards: k, maxRounds })));
+          const climbs = await Promise.all(
+            slots.map((s, shard) => w.call(s, 'runClimb', { key, shard, shards: k, maxRounds, ...(climbed && { sync: syncOf(shard) }) })),
+          );
+          if (climbed) {
+            climbed = null;
+            apply(climbs[0]!.synced);
+            if (status?.done) break;
+          }
           const rounds = climbs[0]!.rounds;
           if (climbs.some((c) => c.rounds !== rounds))
             throw new Error(`lineages: the replicas climbed ${climbs.map((c) => c.rounds).join(', ')} rounds`);
@@ -52,28 +92,11 @@ export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: S
             parts.set(c.fitness, at);
             at += c.fitness.length;
           }
-          // Only replica 0 sends the curve; the others' curves are the same.
-          const synced = await Promise.all(
-            slots.map((s, i) =>
-              w.call(s, 'runSync', {
-                key,
-                rounds,
-                parts: parts.slice(),
-                lengths: lengths.slice(),
-                curveFrom: i === 0 ? logged : job.spec.budget,
-              }),
-            ),
-          );
-          const next = synced[0]!;
-          log.set(next.fitness, logged);
-          sink.accept(logged, next.curve);
-          logged = next.evaluations;
-          if (next.bestGenome) sink.improve(next.bestFitness, next.bestGenome, next.bestAt ?? logged);
-          status = next;
-          sink.flush(progressOf(next));
-          // Aim at ~stepMs per exchange; grow at most 2× at a time.
+          climbed = { rounds, parts, lengths };
+          // Aim at ~EXCHANGE_STEPS × stepMs per exchange; grow at most 2× at a time.
           const ms = now() - t0;
-          maxRounds = Math.max(1, Math.min(2 * maxRounds, 1_000_000, Math.round((rounds * w.stepMs) / Math.max(ms, 1))));
+          const aim = EXCHANGE_STEPS * w.stepMs;
+          maxRounds = Math.max(1, Math.min(2 * maxRounds, 1_000_000, Math.round((rounds * aim) / Math.max(ms, 1))));
         }
         const closing = slots.slice(1).map((s) => w.call(s, 'runClose', { key }).catch(() => {}));
         const result = await w.call(slots[0]!, 'runClose', { key });
