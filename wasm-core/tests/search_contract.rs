@@ -350,6 +350,27 @@ fn climbing_independent_rounds_on_shards_equals_the_driver_bit_for_bit() {
 }
 
 #[test]
+fn a_climb_hands_the_lanes_pairs_of_rows() {
+    // SPHC-1 on 2 shards has five rows a round: each round's odd row goes with a row of the
+    // next round, asked ahead, and that row is the real one (its lineage's fitness was known).
+    for objective in [sphere as fn(&[f64]) -> f64, holed] {
+        let mut d = driver("SPHC-1", 4000, 5);
+        let (mut calls, mut odd, mut rows) = (0, 0, 0);
+        let climb = d
+            .climb_rows(&OPS, 1, 2, 60, &mut |r| {
+                calls += 1;
+                rows += r.len();
+                odd += r.len() % 2;
+                r.iter().map(|g| objective(g)).collect()
+            })
+            .unwrap();
+        assert_eq!((climb.rounds, climb.fitness.len()), (60, 60 * 5));
+        assert!(odd <= 1, "{odd} of {calls} calls had an odd number of rows");
+        assert_eq!(rows, climb.fitness.len(), "every row asked ahead was the real one");
+    }
+}
+
+#[test]
 fn a_replay_that_does_not_fit_its_climb_is_refused() {
     let mut d = driver("SPHC-1", 500, 1);
     let climb = d.climb(&OPS, 0, 2, 5, &mut |g| sphere(g)).unwrap();

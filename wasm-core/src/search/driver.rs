@@ -75,6 +75,32 @@ pub fn shard_rows(asked: usize, rows: usize, shard: usize, shards: usize) -> cor
     (asked * shard / shards).min(rows)..(asked * (shard + 1) / shards).min(rows)
 }
 
+/// True when `a` and `b` hold the same values bit for bit.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// A row of this shard of the round after `batch`, asked of a copy of the search told
+/// `told` (−∞ for the rows not yet `known`): the first whose row in `batch` is known,
+/// so that its lineage is likely to be the same in the real next round.
+#[allow(clippy::too_many_arguments)]
+fn early_row(
+    ops: &dyn Operators,
+    search: &dyn Search,
+    rng: &Rng,
+    batch: &Batch,
+    told: &[f64],
+    known: &[bool],
+    shard: usize,
+    shards: usize,
+) -> Option<(usize, Vec<f64>)> {
+    let (mut search, mut rng) = (search.clone_box(), rng.clone());
+    search.tell(&mut rng, ops, batch, told);
+    let next = search.ask(&mut rng, ops);
+    let i = shard_rows(next.len(), next.len(), shard, shards).find(|&i| known.get(i) == Some(&true))?;
+    Some((i, next.row(i).to_vec()))
+}
+
 /// What [`Driver::climb`] evaluated.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Climb {
@@ -374,8 +400,13 @@ impl Driver {
         self.climb_rows(ops, shard, shards, max_rounds, &mut |rows| rows.iter().map(|g| evaluate(g)).collect())
     }
 
-    /// [`climb`](Self::climb) that hands `evaluate` each round's rows of this shard at once
-    /// (one fitness per row, in order), so that they can be evaluated together.
+    /// [`climb`](Self::climb) that hands `evaluate` this shard's rows a few at a time (one
+    /// fitness per row, in order), so that they can be evaluated together, two by two in
+    /// lanes: a round with an odd number of rows left is topped up with a row of the next
+    /// round, asked of a copy told −∞ for the rows not yet known. That row counts only if
+    /// the next round, asked once the round is known, has the same genes in it (the row of
+    /// a lineage whose last fitness was already known); otherwise it is evaluated again.
+    /// The fitness, and the rows climbed, are those of one round at a time.
     pub fn climb_rows(
         &mut self,
         ops: &dyn Operators,
@@ -398,6 +429,8 @@ impl Driver {
         let mut rng = self.rng.clone();
         let mut remaining = self.budget - self.curve.len();
         let (mut rounds, mut fitness, mut hash) = (0, Vec::new(), HASH_START);
+        // A row of this round evaluated with the last round: (row, genes, fitness).
+        let mut early: Option<(usize, Vec<f64>, f64)> = None;
         while rounds < ahead && remaining > 0 {
             let mut batch = search.ask(&mut rng, ops);
             let asked = batch.len();
@@ -407,13 +440,46 @@ impl Driver {
             }
             let mut told = vec![f64::NEG_INFINITY; batch.len()];
             let mine = shard_rows(asked, batch.len(), shard, shards);
-            let rows: Vec<&[f64]> = mine.clone().map(|i| batch.row(i)).collect();
-            let values = evaluate(&rows);
-            if values.len() != rows.len() {
-                return Err(format!("climb: {} values for {} rows", values.len(), rows.len()));
+            let mut known = vec![false; batch.len()];
+            if let Some((i, genes, f)) = early.take() {
+                if i < batch.len() && same_bits(batch.row(i), &genes) {
+                    (told[i], known[i]) = (f, true);
+                }
             }
-            for (i, f) in mine.zip(values) {
-                told[i] = if f.is_finite() { f } else { f64::NEG_INFINITY };
+            // The next round exists whole within the look-ahead and the budget.
+            let next_round = !cut && rounds + 1 < ahead && remaining >= 2 * batch.len();
+            loop {
+                let todo: Vec<usize> = mine.clone().filter(|&i| !known[i]).collect();
+                if todo.is_empty() {
+                    break;
+                }
+                let mut take = todo.len();
+                let mut extra = None;
+                if take % 2 == 1 && next_round {
+                    if mine.clone().any(|i| known[i]) {
+                        extra = early_row(ops, &*search, &rng, &batch, &told, &known, shard, shards);
+                    }
+                    if extra.is_none() && take > 1 {
+                        take -= 1; // the last row waits for a partner from the next round
+                    }
+                }
+                let mut rows: Vec<&[f64]> = todo[..take].iter().map(|&i| batch.row(i)).collect();
+                if let Some((_, genes)) = &extra {
+                    rows.push(genes);
+                }
+                let values = evaluate(&rows);
+                if values.len() != rows.len() {
+                    return Err(format!("climb: {} values for {} rows", values.len(), rows.len()));
+                }
+                let finite = |f: f64| if f.is_finite() { f } else { f64::NEG_INFINITY };
+                for (&i, &f) in todo[..take].iter().zip(&values) {
+                    (told[i], known[i]) = (finite(f), true);
+                }
+                if let Some((i, genes)) = extra {
+                    early = Some((i, genes, finite(values[take])));
+                }
+            }
+            for i in mine {
                 fitness.push(told[i]);
                 hash = hash_rows(hash, batch.row(i));
             }
