@@ -23,7 +23,8 @@ struct Case {
 }
 
 /// The studies audited, by problem: directories under `results/`.
-const STUDIES: [(&str, &str); 2] = [("jump", "star-man-jump-30"), ("walk", "star-man-walk")];
+const STUDIES: [(&str, &str); 3] =
+    [("jump", "star-man-jump-30"), ("walk", "star-man-walk"), ("clearance", "star-man-clearance")];
 
 fn top() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -136,8 +137,10 @@ fn evolved_motions_are_physically_honest() {
 
     // A finer step changes a jump's height little (median under 1%). The walks are not held
     // to it: a best gait's distance changes by several per cent under any small change of the
-    // physics, one-sidedly (BENCHMARKS.md, "Why the walks do not converge"); they are listed.
-    for problem in ["jump", "walk"] {
+    // physics, one-sidedly (BENCHMARKS.md, "Why the walks do not converge"); they are listed,
+    // as are the clearances, whose many-flight runs share some of that (REPORT.md, "The audit
+    // of the clearances").
+    for (problem, _) in STUDIES {
         let of_problem: Vec<&Case> = cases.iter().filter(|c| c.problem == problem).collect();
         let fine: Vec<f64> = of_problem.iter().map(|c| c.audit.variant("dt/10").unwrap().change).collect();
         let m = median(fine.clone());
