@@ -2,7 +2,7 @@
  * Markdown tables for REPORT.md from a results directory (summary.json, runs.csv, finals.csv):
  *   tsx cli/report-tables.ts results/star-man-jump [--targets 0.7,1.5,1.7]
  * - the ranking with final-fitness statistics, raw and Holm-adjusted p-values and the
- *   Vargha–Delaney A12 against RG&T and against the best preset;
+ *   Vargha–Delaney A12 against RG&T and against the best preset other than RG&T;
  * - the study's families pooled (presets with identical runs, such as SPHC-3 and SPHC-4,
  *   counted once);
  * - the best parameter set of each algorithm (as the study's Figure 10 shows);
@@ -67,7 +67,8 @@ function report(argv: string[]): void {
   const p = (v: number | null | undefined): string => (v === null || v === undefined ? '–' : v < 0.001 ? '<0.001' : v.toFixed(3));
   const a = (v: number | null | undefined): string => (v === null || v === undefined ? '–' : v.toFixed(2));
   const names = summary.presets.map((x) => x.preset);
-  const best = summary.ranking[0]!;
+  // The second comparison is against the best search; when RG&T ranks first, the one after it.
+  const best = summary.ranking.find((n) => n !== 'RGT') ?? summary.ranking[0]!;
   const at = (m: (number | null)[][], x: string, y: string): number | null => m[names.indexOf(x)]?.[names.indexOf(y)] ?? null;
   const hasRgt = names.includes('RGT');
 

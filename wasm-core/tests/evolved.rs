@@ -1,6 +1,7 @@
 //! The physics on the motions the search produces (docs/physics.md §7): the best controller
 //! of every algorithm preset of the committed studies ([`STUDIES`]: Mr. Star-Man, 40,000
-//! evaluations per run, 30 runs per preset on the jump and 10 on the walk),
+//! evaluations per run, 30 runs per preset on the jump, 10 on the walk, the clearance and
+//! the somersault),
 //! re-simulated at dt/10 and with every contact parameter scaled by ¼ and 4, with their
 //! push-off forces and take-off speeds. A study made with another physics version (one
 //! still to be re-run) is replaced by the controllers of `tests/golden/evolved.json`
@@ -23,8 +24,12 @@ struct Case {
 }
 
 /// The studies audited, by problem: directories under `results/`.
-const STUDIES: [(&str, &str); 3] =
-    [("jump", "star-man-jump-30"), ("walk", "star-man-walk"), ("clearance", "star-man-clearance")];
+const STUDIES: [(&str, &str); 4] = [
+    ("jump", "star-man-jump-30"),
+    ("walk", "star-man-walk"),
+    ("clearance", "star-man-clearance"),
+    ("somersault", "star-man-somersault"),
+];
 
 fn top() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -139,7 +144,8 @@ fn evolved_motions_are_physically_honest() {
     // to it: a best gait's distance changes by several per cent under any small change of the
     // physics, one-sidedly (BENCHMARKS.md, "Why the walks do not converge"); they are listed,
     // as are the clearances, whose many-flight runs share some of that (REPORT.md, "The audit
-    // of the clearances").
+    // of the clearances"), and the somersaults, whose best runs lean on the edge of the
+    // upright tolerance.
     for (problem, _) in STUDIES {
         let of_problem: Vec<&Case> = cases.iter().filter(|c| c.problem == problem).collect();
         let fine: Vec<f64> = of_problem.iter().map(|c| c.audit.variant("dt/10").unwrap().change).collect();
@@ -158,12 +164,21 @@ fn evolved_motions_are_physically_honest() {
     }
 
     // The remaining contact parameters do not decide the motions: ×¼ and ×4 change the
-    // fitness by under 2% in the median and under 5% for at least 90% of them.
-    let spread: Vec<f64> = cases.iter().map(|c| c.audit.contact_spread()).collect();
+    // fitness by under 2% in the median and under 5% for at least 90% of them. The best
+    // somersaults are not held to it: they lean exactly onto the edge of the upright
+    // tolerance, where the fitness drops from 1/8 turn to 0 with any change (REPORT.md, "The
+    // audit of the somersaults"); they are listed.
+    let held = |c: &&Case| c.problem != "somersault";
+    let spread: Vec<f64> = cases.iter().filter(held).map(|c| c.audit.contact_spread()).collect();
     let m = median(spread.clone());
     let share = share_under(&spread, 0.05);
-    println!("contact parameters ×¼, ×4: median spread {:.3}%, {:.0}% under 5%", 100.0 * m, 100.0 * share);
-    for (c, s) in cases.iter().zip(&spread).filter(|(_, &s)| s >= 0.05) {
+    println!(
+        "contact parameters ×¼, ×4, somersaults apart: median spread {:.3}%, {:.0}% under 5%",
+        100.0 * m,
+        100.0 * share
+    );
+    for c in cases.iter().filter(|c| c.audit.contact_spread() >= 0.05) {
+        let s = c.audit.contact_spread();
         let worst = c
             .audit
             .variants
