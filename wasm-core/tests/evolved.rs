@@ -1,7 +1,7 @@
 //! The physics on the motions the search produces (docs/physics.md §7): the best controller
 //! of every algorithm preset of the committed studies ([`STUDIES`]: Mr. Star-Man, 40,000
-//! evaluations per run, 30 runs per preset on the jump, 10 on the walk, the clearance and
-//! the somersault),
+//! evaluations per run, 30 runs per preset on the jump, 10 on the walk, the clearance, the
+//! somersault and the leap),
 //! re-simulated at dt/10 and with every contact parameter scaled by ¼ and 4, with their
 //! push-off forces and take-off speeds. A study made with another physics version (one
 //! still to be re-run) is replaced by the controllers of `tests/golden/evolved.json`
@@ -24,11 +24,12 @@ struct Case {
 }
 
 /// The studies audited, by problem: directories under `results/`.
-const STUDIES: [(&str, &str); 4] = [
+const STUDIES: [(&str, &str); 5] = [
     ("jump", "star-man-jump-30"),
     ("walk", "star-man-walk"),
     ("clearance", "star-man-clearance"),
     ("somersault", "star-man-somersault"),
+    ("leap", "star-man-leap"),
 ];
 
 fn top() -> PathBuf {
@@ -143,9 +144,9 @@ fn evolved_motions_are_physically_honest() {
     // A finer step changes a jump's height little (median under 1%). The walks are not held
     // to it: a best gait's distance changes by several per cent under any small change of the
     // physics, one-sidedly (BENCHMARKS.md, "Why the walks do not converge"); they are listed,
-    // as are the clearances, whose many-flight runs share some of that (REPORT.md, "The audit
-    // of the clearances"), and the somersaults, whose best runs lean on the edge of the
-    // upright tolerance.
+    // as are the leaps, bounding gaits of as many landings (REPORT.md, "The audit of the
+    // leaps"), the clearances, whose many-flight runs share some of that, and the somersaults,
+    // whose best runs lean on the edge of the upright tolerance.
     for (problem, _) in STUDIES {
         let of_problem: Vec<&Case> = cases.iter().filter(|c| c.problem == problem).collect();
         let fine: Vec<f64> = of_problem.iter().map(|c| c.audit.variant("dt/10").unwrap().change).collect();
