@@ -37,7 +37,7 @@ export const TERM_CATALOGUE: readonly TermInfo[] = [
     kind: 'rotation',
     label: 'Rotation',
     unit: 'turns',
-    help: 'Net turns of the reference rod (somersault), optionally only when it ends upright.',
+    help: 'Net turns of the reference rod (somersault), optionally only when it ends upright. With upright-only, a turn that does not land scores nothing, so the search gets no credit on the way to a full one: on Mr. Star-Man no algorithm landed a somersault in 40,000 evaluations (REPORT.md).',
     defaultWeight: 1,
   },
   { kind: 'meanSpeed', label: 'Mean speed', unit: 'm/s', help: 'Mean horizontal speed of the centre of mass.', defaultWeight: 1 },
