@@ -14,6 +14,8 @@ export interface FakeEndpointOptions {
   failToLoad?: string;
   /** Never answer. */
   silent?: boolean;
+  /** Still deliver a reply already on its way after terminate(), as a Node worker thread may. */
+  lateReplies?: boolean;
 }
 
 export interface FakeEndpoint extends WorkerEndpoint {
@@ -47,7 +49,7 @@ export function fakeEndpoint(loadCore: CoreLoader, options: FakeEndpointOptions 
       const wait = options.delay?.(request) ?? 0;
       void handle(request).then(({ message: reply }) => {
         setTimeout(() => {
-          if (!ep.terminated) onMessage(clone(reply));
+          if (!ep.terminated || options.lateReplies) onMessage(clone(reply));
         }, wait);
       });
     },

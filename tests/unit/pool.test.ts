@@ -176,6 +176,20 @@ describe('WorkerPool', () => {
     await expect(pool.call('figure', {})).rejects.toThrow(/terminated/);
   });
 
+  it('drops quietly a reply that arrives after terminate()', async () => {
+    const warn = vi.spyOn(console, 'warn').mockImplementation(() => {});
+    const pool = await WorkerPool.start({
+      size: 1,
+      createEndpoint: () => fakeEndpoint(() => fakeCoreModule(), { delay: (r) => (r.method === 'init' ? 0 : 20), lateReplies: true }),
+    });
+    const pending = pool.call('figure', {});
+    pool.terminate();
+    await expect(pending).rejects.toThrow(/terminated/);
+    await new Promise((r) => setTimeout(r, 60));
+    expect(warn).not.toHaveBeenCalled();
+    warn.mockRestore();
+  });
+
   it('refuses a size that is not a positive integer', async () => {
     await expect(WorkerPool.start({ size: 0, createEndpoint: () => fakeEndpoint(() => fakeCoreModule()) })).rejects.toThrow(RangeError);
   });

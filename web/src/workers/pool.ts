@@ -232,6 +232,9 @@ export class WorkerPool {
   }
 
   private receive(index: number, data: unknown): void {
+    // A Node worker thread may still deliver a reply it posted before terminate() stopped
+    // it; its call has already been rejected.
+    if (this.closed) return;
     if (!isWorkerMessage(data)) {
       console.warn(`worker ${index}: ignored a malformed message`, data);
       return;
