@@ -7,7 +7,7 @@
  * ~`EXCHANGE_STEPS` × `stepMs` of work instead of one per generation; the core checks
  * that the rows replayed are those climbed. Replica 0 reports the status.
  */
-import type { ClimbSync, RunStatus, SyncedStatus } from '../protocol';
+import type { ClimbSync, ResultOf, RunStatus, SyncedStatus } from '../protocol';
 import { nextKey, now, progressOf, type Control, type Sink } from './control';
 import type { JobResult, RunJob } from './jobs';
 import type { Slot, Workers } from './workers';
@@ -18,6 +18,13 @@ import type { Slot, Workers } from './workers';
  * cut them anyway).
  */
 const EXCHANGE_STEPS = 3;
+
+/** A climb every replica has still to replay: its rounds and every shard's fitness. */
+interface Climbed {
+  rounds: number;
+  parts: Float64Array;
+  lengths: Uint32Array;
+}
 
 export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: Sink): Promise<JobResult> {
   const first = await w.acquire();
@@ -44,11 +51,11 @@ export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: S
               .then(() => s.opened.add(key));
       // The last climb's shares: every replica replays them with its next climb, so an
       // exchange is one round trip.
-      let climbed: { rounds: number; parts: Float64Array; lengths: Uint32Array } | null = null;
-      const syncOf = (i: number): ClimbSync => ({
-        rounds: climbed!.rounds,
-        parts: climbed!.parts.slice(),
-        lengths: climbed!.lengths.slice(),
+      let climbed: Climbed | null = null;
+      const syncOf = (c: Climbed, i: number): ClimbSync => ({
+        rounds: c.rounds,
+        parts: c.parts.slice(),
+        lengths: c.lengths.slice(),
         // Only replica 0 sends the curve; the others' curves are the same.
         curveFrom: i === 0 ? logged : job.spec.budget,
       });
@@ -63,9 +70,10 @@ export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: S
       };
       try {
         while (true) {
-          if (climbed && (ctl.paused || ctl.stopped)) {
+          const last = climbed;
+          if (last && (ctl.paused || ctl.stopped)) {
             // Stand in step with the last climb before waiting or closing.
-            const synced = await Promise.all(slots.map((s, i) => w.call(s, 'runSync', { key, ...syncOf(i) })));
+            const synced = await Promise.all(slots.map((s, i) => w.call(s, 'runSync', { key, ...syncOf(last, i) })));
             climbed = null;
             apply(synced[0], true); // a paused run shows where it stands
           }
@@ -74,10 +82,13 @@ export async function runLineages(w: Workers, job: RunJob, ctl: Control, sink: S
           await Promise.all(slots.map(open));
           const t0 = now();
           const k = slots.length;
-          const climbs = await Promise.all(
-            slots.map((s, shard) => w.call(s, 'runClimb', { key, shard, shards: k, maxRounds, ...(climbed && { sync: syncOf(shard) }) })),
+          const replay = climbed;
+          const climbs: ResultOf<'runClimb'>[] = await Promise.all(
+            slots.map((s, shard) =>
+              w.call(s, 'runClimb', { key, shard, shards: k, maxRounds, ...(replay && { sync: syncOf(replay, shard) }) }),
+            ),
           );
-          if (climbed) {
+          if (replay) {
             climbed = null;
             apply(climbs[0]!.synced);
             if (status?.done) break;
