@@ -178,8 +178,7 @@ fn evolved_motions_are_physically_honest() {
         100.0 * m,
         100.0 * share
     );
-    for c in cases.iter().filter(|c| c.audit.contact_spread() >= 0.05) {
-        let s = c.audit.contact_spread();
+    for (c, s) in cases.iter().map(|c| (c, c.audit.contact_spread())).filter(|&(_, s)| s >= 0.05) {
         let worst = c
             .audit
             .variants
