@@ -16,7 +16,9 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
   await expect(page.locator('#evolve-algorithm option')).toHaveCount(23);
   await expect(page.locator('#evolve-problem-hint')).toHaveText('1 × highest clearance of the lowest node (m)');
 
-  await startRun(page, { algorithm: 'SPHC-1', budget: 6000, seed: 3 });
+  // Most of SPHC-1's children are recalled (docs/physics.md §10): a budget that lasts long
+  // enough to pause it part-way.
+  await startRun(page, { algorithm: 'SPHC-1', budget: 30_000, seed: 3 });
   await expect(progress).toHaveAttribute('data-status', 'running');
   await expect(page.locator('#evolve-start')).toBeDisabled();
   await expect(page.locator('#evolve-figure')).toBeDisabled();
@@ -36,17 +38,17 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
   const paused = (await debug(page)).evolve!.evaluations;
   await page.waitForTimeout(700);
   expect((await debug(page)).evolve!.evaluations).toBe(paused);
-  expect(paused).toBeLessThan(6000);
+  expect(paused).toBeLessThan(30_000);
   await page.click('#evolve-pause');
   await expect(progress).toHaveAttribute('data-status', 'running');
   await expect.poll(async () => (await debug(page)).evolve!.evaluations).toBeGreaterThan(paused);
 
   await expect(progress).toHaveAttribute('data-status', 'done', { timeout: 60_000 });
   const d = await debug(page);
-  expect(d.evolve!.evaluations).toBe(6000);
-  expect(d.evolve!.curveLength).toBe(6000);
+  expect(d.evolve!.evaluations).toBe(30_000);
+  expect(d.evolve!.curveLength).toBe(30_000);
   // Same configuration and seed: the same best fitness as the WASM core in Node.
-  const expected = nodeRun('SPHC-1', 6000, 3);
+  const expected = nodeRun('SPHC-1', 30_000, 3);
   expect(d.evolve!.bestFitness).toBe(expected.best);
   expect(d.evolve!.bestGenome).toEqual(expected.genome);
   await expect(page.locator('#evolve-best')).toHaveText(expected.best.toFixed(4));

@@ -72,10 +72,13 @@ describe('evaluation in SIMD lanes (WASM)', () => {
             expect(batch.slice(k * stride, (k + 1) * stride), `${problem.id}, genome ${k}`).toEqual(bits(one));
             if (one[1] === 0) invalid++;
           });
-          // With behaviour descriptors: the batch against batches of one.
+          // With behaviour descriptors: the batch against batches of one, on a core of its
+          // own (a core recalls the genomes it has evaluated, docs/physics.md §10).
           const some = rows.slice(0, 25);
           const outcomes = bits(instance.evaluate_outcomes(flat(some), true));
-          const single = some.flatMap((g) => bits(instance.evaluate_outcomes(g, true)));
+          const fresh = new core.Core(JSON.stringify(config));
+          const single = some.flatMap((g) => bits(fresh.evaluate_outcomes(g, true)));
+          fresh.free();
           expect(outcomes).toEqual(single);
         } finally {
           instance.free();

@@ -310,7 +310,9 @@ describe('onBest: the best controller so far', () => {
 describe('pause, resume, stop', () => {
   it('stop keeps what was found: a prefix of the full curve', async () => {
     const c = coordinators.get(2)!;
-    const s = spec('SSGA-1', 20_000, 1);
+    // A budget far beyond what runs in the half second before the stop (most of SSGA-1's
+    // children are recalled, docs/physics.md §10).
+    const s = spec('SSGA-1', 400_000, 1);
     const h = c.runSearch({ id: 'stop', spec: s });
     let seen = 0;
     h.onProgress((p) => {
@@ -325,7 +327,7 @@ describe('pause, resume, stop', () => {
     const r = await h.result;
     expect(r.stopped).toBe(true);
     expect(r.evaluations).toBeGreaterThan(0);
-    expect(r.evaluations).toBeLessThan(20_000);
+    expect(r.evaluations).toBeLessThan(400_000);
     const run = new core.SearchRun(JSON.stringify({ ...s, budget: r.evaluations }));
     run.step(0xffffffff);
     expect(Array.from(r.curve)).toEqual(Array.from(run.curve_from(0)));
@@ -334,7 +336,7 @@ describe('pause, resume, stop', () => {
 
   it('a lineage run paused stands still where its replicas agree, and resumed ends as if never paused', async () => {
     const c = coordinators.get(2)!;
-    const s = spec('SPHC-1', 8000, 3);
+    const s = spec('SPHC-1', 40_000, 3);
     const h = c.runSearch({ id: 'pause-lineages', spec: s }, 'lineages');
     let seen = 0;
     let curveEnd = 0;
@@ -352,7 +354,7 @@ describe('pause, resume, stop', () => {
     expect(seen).toBe(paused); // nothing moves while paused
     expect(curveEnd).toBe(paused); // and what was climbed is shown
     expect(paused).toBeGreaterThan(0);
-    expect(paused).toBeLessThan(8000);
+    expect(paused).toBeLessThan(40_000);
     h.resume();
     const r = await h.result;
     expect(r.stopped).toBe(false);

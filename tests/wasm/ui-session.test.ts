@@ -177,7 +177,9 @@ describe('session on the real coordinator', () => {
       expect(state.workers.map((w) => w.state)).toEqual(['ready', 'ready']);
       dispatch({ type: 'catalog', catalog: lens.catalog });
       const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens, traces: () => traces });
-      dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'SPHC-1', budget: 600, seed: 5, parallelism: 'whole' } });
+      // RG&T simulates every genome (nothing to recall), so the run is still going when the
+      // workers crash.
+      dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'RGT', budget: 600, seed: 5, parallelism: 'whole' } });
       session.startEvolve();
       await until(() => (state.evolve.run?.evaluations ?? 0) > 20);
       // Whole runs go to the first free worker: crash both to be sure to hit it.
@@ -185,7 +187,7 @@ describe('session on the real coordinator', () => {
       tracker.crash(1);
       await until(() => state.evolve.run?.status === 'done');
       const alone = new pkg.SearchRun(
-        JSON.stringify({ config: parseCoreConfig(pkg.default_config_json()), algorithm: { preset: 'SPHC-1' }, budget: 600, seed: 5 }),
+        JSON.stringify({ config: parseCoreConfig(pkg.default_config_json()), algorithm: { preset: 'RGT' }, budget: 600, seed: 5 }),
       );
       alone.step(600);
       expect(state.evolve.run!.bestFitness).toBe(alone.best_fitness());

@@ -145,6 +145,7 @@ pub fn invalid_reason(code: u8) -> String {
 #[wasm_bindgen]
 pub struct Core {
     scenario: Scenario,
+    recall: crate::recall::Recall,
 }
 
 #[wasm_bindgen]
@@ -153,7 +154,9 @@ impl Core {
     /// message if it is invalid.
     #[wasm_bindgen(constructor)]
     pub fn new(config_json: &str) -> Result<Core, JsError> {
-        Scenario::from_json(config_json).map(|scenario| Core { scenario }).map_err(|e| JsError::new(&e.to_string()))
+        Scenario::from_json(config_json)
+            .map(|scenario| Core { scenario, recall: crate::recall::Recall::new() })
+            .map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// Genes per genome.
@@ -247,8 +250,10 @@ impl Core {
     }
 
     /// Outcomes of many genomes laid end to end, as `SearchRun.report` takes them: per
-    /// genome its fitness, then (with `describe`) its five behaviour descriptors.
-    pub fn evaluate_outcomes(&self, genomes: &[f64], describe: bool) -> Result<Vec<f64>, JsError> {
+    /// genome its fitness, then (with `describe`) its five behaviour descriptors. Recalled
+    /// where this core remembers a motion that the genome's controller follows, bit for
+    /// bit the simulated outcome (docs/physics.md §10).
+    pub fn evaluate_outcomes(&mut self, genomes: &[f64], describe: bool) -> Result<Vec<f64>, JsError> {
         let dim = self.genome_len();
         if !genomes.len().is_multiple_of(dim) {
             return Err(JsError::new(&format!(
@@ -256,7 +261,7 @@ impl Core {
                 genomes.len()
             )));
         }
-        Ok(crate::experiment::evaluate_rows(&self.scenario, genomes, dim, describe))
+        Ok(crate::experiment::evaluate_rows(&mut self.recall, &self.scenario, genomes, dim, describe))
     }
 
     /// Evaluate one genome and return replay frames (layout in the module docs).
@@ -363,6 +368,18 @@ impl SearchRun {
     /// True when the budget is spent.
     pub fn done(&self) -> bool {
         self.run.driver().is_done()
+    }
+
+    /// Recall evaluations from motions already simulated (the default) or simulate every
+    /// genome; the results are the same bits either way (docs/physics.md §10).
+    pub fn set_recall(&mut self, on: bool) {
+        self.run.set_recall(on);
+    }
+
+    /// `[recalled, simulated]`: this run's evaluations so far, by how they were done here.
+    pub fn recall_counts(&self) -> Vec<f64> {
+        let (recalled, simulated) = self.run.recall_counts();
+        vec![recalled as f64, simulated as f64]
     }
 
     /// Evaluations done so far.

@@ -4,10 +4,11 @@
 //! A lane whose evaluation ends (its last step, or invalid) takes the next genome at once,
 //! so both lanes stay busy; the last evaluation of a batch finishes alone in a scalar world.
 
+use crate::controller::Controller;
 use crate::fitness::DESCRIPTOR_COUNT;
 use crate::math::{F64x2, Real};
 use crate::physics::world::SLOTS;
-use crate::physics::LaneWorld;
+use crate::physics::{LaneWorld, World};
 use crate::scenario::{Evaluation, Progress, Scenario, Simulation};
 
 /// An evaluation in a lane: its index in the batch and its controller and records.
@@ -20,7 +21,7 @@ impl Scenario {
     /// Evaluate every genome of `genomes` (as [`evaluate`](Self::evaluate) does, in lanes).
     pub fn evaluate_batch(&self, genomes: &[&[f64]]) -> Vec<Evaluation> {
         let mut out = vec![None; genomes.len()];
-        self.evaluate_lanes(genomes, false, |k, eval, _| out[k] = Some(eval));
+        self.evaluate_lanes::<false>(genomes, false, &mut |k, eval, _| out[k] = Some(eval));
         out.into_iter().map(|e| e.expect("every genome evaluated")).collect()
     }
 
@@ -28,7 +29,7 @@ impl Scenario {
     /// [`evaluate_described`](Self::evaluate_described) does, in lanes).
     pub fn evaluate_batch_described(&self, genomes: &[&[f64]]) -> Vec<(Evaluation, [f64; DESCRIPTOR_COUNT])> {
         let mut out = vec![None; genomes.len()];
-        self.evaluate_lanes(genomes, true, |k, eval, progress| {
+        self.evaluate_lanes::<false>(genomes, true, &mut |k, eval, progress| {
             let d = progress.descriptors(&eval);
             out[k] = Some((eval, d));
         });
@@ -36,8 +37,15 @@ impl Scenario {
     }
 
     /// Run the genomes through two lanes; `done(k, evaluation, progress)` hears each one
-    /// as it ends, in any order.
-    fn evaluate_lanes(&self, genomes: &[&[f64]], describe: bool, mut done: impl FnMut(usize, Evaluation, &Progress)) {
+    /// as it ends, in any order. `TRAILS`: every evaluation keeps its
+    /// [`Trail`](crate::scenario::Trail) (a separate instance, so that the loop without
+    /// trails carries none of their code).
+    pub(crate) fn evaluate_lanes<const TRAILS: bool>(
+        &self,
+        genomes: &[&[f64]],
+        describe: bool,
+        done: &mut dyn FnMut(usize, Evaluation, Progress),
+    ) {
         let physics = &self.config.physics;
         let (steps, per_tick) = (physics.steps(), physics.steps_per_tick());
         let world0 = self.initial_world();
@@ -50,9 +58,12 @@ impl Scenario {
             // Fill the empty lanes; a refused genome is over at once.
             for (l, slot) in lanes.iter_mut().enumerate() {
                 while slot.is_none() && next < genomes.len() {
-                    let progress = Progress::new(self, genomes[next], describe);
+                    let mut progress = Progress::new(self, genomes[next], describe);
+                    if TRAILS {
+                        progress.keep_trail(steps / per_tick.max(1) + 1);
+                    }
                     if progress.done(self) {
-                        done(next, progress.finish(self), &progress);
+                        done(next, progress.finish(self), progress);
                     } else {
                         world.load(l, &world0.state);
                         set_controls(&progress, l, &mut targets, &mut approach);
@@ -67,11 +78,18 @@ impl Scenario {
                 (alone, _) => {
                     // Nothing left for the other lane: this one finishes in a world of its own.
                     let l = if alone { 0 } else { 1 };
-                    let Lane { index, progress } = lanes[l].take().expect("the lane in use");
+                    let Lane { index, mut progress } = lanes[l].take().expect("the lane in use");
+                    let mut trail = progress.trail.take();
                     let mut sim = Simulation::resume(world.lane_world(l, world0), progress);
-                    sim.advance(self, usize::MAX, |_, _, _| {}, |_| {});
-                    let progress = sim.into_progress();
-                    done(index, progress.finish(self), &progress);
+                    let note = |_: &World, controller: &Controller, sense: &[f64]| {
+                        if let Some(t) = trail.as_mut() {
+                            t.note(sense, controller.active);
+                        }
+                    };
+                    sim.advance(self, usize::MAX, note, |_| {});
+                    let mut progress = sim.into_progress();
+                    progress.trail = trail;
+                    done(index, progress.finish(self), progress);
                     continue;
                 }
             }
@@ -95,6 +113,9 @@ impl Scenario {
                     if progress.tick(self, &view, per_tick) {
                         world.open_force_window(l);
                         set_controls(progress, l, &mut targets, &mut approach);
+                        if TRAILS {
+                            progress.note_tick();
+                        }
                     }
                     ended[l] = progress.steps_done >= steps;
                 }
@@ -102,7 +123,7 @@ impl Scenario {
             for (l, slot) in lanes.iter_mut().enumerate() {
                 if ended[l] {
                     let Lane { index, progress } = slot.take().expect("a lane that ended");
-                    done(index, progress.finish(self), &progress);
+                    done(index, progress.finish(self), progress);
                 }
             }
         }

@@ -16,6 +16,7 @@ pub mod fitness;
 pub mod math;
 pub mod physics;
 pub mod range;
+pub mod recall;
 pub mod rng;
 pub mod scenario;
 pub mod search;

@@ -289,6 +289,25 @@ pub(crate) struct Progress {
     need_effort: bool,
     need_airborne: bool,
     need_lowest: bool,
+    /// What the controller met and chose at every control tick, when it is kept
+    /// ([`Recall`](crate::recall::Recall)).
+    pub(crate) trail: Option<Trail>,
+}
+
+/// The senses at every control tick of a motion, laid end to end, and the rule the
+/// controller made active at each (before the first tick rule 0 is).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Trail {
+    pub(crate) senses: Vec<f64>,
+    pub(crate) rules: Vec<u8>,
+}
+
+impl Trail {
+    /// Add a tick: the senses met there and the rule the controller made active.
+    pub(crate) fn note(&mut self, sense: &[f64], rule: usize) {
+        self.senses.extend_from_slice(sense);
+        self.rules.push(rule as u8);
+    }
 }
 
 impl Progress {
@@ -319,6 +338,22 @@ impl Progress {
             need_effort: uses(|t| matches!(t, Term::Effort)),
             need_airborne: describe || uses(|t| matches!(t, Term::Airtime | Term::Leap)),
             need_lowest: uses(|t| matches!(t, Term::Clearance)),
+            trail: None,
+        }
+    }
+
+    /// Keep the motion's [`Trail`] (room for `ticks` control ticks).
+    pub(crate) fn keep_trail(&mut self, ticks: usize) {
+        let senses = Vec::with_capacity(ticks * self.sense.len());
+        self.trail = Some(Trail { senses, rules: Vec::with_capacity(ticks) });
+    }
+
+    /// Add the tick just taken to the trail, if one is kept. Out of line: the evaluation
+    /// loop that calls it stays as lean as the one that keeps no trail.
+    #[inline(never)]
+    pub(crate) fn note_tick(&mut self) {
+        if let (Some(trail), Some(controller)) = (self.trail.as_mut(), self.controller.as_ref()) {
+            trail.note(&self.sense, controller.active);
         }
     }
 

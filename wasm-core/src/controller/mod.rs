@@ -10,6 +10,8 @@ pub mod sense;
 
 pub use genome::{GenomeLayout, GenomeOps};
 
+use crate::math::same_bits;
+
 /// Number of rules in a controller [paper].
 pub const RULES: usize = 10;
 
@@ -144,6 +146,17 @@ impl Controller {
     /// Servo approach fraction of the active rule for one step (after [`prepare`](Self::prepare)).
     pub fn active_approach(&self) -> f64 {
         self.approach[self.active]
+    }
+
+    /// True when rule `rule` asks for exactly what `other`'s rule `other_rule` asks for:
+    /// the same bits in every target angle and in the approach fraction (both prepared
+    /// for the same step), so the servo cannot tell them apart.
+    pub fn same_response(&self, rule: usize, other: &Controller, other_rule: usize) -> bool {
+        self.approach[rule].to_bits() == other.approach[other_rule].to_bits()
+            && same_bits(
+                &self.targets[rule * self.rods..(rule + 1) * self.rods],
+                &other.targets[other_rule * other.rods..(other_rule + 1) * other.rods],
+            )
     }
 }
 

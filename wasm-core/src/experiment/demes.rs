@@ -18,6 +18,7 @@
 //! of a [`super::Run`] is cut the same way and never told).
 
 use super::RunSpec;
+use crate::recall::Recall;
 use crate::scenario::Scenario;
 use crate::search::dga::{route_migrants, Deme, DgaParams, Migrant, DEFAULT_MIGRATION_INTERVAL};
 use crate::search::select::DEFAULT_SELECTION_PRESSURE;
@@ -53,6 +54,7 @@ pub struct DemeGroup {
     best_fitness: f64,
     best_index: usize,
     best_genome: Vec<f64>,
+    recall: Recall,
 }
 
 /// Evaluations of one epoch: `(global index, fitness)`, fitness −∞ when invalid.
@@ -88,6 +90,7 @@ impl DemeGroup {
             best_fitness: f64::NEG_INFINITY,
             best_index: usize::MAX,
             best_genome: Vec::new(),
+            recall: Recall::new(),
         })
     }
 
@@ -121,7 +124,7 @@ impl DemeGroup {
         let index = |r: usize| self.params.evaluation_index(deme.index(), first + r);
         let rows: Vec<&[f64]> =
             batch.rows().enumerate().filter(|&(r, _)| index(r) < self.budget).map(|(_, g)| g).collect();
-        let mut evaluated = self.scenario.evaluate_batch(&rows).into_iter();
+        let mut evaluated = self.recall.evaluate_batch(&self.scenario, &rows, false).into_iter().map(|e| e.0);
         for (r, genes) in batch.rows().enumerate() {
             let index = index(r);
             if index >= self.budget {

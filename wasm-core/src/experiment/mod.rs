@@ -3,6 +3,7 @@
 
 pub mod demes;
 
+use crate::recall::Recall;
 use crate::scenario::{Config, Scenario};
 use crate::search::archive::Grid;
 use crate::search::driver::{Climb, Driver};
@@ -63,6 +64,7 @@ pub struct RunSpec {
 pub struct Run {
     scenario: Scenario,
     driver: Driver,
+    recall: Recall,
 }
 
 impl Run {
@@ -89,7 +91,7 @@ impl Run {
             }
             None => Driver::new(algorithm.build(dim)?, dim, spec.budget, spec.seed),
         };
-        Ok(Run { driver, scenario })
+        Ok(Run { driver, scenario, recall: Recall::new() })
     }
 
     /// Parse a [`RunSpec`] from JSON and start it.
@@ -108,6 +110,17 @@ impl Run {
         &self.driver
     }
 
+    /// Recall evaluations from motions already simulated (the default) or simulate every
+    /// genome ([`Recall`]); the results are the same bits either way.
+    pub fn set_recall(&mut self, on: bool) {
+        self.recall.set_enabled(on);
+    }
+
+    /// Evaluations of this run recalled and simulated so far ([`Recall::counts`]).
+    pub fn recall_counts(&self) -> (u64, u64) {
+        self.recall.counts()
+    }
+
     /// Evaluate up to `max_evaluations` more candidates here; returns how many were done.
     /// Stops at batch boundaries only when the budget ends, so a generation is never split
     /// across calls in a way that changes results.
@@ -117,7 +130,8 @@ impl Run {
         let describes = self.driver.describes();
         while !self.driver.is_done() && self.driver.evaluations() - start < max_evaluations {
             let Some(batch) = self.driver.next_batch(&ops) else { break };
-            let outcomes = evaluate_rows(&self.scenario, batch.genes.as_slice(), batch.dim, describes);
+            let outcomes =
+                evaluate_rows(&mut self.recall, &self.scenario, batch.genes.as_slice(), batch.dim, describes);
             // The batch came from this driver and every row got its outcome: cannot fail.
             self.driver.report_outcomes(&ops, &outcomes).expect("a full report of the driver's own batch");
         }
@@ -155,9 +169,9 @@ impl Run {
     /// rounds ahead, without moving the run ([`Driver::climb`]); each round's rows in lanes.
     pub fn climb(&mut self, shard: usize, shards: usize, max_rounds: usize) -> Result<Climb, String> {
         let ops = self.scenario.ops().clone();
-        let scenario = &self.scenario;
+        let (scenario, recall) = (&self.scenario, &mut self.recall);
         self.driver.climb_rows(&ops, shard, shards, max_rounds, &mut |rows| {
-            scenario.evaluate_batch(rows).iter().map(|e| e.fitness).collect()
+            recall.evaluate_batch(scenario, rows, false).iter().map(|e| e.0.fitness).collect()
         })
     }
 
@@ -171,18 +185,17 @@ impl Run {
 
 /// Outcomes of genomes laid end to end (`dim` genes each): per row the fitness, then its
 /// behaviour descriptors when `describe` (what [`Run::report`] takes from any worker).
-/// Evaluated two at a time in SIMD lanes ([`Scenario::evaluate_batch`]).
-pub fn evaluate_rows(scenario: &Scenario, genes: &[f64], dim: usize, describe: bool) -> Vec<f64> {
+/// Recalled where `recall` can, the rest evaluated two at a time in SIMD lanes
+/// ([`Scenario::evaluate_batch`]).
+pub fn evaluate_rows(recall: &mut Recall, scenario: &Scenario, genes: &[f64], dim: usize, describe: bool) -> Vec<f64> {
     let stride = if describe { 1 + crate::fitness::DESCRIPTOR_COUNT } else { 1 };
     let mut out = Vec::with_capacity(genes.len() / dim.max(1) * stride);
     let rows: Vec<&[f64]> = genes.chunks_exact(dim.max(1)).collect();
-    if describe {
-        for (eval, d) in scenario.evaluate_batch_described(&rows) {
-            out.push(eval.fitness);
+    for (eval, d) in recall.evaluate_batch(scenario, &rows, describe) {
+        out.push(eval.fitness);
+        if describe {
             out.extend_from_slice(&d);
         }
-    } else {
-        out.extend(scenario.evaluate_batch(&rows).iter().map(|e| e.fitness));
     }
     out
 }
@@ -216,6 +229,30 @@ mod tests {
         }
         assert_eq!(whole.driver().curve(), outside.driver().curve());
         assert_eq!(whole.driver().curve().len(), 450);
+    }
+
+    /// Every algorithm's run is the same bits with evaluations recalled and with every
+    /// genome simulated, and the searches that copy and perturb recall most of theirs.
+    #[test]
+    fn recalled_runs_equal_simulated_runs_for_every_algorithm() {
+        for name in preset_names() {
+            let mut spec = spec(name, 700);
+            spec.config.physics.duration = 0.5;
+            let mut simulated = Run::new(&spec).unwrap();
+            simulated.set_recall(false);
+            simulated.step(usize::MAX);
+            let mut recalled = Run::new(&spec).unwrap();
+            recalled.step(usize::MAX);
+            let bits = |r: &Run| r.driver().curve().iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&recalled), bits(&simulated), "{name}");
+            assert_eq!(recalled.driver().best_genome(), simulated.driver().best_genome(), "{name}");
+            assert_eq!(simulated.recall_counts(), (0, 700), "{name}");
+            let (hits, misses) = recalled.recall_counts();
+            assert_eq!(hits + misses, 700, "{name}");
+            if name.starts_with("SPHC") || name.starts_with("SHC") {
+                assert!(hits > 350, "{name}: recalled {hits} of 700");
+            }
+        }
     }
 
     #[test]

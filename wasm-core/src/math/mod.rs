@@ -180,6 +180,11 @@ pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
     R::select(x.lt(lo), lo, R::select(x.gt(hi), hi, x))
 }
 
+/// True when `a` and `b` hold the same values bit for bit (so −0 differs from +0).
+pub fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -20,6 +20,7 @@
 use super::archive::{Archive, Grid};
 use super::{Batch, Operators, Search};
 use crate::fitness::DESCRIPTOR_COUNT;
+use crate::math::same_bits;
 use crate::rng::Rng;
 
 /// The outcome of a run.
@@ -73,11 +74,6 @@ pub fn checkpoints(curve: &[f64], every: usize) -> Vec<Checkpoint> {
 /// asked rows (a row's lineage stays on one shard), the shards in order.
 pub fn shard_rows(asked: usize, rows: usize, shard: usize, shards: usize) -> core::ops::Range<usize> {
     (asked * shard / shards).min(rows)..(asked * (shard + 1) / shards).min(rows)
-}
-
-/// True when `a` and `b` hold the same values bit for bit.
-fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// A row of this shard of the round after `batch`, asked of a copy of the search told
