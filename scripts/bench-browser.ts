@@ -1,7 +1,7 @@
 /**
  * Browser throughput against the core's own single-thread rate, in one run:
  *
- *   npm run bench:browser [-- --budget 40000 --reps 2 --compare-runs 4 --compare-budget 5000]
+ *   npm run bench:browser [-- --budget 40000 --reps 2 --compare-runs 4 --compare-budget 5000 --study-budget 4000 --figure10]
  *
  * Workloads (Mr. Star-Man jump, default physics, SPHC-1, seed 0):
  * - "Evolve, 1 worker" and "Evolve, 2 workers": one run of `budget` evaluations started
@@ -23,7 +23,9 @@
  * time during each run (Chrome's `Performance.getMetrics`), the messages per 1,000
  * evaluations of each parallelism on the Node coordinator, and the speed goals (a
  * 40,000-evaluation run in under 2 s; the study's Figure 10, 19 presets × 10 runs ×
- * 40,000, in under 5 minutes, extrapolated from the Compare view's rate). The browser's
+ * 40,000, in under 5 minutes, extrapolated from each study preset's own rate in Node, one run
+ * of `study-budget`, times the Compare view's gain on 2 workers; with `--figure10` also run
+ * in the Compare view, 19 presets × 10 runs × 40,000, and timed). The browser's
  * best fitness must equal the direct run's, or the benchmark fails; the rates themselves
  * never fail it.
  */
@@ -45,6 +47,8 @@ const { values } = parseArgs({
     reps: { type: 'string' },
     'compare-runs': { type: 'string' },
     'compare-budget': { type: 'string' },
+    'study-budget': { type: 'string' },
+    figure10: { type: 'boolean' },
     port: { type: 'string' },
   },
   strict: true,
@@ -53,6 +57,8 @@ const budget = Number(values.budget ?? 40_000);
 const reps = Number(values.reps ?? 2);
 const compareRuns = Number(values['compare-runs'] ?? 4);
 const compareBudget = Number(values['compare-budget'] ?? 5000);
+const studyBudget = Number(values['study-budget'] ?? 4000);
+const runFigure10 = values.figure10 === true;
 const port = Number(values.port ?? 4181);
 const PRESET = 'SPHC-1';
 
@@ -94,6 +100,25 @@ function nodeDirect(runs: number, b: number): Sample {
   }
   const ms = performance.now() - t0;
   return { evalsPerSecond: (runs * b) / (ms / 1000), best };
+}
+
+/**
+ * Each of the study's 19 presets (the first 19 of the preset list: RG&T and Table 2), one
+ * run of `b` (seed 0) stepped in this thread: its evaluations/s and the share of them
+ * recalled from a parent's motion (docs/physics.md §10), which differs widely between
+ * algorithms, so that no single preset's rate stands for Figure 10.
+ */
+function studyRates(b: number): { preset: string; rate: number; recalled: number }[] {
+  const names = (JSON.parse(core.algorithm_presets_json()) as { name: string }[]).map((p) => p.name).slice(0, 19);
+  return names.map((preset) => {
+    const run = new core.SearchRun(JSON.stringify({ config, algorithm: { preset }, budget: b, seed: 0 }));
+    const t0 = performance.now();
+    while (!run.done()) run.step(1000);
+    const ms = performance.now() - t0;
+    const [recalled = 0] = run.recall_counts();
+    run.free();
+    return { preset, rate: b / (ms / 1000), recalled: recalled / b };
+  });
 }
 
 // ---------- Node coordinator: messages per parallelism ----------
@@ -252,6 +277,21 @@ async function browserCompare(page: Page, workers: number): Promise<Sample> {
   };
 }
 
+/** The study's Figure 10 itself in the Compare view on 2 workers: every study preset, 10 runs of 40,000. */
+async function browserFigure10(page: Page): Promise<{ seconds: number; evaluations: number }> {
+  await openPage(page, 2);
+  await page.click('#tab-compare');
+  await page.click('[data-select="none"]');
+  const names = (JSON.parse(core.algorithm_presets_json()) as { name: string }[]).map((p) => p.name).slice(0, 19);
+  for (const name of names) await page.check(`#compare-presets input[data-preset="${name}"]`);
+  await page.fill('#compare-runs', '10');
+  await page.fill('#compare-budget', '40000');
+  await page.click('#compare-start');
+  await page.waitForSelector('#compare-progress[data-status="done"]', { timeout: 3_600_000 });
+  const d = await pageDebug(page);
+  return { seconds: d.compare.elapsedMs / 1000, evaluations: d.compare.evaluations };
+}
+
 // ---------- run ----------
 const server = await preview({ preview: { port, strictPort: true, host: '127.0.0.1' }, logLevel: 'warn' });
 const browser = await chromium.launch({
@@ -268,6 +308,8 @@ const bracket = (k: BrowserKey, before: Sample, browserSample: Sample, after: Sa
 };
 /** Per rep: the Evolve view's 2-worker ratio over the two-threads ratio. */
 const ceiling: number[] = [];
+let study: { preset: string; rate: number; recalled: number }[] = [];
+let figure10Run: { seconds: number; evaluations: number } | undefined;
 let split: ReturnType<typeof lineageSplit> | undefined;
 const profiles: { mode: Parallelism; workers: number; messages: number; bytes: number; rate: number }[] = [];
 try {
@@ -317,6 +359,8 @@ try {
   }
   // The lineage split: ~40 rounds (about 100 ms of a worker's work) per exchange.
   split = lineageSplit(Math.min(budget, 20_000), 40);
+  study = studyRates(studyBudget);
+  if (runFigure10) figure10Run = await browserFigure10(page);
   // Messages per parallelism, on the Node coordinator (a shorter run: the counts scale).
   const profileBudget = Math.min(budget, 10_000);
   for (const [mode, workers] of [
@@ -379,11 +423,25 @@ console.log(
     `${ratios.evolve2.map((v, i) => `${Math.round((100 * v) / ratios.compare2[i]!)} %`).join(', ')} of the Compare view.`,
 );
 const figure10 = 19 * 10 * 40_000;
+// Figure 10's time: every preset's 400,000 evaluations at its own single-thread rate, times
+// what the Compare view's 2 workers gave over one thread (the median rep).
+const compareGain = [...ratios.compare2].sort((a, b) => a - b)[Math.floor(ratios.compare2.length / 2)] ?? 1;
+const figure10Seconds = study.reduce((t, p) => t + (10 * 40_000) / p.rate, 0) / compareGain;
+console.log(`\nThe study's presets, one run of ${n(studyBudget)} each (seed 0), direct in Node, one thread:\n`);
+console.log('| preset | eval/s | recalled |');
+console.log('|---|---:|---:|');
+for (const p of study) console.log(`| ${p.preset} | ${n(p.rate)} | ${pct(p.recalled)} |`);
 console.log(
   `\nGoals: one 40,000-evaluation run on 2 workers took ${(40_000 / best('evolve2').evalsPerSecond).toFixed(1)} s (goal: under 2 s); ` +
-    `Figure 10 (19 presets × 10 runs × 40,000 = ${n(figure10)} evaluations) at the Compare view's best rate would take ` +
-    `${(figure10 / best('compare2').evalsPerSecond / 60).toFixed(1)} min (goal: under 5 min; extrapolated, not run).`,
+    `Figure 10 (19 presets × 10 runs × 40,000 = ${n(figure10)} evaluations), each preset at its own rate above times the ` +
+    `Compare view's ${compareGain.toFixed(2)}× on 2 workers, would take ${(figure10Seconds / 60).toFixed(1)} min ` +
+    `(goal: under 5 min; extrapolated, not run${studyBudget < 40_000 ? `; runs of ${n(studyBudget)} recall less than runs of 40,000, so this errs long` : ''}).`,
 );
+if (figure10Run)
+  console.log(
+    `\nFigure 10 run in the Compare view on 2 workers (--figure10): ${n(figure10Run.evaluations)} evaluations in ` +
+      `${(figure10Run.seconds / 60).toFixed(1)} min (${n(figure10Run.evaluations / figure10Run.seconds)} evaluations/s; goal: under 5 min).`,
+  );
 if (split)
   console.log(
     `\nThe lineage split itself (one thread, ${split.exchanges} exchanges of 40 rounds): all ten rows climbed by one replica take ` +

@@ -294,21 +294,28 @@ async function wasmBench() {
     return { sink, evals };
   });
   // The product's workload: a search, whose children are near copies of their parents, so
-  // the two lanes part ways less often than with random genomes.
+  // the two lanes part ways less often than with random genomes, and most children are
+  // recalled from their parents' motions (docs/physics.md §10) unless `recall` is false.
   const searchSpec = JSON.stringify({ config, algorithm: { preset: SEARCH_PRESET }, budget: SEARCH_BUDGET, seed: 0 });
-  const search = (module) => {
+  let recallCounts = null;
+  const search = (module, recall = true) => {
     const run = new module.SearchRun(searchSpec);
+    if (!recall) run.set_recall(false);
     while (!run.done()) run.step(1000);
     const best = run.best_fitness();
+    if (recall && run.recall_counts) recallCounts = Array.from(run.recall_counts());
     run.free();
     return best;
   };
-  if (search(baselinePkgModule) !== search(pkg))
+  const searchBest = search(baselinePkgModule);
+  if (searchBest !== search(pkg) || searchBest !== search(pkg, false))
     throw new Error(`WASM: the ${SEARCH_PRESET} run differs from the core of ${BASELINE_COMMIT}`);
   say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations, core of ${BASELINE_COMMIT} (v3 scalar)`);
   const searchBefore = timed('search (v3)', () => ({ sink: search(baselinePkgModule), evals: SEARCH_BUDGET }));
-  say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations (its generations in lanes)`);
-  const searchLanes = timed('search', () => ({ sink: search(pkg), evals: SEARCH_BUDGET }));
+  say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations (its generations in lanes, nothing recalled)`);
+  const searchLanes = timed('search', () => ({ sink: search(pkg, false), evals: SEARCH_BUDGET }));
+  say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations (in lanes, children recalled)`);
+  const searchRecall = timed('search (recall)', () => ({ sink: search(pkg), evals: SEARCH_BUDGET }));
   const common = {
     genomes: GENOMES,
     stepsPerEval: Math.round(config.physics.duration / config.physics.dt),
@@ -353,6 +360,16 @@ async function wasmBench() {
       otherLoad: searchLanes.otherLoad,
       nicedLoad: searchLanes.nicedLoad,
     },
+    {
+      engine: `wasm (${SEARCH_PRESET} run, lanes and recall)`,
+      ...searchRecall.result,
+      ...common,
+      meanFitness: Number.NaN,
+      fitnessHash: null,
+      recalled: recallCounts ? recallCounts[0] : null,
+      otherLoad: searchRecall.otherLoad,
+      nicedLoad: searchRecall.nicedLoad,
+    },
   ];
 }
 
@@ -393,7 +410,7 @@ async function round() {
   say('native core, batches in SIMD lanes');
   const lanesRun = sampled(() => runJson(NATIVE_BIN, [...args, '--lanes']));
   const nativeLanes = { ...lanesRun.result, otherLoad: lanesRun.otherLoad, nicedLoad: lanesRun.nicedLoad };
-  const [wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes] = await wasmBench();
+  const [wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, searchRecall] = await wasmBench();
   const rapier = [];
   if (RAPIER_BIN) {
     say('rapier2d-f64, default solver');
@@ -403,7 +420,7 @@ async function round() {
     const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
     rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
   }
-  return { native, nativeLanes, wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, rapier };
+  return { native, nativeLanes, wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, searchRecall, rapier };
 }
 
 const rounds = [];
@@ -436,6 +453,7 @@ const wasm = acrossRounds((r) => r.wasm);
 const wasmBatch = acrossRounds((r) => r.wasmBatch);
 const searchBaseline = acrossRounds((r) => r.searchBaseline);
 const searchLanes = acrossRounds((r) => r.searchLanes);
+const searchRecall = acrossRounds((r) => r.searchRecall);
 const rapier = rounds[0].rapier.map((_, i) => acrossRounds((r) => r.rapier[i]));
 const load1 = os.loadavg();
 
@@ -449,6 +467,7 @@ const rows = [
   { label: `WASM core, evaluate_batch ×${BATCH} (lanes)`, ...wasmBatch },
   { label: `WASM core of ${BASELINE_COMMIT}, a ${SEARCH_PRESET} run (v3 scalar)`, ...searchBaseline },
   { label: `WASM core, a ${SEARCH_PRESET} run (lanes)`, ...searchLanes },
+  { label: `WASM core, a ${SEARCH_PRESET} run (lanes and recall)`, ...searchRecall },
   ...rapier,
 ];
 const rapierDefault = rapier[0];
@@ -466,6 +485,7 @@ const R = {
   wasmBatch: (r) => r.wasmBatch,
   searchBaseline: (r) => r.searchBaseline,
   searchLanes: (r) => r.searchLanes,
+  searchRecall: (r) => r.searchRecall,
   rapier: (r) => r.rapier[0],
   rapierTuned: (r) => r.rapier[1],
 };
@@ -474,6 +494,7 @@ const ratioDetail = {
   wasmLanesOverBaseline: ratioAcross(R.wasmBatch, R.wasmBaseline),
   wasmScalarOverBaseline: ratioAcross(R.wasm, R.wasmBaseline),
   searchLanesOverBaseline: ratioAcross(R.searchLanes, R.searchBaseline),
+  searchRecallOverBaseline: ratioAcross(R.searchRecall, R.searchBaseline),
   nativeLanesOverScalar: ratioAcross(R.nativeLanes, R.native),
   wasmLanesOverRapier: ratioAcross(R.wasmBatch, R.rapier),
   wasmOverNative: ratioAcross(R.wasm, R.native),
@@ -500,6 +521,11 @@ const targets = {
     target: TARGET_LANES_OVER_BASELINE,
     value: ratios.wasmLanesOverBaseline,
     met: ratios.wasmLanesOverBaseline >= TARGET_LANES_OVER_BASELINE,
+  },
+  searchRecallOverBaseline: {
+    target: TARGET_LANES_OVER_BASELINE,
+    value: ratios.searchRecallOverBaseline,
+    met: ratios.searchRecallOverBaseline >= TARGET_LANES_OVER_BASELINE,
   },
   wasmEvalsPerSec: {
     target: TARGET_WASM_EVALS,
@@ -550,6 +576,10 @@ lines.push(
   `lanes / v3 scalar, WASM  ${rounded(ratioDetail.wasmLanesOverBaseline, 2)}; scalar / v3 scalar ${rounded(ratioDetail.wasmScalarOverBaseline, 2)}`,
 );
 lines.push(`${SEARCH_PRESET} run, lanes / v3 scalar, WASM  ${rounded(ratioDetail.searchLanesOverBaseline, 2)}`);
+lines.push(
+  `${SEARCH_PRESET} run, lanes and recall / v3 scalar, WASM  ${rounded(ratioDetail.searchRecallOverBaseline, 2)}; ` +
+    `${fmt(rounds[0].searchRecall.recalled)} of ${fmt(SEARCH_BUDGET)} evaluations recalled`,
+);
 lines.push(`lanes / scalar, native   ${rounded(ratioDetail.nativeLanesOverScalar, 2)}`);
 lines.push(`WASM lanes / rapier2d    ${rounded(ratioDetail.wasmLanesOverRapier, 1)}`);
 lines.push(`WASM / native            ${rounded(ratioDetail.wasmOverNative, 2)}; batch: ${rounded(ratioDetail.wasmBatchOverNative, 2)}`);
@@ -571,7 +601,10 @@ lines.push(
   `target: WASM lanes ≥ ${TARGET_LANES_OVER_BASELINE}× v3 scalar     ${verdict(targets.wasmLanesOverBaseline.met)} (${fmt(ratios.wasmLanesOverBaseline, 2)}×; against this build's scalar ${fmt(ratios.wasmLanesOverScalar, 2)}×)`,
 );
 lines.push(
-  `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasmBatch.evalsPerSec)}/s, lanes)`,
+  `target: a ${SEARCH_PRESET} run ≥ ${TARGET_LANES_OVER_BASELINE}× v3 scalar    ${verdict(targets.searchRecallOverBaseline.met)} (${fmt(ratios.searchRecallOverBaseline, 2)}×, lanes and recall; ${fmt(ratios.searchLanesOverBaseline, 2)}× with nothing recalled)`,
+);
+lines.push(
+  `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasmBatch.evalsPerSec)}/s, lanes; ${fmt(searchRecall.evalsPerSec)}/s in a ${SEARCH_PRESET} run)`,
 );
 if (targets.wasmOverRapier) {
   lines.push(
