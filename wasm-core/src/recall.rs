@@ -12,41 +12,71 @@
 //! the parent's path, so most children are recalled for the cost of their controller's
 //! ticks instead of simulated.
 //!
-//! The reference of a genome is the remembered one that differs from it in the fewest
-//! genes; any reference gives the same bits, so which one is found only decides the speed.
+//! The reference of a genome is the remembered motion whose genome differs from it in the
+//! fewest rules; any reference gives the same bits, so which one is found only decides the
+//! speed. When fewer than [`RANKED`] rules differ, only those rules are scored at each tick:
+//! the path keeps, per tick, its controller's best rules there, and the best of them that
+//! the genome shares stands in for every rule it shares.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
-use crate::controller::Controller;
+use crate::controller::{Controller, GenomeLayout, RULES};
 use crate::fitness::DESCRIPTOR_COUNT;
-use crate::math::same_bits;
+use crate::math::{hash_bits, same_bits};
 use crate::scenario::{Evaluation, Progress, Scenario, Trail};
 
-/// Remembered evaluations; the least recently used goes first. 64 holds a population of
-/// the study's sizes (10–100) and their latest children.
-const CAPACITY: usize = 64;
-/// Most bytes of trails kept (long motions keep fewer entries, at least [`FEWEST`]); the
-/// default problem's trails take about 100 kB each.
-const TRAIL_BYTES: usize = 16 << 20;
+/// Remembered genomes; the least recently used goes first. 256 holds a population of the
+/// study's sizes (10–100) and its latest children (with 64, GGA-2 recalled 89% of a run of
+/// 40,000 instead of 96%; a lookup passes over every entry).
+const CAPACITY: usize = 256;
+/// Most bytes of paths kept, were every entry on a path of its own (long motions keep
+/// fewer entries, at least [`FEWEST`]); a path of the default problem takes about 140 kB
+/// with its ranking.
+const TRAIL_BYTES: usize = 32 << 20;
 /// Fewest entries kept, however long the motions.
 const FEWEST: usize = 8;
+/// Best rules a path keeps per tick ([`Ranked`]): a genome that differs from the path's in
+/// fewer rules is followed by scoring only its own rules.
+const RANKED: usize = 4;
 
-/// An evaluated motion's path: its controller (prepared for the step) and its [`Trail`].
-#[derive(Debug)]
-struct Path {
-    controller: Controller,
-    trail: Trail,
+/// At one tick of a path, its controller's best rules: up to [`RANKED`] rules whose box
+/// holds the senses (score ≥ 0), best first and the lowest index first among equal scores;
+/// fewer than [`RANKED`] are all there were.
+#[derive(Clone, Copy, Debug)]
+struct Ranked {
+    scores: [f64; RANKED],
+    rules: [u8; RANKED],
+    count: u8,
 }
 
-/// A remembered genome: its path (shared by every genome recalled from it), evaluation and
-/// descriptors (when measured).
-#[derive(Clone, Debug)]
-struct Entry {
+/// A simulated motion: the genome that made it and its hash per rule, its controller
+/// (prepared for the step), [`Trail`], evaluation and descriptors (when measured).
+#[derive(Debug)]
+struct Path {
     genome: Vec<f64>,
-    path: Arc<Path>,
+    rule_hashes: [u32; RULES],
+    controller: Controller,
+    trail: Trail,
+    /// Per tick, the best rules there; ranked the first time a genome is followed by them.
+    ranking: OnceLock<Vec<Ranked>>,
     eval: Evaluation,
     descriptors: Option<[f64; DESCRIPTOR_COUNT]>,
+}
+
+/// A remembered genome and the path it moves along (its own, or the one it was recalled
+/// from: a search's next children are near copies of it).
+#[derive(Clone, Debug)]
+struct Entry {
+    rule_hashes: [u32; RULES],
+    /// Hash of rule 1's response genes (the path's: nothing else is recalled from it).
+    start_hash: u32,
+    /// Of the whole genome ([`Key`]).
+    hash: u64,
+    /// The path measured the behaviour descriptors.
+    described: bool,
     used: u64,
+    genome: Vec<f64>,
+    path: Arc<Path>,
 }
 
 /// The remembered evaluations of one scenario (a search run's, or a worker's).
@@ -97,10 +127,10 @@ impl Recall {
         let mut out: Vec<Option<(Evaluation, [f64; DESCRIPTOR_COUNT])>> = vec![None; genomes.len()];
         let mut missed = Vec::new();
         if self.enabled {
-            // Entries kept: as many whole trails of this scenario as the bytes allow.
+            // Motions kept: as many whole trails of this scenario as the bytes allow.
             let physics = &scenario.config.physics;
-            let trail_bytes =
-                (physics.steps() / physics.steps_per_tick().max(1) + 1) * (8 * scenario.layout.senses + 1);
+            let per_tick = 8 * scenario.layout.senses + 1 + std::mem::size_of::<Ranked>();
+            let trail_bytes = (physics.steps() / physics.steps_per_tick().max(1) + 1) * per_tick;
             self.capacity = (TRAIL_BYTES / trail_bytes.max(1)).clamp(FEWEST, CAPACITY);
             self.entries.truncate(self.capacity);
             for (k, genome) in genomes.iter().enumerate() {
@@ -130,8 +160,12 @@ impl Recall {
         for (k, eval, d, progress) in simulated {
             let row = missed[k];
             if let (Some(controller), Some(trail)) = (progress.controller, progress.trail) {
-                let path = Arc::new(Path { controller, trail });
-                self.remember(genomes[row], path, &eval, describe.then_some(d));
+                let key = Key::of(&scenario.layout, genomes[row]);
+                let (genome, rule_hashes, descriptors) =
+                    (genomes[row].to_vec(), key.rule_hashes, describe.then_some(d));
+                let eval = eval.clone();
+                let path = Path { genome, rule_hashes, controller, trail, ranking: OnceLock::new(), eval, descriptors };
+                self.remember(genomes[row], key, Arc::new(path));
             }
             out[row] = Some((eval, d));
         }
@@ -147,71 +181,117 @@ impl Recall {
         genome: &[f64],
         describe: bool,
     ) -> Option<(Evaluation, [f64; DESCRIPTOR_COUNT])> {
-        // Rule 1 acts from t = 0, so a remembered genome with other genes for its response
-        // cannot be followed (one whose genes clip to the same response is passed over).
         let layout = &scenario.layout;
-        let first = layout.target_offset(0, 0)..layout.tau_offset(0) + 1;
-        let nearest = self.nearest(genome, first)?;
-        let entry = &self.entries[nearest];
-        if describe && entry.descriptors.is_none() {
-            return None;
-        }
-        let same = same_bits(&entry.genome, genome) || follows(scenario, genome, &entry.path);
+        let key = Key::of(layout, genome);
+        let nearest = self.nearest(layout, genome, &key, describe)?;
         self.clock += 1;
         self.entries[nearest].used = self.clock;
+        let path = self.entries[nearest].path.clone();
+        let changed = changed_rules(layout, genome, &key.rule_hashes, &path);
+        let same = if changed.is_empty() {
+            true
+        } else if changed.len() < RANKED {
+            follows_changed(scenario, genome, &path, &changed)
+        } else {
+            follows(scenario, genome, &path)
+        };
         if !same {
             return None;
         }
-        let found = &self.entries[nearest];
-        let (path, eval, descriptors) = (found.path.clone(), found.eval.clone(), found.descriptors);
         self.recalled += 1;
-        self.remember(genome, path, &eval, descriptors);
-        Some((eval, descriptors.unwrap_or([f64::NAN; DESCRIPTOR_COUNT])))
+        let found = (path.eval.clone(), path.descriptors.unwrap_or([f64::NAN; DESCRIPTOR_COUNT]));
+        self.remember(genome, key, path);
+        Some(found)
     }
 
-    /// The remembered genome that differs from `genome` in the fewest genes (the first
-    /// such) among those with its length and the same bits in the genes of `first`.
-    fn nearest(&self, genome: &[f64], first: core::ops::Range<usize>) -> Option<usize> {
-        let mut best: Option<(usize, usize)> = None;
+    /// The remembered genome that differs from `genome` (its [`Key`] `key`) in the fewest
+    /// rules, the most recently used among those, passing over paths without descriptors
+    /// when they are asked for. Rule 1 acts from t = 0, so only a path whose genome has
+    /// `genome`'s response genes for it can be followed (one whose genes clip to the same
+    /// response is passed over).
+    fn nearest(&self, layout: &GenomeLayout, genome: &[f64], key: &Key, describe: bool) -> Option<usize> {
+        let mut best: Option<(usize, usize, u64)> = None;
         for (i, e) in self.entries.iter().enumerate() {
-            if e.genome.len() != genome.len() || !same_bits(&e.genome[first.clone()], &genome[first.clone()]) {
+            if e.start_hash != key.start_hash || (describe && !e.described) {
                 continue;
             }
-            let limit = best.map_or(usize::MAX, |b| b.1);
-            let mut differ = 0;
-            for (a, b) in e.genome.iter().zip(genome) {
-                differ += (a.to_bits() != b.to_bits()) as usize;
-                if differ >= limit {
-                    break;
-                }
-            }
-            if differ < limit {
-                best = Some((i, differ));
+            let differ = key.rule_hashes.iter().zip(&e.rule_hashes).filter(|(a, b)| a != b).count();
+            if best.is_none_or(|(_, d, used)| differ < d || (differ == d && e.used > used)) {
+                best = Some((i, differ, e.used));
             }
         }
-        best.map(|b| b.0)
+        let (i, _, _) = best?;
+        let start = start_genes(layout);
+        let e = &self.entries[i];
+        (e.genome.len() == genome.len() && same_bits(&e.genome[start.clone()], &genome[start])).then_some(i)
     }
 
-    /// Remember `genome` as moving along `path` to `eval`; the least recently used entry
-    /// goes when the memory is full, and an entry of the same genome is replaced.
-    fn remember(
-        &mut self,
-        genome: &[f64],
-        path: Arc<Path>,
-        eval: &Evaluation,
-        descriptors: Option<[f64; DESCRIPTOR_COUNT]>,
-    ) {
+    /// Remember `genome` (its [`Key`] `key`) as moving along `path`; the least recently
+    /// used entry goes when the memory is full, and an entry of the same genome is
+    /// replaced.
+    fn remember(&mut self, genome: &[f64], key: Key, path: Arc<Path>) {
         self.clock += 1;
-        let entry = Entry { genome: genome.to_vec(), path, eval: eval.clone(), descriptors, used: self.clock };
-        if let Some(i) = self.entries.iter().position(|e| same_bits(&e.genome, genome)) {
-            let kept = self.entries[i].descriptors;
-            self.entries[i] = Entry { descriptors: entry.descriptors.or(kept), ..entry };
-        } else if self.entries.len() < self.capacity {
+        let same = |e: &Entry| e.hash == key.hash && same_bits(&e.genome, genome);
+        if let Some(i) = self.entries.iter().position(same) {
+            let e = &mut self.entries[i];
+            // A path with descriptors stays (the same motion, measured further).
+            if path.descriptors.is_some() || !e.described {
+                e.described = path.descriptors.is_some();
+                e.path = path;
+            }
+            e.used = self.clock;
+            return;
+        }
+        let entry = Entry {
+            rule_hashes: key.rule_hashes,
+            start_hash: key.start_hash,
+            hash: key.hash,
+            described: path.descriptors.is_some(),
+            used: self.clock,
+            genome: genome.to_vec(),
+            path,
+        };
+        if self.entries.len() < self.capacity {
             self.entries.push(entry);
         } else if let Some(i) = (0..self.entries.len()).min_by_key(|&i| self.entries[i].used) {
             self.entries[i] = entry;
         }
     }
+}
+
+/// What a genome is looked up by: a hash of each rule's genes (their bits; rules with
+/// other hashes differ, rules with the same hash are compared gene by gene before they
+/// count as the same) and of rule 1's response genes.
+#[derive(Clone, Copy, Debug)]
+struct Key {
+    rule_hashes: [u32; RULES],
+    start_hash: u32,
+    /// Of the whole genome.
+    hash: u64,
+}
+
+impl Key {
+    fn of(layout: &GenomeLayout, genome: &[f64]) -> Key {
+        let mut rule_hashes = [0u32; RULES];
+        for (h, genes) in rule_hashes.iter_mut().zip(genome.chunks(layout.rule_len.max(1))) {
+            *h = (hash_bits(0, genes) >> 32) as u32;
+        }
+        let start = hash_bits(0, genome.get(start_genes(layout)).unwrap_or(&[]));
+        Key { rule_hashes, start_hash: (start >> 32) as u32, hash: hash_bits(0, genome) }
+    }
+}
+
+/// Rule 1's response genes: its target angles and time constant.
+fn start_genes(layout: &GenomeLayout) -> std::ops::Range<usize> {
+    layout.target_offset(0, 0)..layout.tau_offset(0) + 1
+}
+
+/// The rules in which `genome` (its rule hashes `hashes`) differs from `path`'s genome.
+fn changed_rules(layout: &GenomeLayout, genome: &[f64], hashes: &[u32; RULES], path: &Path) -> Vec<usize> {
+    let genes = |r: usize| r * layout.rule_len..(r + 1) * layout.rule_len;
+    (0..RULES)
+        .filter(|&r| hashes[r] != path.rule_hashes[r] || !same_bits(&genome[genes(r)], &path.genome[genes(r)]))
+        .collect()
 }
 
 /// True when `genome`'s controller, fed `path`'s senses, chooses a response with the bits
@@ -231,6 +311,73 @@ fn follows(scenario: &Scenario, genome: &[f64], path: &Path) -> bool {
         }
     }
     true
+}
+
+/// [`follows`] for a genome that differs from `path`'s genome in the rules `changed` only
+/// (fewer than [`RANKED`]): at each tick the best rule the two share is the best of the
+/// path's ranking outside `changed`, and only the changed rules are scored against it.
+fn follows_changed(scenario: &Scenario, genome: &[f64], path: &Path, changed: &[usize]) -> bool {
+    let (layout, dt) = (&scenario.layout, scenario.config.physics.dt);
+    let reference = &path.controller;
+    let Ok(controller) = reference.with_rules(layout, genome, changed, dt) else { return false };
+    if !controller.same_response(0, reference, 0) {
+        return false;
+    }
+    let n = layout.senses;
+    let ranking = path.ranking.get_or_init(|| rank(reference, &path.trail, n));
+    let mut active = 0;
+    for (k, (&rule, ranked)) in path.trail.rules.iter().zip(ranking).enumerate() {
+        let sense = &path.trail.senses[k * n..(k + 1) * n];
+        // (score, rule) of the best rule so far; a rule must score at least 0.
+        let mut best = (0..ranked.count as usize)
+            .map(|m| (ranked.scores[m], ranked.rules[m] as usize))
+            .find(|(_, r)| !changed.contains(r));
+        for &j in changed {
+            if let Some(s) = controller.score_from(j, sense, best.map_or(0.0, |b| b.0)) {
+                // s is at least the best score: on a tie the lower index wins.
+                if best.is_none_or(|(b, i)| s > b || j < i) {
+                    best = Some((s, j));
+                }
+            }
+        }
+        if let Some((_, w)) = best {
+            active = w;
+        }
+        // A shared rule chosen where the path chose it has the path's response.
+        if (active != rule as usize || changed.contains(&active))
+            && !controller.same_response(active, reference, rule as usize)
+        {
+            return false;
+        }
+    }
+    true
+}
+
+/// The best rules of `controller` at every tick of `trail` ([`Ranked`]).
+fn rank(controller: &Controller, trail: &Trail, senses: usize) -> Vec<Ranked> {
+    (0..trail.rules.len())
+        .map(|k| {
+            let sense = &trail.senses[k * senses..(k + 1) * senses];
+            let mut r = Ranked { scores: [0.0; RANKED], rules: [0; RANKED], count: 0 };
+            for i in 0..RULES {
+                let full = r.count as usize == RANKED;
+                let floor = if full { r.scores[RANKED - 1] } else { 0.0 };
+                let Some(s) = controller.score_from(i, sense, floor) else { continue };
+                if full && s == floor {
+                    continue; // a tie with the last listed: the lower index stays
+                }
+                let count = r.count as usize;
+                let at = (0..count).find(|&m| r.scores[m] < s).unwrap_or(count);
+                for m in (at..count.min(RANKED - 1)).rev() {
+                    r.scores[m + 1] = r.scores[m];
+                    r.rules[m + 1] = r.rules[m];
+                }
+                (r.scores[at], r.rules[at]) = (s, i as u8);
+                r.count = (count + 1).min(RANKED) as u8;
+            }
+            r
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -312,5 +459,80 @@ mod tests {
         assert_eq!(recall.counts(), (1, 1));
         recall.evaluate_batch(&scenario, &[&seen], false);
         assert_eq!(recall.counts(), (1, 2));
+    }
+
+    /// Following only the changed rules decides as following the whole controller does,
+    /// on mutants of evolved-like parents and on rules made to tie with the active one.
+    #[test]
+    fn following_the_changed_rules_decides_as_following_every_rule() {
+        let scenario = Scenario::new(Config::default_problem()).unwrap();
+        let (layout, ops) = (&scenario.layout, scenario.ops().clone());
+        let mut rng = Rng::new(5);
+        let (mut agree, mut followed, mut parted) = (0, 0, 0);
+        for seed in 0..6 {
+            let parent = scenario.random_genome(seed);
+            let mut recall = Recall::new();
+            recall.evaluate_batch(&scenario, &[&parent], false);
+            let path = recall.entries[0].path.clone();
+            let active: Vec<usize> = (0..RULES).filter(|&r| path.trail.rules.contains(&(r as u8))).collect();
+            let mut mutants = Vec::new();
+            for m in 0..120 {
+                let mut g = parent.clone();
+                for _ in 0..1 + m % 3 {
+                    ops.mutate(&mut rng, &mut g);
+                }
+                mutants.push(g);
+            }
+            // Another rule with the box of a rule that acts (equal scores: the index
+            // decides), or with a box that holds every sense (it competes everywhere).
+            for &a in &active {
+                // A rule that acts, its box moved a little on one sense.
+                for k in 0..layout.senses {
+                    let mut g = parent.clone();
+                    g[layout.lo(a, k)] = (g[layout.lo(a, k)] + 0.05).min(g[layout.hi(a, k)]);
+                    mutants.push(g);
+                }
+                for r in 0..RULES {
+                    if r == a {
+                        continue;
+                    }
+                    let mut g = parent.clone();
+                    for k in 0..layout.senses {
+                        g[layout.lo(r, k)] = parent[layout.lo(a, k)];
+                        g[layout.hi(r, k)] = parent[layout.hi(a, k)];
+                    }
+                    mutants.push(g.clone());
+                    // ... and the response of the rule it copies, so the choice can part
+                    // from the path's without the response parting.
+                    for i in layout.target_offset(r, 0)..=layout.tau_offset(r) {
+                        g[i] = parent[i - r * layout.rule_len + a * layout.rule_len];
+                    }
+                    mutants.push(g);
+                    let mut wide = parent.clone();
+                    for k in 0..layout.senses {
+                        (wide[layout.lo(r, k)], wide[layout.hi(r, k)]) = (0.0, 1.0);
+                    }
+                    mutants.push(wide);
+                }
+            }
+            for g in &mutants {
+                let changed = changed_rules(layout, g, &Key::of(layout, g).rule_hashes, &path);
+                if changed.len() >= RANKED {
+                    continue;
+                }
+                let whole = follows(&scenario, g, &path);
+                assert_eq!(follows_changed(&scenario, g, &path, &changed), whole, "seed {seed}, rules {changed:?}");
+                agree += 1;
+                if whole {
+                    followed += 1;
+                } else {
+                    parted += 1;
+                }
+            }
+        }
+        assert!(
+            agree > 800 && followed > 500 && parted > 100,
+            "{agree} compared: {followed} followed, {parted} parted"
+        );
     }
 }

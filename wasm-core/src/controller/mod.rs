@@ -70,19 +70,68 @@ impl Controller {
             active: 0,
         };
         for rule in 0..RULES {
-            let row = &mut c.sides[rule * s..(rule + 1) * s];
-            for (k, side) in row.iter_mut().enumerate() {
-                let (lo, hi) = layout.box_bounds(genome, rule, k);
-                *side =
-                    Side { centre: 0.5 * (lo + hi), inv_half: 1.0 / (0.5 * (hi - lo)).max(MIN_HALF_WIDTH), sense: k };
-            }
-            row.sort_by(|a, b| b.inv_half.total_cmp(&a.inv_half));
-            for (j, &rod) in layout.joint_rods.iter().enumerate() {
-                c.targets[rule * layout.rods + rod] = layout.target(genome, rule, j);
-            }
-            c.tau[rule] = layout.tau(genome, rule);
+            c.decode_rule(layout, genome, rule);
         }
         Ok(c)
+    }
+
+    /// Rule `rule`'s box, response and time constant from `genome` (the servo's approach
+    /// fraction is [`prepare`](Self::prepare)'s).
+    fn decode_rule(&mut self, layout: &GenomeLayout, genome: &[f64], rule: usize) {
+        let s = self.senses;
+        let row = &mut self.sides[rule * s..(rule + 1) * s];
+        for (k, side) in row.iter_mut().enumerate() {
+            let (lo, hi) = layout.box_bounds(genome, rule, k);
+            *side = Side { centre: 0.5 * (lo + hi), inv_half: 1.0 / (0.5 * (hi - lo)).max(MIN_HALF_WIDTH), sense: k };
+        }
+        row.sort_by(|a, b| b.inv_half.total_cmp(&a.inv_half));
+        for (j, &rod) in layout.joint_rods.iter().enumerate() {
+            self.targets[rule * layout.rods + rod] = layout.target(genome, rule, j);
+        }
+        self.tau[rule] = layout.tau(genome, rule);
+    }
+
+    /// This controller (prepared for steps of `dt`) with the rules `rules` decoded from
+    /// `genome` instead: bit for bit `Controller::new(layout, genome)` prepared for `dt`
+    /// when `genome` differs from this controller's genome in those rules only.
+    pub fn with_rules(
+        &self,
+        layout: &GenomeLayout,
+        genome: &[f64],
+        rules: &[usize],
+        dt: f64,
+    ) -> Result<Controller, crate::physics::Invalid> {
+        if genome.len() != layout.len() {
+            return Err(crate::physics::Invalid::BadGenome);
+        }
+        let mut c = self.clone();
+        c.active = 0;
+        for &rule in rules {
+            if genome[rule * layout.rule_len..(rule + 1) * layout.rule_len].iter().any(|g| !g.is_finite()) {
+                return Err(crate::physics::Invalid::BadGenome);
+            }
+            c.decode_rule(layout, genome, rule);
+            c.approach[rule] = crate::physics::world::approach_fraction(dt, c.tau[rule]);
+        }
+        Ok(c)
+    }
+
+    /// Score of rule `i` for `sense` when it is at least `floor`, else None (usually
+    /// known after the narrowest side). The value is the one [`select`](Self::select)
+    /// compares.
+    #[inline]
+    pub fn score_from(&self, i: usize, sense: &[f64], floor: f64) -> Option<f64> {
+        let mut s = f64::INFINITY;
+        for side in &self.sides[i * self.senses..(i + 1) * self.senses] {
+            let v = side.score(sense);
+            if v < s {
+                s = v;
+                if s < floor {
+                    return None;
+                }
+            }
+        }
+        Some(s)
     }
 
     /// Score of rule `i` for sense vector `sense`: min over k of 1 − |S_k − c_k| / h_k.

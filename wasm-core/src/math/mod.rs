@@ -180,6 +180,17 @@ pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
     R::select(x.lt(lo), lo, R::select(x.gt(hi), hi, x))
 }
 
+/// A quick hash of the bits of `values`, continuing from `hash` (one multiply per value;
+/// values with other hashes differ, values with the same hash are compared bit for bit by
+/// whoever needs certainty).
+pub fn hash_bits(mut hash: u64, values: &[f64]) -> u64 {
+    for v in values {
+        hash = (hash ^ v.to_bits()).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        hash ^= hash >> 29;
+    }
+    hash
+}
+
 /// True when `a` and `b` hold the same values bit for bit (so −0 differs from +0).
 pub fn same_bits(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())

@@ -20,7 +20,7 @@
 use super::archive::{Archive, Grid};
 use super::{Batch, Operators, Search};
 use crate::fitness::DESCRIPTOR_COUNT;
-use crate::math::same_bits;
+use crate::math::{hash_bits, same_bits};
 use crate::rng::Rng;
 
 /// The outcome of a run.
@@ -115,15 +115,7 @@ struct Climbed {
     hash: u64,
 }
 
-/// FNV-1a over the bits of `values`, continuing from `hash`.
-fn hash_rows(mut hash: u64, values: &[f64]) -> u64 {
-    for v in values {
-        for b in v.to_bits().to_le_bytes() {
-            hash = (hash ^ b as u64).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    hash
-}
+/// Where the hash of a climb's rows ([`hash_bits`]) starts.
 const HASH_START: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// Runs one [`Search`] against an evaluation budget.
@@ -477,7 +469,7 @@ impl Driver {
             }
             for i in mine {
                 fitness.push(told[i]);
-                hash = hash_rows(hash, batch.row(i));
+                hash = hash_bits(hash, batch.row(i));
             }
             remaining -= batch.len();
             rounds += 1;
@@ -518,7 +510,7 @@ impl Driver {
                 cursor[s] = b;
                 if own.is_some_and(|c| c.shard == s) {
                     for i in share {
-                        hash = hash_rows(hash, batch.row(i));
+                        hash = hash_bits(hash, batch.row(i));
                     }
                 }
             }
