@@ -9,14 +9,14 @@
 //! same state, so the motion, its records and its evaluation are the reference's, bit for
 //! bit (by induction over the ticks; the physics is deterministic). A search's children
 //! are near copies of their parents, and most mutations change a rule that never acts on
-//! the parent's path, so most children are recalled for the cost of their controller's
+//! the parent's motion, so most children are recalled for the cost of their controller's
 //! ticks instead of simulated.
 //!
-//! The reference of a genome is the remembered motion whose genome differs from it in the
-//! fewest rules; any reference gives the same bits, so which one is found only decides the
-//! speed. When fewer than [`RANKED`] rules differ, only those rules are scored at each tick:
-//! the path keeps, per tick, its controller's best rules there, and the best of them that
-//! the genome shares stands in for every rule it shares.
+//! The reference of a genome is the remembered genome that differs from it in the fewest
+//! rules; any reference gives the same bits, so which one is found only decides the
+//! speed. When fewer than [`RANKED`] rules differ, only those rules are scored at each
+//! tick: the reference keeps, per tick, its controller's best rules there, and the best of
+//! them that the genome shares stands in for every rule it shares.
 
 use std::sync::{Arc, OnceLock};
 
@@ -29,17 +29,28 @@ use crate::scenario::{Evaluation, Progress, Scenario, Trail};
 /// study's sizes (10–100) and its latest children (with 64, GGA-2 recalled 89% of a run of
 /// 40,000 instead of 96%; a lookup passes over every entry).
 const CAPACITY: usize = 256;
-/// Most bytes of paths kept, were every entry on a path of its own (long motions keep
-/// fewer entries, at least [`FEWEST`]); a path of the default problem takes about 140 kB
-/// with its ranking.
+/// Most bytes of motions kept, were every entry on a motion of its own (long motions keep
+/// fewer entries, at least [`FEWEST`]); a motion of the default problem takes about 140 kB
+/// with a ranking.
 const TRAIL_BYTES: usize = 32 << 20;
 /// Fewest entries kept, however long the motions.
 const FEWEST: usize = 8;
-/// Best rules a path keeps per tick ([`Ranked`]): a genome that differs from the path's in
+/// Best rules a reference keeps per tick ([`Ranked`]): a genome that differs from it in
 /// fewer rules is followed by scoring only its own rules.
 const RANKED: usize = 4;
 
-/// At one tick of a path, its controller's best rules: up to [`RANKED`] rules whose box
+/// A simulated motion: the controller that made it (prepared for the step), the rule it
+/// made active at every tick and the senses met there ([`Trail`]), its evaluation and
+/// descriptors (when measured).
+#[derive(Debug)]
+struct Motion {
+    controller: Controller,
+    trail: Trail,
+    eval: Evaluation,
+    descriptors: Option<[f64; DESCRIPTOR_COUNT]>,
+}
+
+/// At one tick of a motion, a controller's best rules: up to [`RANKED`] rules whose box
 /// holds the senses (score ≥ 0), best first and the lowest index first among equal scores;
 /// fewer than [`RANKED`] are all there were.
 #[derive(Clone, Copy, Debug)]
@@ -49,34 +60,20 @@ struct Ranked {
     count: u8,
 }
 
-/// A simulated motion: the genome that made it and its hash per rule, its controller
-/// (prepared for the step), [`Trail`], evaluation and descriptors (when measured).
-#[derive(Debug)]
-struct Path {
-    genome: Vec<f64>,
-    rule_hashes: [u32; RULES],
-    controller: Controller,
-    trail: Trail,
-    /// Per tick, the best rules there; ranked the first time a genome is followed by them.
-    ranking: OnceLock<Vec<Ranked>>,
-    eval: Evaluation,
-    descriptors: Option<[f64; DESCRIPTOR_COUNT]>,
-}
-
-/// A remembered genome and the path it moves along (its own, or the one it was recalled
-/// from: a search's next children are near copies of it).
+/// A remembered genome: its [`Key`], controller (prepared for the step) and the motion it
+/// makes (its own, or the one it was recalled from).
 #[derive(Clone, Debug)]
 struct Entry {
-    rule_hashes: [u32; RULES],
-    /// Hash of rule 1's response genes (the path's: nothing else is recalled from it).
-    start_hash: u32,
-    /// Of the whole genome ([`Key`]).
-    hash: u64,
-    /// The path measured the behaviour descriptors.
+    key: Key,
+    /// The motion measured the behaviour descriptors.
     described: bool,
     used: u64,
     genome: Vec<f64>,
-    path: Arc<Path>,
+    controller: Controller,
+    /// The controller's best rules at every tick of the motion, and the rule it makes
+    /// active there; ranked the first time a genome is followed from this one.
+    ranking: OnceLock<(Vec<Ranked>, Vec<u8>)>,
+    motion: Arc<Motion>,
 }
 
 /// The remembered evaluations of one scenario (a search run's, or a worker's).
@@ -127,7 +124,7 @@ impl Recall {
         let mut out: Vec<Option<(Evaluation, [f64; DESCRIPTOR_COUNT])>> = vec![None; genomes.len()];
         let mut missed = Vec::new();
         if self.enabled {
-            // Motions kept: as many whole trails of this scenario as the bytes allow.
+            // Entries kept: as many whole motions of this scenario as the bytes allow.
             let physics = &scenario.config.physics;
             let per_tick = 8 * scenario.layout.senses + 1 + std::mem::size_of::<Ranked>();
             let trail_bytes = (physics.steps() / physics.steps_per_tick().max(1) + 1) * per_tick;
@@ -160,12 +157,10 @@ impl Recall {
         for (k, eval, d, progress) in simulated {
             let row = missed[k];
             if let (Some(controller), Some(trail)) = (progress.controller, progress.trail) {
+                let descriptors = describe.then_some(d);
+                let motion = Motion { controller: controller.clone(), trail, eval: eval.clone(), descriptors };
                 let key = Key::of(&scenario.layout, genomes[row]);
-                let (genome, rule_hashes, descriptors) =
-                    (genomes[row].to_vec(), key.rule_hashes, describe.then_some(d));
-                let eval = eval.clone();
-                let path = Path { genome, rule_hashes, controller, trail, ranking: OnceLock::new(), eval, descriptors };
-                self.remember(genomes[row], key, Arc::new(path));
+                self.remember(genomes[row], key, controller, Arc::new(motion));
             }
             out[row] = Some((eval, d));
         }
@@ -173,8 +168,8 @@ impl Recall {
         out.into_iter().map(|e| e.expect("every genome evaluated")).collect()
     }
 
-    /// The evaluation of `genome` from its nearest remembered motion, if its controller
-    /// makes the same choices along it.
+    /// The evaluation of `genome` from the motion of its nearest remembered genome, if its
+    /// controller makes the same choices along it; the genome is then remembered on it.
     fn recall(
         &mut self,
         scenario: &Scenario,
@@ -185,37 +180,38 @@ impl Recall {
         let key = Key::of(layout, genome);
         let nearest = self.nearest(layout, genome, &key, describe)?;
         self.clock += 1;
-        self.entries[nearest].used = self.clock;
-        let path = self.entries[nearest].path.clone();
-        let changed = changed_rules(layout, genome, &key.rule_hashes, &path);
-        let same = if changed.is_empty() {
-            true
-        } else if changed.len() < RANKED {
-            follows_changed(scenario, genome, &path, &changed)
-        } else {
-            follows(scenario, genome, &path)
-        };
-        if !same {
-            return None;
+        let entry = &mut self.entries[nearest];
+        entry.used = self.clock;
+        let entry = &self.entries[nearest];
+        let changed = changed_rules(layout, genome, &key, entry);
+        let motion = entry.motion.clone();
+        let found = (motion.eval.clone(), motion.descriptors.unwrap_or([f64::NAN; DESCRIPTOR_COUNT]));
+        if changed.is_empty() {
+            self.recalled += 1;
+            return Some(found);
         }
+        let controller = if changed.len() < RANKED {
+            follows_changed(scenario, genome, entry, &changed)
+        } else {
+            follows(scenario, genome, &motion)
+        }?;
         self.recalled += 1;
-        let found = (path.eval.clone(), path.descriptors.unwrap_or([f64::NAN; DESCRIPTOR_COUNT]));
-        self.remember(genome, key, path);
+        self.remember(genome, key, controller, motion);
         Some(found)
     }
 
     /// The remembered genome that differs from `genome` (its [`Key`] `key`) in the fewest
-    /// rules, the most recently used among those, passing over paths without descriptors
-    /// when they are asked for. Rule 1 acts from t = 0, so only a path whose genome has
-    /// `genome`'s response genes for it can be followed (one whose genes clip to the same
-    /// response is passed over).
+    /// rules, the most recently used among those, passing over motions without descriptors
+    /// when they are asked for. Rule 1 acts from t = 0, so only a motion whose controller
+    /// has `genome`'s response genes for it can be followed (one whose genes clip to the
+    /// same response is passed over; every genome on a motion has its rule 1 response).
     fn nearest(&self, layout: &GenomeLayout, genome: &[f64], key: &Key, describe: bool) -> Option<usize> {
         let mut best: Option<(usize, usize, u64)> = None;
         for (i, e) in self.entries.iter().enumerate() {
-            if e.start_hash != key.start_hash || (describe && !e.described) {
+            if e.key.start_hash != key.start_hash || (describe && !e.described) {
                 continue;
             }
-            let differ = key.rule_hashes.iter().zip(&e.rule_hashes).filter(|(a, b)| a != b).count();
+            let differ = key.rule_hashes.iter().zip(&e.key.rule_hashes).filter(|(a, b)| a != b).count();
             if best.is_none_or(|(_, d, used)| differ < d || (differ == d && e.used > used)) {
                 best = Some((i, differ, e.used));
             }
@@ -226,30 +222,31 @@ impl Recall {
         (e.genome.len() == genome.len() && same_bits(&e.genome[start.clone()], &genome[start])).then_some(i)
     }
 
-    /// Remember `genome` (its [`Key`] `key`) as moving along `path`; the least recently
-    /// used entry goes when the memory is full, and an entry of the same genome is
-    /// replaced.
-    fn remember(&mut self, genome: &[f64], key: Key, path: Arc<Path>) {
+    /// Remember `genome` (its [`Key`] `key`, its `controller`) as making `motion`; the
+    /// least recently used entry goes when the memory is full, and an entry of the same
+    /// genome is replaced.
+    fn remember(&mut self, genome: &[f64], key: Key, controller: Controller, motion: Arc<Motion>) {
         self.clock += 1;
-        let same = |e: &Entry| e.hash == key.hash && same_bits(&e.genome, genome);
+        let same = |e: &Entry| e.key.hash == key.hash && same_bits(&e.genome, genome);
         if let Some(i) = self.entries.iter().position(same) {
             let e = &mut self.entries[i];
-            // A path with descriptors stays (the same motion, measured further).
-            if path.descriptors.is_some() || !e.described {
-                e.described = path.descriptors.is_some();
-                e.path = path;
+            // A motion with descriptors stays (the same motion, measured further).
+            if motion.descriptors.is_some() || !e.described {
+                e.described = motion.descriptors.is_some();
+                e.motion = motion;
+                e.ranking = OnceLock::new();
             }
             e.used = self.clock;
             return;
         }
         let entry = Entry {
-            rule_hashes: key.rule_hashes,
-            start_hash: key.start_hash,
-            hash: key.hash,
-            described: path.descriptors.is_some(),
+            key,
+            described: motion.descriptors.is_some(),
             used: self.clock,
             genome: genome.to_vec(),
-            path,
+            controller,
+            ranking: OnceLock::new(),
+            motion,
         };
         if self.entries.len() < self.capacity {
             self.entries.push(entry);
@@ -261,23 +258,25 @@ impl Recall {
 
 /// What a genome is looked up by: a hash of each rule's genes (their bits; rules with
 /// other hashes differ, rules with the same hash are compared gene by gene before they
-/// count as the same) and of rule 1's response genes.
+/// count as the same), of rule 1's response genes and of the whole genome.
 #[derive(Clone, Copy, Debug)]
 struct Key {
     rule_hashes: [u32; RULES],
     start_hash: u32,
-    /// Of the whole genome.
     hash: u64,
 }
 
 impl Key {
     fn of(layout: &GenomeLayout, genome: &[f64]) -> Key {
         let mut rule_hashes = [0u32; RULES];
+        let mut hash = 0;
         for (h, genes) in rule_hashes.iter_mut().zip(genome.chunks(layout.rule_len.max(1))) {
-            *h = (hash_bits(0, genes) >> 32) as u32;
+            let full = hash_bits(0, genes);
+            *h = (full >> 32) as u32;
+            hash = hash_bits(hash, &[f64::from_bits(full)]);
         }
         let start = hash_bits(0, genome.get(start_genes(layout)).unwrap_or(&[]));
-        Key { rule_hashes, start_hash: (start >> 32) as u32, hash: hash_bits(0, genome) }
+        Key { rule_hashes, start_hash: (start >> 32) as u32, hash }
     }
 }
 
@@ -286,48 +285,53 @@ fn start_genes(layout: &GenomeLayout) -> std::ops::Range<usize> {
     layout.target_offset(0, 0)..layout.tau_offset(0) + 1
 }
 
-/// The rules in which `genome` (its rule hashes `hashes`) differs from `path`'s genome.
-fn changed_rules(layout: &GenomeLayout, genome: &[f64], hashes: &[u32; RULES], path: &Path) -> Vec<usize> {
+/// The rules in which `genome` (its [`Key`] `key`) differs from `entry`'s genome.
+fn changed_rules(layout: &GenomeLayout, genome: &[f64], key: &Key, entry: &Entry) -> Vec<usize> {
     let genes = |r: usize| r * layout.rule_len..(r + 1) * layout.rule_len;
     (0..RULES)
-        .filter(|&r| hashes[r] != path.rule_hashes[r] || !same_bits(&genome[genes(r)], &path.genome[genes(r)]))
+        .filter(|&r| {
+            key.rule_hashes[r] != entry.key.rule_hashes[r] || !same_bits(&genome[genes(r)], &entry.genome[genes(r)])
+        })
         .collect()
 }
 
-/// True when `genome`'s controller, fed `path`'s senses, chooses a response with the bits
-/// of `path`'s at t = 0 and at every tick of it.
-fn follows(scenario: &Scenario, genome: &[f64], path: &Path) -> bool {
-    let Ok(mut controller) = Controller::new(&scenario.layout, genome) else { return false };
+/// `genome`'s controller if, fed `motion`'s senses, it chooses a response with the bits
+/// of `motion`'s at t = 0 and at every tick of it.
+fn follows(scenario: &Scenario, genome: &[f64], motion: &Motion) -> Option<Controller> {
+    let mut controller = Controller::new(&scenario.layout, genome).ok()?;
     controller.prepare(scenario.config.physics.dt);
-    let reference = &path.controller;
+    let reference = &motion.controller;
     if !controller.same_response(0, reference, 0) {
-        return false;
+        return None;
     }
     let n = scenario.layout.senses;
-    for (k, &rule) in path.trail.rules.iter().enumerate() {
-        let mine = controller.select(&path.trail.senses[k * n..(k + 1) * n]);
+    for (k, &rule) in motion.trail.rules.iter().enumerate() {
+        let mine = controller.select(&motion.trail.senses[k * n..(k + 1) * n]);
         if !controller.same_response(mine, reference, rule as usize) {
-            return false;
+            return None;
         }
     }
-    true
+    controller.active = 0;
+    Some(controller)
 }
 
-/// [`follows`] for a genome that differs from `path`'s genome in the rules `changed` only
+/// [`follows`] for a genome that differs from `entry`'s genome in the rules `changed` only
 /// (fewer than [`RANKED`]): at each tick the best rule the two share is the best of the
-/// path's ranking outside `changed`, and only the changed rules are scored against it.
-fn follows_changed(scenario: &Scenario, genome: &[f64], path: &Path, changed: &[usize]) -> bool {
+/// entry's ranking outside `changed`, and only the changed rules are scored against it.
+fn follows_changed(scenario: &Scenario, genome: &[f64], entry: &Entry, changed: &[usize]) -> Option<Controller> {
     let (layout, dt) = (&scenario.layout, scenario.config.physics.dt);
-    let reference = &path.controller;
-    let Ok(controller) = reference.with_rules(layout, genome, changed, dt) else { return false };
+    let motion = &entry.motion;
+    let reference = &motion.controller;
+    let controller = entry.controller.with_rules(layout, genome, changed, dt).ok()?;
     if !controller.same_response(0, reference, 0) {
-        return false;
+        return None;
     }
     let n = layout.senses;
-    let ranking = path.ranking.get_or_init(|| rank(reference, &path.trail, n));
+    let (ranking, actives) = entry.ranking.get_or_init(|| rank(&entry.controller, &motion.trail, n));
     let mut active = 0;
-    for (k, (&rule, ranked)) in path.trail.rules.iter().zip(ranking).enumerate() {
-        let sense = &path.trail.senses[k * n..(k + 1) * n];
+    let ticks = motion.trail.rules.iter().zip(ranking).zip(actives);
+    for (k, ((&rule, ranked), &theirs)) in ticks.enumerate() {
+        let sense = &motion.trail.senses[k * n..(k + 1) * n];
         // (score, rule) of the best rule so far; a rule must score at least 0.
         let mut best = (0..ranked.count as usize)
             .map(|m| (ranked.scores[m], ranked.rules[m] as usize))
@@ -343,18 +347,21 @@ fn follows_changed(scenario: &Scenario, genome: &[f64], path: &Path, changed: &[
         if let Some((_, w)) = best {
             active = w;
         }
-        // A shared rule chosen where the path chose it has the path's response.
-        if (active != rule as usize || changed.contains(&active))
+        // A shared rule chosen where the entry's controller chose it has its response,
+        // which is the motion's.
+        if (active != theirs as usize || changed.contains(&active))
             && !controller.same_response(active, reference, rule as usize)
         {
-            return false;
+            return None;
         }
     }
-    true
+    Some(controller)
 }
 
-/// The best rules of `controller` at every tick of `trail` ([`Ranked`]).
-fn rank(controller: &Controller, trail: &Trail, senses: usize) -> Vec<Ranked> {
+/// The best rules of `controller` at every tick of `trail` ([`Ranked`]), and the rule it
+/// makes active at each.
+fn rank(controller: &Controller, trail: &Trail, senses: usize) -> (Vec<Ranked>, Vec<u8>) {
+    let mut active = 0;
     (0..trail.rules.len())
         .map(|k| {
             let sense = &trail.senses[k * senses..(k + 1) * senses];
@@ -375,9 +382,12 @@ fn rank(controller: &Controller, trail: &Trail, senses: usize) -> Vec<Ranked> {
                 (r.scores[at], r.rules[at]) = (s, i as u8);
                 r.count = (count + 1).min(RANKED) as u8;
             }
-            r
+            if r.count > 0 {
+                active = r.rules[0];
+            }
+            (r, active)
         })
-        .collect()
+        .unzip()
 }
 
 #[cfg(test)]
@@ -443,9 +453,10 @@ mod tests {
         let parent = scenario.random_genome(3);
         let mut recall = Recall::new();
         recall.evaluate_batch(&scenario, &[&parent], false);
-        let path = recall.entries[0].path.clone();
-        let idle =
-            (1..crate::controller::RULES).find(|&r| !path.trail.rules.contains(&(r as u8))).expect("an idle rule");
+        let entry = recall.entries[0].clone();
+        let idle = (1..crate::controller::RULES)
+            .find(|&r| !entry.motion.trail.rules.contains(&(r as u8)))
+            .expect("an idle rule");
         // The first joint's target angle of a rule, moved to the other end of its range.
         let moved = |rule: usize| {
             let mut g = parent.clone();
@@ -473,8 +484,8 @@ mod tests {
             let parent = scenario.random_genome(seed);
             let mut recall = Recall::new();
             recall.evaluate_batch(&scenario, &[&parent], false);
-            let path = recall.entries[0].path.clone();
-            let active: Vec<usize> = (0..RULES).filter(|&r| path.trail.rules.contains(&(r as u8))).collect();
+            let entry = recall.entries[0].clone();
+            let active: Vec<usize> = (0..RULES).filter(|&r| entry.motion.trail.rules.contains(&(r as u8))).collect();
             let mut mutants = Vec::new();
             for m in 0..120 {
                 let mut g = parent.clone();
@@ -516,12 +527,13 @@ mod tests {
                 }
             }
             for g in &mutants {
-                let changed = changed_rules(layout, g, &Key::of(layout, g).rule_hashes, &path);
+                let changed = changed_rules(layout, g, &Key::of(layout, g), &entry);
                 if changed.len() >= RANKED {
                     continue;
                 }
-                let whole = follows(&scenario, g, &path);
-                assert_eq!(follows_changed(&scenario, g, &path, &changed), whole, "seed {seed}, rules {changed:?}");
+                let whole = follows(&scenario, g, &entry.motion).is_some();
+                let part = follows_changed(&scenario, g, &entry, &changed).is_some();
+                assert_eq!(part, whole, "seed {seed}, rules {changed:?}");
                 agree += 1;
                 if whole {
                     followed += 1;
