@@ -45,6 +45,8 @@ export class Sink {
   private emitted = 0;
   private lastFlush = 0;
   private lastProgress = 0;
+  /** Progress of a flush whose task has not run yet. */
+  private pending: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'> | null = null;
   readonly curveCbs: ((start: number, values: Float64Array) => void)[] = [];
   readonly progressCbs: ((p: JobProgress) => void)[] = [];
   readonly bestCbs: ((best: BestReport) => void)[] = [];
@@ -114,11 +116,37 @@ export class Sink {
     }
   }
 
-  /** Passes new curve values, the best and progress to the listeners (throttled unless `force`). */
+  /**
+   * Passes new curve values, the best and progress to the listeners: throttled, and in a
+   * task of its own, so that the coordinator sends the workers their next request before
+   * the page redraws; `force` passes everything at once (a pause, the end).
+   */
   flush(progress: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'>, force = false): void {
     const t = now();
-    if (!force && t - this.lastFlush < this.intervalMs) return;
+    if (force) {
+      this.pending = null;
+      this.lastFlush = t;
+      this.emit(progress, true, t);
+      return;
+    }
+    if (t - this.lastFlush < this.intervalMs) return;
     this.lastFlush = t;
+    const scheduled = this.pending !== null;
+    this.pending = progress;
+    if (scheduled) return;
+    setTimeout(() => {
+      const p = this.pending;
+      this.pending = null;
+      if (p) this.emit(p, false, now());
+    }, 0);
+  }
+
+  /** The job is over (ended or failed): a flush still waiting passes nothing on. */
+  close(): void {
+    this.pending = null;
+  }
+
+  private emit(progress: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'>, force: boolean, t: number): void {
     if (this.known > this.emitted) {
       const values = this.curve.slice(this.emitted, this.known);
       const start = this.emitted;

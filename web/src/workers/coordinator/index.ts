@@ -155,7 +155,10 @@ export class Coordinator {
           : mode === 'lineages'
             ? runLineages(this.workers, job, ctl, sink)
             : runWhole(this.workers, job, ctl, sink);
-    const result = run.finally(() => this.controls.delete(ctl));
+    const result = run.finally(() => {
+      this.controls.delete(ctl);
+      sink.close();
+    });
     return {
       pause: () => ctl.pause(),
       resume: () => ctl.resume(),
@@ -199,6 +202,8 @@ export class Coordinator {
           } catch (error) {
             abort(); // one job failed: the comparison is void, stop the others
             throw error;
+          } finally {
+            sink.close();
           }
         }),
       );
