@@ -227,6 +227,15 @@ interface PageDebug {
 }
 const pageDebug = (page: Page): Promise<PageDebug> => page.evaluate(() => (window as unknown as { __evomotion: PageDebug }).__evomotion);
 
+/**
+ * Waits for `#id[data-status="done"]`, looking twice a second: Playwright's
+ * `waitForSelector` queries the page on every DOM change, which during a run is main-thread
+ * time taken from the workers on a 2-core machine (the page's own clock times the run).
+ */
+async function waitDone(page: Page, id: string, timeout: number): Promise<void> {
+  await page.waitForFunction((id) => document.getElementById(id)?.dataset.status === 'done', id, { polling: 500, timeout });
+}
+
 async function openPage(page: Page, workers: number): Promise<void> {
   await page.goto(`http://127.0.0.1:${port}/?workers=${workers}`);
   await page.waitForSelector('#status[data-phase="ready"]', { timeout: 60_000 });
@@ -251,7 +260,7 @@ async function browserEvolve(page: Page, workers: number): Promise<Sample> {
   const taskSeconds = await mainThreadMeter(page);
   const busy0 = await taskSeconds();
   await page.click('#evolve-start');
-  await page.waitForSelector('#evolve-progress[data-status="done"]', { timeout: 1_800_000 });
+  await waitDone(page, 'evolve-progress', 1_800_000);
   const busy = (await taskSeconds()) - busy0;
   const d = (await pageDebug(page)).evolve!;
   return { evalsPerSecond: d.evaluations / (d.elapsedMs / 1000), best: [d.bestFitness], mainThread: busy / (d.elapsedMs / 1000) };
@@ -267,7 +276,7 @@ async function browserCompare(page: Page, workers: number): Promise<Sample> {
   const taskSeconds = await mainThreadMeter(page);
   const busy0 = await taskSeconds();
   await page.click('#compare-start');
-  await page.waitForSelector('#compare-progress[data-status="done"]', { timeout: 1_800_000 });
+  await waitDone(page, 'compare-progress', 1_800_000);
   const busy = (await taskSeconds()) - busy0;
   const d = await pageDebug(page);
   return {
@@ -287,7 +296,7 @@ async function browserFigure10(page: Page): Promise<{ seconds: number; evaluatio
   await page.fill('#compare-runs', '10');
   await page.fill('#compare-budget', '40000');
   await page.click('#compare-start');
-  await page.waitForSelector('#compare-progress[data-status="done"]', { timeout: 3_600_000 });
+  await waitDone(page, 'compare-progress', 3_600_000);
   const d = await pageDebug(page);
   return { seconds: d.compare.elapsedMs / 1000, evaluations: d.compare.evaluations };
 }

@@ -287,11 +287,19 @@ export function createEvolveView(deps: ViewDeps): Part {
       const w = state.watch;
       const lens = deps.lens();
       const trace = run && w.source?.origin === run.id ? w.trace : null;
+      const before = prev?.evolve.run;
       const config = run ? run.spec.config : state.catalog ? formConfig(state.catalog, ev.form) : null;
       if (
         config &&
         lens &&
-        (run !== prev?.evolve.run || ev.form !== prev?.evolve.form || trace !== previewTrace || state.catalog !== prev?.catalog)
+        // Not on every progress report: only what the preview shows.
+        (run?.id !== before?.id ||
+          run?.spec !== before?.spec ||
+          active !== isActive(before ?? null) ||
+          w.source !== prev?.watch.source ||
+          ev.form !== prev?.evolve.form ||
+          trace !== previewTrace ||
+          state.catalog !== prev?.catalog)
       ) {
         const facts = lens.factsOrNull(config);
         rods = facts?.rods ?? null;
