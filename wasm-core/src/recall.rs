@@ -206,17 +206,23 @@ impl Recall {
     /// has `genome`'s response genes for it can be followed (one whose genes clip to the
     /// same response is passed over; every genome on a motion has its rule 1 response).
     fn nearest(&self, layout: &GenomeLayout, genome: &[f64], key: &Key, describe: bool) -> Option<usize> {
-        let mut best: Option<(usize, usize, u64)> = None;
+        // (index, ranked (0) or not, differing rules, last use): among the closest, one
+        // whose ranking is made saves making another.
+        let mut best: Option<(usize, u8, usize, u64)> = None;
         for (i, e) in self.entries.iter().enumerate() {
             if e.key.start_hash != key.start_hash || (describe && !e.described) {
                 continue;
             }
             let differ = key.rule_hashes.iter().zip(&e.key.rule_hashes).filter(|(a, b)| a != b).count();
-            if best.is_none_or(|(_, d, used)| differ < d || (differ == d && e.used > used)) {
-                best = Some((i, differ, e.used));
+            let rank = if e.ranking.get().is_some() { 0 } else { 1 };
+            let better = |&(_, r, d, used): &(usize, u8, usize, u64)| {
+                (differ, rank) < (d, r) || ((differ, rank) == (d, r) && e.used > used)
+            };
+            if best.as_ref().is_none_or(better) {
+                best = Some((i, rank, differ, e.used));
             }
         }
-        let (i, _, _) = best?;
+        let (i, ..) = best?;
         let start = start_genes(layout);
         let e = &self.entries[i];
         (e.genome.len() == genome.len() && same_bits(&e.genome[start.clone()], &genome[start])).then_some(i)
