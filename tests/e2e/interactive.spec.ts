@@ -1,5 +1,6 @@
 /**
- * The page stays interactive during a 40,000-evaluation SPHC run: the search runs in the
+ * The page stays interactive during a 400,000-evaluation SPHC run (long enough to outlast
+ * the clicks; 40,000 now take about a second): the search runs in the
  * workers, so clicks are answered at once. Measured in the page, not guessed from wall
  * time: each click's latency is the time from the event's creation to the end of its
  * handlers (window.__evomotion.inputLatencyMs), which includes any wait for a busy main
@@ -8,11 +9,11 @@
 import { expect, test } from '@playwright/test';
 import { ARTIFACTS, collectErrors, debug, openApp, startRun } from './helpers';
 
-test('clicks are answered quickly during a 40,000-evaluation SPHC run', async ({ page }) => {
+test('clicks are answered quickly during a 400,000-evaluation SPHC run', async ({ page }) => {
   test.setTimeout(180_000);
   const errors = collectErrors(page);
   await openApp(page);
-  await startRun(page, { algorithm: 'SPHC-1', budget: 40_000, seed: 0 });
+  await startRun(page, { algorithm: 'SPHC-1', budget: 400_000, seed: 0 });
   await expect.poll(async () => (await debug(page)).evolve!.evaluations, { timeout: 20_000 }).toBeGreaterThan(500);
 
   const before = (await debug(page)).inputLatencyMs.length;
@@ -61,6 +62,6 @@ test('clicks are answered quickly during a 40,000-evaluation SPHC run', async ({
   await page.screenshot({ path: `${ARTIFACTS}/interactive-during-run.png`, fullPage: true });
 
   await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 150_000 });
-  expect((await debug(page)).evolve!.evaluations).toBe(40_000);
+  expect((await debug(page)).evolve!.evaluations).toBe(400_000);
   expect(errors).toEqual([]);
 });
