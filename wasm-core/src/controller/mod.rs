@@ -148,22 +148,10 @@ impl Controller {
         let sense = &sense[..self.senses];
         let mut best = 0.0; // a rule must score at least 0 (S inside its box)
         let mut best_rule = None;
-        for (i, sides) in self.sides.chunks_exact(self.senses).enumerate() {
-            // Most boxes miss S on their narrowest side: that side alone rejects the rule.
-            if sides[0].score(sense) < best {
-                continue;
-            }
-            // The score, cut short once it is certain to end below `best`.
-            let mut s = f64::INFINITY;
-            for side in sides {
-                let v = side.score(sense);
-                if v < s {
-                    s = v;
-                    if s < best {
-                        break;
-                    }
-                }
-            }
+        for i in 0..RULES {
+            // Cut short once it is certain to end below `best` (most boxes miss S on their
+            // narrowest side, which comes first).
+            let Some(s) = self.score_from(i, sense, best) else { continue };
             // Strictly greater keeps the lowest index on ties; the first rule at exactly 0
             // still counts as inside.
             if s > best || (best_rule.is_none() && s >= 0.0) {
