@@ -46,8 +46,36 @@ const view = createView({
   lens: () => lens,
 });
 let editorAndSharing: EditorAndSharing | null = null;
+/**
+ * Actions that arrive many times a second while runs go on (every job's progress, curve
+ * and result): the page shows them at most every {@link PROGRESS_RENDER_MS}, together,
+ * so that on a 2-core machine the page leaves the cores to the workers (BENCHMARKS.md).
+ * Any other action renders at once, and with it whatever is waiting.
+ */
+const PROGRESS_ACTIONS: ReadonlySet<Action['type']> = new Set([
+  'evolve-progress',
+  'evolve-curve',
+  'compare-progress',
+  'compare-result',
+  'atlas-progress',
+  'atlas-archive',
+]);
+/** Usually 200 ms: five redraws a second keep the progress live. */
+const PROGRESS_RENDER_MS = 200;
+let renderTimer: ReturnType<typeof setTimeout> | null = null;
+
 function dispatch(action: Action): void {
   state = update(state, action);
+  if (PROGRESS_ACTIONS.has(action.type)) {
+    renderTimer ??= setTimeout(render, PROGRESS_RENDER_MS);
+    return;
+  }
+  render();
+}
+
+function render(): void {
+  if (renderTimer !== null) clearTimeout(renderTimer);
+  renderTimer = null;
   view.render(state);
   editorAndSharing?.render(state);
   exposeDebug(state);
