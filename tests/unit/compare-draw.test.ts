@@ -124,6 +124,16 @@ describe('the draw decision', () => {
     expect(planCompareDraw(finished, apply(finished, { type: 'compare-started', jobs: jobs.slice(0, 2), at: 5 })).progress).toBe('build');
   });
 
+  it('results that wait are drawn against the results on show, not the last state', () => {
+    const one = apply(started, { type: 'compare-result', result: result('A#1') });
+    const two = apply(one, { type: 'compare-result', result: result('B#2') });
+    // Told that the new results are on show (they wait), only the grid updates ...
+    expect(planCompareDraw(one, two, two.compare.results)).toEqual({ ...nothing, progress: 'update' });
+    // ... and a later redraw from the same state, with the first results on show, draws them.
+    expect(planCompareDraw(two, two, one.compare.results)).toMatchObject({ results: true, chart: true, targets: true });
+    expect(planCompareDraw(two, two, two.compare.results)).toEqual(nothing);
+  });
+
   it('lines shown and the x scale redraw the chart, not the tables; targets redraw their card', () => {
     const legend = apply(finished, { type: 'compare-legend', preset: 'A', visible: false });
     expect(planCompareDraw(finished, legend)).toEqual({ ...nothing, chart: true, readout: true });

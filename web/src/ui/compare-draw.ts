@@ -74,11 +74,14 @@ export interface CompareDraw {
   readout: boolean;
 }
 
-/** Which parts to redraw going from `prev` (null: nothing drawn yet) to `next`. A mere pointer move redraws only the read-out. */
-export function planCompareDraw(prev: AppState | null, next: AppState): CompareDraw {
+/**
+ * Which parts to redraw going from `prev` (null: nothing drawn yet) to `next`, the results
+ * on show being `shown` (by default `prev`'s). A mere pointer move redraws only the read-out.
+ */
+export function planCompareDraw(prev: AppState | null, next: AppState, shown = prev?.compare.results): CompareDraw {
   const s = next.compare;
   const p = prev?.compare;
-  const results = s.results !== p?.results;
+  const results = s.results !== shown;
   const chart = results || s.hidden !== p?.hidden || s.logX !== p?.logX;
   const targets = results || s.targets !== p?.targets;
   const newGrid = !p || s.jobs.length !== p.jobs.length || s.jobs[0]?.id !== p.jobs[0]?.id || s.startedAt !== p.startedAt;

@@ -9,6 +9,7 @@
  */
 import { parseWhole, type Catalog } from '../app/catalog';
 import { COMPARE_FIELDS, type CompareField, type CompareState, type PresetSelection } from '../app/compare';
+import type { AppState } from '../app/state';
 import { presetColor } from '../plot/colors';
 import { createCompareChart, type CompareChart } from '../plot/compare';
 import { comparisonCsv } from '../plot/csv';
@@ -45,6 +46,14 @@ import { toDom } from './vnode';
 export { MAX_COMPARE_EVALUATIONS } from '../app/compare';
 export { estimatedRate, WORKER_RATE_GUESS } from './compare-draw';
 
+/**
+ * While a comparison runs, its results' numbers and charts (statistics over every run,
+ * mean curves, fixed targets: they grow with the runs) take at most this share of the
+ * page's time: new results wait until the last redraw's time has passed nine times over.
+ * Usually 0.1; the end of a comparison is shown at once.
+ */
+const RESULTS_SHARE = 0.1;
+
 export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 'getState'>): Part {
   const { dispatch, session } = deps;
   const form = byId<HTMLFormElement>('compare-form');
@@ -72,6 +81,10 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
   let chart: CompareChart | null = null;
   /** The numbers of the results on show (a cache of the state's results, not state of its own). */
   let derived: CompareResults | null = null;
+  /** The results `derived` is of, and, while a comparison runs, when new ones may be shown. */
+  let shown: CompareState['results'] | undefined;
+  let resultsDue = 0;
+  let resultsTimer: ReturnType<typeof setTimeout> | null = null;
   let gridCells = new Map<string, { cell: HTMLElement; fill: HTMLElement }>();
 
   // ----- events → actions -----
@@ -247,42 +260,61 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
 
   let targetsView: ReturnType<typeof fixedTargets> | null = null;
 
-  return {
-    render(state, prev) {
-      const s = state.compare;
-      const plan = planCompareDraw(prev, state);
-      if (plan.results) derived = compareResults(s);
-
-      if (plan.form && state.catalog) drawForm(state.catalog, s);
-      const off = controlsOff(state);
-      start.disabled = off.start;
-      stop.disabled = off.stop;
-      for (const el of [fields.runs, fields.budget, figure, problem]) el.disabled = off.fields;
-      for (const input of presetsBox.querySelectorAll<HTMLInputElement>('input')) input.disabled = off.fields;
-      if (plan.estimate) setText(byId('compare-estimate'), estimateText(state));
-      if (plan.errors) {
-        for (const [field, input] of fieldInputs) setAttr(input, 'aria-invalid', field in s.formErrors ? 'true' : null);
-        formError.hidden = Object.keys(s.formErrors).length === 0;
-        setText(formError, formMessage(s));
-      }
-      if (plan.progress) drawProgress(s, plan.progress === 'build');
-
-      if (plan.results) drawResults();
-      if (plan.chart) drawChart(s);
-      if (plan.targets) {
-        targetsView = derived ? fixedTargets(derived, s) : null;
-        targets.draw(
-          targetsView,
-          derived && targetsView ? targetsTable(targetsView, derived) : [],
-          derived ? comparisonTitle(state.catalog, s, derived).title : '',
-        );
-      }
-      if (plan.targetsHint) {
-        const hint = targetsHint(s, targetsView);
-        targets.hint(hint.text, hint.error);
-      }
-      if (plan.readout && chart)
-        chart.readout(derived ? (cursorReadout(derived.curves, s.hidden, s.cursor)?.map(toDom) ?? null) : null, s.cursor?.left ?? 0);
-    },
+  /** Redraws the results that waited (see {@link RESULTS_SHARE}). */
+  const showWaiting = (): void => {
+    resultsTimer = null;
+    const state = deps.getState();
+    render(state, state);
   };
+
+  const render = (state: AppState, prev: AppState | null): void => {
+    const s = state.compare;
+    let plan = planCompareDraw(prev, state, shown);
+    const running = s.status === 'running' || s.status === 'stopping';
+    if (plan.results && running && performance.now() < resultsDue) {
+      plan = planCompareDraw(prev, state, s.results);
+      if (resultsTimer === null) resultsTimer = setTimeout(showWaiting, resultsDue - performance.now());
+    }
+    const t0 = performance.now();
+    if (plan.results) {
+      derived = compareResults(s);
+      shown = s.results;
+    }
+
+    if (plan.form && state.catalog) drawForm(state.catalog, s);
+    const off = controlsOff(state);
+    start.disabled = off.start;
+    stop.disabled = off.stop;
+    for (const el of [fields.runs, fields.budget, figure, problem]) el.disabled = off.fields;
+    for (const input of presetsBox.querySelectorAll<HTMLInputElement>('input')) input.disabled = off.fields;
+    if (plan.estimate) setText(byId('compare-estimate'), estimateText(state));
+    if (plan.errors) {
+      for (const [field, input] of fieldInputs) setAttr(input, 'aria-invalid', field in s.formErrors ? 'true' : null);
+      formError.hidden = Object.keys(s.formErrors).length === 0;
+      setText(formError, formMessage(s));
+    }
+    if (plan.progress) drawProgress(s, plan.progress === 'build');
+
+    if (plan.results) drawResults();
+    if (plan.chart) drawChart(s);
+    if (plan.targets) {
+      targetsView = derived ? fixedTargets(derived, s) : null;
+      targets.draw(
+        targetsView,
+        derived && targetsView ? targetsTable(targetsView, derived) : [],
+        derived ? comparisonTitle(state.catalog, s, derived).title : '',
+      );
+    }
+    if (plan.targetsHint) {
+      const hint = targetsHint(s, targetsView);
+      targets.hint(hint.text, hint.error);
+    }
+    if (plan.readout && chart)
+      chart.readout(derived ? (cursorReadout(derived.curves, s.hidden, s.cursor)?.map(toDom) ?? null) : null, s.cursor?.left ?? 0);
+    if (plan.results) {
+      const t1 = performance.now();
+      resultsDue = t1 + (t1 - t0) * (1 / RESULTS_SHARE - 1);
+    }
+  };
+  return { render };
 }
