@@ -112,6 +112,11 @@ impl Recall {
         (self.recalled, self.simulated)
     }
 
+    /// Genomes remembered now, each with its motion.
+    pub fn remembered(&self) -> usize {
+        self.entries.len()
+    }
+
     /// Evaluate every genome of `genomes` (the bits of [`Scenario::evaluate_batch`]), with
     /// its behaviour descriptors when `describe`; recalled where a remembered motion
     /// allows, the rest simulated in lanes and remembered.

@@ -91,7 +91,9 @@ impl Run {
             }
             None => Driver::new(algorithm.build(dim)?, dim, spec.budget, spec.seed),
         };
-        Ok(Run { driver, scenario, recall: Recall::new() })
+        let mut recall = Recall::new();
+        recall.set_enabled(driver.recalls());
+        Ok(Run { driver, scenario, recall })
     }
 
     /// Parse a [`RunSpec`] from JSON and start it.
@@ -110,10 +112,16 @@ impl Run {
         &self.driver
     }
 
-    /// Recall evaluations from motions already simulated (the default) or simulate every
-    /// genome ([`Recall`]); the results are the same bits either way.
+    /// Recall evaluations from motions already simulated (the default, where the search's
+    /// genomes may move as earlier ones: [`Search::recalls`](crate::search::Search::recalls))
+    /// or simulate every genome ([`Recall`]); the results are the same bits either way.
     pub fn set_recall(&mut self, on: bool) {
-        self.recall.set_enabled(on);
+        self.recall.set_enabled(on && self.driver.recalls());
+    }
+
+    /// Genomes this run remembers with their motions now ([`Recall::remembered`]).
+    pub fn remembered(&self) -> usize {
+        self.recall.remembered()
     }
 
     /// Evaluations of this run recalled and simulated so far ([`Recall::counts`]).
@@ -252,6 +260,8 @@ mod tests {
             if name.starts_with("SPHC") || name.starts_with("SHC") {
                 assert!(hits > 350, "{name}: recalled {hits} of 700");
             }
+            // RG&T's samples are fresh: its run keeps no motions; every other run does.
+            assert_eq!(recalled.remembered() == 0, *name == "RGT", "{name}: {} remembered", recalled.remembered());
         }
     }
 

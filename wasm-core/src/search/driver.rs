@@ -359,6 +359,11 @@ impl Driver {
         Ok(())
     }
 
+    /// Whether the search's genomes may move as ones evaluated before ([`Search::recalls`]).
+    pub fn recalls(&self) -> bool {
+        self.search.recalls()
+    }
+
     /// The search's lineage-independent rounds ahead ([`Search::independent_rounds`]; 0
     /// once the budget is spent).
     pub fn independent_rounds(&self) -> usize {

@@ -153,6 +153,13 @@ pub trait Search: SearchClone {
     fn independent_rounds(&self) -> usize {
         0
     }
+    /// Whether this search's genomes may move as genomes it evaluated before (children are
+    /// near copies of their parents): a run then remembers its motions to recall them
+    /// ([`Recall`](crate::recall::Recall), docs/physics.md §10). True by default; RG&T's
+    /// fresh samples never can, and remembering them costs its run a few per cent.
+    fn recalls(&self) -> bool {
+        true
+    }
     /// Behaviour descriptors each evaluation must report to this search (quality-diversity
     /// search: [`DESCRIPTOR_COUNT`](crate::fitness::DESCRIPTOR_COUNT)); the driver then
     /// calls [`tell_described`](Self::tell_described) instead of `tell`. The default, 0,

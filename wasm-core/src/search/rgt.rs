@@ -38,4 +38,9 @@ impl Search for Rgt {
     fn independent_rounds(&self) -> usize {
         usize::MAX
     }
+
+    /// A fresh sample's rule 1 has genes of its own: no motion could be followed.
+    fn recalls(&self) -> bool {
+        false
+    }
 }

@@ -26,8 +26,9 @@
  *   bestGenome, invalid, evaluations, stopped }`, plus `checkpoints` (best-so-far after
  *   every `checkpointEvery` evaluations and at the end, when asked for) and `elapsedMs`.
  * - {@link Parallelism} of `runSearch` (default: by algorithm, {@link defaultParallelism}):
- *   - `'whole'`: the run on one worker, stepping ~100 ms of evaluations per message
- *     (steady-state algorithms: ssga, ep2, shc; batches of 1–2 do not pay to split).
+ *   - `'whole'`: the run on one worker, stepping ~100 ms of evaluations per message, the
+ *     next step always queued behind the running one (steady-state algorithms: ssga, ep2,
+ *     shc; batches of 1–2 do not pay to split).
  *   - `'sliced'`: one worker holds the `SearchRun`; each batch (a generation) is cut into
  *     contiguous row slices, one per worker, evaluated there (`evaluateRows`), and the
  *     fitness collected by row index is reported back (gga, ep1, pga, cmaes).
@@ -53,7 +54,8 @@
  *   best-so-far callbacks resume where they were, nothing is reported twice), a sliced
  *   run's holder is rebuilt by replaying the fitness values so far, a slice is evaluated
  *   again, a deme run restarts. After `maxRetries` crashes of one job it fails.
- * - Messages: a whole run steps ~`stepMs` (100 ms) of evaluations per round trip, a
+ * - Messages: a whole run steps ~`stepMs` (100 ms) of evaluations per message (two in
+ *   flight: the worker never waits for the page; a stop or pause ends after the queued one), a
  *   lineage run climbs ~3 × `stepMs` per exchange (one round trip), a sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
  *   Progress, curve and best callbacks fire at most every ~`stepMs` (and at the end). A
  *   worker sends the best genome only with a step reply after the best improved.
