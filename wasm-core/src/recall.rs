@@ -107,6 +107,11 @@ impl Recall {
         }
     }
 
+    /// True when the memory is in use ([`set_enabled`](Self::set_enabled)).
+    pub fn enabled(&self) -> bool {
+        self.enabled
+    }
+
     /// Evaluations recalled and simulated so far.
     pub fn counts(&self) -> (u64, u64) {
         (self.recalled, self.simulated)

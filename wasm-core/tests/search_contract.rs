@@ -357,7 +357,7 @@ fn a_climb_hands_the_lanes_pairs_of_rows() {
         let mut d = driver("SPHC-1", 4000, 5);
         let (mut calls, mut odd, mut rows) = (0, 0, 0);
         let climb = d
-            .climb_rows(&OPS, 1, 2, 60, &mut |r| {
+            .climb_rows(&OPS, 1, 2, 60, true, &mut |r| {
                 calls += 1;
                 rows += r.len();
                 odd += r.len() % 2;

@@ -178,7 +178,9 @@ impl Run {
     pub fn climb(&mut self, shard: usize, shards: usize, max_rounds: usize) -> Result<Climb, String> {
         let ops = self.scenario.ops().clone();
         let (scenario, recall) = (&self.scenario, &mut self.recall);
-        self.driver.climb_rows(&ops, shard, shards, max_rounds, &mut |rows| {
+        // Rows are paired in lanes only where every one is simulated.
+        let pair = !recall.enabled();
+        self.driver.climb_rows(&ops, shard, shards, max_rounds, pair, &mut |rows| {
             recall.evaluate_batch(scenario, rows, false).iter().map(|e| e.0.fitness).collect()
         })
     }

@@ -390,22 +390,25 @@ impl Driver {
         max_rounds: usize,
         evaluate: &mut dyn FnMut(&[f64]) -> f64,
     ) -> Result<Climb, String> {
-        self.climb_rows(ops, shard, shards, max_rounds, &mut |rows| rows.iter().map(|g| evaluate(g)).collect())
+        self.climb_rows(ops, shard, shards, max_rounds, true, &mut |rows| rows.iter().map(|g| evaluate(g)).collect())
     }
 
     /// [`climb`](Self::climb) that hands `evaluate` this shard's rows a few at a time (one
     /// fitness per row, in order), so that they can be evaluated together, two by two in
-    /// lanes: a round with an odd number of rows left is topped up with a row of the next
-    /// round, asked of a copy told −∞ for the rows not yet known. That row counts only if
-    /// the next round, asked once the round is known, has the same genes in it (the row of
-    /// a lineage whose last fitness was already known); otherwise it is evaluated again.
-    /// The fitness, and the rows climbed, are those of one round at a time.
+    /// lanes: with `pair`, a round with an odd number of rows left is topped up with a row
+    /// of the next round, asked of a copy told −∞ for the rows not yet known. That row
+    /// counts only if the next round, asked once the round is known, has the same genes in
+    /// it (the row of a lineage whose last fitness was already known); otherwise it is
+    /// evaluated again. Pairing pays where every row is simulated; where most are recalled
+    /// (docs/physics.md §10) the extra ask costs more than the lanes give. The fitness, and
+    /// the rows climbed, are those of one round at a time.
     pub fn climb_rows(
         &mut self,
         ops: &dyn Operators,
         shard: usize,
         shards: usize,
         max_rounds: usize,
+        pair: bool,
         evaluate: &mut dyn FnMut(&[&[f64]]) -> Vec<f64>,
     ) -> Result<Climb, String> {
         if self.pending.is_some() {
@@ -448,7 +451,7 @@ impl Driver {
                 }
                 let mut take = todo.len();
                 let mut extra = None;
-                if take % 2 == 1 && next_round {
+                if pair && take % 2 == 1 && next_round {
                     if mine.clone().any(|i| known[i]) {
                         extra = early_row(ops, &*search, &rng, &batch, &told, &known, shard, shards);
                     }
