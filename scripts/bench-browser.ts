@@ -13,7 +13,7 @@
  *   at once (`runJobs`, whole runs: what two threads give this core on this host, the
  *   ceiling for any 2-worker run), and the run once in lineages (the Evolve view's mode);
  * - what the lineage split itself costs, timed in this one thread: two replicas each
- *   climbing its half of the rows (five of SPHC-1's ten a round, paired in lanes across rounds)
+ *   climbing its half of the rows (five of SPHC-1's ten a round)
  *   against one climbing all ten, and how unequal the two halves' climbs are.
  * Each beside the core's single-thread rate in Node: the same runs stepped by a
  * `SearchRun` in this process (direct evaluation, no coordinator, no workers), measured
@@ -454,7 +454,7 @@ if (figure10Run)
 if (split)
   console.log(
     `\nThe lineage split itself (one thread, ${split.exchanges} exchanges of 40 rounds): all ten rows climbed by one replica take ` +
-      `${split.share.toFixed(3)}× twice a half's time (a half is five rows a round, paired in lanes across rounds), and the slower half of ` +
+      `${split.share.toFixed(3)}× twice a half's time (a half is five rows a round), and the slower half of ` +
       `an exchange takes ${split.imbalance.toFixed(3)}× the mean half: on ideal cores 2 workers would give ` +
       `${((split.share / split.imbalance) * 2).toFixed(2)}×.`,
   );
