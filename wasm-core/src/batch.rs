@@ -46,6 +46,9 @@ impl Scenario {
         describe: bool,
         done: &mut dyn FnMut(usize, Evaluation, Progress),
     ) {
+        if genomes.is_empty() {
+            return; // a search's batch recalled whole: no lanes to set up
+        }
         let physics = &self.config.physics;
         let (steps, per_tick) = (physics.steps(), physics.steps_per_tick());
         let world0 = self.initial_world();
