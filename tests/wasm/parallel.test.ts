@@ -312,7 +312,7 @@ describe('pause, resume, stop', () => {
     const c = coordinators.get(2)!;
     // A budget far beyond what runs in the half second before the stop (most of SSGA-1's
     // children are recalled, docs/physics.md §10).
-    const s = spec('SSGA-1', 400_000, 1);
+    const s = spec('SSGA-1', 2_000_000, 1);
     const h = c.runSearch({ id: 'stop', spec: s });
     let seen = 0;
     h.onProgress((p) => {
@@ -327,7 +327,7 @@ describe('pause, resume, stop', () => {
     const r = await h.result;
     expect(r.stopped).toBe(true);
     expect(r.evaluations).toBeGreaterThan(0);
-    expect(r.evaluations).toBeLessThan(400_000);
+    expect(r.evaluations).toBeLessThan(2_000_000);
     const run = new core.SearchRun(JSON.stringify({ ...s, budget: r.evaluations }));
     run.step(0xffffffff);
     expect(Array.from(r.curve)).toEqual(Array.from(run.curve_from(0)));
@@ -364,7 +364,9 @@ describe('pause, resume, stop', () => {
   it('an aborted comparison resolves every job as stopped', async () => {
     const c = coordinators.get(2)!;
     const ac = new AbortController();
-    const jobs = [0, 1, 2, 3].map((seed) => ({ id: `a${seed}`, spec: spec('SHC', 50_000, seed) }));
+    // Budgets far beyond what two workers do in the 200 ms before the abort (half-second
+    // motions, most children recalled): no job may end on its own.
+    const jobs = [0, 1, 2, 3].map((seed) => ({ id: `a${seed}`, spec: spec('SHC', 2_000_000, seed) }));
     setTimeout(() => ac.abort(), 200);
     const rs = await c.runJobs(jobs, undefined, ac.signal);
     expect(rs.every((r) => r.stopped)).toBe(true);
