@@ -17,8 +17,9 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
   await expect(page.locator('#evolve-problem-hint')).toHaveText('1 × highest clearance of the lowest node (m)');
 
   // Most of SPHC-1's children are recalled (docs/physics.md §10): a budget that lasts long
-  // enough to pause it part-way.
-  await startRun(page, { algorithm: 'SPHC-1', budget: 30_000, seed: 3 });
+  // enough to pause it part-way (2 workers do about 50,000 a second).
+  const budget = 100_000;
+  await startRun(page, { algorithm: 'SPHC-1', budget, seed: 3 });
   await expect(progress).toHaveAttribute('data-status', 'running');
   await expect(page.locator('#evolve-start')).toBeDisabled();
   await expect(page.locator('#evolve-figure')).toBeDisabled();
@@ -38,17 +39,17 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
   const paused = (await debug(page)).evolve!.evaluations;
   await page.waitForTimeout(700);
   expect((await debug(page)).evolve!.evaluations).toBe(paused);
-  expect(paused).toBeLessThan(30_000);
+  expect(paused).toBeLessThan(budget);
   await page.click('#evolve-pause');
   await expect(progress).toHaveAttribute('data-status', 'running');
   await expect.poll(async () => (await debug(page)).evolve!.evaluations).toBeGreaterThan(paused);
 
   await expect(progress).toHaveAttribute('data-status', 'done', { timeout: 60_000 });
   const d = await debug(page);
-  expect(d.evolve!.evaluations).toBe(30_000);
-  expect(d.evolve!.curveLength).toBe(30_000);
+  expect(d.evolve!.evaluations).toBe(budget);
+  expect(d.evolve!.curveLength).toBe(budget);
   // Same configuration and seed: the same best fitness as the WASM core in Node.
-  const expected = nodeRun('SPHC-1', 30_000, 3);
+  const expected = nodeRun('SPHC-1', budget, 3);
   expect(d.evolve!.bestFitness).toBe(expected.best);
   expect(d.evolve!.bestGenome).toEqual(expected.genome);
   await expect(page.locator('#evolve-best')).toHaveText(expected.best.toFixed(4));
@@ -163,7 +164,7 @@ test('Watch shows the best controller so far while a run is going (onBest)', asy
   test.setTimeout(60_000);
   const errors = collectErrors(page);
   await openApp(page);
-  await startRun(page, { algorithm: 'SPHC-1', budget: 40_000, seed: 2 });
+  await startRun(page, { algorithm: 'SPHC-1', budget: 400_000, seed: 2 });
   await expect.poll(async () => (await debug(page)).evolve!.evaluations, { timeout: 20_000 }).toBeGreaterThan(1000);
   await page.click('#evolve-pause');
   await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'paused');
@@ -172,7 +173,7 @@ test('Watch shows the best controller so far while a run is going (onBest)', asy
   const watch = page.locator('#watch');
   await expect(watch).toHaveAttribute('data-state', 'valid');
   const d = await debug(page);
-  expect(d.evolve!.evaluations).toBeLessThan(40_000);
+  expect(d.evolve!.evaluations).toBeLessThan(400_000);
   expect(d.watch.origin).toBe(d.evolve!.id);
   const fitness = Number(await watch.getAttribute('data-fitness'));
   expect(Number.isFinite(fitness)).toBe(true);
@@ -182,7 +183,7 @@ test('Watch shows the best controller so far while a run is going (onBest)', asy
   expect(d.evolve!.bestGenome).toEqual(nodeRun('SPHC-1', d.evolve!.evaluations, 2).genome);
   await page.click('#evolve-watch');
   await expect(page.locator('#view-watch')).toBeVisible();
-  await expect(page.locator('#watch-sub')).toContainText(`of ${(40_000).toLocaleString('en-US')} evaluations`);
+  await expect(page.locator('#watch-sub')).toContainText(`of ${(400_000).toLocaleString('en-US')} evaluations`);
   await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'paused');
   await page.screenshot({ path: `${ARTIFACTS}/watch-live-best.png`, fullPage: true });
   expect(errors).toEqual([]);

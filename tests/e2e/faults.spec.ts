@@ -22,7 +22,8 @@ const hooks = (page: Page) => ({
 test('a worker that crashes mid-run is replaced, shown, and the run ends with the same result', async ({ page }) => {
   test.setTimeout(90_000);
   await openApp(page, '?debug=1&workers=2');
-  await startRun(page, { algorithm: 'SPHC-1', budget: 5000, seed: 7, parallelism: 'sliced' });
+  // Long enough that the crash comes mid-run (sliced, 2 workers do about 15,000 a second).
+  await startRun(page, { algorithm: 'SPHC-1', budget: 20_000, seed: 7, parallelism: 'sliced' });
   await expect.poll(async () => (await debug(page)).evolve!.evaluations, { timeout: 20_000 }).toBeGreaterThan(500);
   expect(await hooks(page).crash(1)).toBe(true);
   // The page says what happened, and keeps going.
@@ -33,7 +34,7 @@ test('a worker that crashes mid-run is replaced, shown, and the run ends with th
   await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 60_000 });
   const d = await debug(page);
   expect(d.workersReplaced).toBe(1);
-  expect(d.evolve!.bestFitness).toBe(nodeRun('SPHC-1', 5000, 7).best);
+  expect(d.evolve!.bestFitness).toBe(nodeRun('SPHC-1', 20_000, 7).best);
   await expect(page.locator('#worker-dots .dot.ready')).toHaveCount(2);
 });
 

@@ -105,7 +105,7 @@ test('re-sharing an opened controller keeps it', async ({ browser }) => {
 
 test('leaving during a run asks first', async ({ page }) => {
   await openApp(page, '?workers=1');
-  await startRun(page, { budget: 40_000 });
+  await startRun(page, { budget: 400_000 });
   await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'running');
   const dialog = page.waitForEvent('dialog');
   await page.close({ runBeforeUnload: true });
