@@ -91,9 +91,9 @@ impl Run {
             }
             None => Driver::new(algorithm.build(dim)?, dim, spec.budget, spec.seed),
         };
-        let mut recall = Recall::new();
-        recall.set_enabled(driver.recalls());
-        Ok(Run { driver, scenario, recall })
+        let mut run = Run { driver, scenario, recall: Recall::new() };
+        run.set_recall(true);
+        Ok(run)
     }
 
     /// Parse a [`RunSpec`] from JSON and start it.
