@@ -180,15 +180,28 @@ pub fn clamp<R: Real>(x: R, lo: R, hi: R) -> R {
     R::select(x.lt(lo), lo, R::select(x.gt(hi), hi, x))
 }
 
-/// A quick hash of the bits of `values`, continuing from `hash` (one multiply per value;
-/// values with other hashes differ, values with the same hash are compared bit for bit by
-/// whoever needs certainty).
-pub fn hash_bits(mut hash: u64, values: &[f64]) -> u64 {
-    for v in values {
-        hash = (hash ^ v.to_bits()).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-        hash ^= hash >> 29;
+/// A quick hash of the bits of `values`, continuing from `hash` (a multiply per value in
+/// four independent chains, so that a genome of hundreds of genes hashes at the multiplier's
+/// throughput, not its latency; values with other hashes differ, values with the same hash
+/// are compared bit for bit by whoever needs certainty).
+pub fn hash_bits(hash: u64, values: &[f64]) -> u64 {
+    const K: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mix = |h: u64, v: u64| {
+        let h = (h ^ v).wrapping_mul(K);
+        h ^ (h >> 29)
+    };
+    let mut h = [hash, hash ^ 0x243f_6a88_85a3_08d3, hash ^ 0x1319_8a2e_0370_7344, hash ^ 0xa409_3822_299f_31d0];
+    let mut quads = values.chunks_exact(4);
+    for q in &mut quads {
+        for (h, v) in h.iter_mut().zip(q) {
+            *h = mix(*h, v.to_bits());
+        }
     }
-    hash
+    let mut out = mix(mix(mix(h[0], h[1]), h[2]), h[3]);
+    for v in quads.remainder() {
+        out = mix(out, v.to_bits());
+    }
+    mix(out, values.len() as u64)
 }
 
 /// True when `a` and `b` hold the same values bit for bit (so −0 differs from +0).
@@ -212,6 +225,33 @@ mod tests {
                 assert_eq!(lanes.lane(0).to_bits(), at_least(x, bound).to_bits());
             }
         }
+    }
+    #[test]
+    fn hash_bits_sees_every_value_its_place_and_the_length() {
+        let genes: Vec<f64> = (0..29).map(|i| i as f64 * 0.25 - 3.0).collect();
+        let base = hash_bits(7, &genes);
+        let mut seen = vec![base];
+        for i in 0..genes.len() {
+            // One bit flipped anywhere, or two neighbours swapped, changes the hash.
+            let mut flipped = genes.clone();
+            flipped[i] = f64::from_bits(flipped[i].to_bits() ^ 1);
+            seen.push(hash_bits(7, &flipped));
+            if i + 1 < genes.len() {
+                let mut swapped = genes.clone();
+                swapped.swap(i, i + 1);
+                seen.push(hash_bits(7, &swapped));
+            }
+        }
+        seen.push(hash_bits(8, &genes));
+        seen.push(hash_bits(7, &genes[..28]));
+        seen.push(hash_bits(7, &[genes.as_slice(), &[0.0]].concat()));
+        seen.push(hash_bits(7, &[-0.0]));
+        seen.push(hash_bits(7, &[0.0]));
+        let count = seen.len();
+        seen.sort_unstable();
+        seen.dedup();
+        assert_eq!(seen.len(), count, "every change gives another hash");
+        assert_eq!(hash_bits(7, &genes), base, "the same values, the same hash");
     }
     #[test]
     fn wrap_stays_in_range() {
