@@ -158,9 +158,12 @@ async function messageProfile(mode: Parallelism, workers: number, b: number): Pr
 }
 
 // ---------- Node, 2 worker threads through the coordinator ----------
-/** The run twice at once (whole runs), or once in lineages; worker start-up is not timed. */
+/**
+ * The run twice at once (whole runs), or once in lineages; worker start-up is not timed,
+ * and the workers warm up as the app's do.
+ */
 async function nodeThreads(kind: 'pair' | 'lineages'): Promise<Sample> {
-  const c = new Coordinator(startCoreNodeWorker, 2);
+  const c = new Coordinator(startCoreNodeWorker, 2, { warmUp: true });
   await c.start();
   try {
     const t0 = performance.now();

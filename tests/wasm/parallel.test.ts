@@ -3,7 +3,8 @@
  * bit for bit, with 1, 2 and 4 workers, for whole runs (a comparison), sliced
  * generations and dga demes on workers, all equal to one `SearchRun` stepped alone in
  * this thread. Also: a crashed worker is replaced and its work redone with the same
- * result; pause / resume / stop; the best controller so far (onBest).
+ * result; pause / resume / stop; the best controller so far (onBest). The 2-worker pool's
+ * cores run their warm-up search first, as the app's do.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { Worker } from 'node:worker_threads';
@@ -23,6 +24,7 @@ import {
 } from '../../web/src/workers/coordinator';
 import { NODE_WORKER_URL, nodeWorkerEndpoint, startCoreNodeWorker } from '../../web/src/workers/node-endpoint';
 import type { WorkerEndpoint } from '../../web/src/workers/endpoint';
+import { warmUp } from '../../web/src/workers/handler';
 
 let core: CoreModule & SearchModule;
 let config: Config;
@@ -34,7 +36,8 @@ beforeAll(async () => {
   c.physics.duration = 0.5; // short motions keep the test fast; results are still exact
   config = c;
   for (const n of [1, 2, 4]) {
-    const co = new Coordinator(() => startCoreNodeWorker(), n);
+    // The 2-worker pool warms its cores up as the app's does: its results must not show it.
+    const co = new Coordinator(() => startCoreNodeWorker(), n, { warmUp: n === 2 });
     await co.start();
     coordinators.set(n, co);
   }
@@ -101,6 +104,10 @@ function expectBests(bests: BestReport[], r: JobResult, label: string): void {
 }
 
 describe('coordinator on worker_threads: independent of the number of workers', () => {
+  it('the warm-up search runs on the real core (its failures are not reported by init)', () => {
+    expect(() => warmUp(core)).not.toThrow();
+  });
+
   it('picks the parallelism from the algorithm', () => {
     expect(defaultParallelism(spec('DGA-3', 1, 0))).toBe('demes');
     expect(defaultParallelism(spec('GGA-1', 1, 0))).toBe('sliced');

@@ -101,6 +101,7 @@ async function boot(): Promise<void> {
   dispatch({ type: 'pool-starting', size });
   const tracker = trackWorkers(size, startCoreWebWorker, (workers) => dispatch({ type: 'workers', workers }));
   const c = new Coordinator(() => tracker.makeEndpoint(), size, {
+    warmUp: true,
     onWorkerReplaced: (index, reason) => {
       tracker.replacing(index);
       dispatch({ type: 'worker-replaced', index, message: reason, at: Date.now() });

@@ -59,6 +59,33 @@ class StageError extends Error {
   }
 }
 
+/** Evaluations of the warm-up search ({@link warmUp}). */
+export const WARM_UP_EVALUATIONS = 300;
+
+/**
+ * A short search on the default problem, run once when a worker loads the module: V8 first
+ * runs WebAssembly in its baseline tier and compiles a hot function with its optimising
+ * tier in the background only once it has run a while. Without this, the user's first run
+ * pays for that compilation (on 2 cores, 2 workers' first run of 40,000 evaluations took 1.0 s
+ * instead of 0.7 s) and competes with it for the cores. It steps a SPHC-1 run and climbs it
+ * in lineages, the paths of the Evolve view's runs; its result is thrown away.
+ */
+export function warmUp(m: CoreModule & Partial<SearchModule>): void {
+  if (!m.SearchRun) return;
+  const config = JSON.parse(m.default_config_json()) as unknown;
+  const spec = JSON.stringify({ config, algorithm: { preset: 'SPHC-1' }, budget: WARM_UP_EVALUATIONS, seed: 0 });
+  const run = new m.SearchRun(spec);
+  try {
+    run.step(WARM_UP_EVALUATIONS / 2);
+    while (!run.done()) {
+      const fitness = run.climb(0, 1, 10);
+      run.replay_climbed(run.climbed_rounds(), fitness, Uint32Array.of(fitness.length));
+    }
+  } finally {
+    run.free();
+  }
+}
+
 export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessage) => Promise<Reply> {
   let mod: CoreModule | null = null;
   let core: CoreInstance | null = null;
@@ -129,9 +156,18 @@ export function createCoreHandler(loadCore: CoreLoader): (request: RequestMessag
   };
 
   const methods: { [M in RequestMessage['method']]: (p: ParamsOf<M>) => Promise<ResultOf<M>> | ResultOf<M> } = {
-    async init({ configJson, wasmUrl }): Promise<CoreInfo> {
+    async init({ configJson, wasmUrl, warmUp: warm }): Promise<CoreInfo> {
       try {
-        mod ??= await loadCore(wasmUrl);
+        if (!mod) {
+          mod = await loadCore(wasmUrl);
+          if (warm === true) {
+            try {
+              warmUp(mod);
+            } catch {
+              // Only time is at stake: a core that fails here fails the request that needs it.
+            }
+          }
+        }
       } catch (error) {
         const stage = error instanceof CoreLoadError ? error.stage : 'wasm-compile';
         throw new StageError({ stage, message: errorMessage(error) });

@@ -32,8 +32,11 @@ export interface EvaluationResult {
 
 /** Request parameters and result type of each method a core worker serves. */
 export interface CoreMethods {
-  /** Load the WASM core (if not loaded) and build the core object (default configuration if none). */
-  init: { params: { configJson?: string; wasmUrl?: string }; result: CoreInfo };
+  /**
+   * Load the WASM core (if not loaded) and build the core object (default configuration if
+   * none); with `warmUp`, a module loaded now first runs a short search (handler.ts).
+   */
+  init: { params: { configJson?: string; wasmUrl?: string; warmUp?: boolean }; result: CoreInfo };
   /** Initial pose of the configured figure. */
   figure: { params: Record<string, never>; result: FigureGeometry };
   /** A random genome, deterministic from the seed. */

@@ -94,6 +94,7 @@ export class Coordinator {
   private readonly stepMs: number;
   private readonly maxRetries: number;
   private readonly initTimeoutMs: number;
+  private readonly warmUp: boolean;
   private readonly onWorkerReplaced: ((index: number, reason: string) => void) | undefined;
   private closed = false;
   /** The workers as the run modes use them. */
@@ -117,6 +118,7 @@ export class Coordinator {
     this.maxRetries = options.maxRetries ?? 3;
     this.initTimeoutMs = options.initTimeoutMs ?? 30_000;
     this.onWorkerReplaced = options.onWorkerReplaced;
+    this.warmUp = options.warmUp === true;
     for (let index = 0; index < size; index++) {
       this.slots.push({ index, pool: null, busy: true, generation: 0, replacing: null, opened: new Set() });
     }
@@ -236,6 +238,7 @@ export class Coordinator {
       size: 1,
       createEndpoint: () => this.makeEndpoint(),
       initTimeoutMs: this.initTimeoutMs,
+      init: { warmUp: this.warmUp },
       onStatus: (statuses) => {
         const s = statuses[0];
         if (s?.state !== 'failed' || !pool || slot.pool !== pool || slot.busy || this.closed) return;

@@ -92,6 +92,12 @@ export interface CoordinatorOptions {
   initTimeoutMs?: number;
   /** Called with the worker index and the reason whenever a crashed worker is replaced. */
   onWorkerReplaced?: (index: number, reason: string) => void;
+  /**
+   * Each worker runs a short search when it loads the core, so that its first real run
+   * does not wait for the engine's optimising compiler (default false; see `warmUp` in
+   * workers/handler.ts).
+   */
+  warmUp?: boolean;
 }
 
 /**
