@@ -192,6 +192,31 @@ describe('fixed-target analysis', () => {
     expect(fixedTarget([runs[2]!], [1])[0]!.ert).toBe(Infinity);
   });
 
+  it('hitting times by bisection are the first evaluation at or above the target, on plateaus and −∞ starts', () => {
+    let seed = 7;
+    const next = (): number => {
+      seed = (seed * 1103515245 + 12345) % 2 ** 31;
+      return seed / 2 ** 31;
+    };
+    for (let trial = 0; trial < 200; trial++) {
+      const n = 1 + Math.floor(next() * 60);
+      const best: number[] = [];
+      let v = next() < 0.3 ? -Infinity : next();
+      for (let i = 0; i < n; i++) {
+        if (next() < 0.3) v = Math.max(v, 0) + Math.round(next() * 4) / 4; // plateaus, repeated values
+        best.push(v);
+      }
+      const r: Trajectory = { evaluations: best.map((_, i) => 10 * (i + 1)), best, budget: 10 * n };
+      const linear = (t: number): number | null => {
+        const i = best.findIndex((b) => b >= t);
+        return i < 0 ? null : r.evaluations[i]!;
+      };
+      for (const t of [...best, -Infinity, -1, 0, 0.1, 2, 100, Infinity])
+        expect(hittingTime(r, t), `trial ${trial}, target ${t}`).toBe(linear(t));
+    }
+    expect(hittingTime({ evaluations: [], best: [], budget: 0 }, 0)).toBeNull();
+  });
+
   it('the ECDF over (run, target) pairs', () => {
     // Pairs: 6; hits at 200 (run 0, 0.6), 100 (run 1, 0.6), 400 (run 0, 1.5), 200 (run 1, 1.5).
     expect(targetEcdf(runs, [0.6, 1.5], [50, 100, 200, 399, 400])).toEqual([0, 1 / 6, 3 / 6, 3 / 6, 4 / 6]);

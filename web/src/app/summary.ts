@@ -249,9 +249,14 @@ export function fixedTargetView(groups: Map<string, CompareRun[]>, budget: numbe
   }
   const rows: FixedTargetView['rows'] = [];
   const ecdf: FixedTargetView['ecdf'] = [];
+  // Every curve has one value per evaluation: their evaluation counts are 1, 2, 3, …
+  let longest = 0;
+  for (const runs of groups.values()) for (const r of runs) longest = Math.max(longest, r.curve.length);
+  const counts = new Float64Array(longest);
+  for (let i = 0; i < longest; i++) counts[i] = i + 1;
   for (const [preset, runs] of groups) {
     const trajectories: Trajectory[] = runs.map((r) => ({
-      evaluations: Float64Array.from({ length: r.curve.length }, (_, i) => i + 1),
+      evaluations: counts.subarray(0, r.curve.length),
       best: r.curve,
       budget: r.evaluations,
     }));

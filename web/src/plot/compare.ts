@@ -9,6 +9,7 @@ import type { MeanCurves } from '../app/summary';
 import { presetColor, withAlpha } from './colors';
 import { AXIS_STYLE } from './live';
 import { shortCount } from './svg';
+import { watchSize } from './watch-size';
 
 /** Confidence bands are drawn while at most this many presets are shown. */
 export const MAX_BANDS = 6;
@@ -52,12 +53,7 @@ export function createCompareChart(container: HTMLElement, onCursor: (index: num
   let plot: uPlot | null = null;
   let shown: ChartInput | null = null;
   let tip: HTMLDivElement | null = null;
-  const size = (): { width: number; height: number } => ({
-    width: Math.max(240, container.clientWidth),
-    height: Math.max(220, container.clientHeight),
-  });
-  const ro = new ResizeObserver(() => plot?.setSize(size()));
-  ro.observe(container);
+  const box = watchSize(container, { width: 240, height: 220 }, (s) => plot?.setSize(s));
 
   const columns = (data: MeanCurves): uPlot.AlignedData =>
     [data.x, ...data.curves.flatMap((c) => [c.mean, c.hi, c.lo])] as uPlot.AlignedData;
@@ -82,7 +78,7 @@ export function createCompareChart(container: HTMLElement, onCursor: (index: num
       if (visible <= MAX_BANDS) bands.push({ series: [base + 1, base + 2], fill: withAlpha(color, 0.1) });
     }
     const opts: uPlot.Options = {
-      ...size(),
+      ...box.size(),
       padding: [12, 16, 0, 4],
       legend: { show: false },
       cursor: { drag: { x: true, y: false }, points: { show: false }, y: false },
@@ -148,7 +144,7 @@ export function createCompareChart(container: HTMLElement, onCursor: (index: num
     },
     canvas: () => container.querySelector('canvas'),
     destroy() {
-      ro.disconnect();
+      box.disconnect();
       plot?.destroy();
     },
   };

@@ -8,6 +8,7 @@ import type { FixedTargetView } from '../app/summary';
 import { presetColor } from './colors';
 import { AXIS_STYLE } from './live';
 import { shortCount } from './svg';
+import { watchSize } from './watch-size';
 
 export interface EcdfChart {
   update(view: FixedTargetView | null, hidden: readonly string[]): void;
@@ -16,12 +17,7 @@ export interface EcdfChart {
 
 export function createEcdfChart(container: HTMLElement): EcdfChart {
   let plot: uPlot | null = null;
-  const size = (): { width: number; height: number } => ({
-    width: Math.max(240, container.clientWidth),
-    height: Math.max(200, container.clientHeight),
-  });
-  const ro = new ResizeObserver(() => plot?.setSize(size()));
-  ro.observe(container);
+  const box = watchSize(container, { width: 240, height: 200 }, (s) => plot?.setSize(s));
   const stepped = uPlot.paths.stepped?.({ align: 1 });
   return {
     update(view, hidden) {
@@ -41,7 +37,7 @@ export function createEcdfChart(container: HTMLElement): EcdfChart {
         });
       }
       const opts: uPlot.Options = {
-        ...size(),
+        ...box.size(),
         padding: [12, 16, 0, 4],
         legend: { show: false },
         cursor: { points: { show: false }, y: false },
@@ -61,7 +57,7 @@ export function createEcdfChart(container: HTMLElement): EcdfChart {
       container.dataset.series = String(view.ecdf.length);
     },
     destroy() {
-      ro.disconnect();
+      box.disconnect();
       plot?.destroy();
     },
   };

@@ -17,10 +17,18 @@ export interface Trajectory {
 /**
  * Evaluations after which the run's best first reaches `target` (≥), or null if it never
  * does. With checkpoints every c evaluations the answer is rounded up to a checkpoint.
+ * A best-so-far never falls, so the first value at or above the target is found by
+ * bisection (a comparison's curves hold a value per evaluation, 40,000 and more).
  */
 export function hittingTime(run: Trajectory, target: number): number | null {
-  for (let i = 0; i < run.best.length; i++) if (run.best[i]! >= target) return run.evaluations[i]!;
-  return null;
+  let lo = 0;
+  let hi = run.best.length; // the first index at or above the target is in [lo, hi]
+  while (lo < hi) {
+    const mid = (lo + hi) >>> 1;
+    if (run.best[mid]! >= target) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo < run.best.length ? run.evaluations[lo]! : null;
 }
 
 export interface TargetResult {

@@ -143,11 +143,28 @@ export function tCdf(t: number, df: number): number {
   return t >= 0 ? 1 - tail : tail;
 }
 
-/** Quantile of Student's t (bisection on the CDF, to ~1e-12). */
+/** Quantiles already found, by p then df: a comparison's mean curves ask for the same few at hundreds of points. */
+const tQuantiles = new Map<number, Map<number, number>>();
+
+/** Quantile of Student's t (bisection on the CDF, to ~1e-12; each (p, df) computed once). */
 export function tQuantile(p: number, df: number): number {
   if (p <= 0) return -Infinity;
   if (p >= 1) return Infinity;
   if (p === 0.5) return 0;
+  let byDf = tQuantiles.get(p);
+  if (!byDf) {
+    byDf = new Map();
+    tQuantiles.set(p, byDf);
+  }
+  let q = byDf.get(df);
+  if (q === undefined) {
+    q = tQuantileBisect(p, df);
+    byDf.set(df, q);
+  }
+  return q;
+}
+
+function tQuantileBisect(p: number, df: number): number {
   let lo = -1e3;
   let hi = 1e3;
   for (let i = 0; i < 200 && hi - lo > 1e-13; i++) {

@@ -370,7 +370,7 @@ export function targetsHint(s: CompareState, view: FixedTargetView | null): { te
 /** Per preset (best first) and target: runs that reach it, their median evaluations, the ERT. */
 export function targetsTable(view: FixedTargetView, r: CompareResults): VNode[] {
   const byPreset = new Map(view.rows.map((x) => [x.preset, x.results]));
-  const evals = (v: number | null): string => (v === null ? '—' : Math.round(v).toLocaleString('en-US'));
+  const evals = (v: number | null): string => (v === null ? '—' : fmt.count(v));
   return [
     el(
       'thead',

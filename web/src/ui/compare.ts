@@ -49,10 +49,16 @@ export { estimatedRate, WORKER_RATE_GUESS } from './compare-draw';
 /**
  * While a comparison runs, its results' numbers and charts (statistics over every run,
  * mean curves, fixed targets: they grow with the runs) take at most this share of the
- * page's time: new results wait until the last redraw's time has passed nine times over.
- * Usually 0.1; the end of a comparison is shown at once.
+ * page's time: new results wait until the last redraw's time has passed nine times over,
+ * and at least {@link RESULTS_EVERY_MS}. Usually 0.1; the end of a comparison is shown at once.
  */
 const RESULTS_SHARE = 0.1;
+/**
+ * Least time between two redraws of the results while a comparison runs, ms: each also
+ * costs the browser the layout and painting of its charts and tables, which the share
+ * above does not see, on the cores the workers need. Usually 3,000.
+ */
+const RESULTS_EVERY_MS = 3000;
 
 export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 'getState'>): Part {
   const { dispatch, session } = deps;
@@ -313,7 +319,7 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
       chart.readout(derived ? (cursorReadout(derived.curves, s.hidden, s.cursor)?.map(toDom) ?? null) : null, s.cursor?.left ?? 0);
     if (plan.results) {
       const t1 = performance.now();
-      resultsDue = t1 + (t1 - t0) * (1 / RESULTS_SHARE - 1);
+      resultsDue = t1 + Math.max(RESULTS_EVERY_MS, (t1 - t0) * (1 / RESULTS_SHARE - 1));
     }
   };
   return { render };
