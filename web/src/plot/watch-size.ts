@@ -1,7 +1,7 @@
 /**
  * A chart container's size, read when it changes instead of at every redraw: reading
  * `clientWidth` after the DOM changed forces a layout of the page, and a comparison
- * redraws its charts every second while the workers need the cores. A ResizeObserver's
+ * redraws its charts every few seconds while the workers need the cores. A ResizeObserver's
  * callback runs after layout, so reading the size there forces none.
  */
 export interface WatchedSize {

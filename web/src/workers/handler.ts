@@ -66,9 +66,10 @@ export const WARM_UP_EVALUATIONS = 300;
  * A short search on the default problem, run once when a worker loads the module: V8 first
  * runs WebAssembly in its baseline tier and compiles a hot function with its optimising
  * tier in the background only once it has run a while. Without this, the user's first run
- * pays for that compilation (on 2 cores, 2 workers' first run of 40,000 evaluations took 1.0 s
- * instead of 0.7 s) and competes with it for the cores. It steps a SPHC-1 run and climbs it
- * in lineages, the paths of the Evolve view's runs; its result is thrown away.
+ * pays for that compilation and competes with it for the cores (on 2 cores, a first run of
+ * 40,000 evaluations on 2 workers took 0.9–1.6 s where later ones take 0.7 s; warmed up,
+ * 0.85–1.1 s: BENCHMARKS.md, "Warm cores"). It steps a SPHC-1 run and climbs it in
+ * lineages, the paths of the Evolve view's runs; its result is thrown away.
  */
 export function warmUp(m: CoreModule & Partial<SearchModule>): void {
   if (!m.SearchRun) return;
