@@ -7,6 +7,7 @@ import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { stepPoints } from '../app/curve';
 import { shortCount } from './svg';
+import { watchSize } from './watch-size';
 
 export const AXIS_STYLE = {
   stroke: '#8b9ab1',
@@ -25,12 +26,10 @@ export interface LiveChart {
 
 export function createLiveChart(container: HTMLElement, color = '#38bdf8'): LiveChart {
   let budget = 1;
-  const size = (): { width: number; height: number } => ({
-    width: Math.max(200, container.clientWidth),
-    height: Math.max(160, container.clientHeight),
-  });
+  // The observer's first call comes after `plot` below exists.
+  const box = watchSize(container, { width: 200, height: 160 }, (s) => plot.setSize(s));
   const opts: uPlot.Options = {
-    ...size(),
+    ...box.size(),
     padding: [12, 16, 0, 4],
     legend: { show: false },
     cursor: { drag: { x: false, y: false }, points: { show: false }, y: false },
@@ -92,8 +91,6 @@ export function createLiveChart(container: HTMLElement, color = '#38bdf8'): Live
   };
   const plot = new uPlot(opts, [[], []], container);
   plot.over.append(tip);
-  const ro = new ResizeObserver(() => plot.setSize(size()));
-  ro.observe(container);
   let lastLen = -1;
   let lastBudget = -1;
 
@@ -111,7 +108,7 @@ export function createLiveChart(container: HTMLElement, color = '#38bdf8'): Live
       plot.setData([[], []]);
     },
     destroy() {
-      ro.disconnect();
+      box.disconnect();
       plot.destroy();
     },
   };

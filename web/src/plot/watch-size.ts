@@ -1,8 +1,8 @@
 /**
  * A chart container's size, read when it changes instead of at every redraw: reading
- * `clientWidth` after the DOM changed forces a layout of the page, and a comparison
- * redraws its charts every few seconds while the workers need the cores. A ResizeObserver's
- * callback runs after layout, so reading the size there forces none.
+ * `clientWidth` after the DOM changed forces a layout of the page, and charts are redrawn
+ * while runs go on and the workers need the cores (a comparison's every few seconds). A
+ * ResizeObserver's callback runs after layout, so reading the size there forces none.
  */
 export interface WatchedSize {
   /** The container's size (at least the minimum given), as of its last change. */
