@@ -8,7 +8,7 @@ use crate::controller::Controller;
 use crate::fitness::DESCRIPTOR_COUNT;
 use crate::math::{F64x2, Real};
 use crate::physics::world::SLOTS;
-use crate::physics::{LaneWorld, World};
+use crate::physics::{LaneWorld, PhysicsModel, World};
 use crate::scenario::{Evaluation, Progress, Scenario, Simulation};
 
 /// An evaluation in a lane: its index in the batch and its controller and records.
@@ -52,6 +52,20 @@ impl Scenario {
         let physics = &self.config.physics;
         let (steps, per_tick) = (physics.steps(), physics.steps_per_tick());
         let world0 = self.initial_world();
+        if physics.model == PhysicsModel::Dynamic {
+            // The dynamic model's step has no lane form yet: one genome at a time.
+            for (k, genome) in genomes.iter().enumerate() {
+                let mut progress = Progress::new(self, genome, describe);
+                if TRAILS {
+                    progress.keep_trail(steps / per_tick.max(1) + 1);
+                }
+                if !progress.done(self) {
+                    progress = self.finish_alone(world0.clone(), progress);
+                }
+                done(k, progress.finish(self), progress);
+            }
+            return;
+        }
         let mut world = LaneWorld::new(world0);
         let mut targets = [F64x2::ZERO; SLOTS];
         let mut approach = F64x2::ZERO;
@@ -81,17 +95,8 @@ impl Scenario {
                 (alone, _) => {
                     // Nothing left for the other lane: this one finishes in a world of its own.
                     let l = if alone { 0 } else { 1 };
-                    let Lane { index, mut progress } = lanes[l].take().expect("the lane in use");
-                    let mut trail = progress.trail.take();
-                    let mut sim = Simulation::resume(world.lane_world(l, world0), progress);
-                    let note = |_: &World, controller: &Controller, sense: &[f64]| {
-                        if let Some(t) = trail.as_mut() {
-                            t.note(sense, controller.active);
-                        }
-                    };
-                    sim.advance(self, usize::MAX, note, |_| {});
-                    let mut progress = sim.into_progress();
-                    progress.trail = trail;
+                    let Lane { index, progress } = lanes[l].take().expect("the lane in use");
+                    let progress = self.finish_alone(world.lane_world(l, world0), progress);
                     done(index, progress.finish(self), progress);
                     continue;
                 }
@@ -130,6 +135,24 @@ impl Scenario {
                 }
             }
         }
+    }
+}
+
+impl Scenario {
+    /// Simulate `progress` to its end in `world`, a scalar world of its own, noting its
+    /// ticks in its trail if it keeps one.
+    fn finish_alone(&self, world: World, mut progress: Progress) -> Progress {
+        let mut trail = progress.trail.take();
+        let mut sim = Simulation::resume(world, progress);
+        let note = |_: &World, controller: &Controller, sense: &[f64]| {
+            if let Some(t) = trail.as_mut() {
+                t.note(sense, controller.active);
+            }
+        };
+        sim.advance(self, usize::MAX, note, |_| {});
+        let mut progress = sim.into_progress();
+        progress.trail = trail;
+        progress
     }
 }
 

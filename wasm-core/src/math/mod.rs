@@ -2,6 +2,7 @@
 //! All trigonometry goes through `libm` so that
 //! native and WebAssembly builds produce bit-identical results.
 
+pub mod dense;
 pub mod eigen;
 pub mod lanes;
 

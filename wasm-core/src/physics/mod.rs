@@ -5,8 +5,11 @@
 //! contact with Coulomb friction. In flight, linear momentum (minus gravity's impulse) and
 //! angular momentum about the centre of mass are conserved exactly, whatever the joints do.
 
+pub mod articulated;
 pub mod contact;
+pub mod dynamic;
 pub mod lanes;
+pub mod motor;
 pub mod rotation;
 pub mod settings;
 pub mod world;

@@ -9,14 +9,19 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(test, derive(ts_rs::TS))]
 #[serde(rename_all = "camelCase")]
 pub enum PhysicsModel {
-    /// Servoed joint angles (kinematic shape), Newton–Euler for the whole body.
-    KinematicShape,
+    /// The study's servos: joint angles follow the controller with unlimited strength
+    /// (kinematic shape), Newton–Euler for the whole body (docs/physics.md §1).
+    #[serde(rename = "kinematicShape")]
+    Kinematic,
+    /// Every joint a degree of freedom of the full articulated dynamics, driven by a motor
+    /// of limited torque and power (docs/physics.md §2).
+    Dynamic,
 }
 
 /// Every numeric physics parameter's accepted range. [`PhysicsSettings::validate`] checks
 /// these, and the app's schema is generated from them (`catalogue`). The bounds keep an
 /// evaluation finite in time (dt, duration) and the model inside what it was tested on.
-pub const PHYSICS_RANGES: [Range; 12] = [
+pub const PHYSICS_RANGES: [Range; 14] = [
     Range::real("dt", 1e-5, 0.02, "s"),
     Range::real("duration", 0.01, 120.0, "s"),
     Range::real("controlInterval", 1e-5, 1.0, "s"),
@@ -29,6 +34,8 @@ pub const PHYSICS_RANGES: [Range; 12] = [
     Range::real("contactCompliance", 1e-12, 1e-3, ""),
     Range::real("depthGuard", 1e-4, 10.0, "figure extents"),
     Range::real("speedGuard", 1e-3, 1e3, "characteristic speeds"),
+    Range::real("jointStrength", 1e-3, 1e3, "weight × rod length"),
+    Range::real("jointPower", 1e-3, 1e4, "weight × √(g × rod length)"),
 ];
 
 /// Physics parameters. Units are SI.
@@ -88,12 +95,25 @@ pub struct PhysicsSettings {
     /// 4 × 16.9 ≈ 68 m/s).
     #[cfg_attr(test, ts(as = "Option<_>", optional))]
     pub speed_guard: f64,
+    /// Dynamic model: each joint's motor gives at most τ_max = `joint_strength`·M·g·ℓ of
+    /// torque, M the figure's mass and ℓ the length of the rod the joint turns. Usually
+    /// 0.8: a person's knee and hip give 250–300 N·m, 0.75–0.9 of body weight times thigh
+    /// length. Mr. Star-Man (5 kg, 0.6 m rods): 23.5 N·m per joint, 3 times what holding
+    /// its body on two splayed legs needs, 8 times holding a leg out level.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
+    pub joint_strength: f64,
+    /// Dynamic model: each joint's motor delivers at most P_max = `joint_power`·M·g·√(g·ℓ)
+    /// of power (its torque times the rate it drives). Usually 1.0: a jumper's knee peaks
+    /// near 1.5–2 kW (75 kg, 0.45 m thigh: 1.0–1.3 in these units), and a whole elite
+    /// jumper near 60 W/kg. Mr. Star-Man: 119 W per joint, two legs 48 W/kg.
+    #[cfg_attr(test, ts(as = "Option<_>", optional))]
+    pub joint_power: f64,
 }
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
         PhysicsSettings {
-            model: PhysicsModel::KinematicShape,
+            model: PhysicsModel::Kinematic,
             dt: 0.0025,
             duration: 5.0,
             control_interval: 0.01,
@@ -106,6 +126,8 @@ impl Default for PhysicsSettings {
             contact_compliance: 1e-9,
             depth_guard: 0.05,
             speed_guard: 4.0,
+            joint_strength: 0.8,
+            joint_power: 1.0,
         }
     }
 }
@@ -140,6 +162,8 @@ impl PhysicsSettings {
             "contactCompliance" => self.contact_compliance,
             "depthGuard" => self.depth_guard,
             "speedGuard" => self.speed_guard,
+            "jointStrength" => self.joint_strength,
+            "jointPower" => self.joint_power,
             _ => f64::NAN,
         }
     }

@@ -5,8 +5,9 @@
 //! 17 nodes) and a world is cloned with one copy, no allocation.
 
 use super::contact::{self, Body, Contact};
+use super::dynamic::{self, Motors};
 use super::rotation::rotate;
-use super::{Invalid, PhysicsSettings, WorldView};
+use super::{Invalid, PhysicsModel, PhysicsSettings, WorldView};
 use crate::figure::{Figure, Topology, MAX_RODS};
 use crate::math::{at_least, clamp, Mask, Real, Vec2};
 
@@ -41,9 +42,13 @@ pub struct BodyData {
     pub(super) reference: usize,
     pub(super) limits: [(f64, f64); SLOTS],
     pub(super) extent: f64,
-    pub(super) depth_limit: f64, // m below ground
-    pub(super) speed_limit: f64, // m/s
-    pub(super) contact: Body,    // the contact solve's constants (its inertia is the step's)
+    pub(super) depth_limit: f64,            // m below ground
+    pub(super) speed_limit: f64,            // m/s
+    pub(super) contact: Body,               // the contact solve's constants (its inertia is the step's)
+    pub(super) subtree_rods: [u32; SLOTS],  // per rod: bit k set for every rod k turning with it
+    pub(super) subtree_nodes: [u32; SLOTS], // per rod: bit i set for every node turning with it
+    pub(super) torque_max: [f64; SLOTS],    // per joint rod: the motor's torque bound, N·m
+    pub(super) power_max: [f64; SLOTS],     // per joint rod: the motor's power bound, W
 }
 
 /// The dynamic state: everything the next step starts from. One evaluation's (`f64`) or
@@ -73,8 +78,8 @@ pub struct State<R: Real = f64> {
 /// The shape's kinematics, derived from the state at the start of every step.
 #[derive(Clone, Debug)]
 pub struct Shape<R: Real = f64> {
-    abs_dir: [Vec2<R>; SLOTS],
-    beta_dot: [R; SLOTS],
+    pub(super) abs_dir: [Vec2<R>; SLOTS],
+    pub(super) beta_dot: [R; SLOTS],
     pub(super) q: [Vec2<R>; SLOTS], // node positions relative to the reference rod's base node
     pub(super) w: [Vec2<R>; SLOTS], // node velocities from shape change alone (reference rod not turning)
     pub(super) shape_com: Vec2<R>,
@@ -107,8 +112,8 @@ pub struct Scratch {
     pub omega: f64,
     /// Contact solver sweeps in the last step (0 in flight).
     pub sweeps: u32,
-    contacts: [Contact; SLOTS],
-    contact_count: usize,
+    pub(super) contacts: [Contact; SLOTS],
+    pub(super) contact_count: usize,
 }
 
 impl<R: Real> State<R> {
@@ -302,6 +307,8 @@ pub struct World {
     pub state: State,
     /// Derived every step.
     pub scratch: Scratch,
+    /// The dynamic model's motors and energy bookkeeping (idle in the kinematic model).
+    pub motors: Motors,
 }
 
 impl World {
@@ -331,6 +338,10 @@ impl World {
                 depth_limit: 0.0,
                 speed_limit: 0.0,
                 contact: Body::default(),
+                subtree_rods: [0; SLOTS],
+                subtree_nodes: [0; SLOTS],
+                torque_max: [0.0; SLOTS],
+                power_max: [0.0; SLOTS],
             },
             state: State {
                 time: 0.0,
@@ -354,6 +365,7 @@ impl World {
                 contacts: [Contact::default(); SLOTS],
                 contact_count: 0,
             },
+            motors: Motors::IDLE,
         };
         debug_assert_eq!(topo.order[0], reference, "the kinematics walks the tree from the reference rod");
         for (k, &r) in topo.order.iter().enumerate() {
@@ -389,6 +401,23 @@ impl World {
         w.body.speed_limit =
             settings.speed_guard * (settings.omega_max * w.body.extent + libm::sqrt(2.0 * g * w.body.extent));
         w.body.rod_inertia_sum = w.body.rod_inertia[..n].iter().sum();
+        // Subtrees, walking the tree from its leaves.
+        for &r in topo.order.iter().rev() {
+            w.body.subtree_rods[r] |= 1 << r;
+            w.body.subtree_nodes[r] |= 1 << topo.tip[r];
+            if r != reference {
+                let p = topo.parent[r];
+                w.body.subtree_rods[p] |= w.body.subtree_rods[r];
+                w.body.subtree_nodes[p] |= w.body.subtree_nodes[r];
+            }
+        }
+        // Motor strength scales with the figure's weight and the rod's length (§2.2).
+        let weight = w.body.mass * settings.gravity.max(9.81);
+        for r in 0..n {
+            let length = w.body.length[r];
+            w.body.torque_max[r] = settings.joint_strength * weight * length;
+            w.body.power_max[r] = settings.joint_power * weight * libm::sqrt(settings.gravity.max(9.81) * length);
+        }
         let dt = settings.dt;
         w.body.contact = Body {
             inv_mass: 1.0 / w.body.mass,
@@ -505,12 +534,17 @@ impl World {
     #[inline(always)]
     pub fn servo(&mut self, targets: &[f64], approach: f64) {
         let targets = &targets[..self.body.rods];
-        self.state.servo(&self.body, &self.settings, |r| targets[r], approach);
+        match self.settings.model {
+            PhysicsModel::Kinematic => self.state.servo(&self.body, &self.settings, |r| targets[r], approach),
+            PhysicsModel::Dynamic => dynamic::command(self, targets, approach),
+        }
     }
 
     /// Hold every joint still (a passive figure).
     pub fn hold(&mut self) {
         self.state.rates = [0.0; SLOTS];
+        self.motors.command = [0.0; SLOTS];
+        self.motors.fresh = false;
     }
 
     /// Set the joint rates directly (rad/s per rod); tests use this to drive the shape.
@@ -518,6 +552,7 @@ impl World {
         for (r, &v) in rates.iter().enumerate().take(self.body.rods) {
             self.state.rates[r] = if r == self.body.reference { 0.0 } else { v };
         }
+        self.motors.fresh = false;
     }
 
     /// Shape kinematics at the current angles and rates ([`State::shape`]).
@@ -538,6 +573,15 @@ impl World {
     /// the shape change.
     #[inline(always)]
     pub fn step(&mut self) -> Result<(), Invalid> {
+        match self.settings.model {
+            PhysicsModel::Kinematic => self.step_kinematic(),
+            PhysicsModel::Dynamic => dynamic::step(self),
+        }
+    }
+
+    /// [`step`](Self::step) in the kinematic model.
+    #[inline(always)]
+    fn step_kinematic(&mut self) -> Result<(), Invalid> {
         let dt = self.settings.dt;
         let g = self.settings.gravity;
         self.scratch.sweeps = 0;
@@ -679,6 +723,7 @@ impl World {
     /// Move the whole figure by `offset` (m), keeping its velocities. For tests and tools.
     pub fn translate(&mut self, offset: Vec2) {
         self.state.com += offset;
+        self.motors.fresh = false;
     }
 
     /// Set the centre-of-mass velocity (m/s) and the angular momentum about the centre
@@ -686,6 +731,7 @@ impl World {
     pub fn set_motion(&mut self, vel: Vec2, ang_mom: f64) {
         self.state.vel = vel;
         self.state.ang_mom = ang_mom;
+        self.motors.fresh = false;
     }
 
     /// True if any node pushed on the ground in the last step.

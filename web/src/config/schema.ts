@@ -18,6 +18,7 @@
  */
 import * as v from 'valibot';
 import { CATALOGUE } from '../generated/catalogue';
+import type { PhysicsModel } from '../generated/core-types';
 import type * as Core from '../generated/core-types';
 import type { Expect, Same } from './same-type';
 
@@ -182,10 +183,12 @@ function optionalFields<R extends CoreRange>(ranges: readonly R[], what: (r: R) 
 }
 
 type PhysicsRange = (typeof CATALOGUE.physics.ranges)[number];
+/** The core's physics models: the study's servos and the strength-limited articulated model. */
+export const PHYSICS_MODELS = ['kinematicShape', 'dynamic'] as const satisfies readonly PhysicsModel[];
 /** Physics settings; absent fields take the core's defaults, ranges are the core's. */
 export const PhysicsSchema = v.strictObject(
   {
-    model: v.optional(v.picklist(['kinematicShape'], 'physics.model must be "kinematicShape"')),
+    model: v.optional(v.picklist(PHYSICS_MODELS, `physics.model must be one of ${PHYSICS_MODELS.map((m) => `"${m}"`).join(', ')}`)),
     ...optionalFields<PhysicsRange>(CATALOGUE.physics.ranges, (r) => `physics.${r.name}${r.unit ? ` (${r.unit})` : ''}`),
   },
   objectMessage('the physics settings'),

@@ -365,6 +365,8 @@ export const CATALOGUE = {
       "duration": 5.0,
       "friction": 1.0,
       "gravity": 9.81,
+      "jointPower": 1.0,
+      "jointStrength": 0.8,
       "model": "kinematicShape",
       "omegaMax": 10.0,
       "speedGuard": 4.0
@@ -454,6 +456,20 @@ export const CATALOGUE = {
         "min": 0.001,
         "name": "speedGuard",
         "unit": "characteristic speeds"
+      },
+      {
+        "integer": false,
+        "max": 1000.0,
+        "min": 0.001,
+        "name": "jointStrength",
+        "unit": "weight × rod length"
+      },
+      {
+        "integer": false,
+        "max": 10000.0,
+        "min": 0.001,
+        "name": "jointPower",
+        "unit": "weight × √(g × rod length)"
       }
     ]
   },

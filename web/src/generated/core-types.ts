@@ -142,12 +142,27 @@ depthGuard?: number,
  * ω_max·extent + √(2·g·extent) makes the evaluation invalid. Usually 4 (Mr. Star-Man:
  * 4 × 16.9 ≈ 68 m/s).
  */
-speedGuard?: number, };
+speedGuard?: number, 
+/**
+ * Dynamic model: each joint's motor gives at most τ_max = `joint_strength`·M·g·ℓ of
+ * torque, M the figure's mass and ℓ the length of the rod the joint turns. Usually
+ * 0.8: a person's knee and hip give 250–300 N·m, 0.75–0.9 of body weight times thigh
+ * length. Mr. Star-Man (5 kg, 0.6 m rods): 23.5 N·m per joint, 3 times what holding
+ * its body on two splayed legs needs, 8 times holding a leg out level.
+ */
+jointStrength?: number, 
+/**
+ * Dynamic model: each joint's motor delivers at most P_max = `joint_power`·M·g·√(g·ℓ)
+ * of power (its torque times the rate it drives). Usually 1.0: a jumper's knee peaks
+ * near 1.5–2 kW (75 kg, 0.45 m thigh: 1.0–1.3 in these units), and a whole elite
+ * jumper near 60 W/kg. Mr. Star-Man: 119 W per joint, two legs 48 W/kg.
+ */
+jointPower?: number, };
 
 /**
  * Which physical model simulates the figure.
  */
-export type PhysicsModel = "kinematicShape";
+export type PhysicsModel = "kinematicShape" | "dynamic";
 
 /**
  * A fitness function: Σ weight × term.
