@@ -213,6 +213,7 @@ pub fn evaluate_rows(recall: &mut Recall, scenario: &Scenario, genes: &[f64], di
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::PhysicsModel;
 
     fn spec(preset: &str, budget: usize) -> RunSpec {
         RunSpec {
@@ -245,9 +246,12 @@ mod tests {
     /// genome simulated, and the searches that copy and perturb recall most of theirs.
     #[test]
     fn recalled_runs_equal_simulated_runs_for_every_algorithm() {
-        for name in preset_names() {
+        for (name, model) in
+            preset_names().iter().flat_map(|n| [PhysicsModel::Kinematic, PhysicsModel::Dynamic].map(|m| (n, m)))
+        {
             let mut spec = spec(name, 700);
             spec.config.physics.duration = 0.5;
+            spec.config.physics.model = model;
             let mut simulated = Run::new(&spec).unwrap();
             simulated.set_recall(false);
             simulated.step(usize::MAX);

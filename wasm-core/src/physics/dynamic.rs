@@ -793,7 +793,7 @@ impl Problem<'_> {
                 let tangent = owner[r].1;
                 let next = if tangent {
                     let bound = self.mu * lambda[r - 1];
-                    clamp(lambda[r] - v[r] / w[r][r], -bound, bound)
+                    clamp(lambda[r] + (target[r] - v[r]) / w[r][r], -bound, bound)
                 } else {
                     at_least(lambda[r] + (target[r] - v[r]) / w[r][r], 0.0)
                 };

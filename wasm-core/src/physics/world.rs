@@ -456,6 +456,11 @@ impl World {
         &self.body.limits[..self.body.rods]
     }
 
+    /// The dynamic model's motor bounds of rod `r`'s joint: (τ_max in N·m, P_max in W).
+    pub fn motor_bounds(&self, r: usize) -> (f64, f64) {
+        (self.body.torque_max[r & MASK], self.body.power_max[r & MASK])
+    }
+
     /// Joint rates of the current step, rad/s, per rod.
     pub fn rates(&self) -> &[f64] {
         &self.state.rates[..self.body.rods]
