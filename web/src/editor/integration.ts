@@ -86,7 +86,7 @@ function wire(deps: EditorAndSharingDeps): EditorAndSharing {
 
   const editorTab = mountEditorTab({ getState, dispatch, lens: deps.lens, validateFigure: (json) => core.validate_figure(json) });
   const shareCard = mountShareCard(getState);
-  const gallery = mountGalleryTab({ getState, dispatch, open, core });
+  const gallery = mountGalleryTab({ getState, dispatch, open, core, lens: deps.lens });
   const media = mountWatchExport({ getState, dispatch });
   const saver = saveLastStateOnChange(getState, storage);
 

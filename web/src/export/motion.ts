@@ -130,11 +130,22 @@ export interface Motion {
   valid: boolean;
 }
 
+export interface Limits {
+  fps: readonly [number, number];
+  maxFrames: number;
+}
+export const DEFAULT_LIMITS: Limits = { fps: FPS_RANGE, maxFrames: MAX_FRAMES };
+
 /** What is wrong with a frame rate and range for this trace, or null. */
-export function checkSampling(trace: Pick<Trace, 'duration' | 'frameCount'>, o: SampleOptions, maxFrames = MAX_FRAMES): string | null {
+export function checkSampling(
+  trace: Pick<Trace, 'duration' | 'frameCount'>,
+  o: SampleOptions,
+  limits: Limits = DEFAULT_LIMITS,
+): string | null {
   if (trace.frameCount < 1) return 'The replay has no frames to export.';
-  if (!Number.isFinite(o.fps) || o.fps < FPS_RANGE[0] || o.fps > FPS_RANGE[1]) {
-    return `The frame rate must be a number from ${FPS_RANGE[0]} to ${FPS_RANGE[1]} frames per second (it is ${String(o.fps)}).`;
+  const [lo, hi] = limits.fps;
+  if (!Number.isFinite(o.fps) || o.fps < lo || o.fps > hi) {
+    return `The frame rate must be a number from ${lo} to ${hi} frames per second (it is ${String(o.fps)}).`;
   }
   if (!Number.isFinite(o.from) || !Number.isFinite(o.to)) return 'The start and end of the range must be numbers of seconds.';
   const d = trace.duration;
@@ -143,8 +154,8 @@ export function checkSampling(trace: Pick<Trace, 'duration' | 'frameCount'>, o: 
   if (o.to > d + 1e-9) return `The range must end by ${d.toFixed(2)} s, the replay's length (it ends at ${o.to} s).`;
   if (o.to < o.from) return `The range ends (${o.to} s) before it starts (${o.from} s).`;
   const n = frameCountOf(o);
-  if (n > maxFrames) {
-    return `${n.toLocaleString('en')} frames is too many for one export (at most ${maxFrames.toLocaleString('en')}): choose a lower frame rate or a shorter range.`;
+  if (n > limits.maxFrames) {
+    return `${n.toLocaleString('en')} frames is too many for one export (at most ${limits.maxFrames.toLocaleString('en')}): choose a lower frame rate or a shorter range.`;
   }
   return null;
 }
@@ -188,8 +199,8 @@ export function poseFromAngles(rig: Rig, baseX: number, baseY: number, angles: A
 }
 
 /** Samples `trace` (of `figure`) at `o.fps` over `o.from`…`o.to`; check the options first ({@link checkSampling}). */
-export function sampleMotion(trace: Trace, figure: FigureSpec, o: SampleOptions): Motion {
-  const problem = checkSampling(trace, o);
+export function sampleMotion(trace: Trace, figure: FigureSpec, o: SampleOptions, limits: Limits = DEFAULT_LIMITS): Motion {
+  const problem = checkSampling(trace, o, limits);
   if (problem) throw new RangeError(problem);
   const rig = rigOf(figure);
   if (rig.nodeCount !== trace.nodeCount) throw new Error(`the trace has ${trace.nodeCount} nodes; the figure has ${rig.nodeCount}`);

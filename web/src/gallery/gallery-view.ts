@@ -10,6 +10,7 @@ import '../editor/editor.css';
 import './gallery.css';
 import { h } from '../editor/dom';
 import { describeFitness } from '../editor/terms';
+import { type ExportSubject, mountExportForm } from '../export/panel';
 import { downloadBlob } from '../media/export';
 import { GalleryError, openGallery, type Gallery, type GalleryDraft, type GalleryEntry } from './store';
 
@@ -24,6 +25,8 @@ export interface GallerySource {
 
 export interface GalleryOptions {
   onOpen(entry: GalleryEntry): void;
+  /** A saved controller's motion for the export form, or a sentence saying why there is none. */
+  exportOf?(entry: GalleryEntry): ExportSubject | string;
   source?: GallerySource;
   /** The store (opened on first use by default). */
   store?: Promise<Gallery>;
@@ -51,6 +54,8 @@ export function mountGallery(container: HTMLElement, opts: GalleryOptions): Gall
   const store = (): Promise<Gallery> => (storePromise ??= openGallery());
   let entries: GalleryEntry[] = [];
   let pendingDelete: string | null = null;
+  /** The entry whose export form is open. */
+  let exporting: string | null = null;
 
   const status = h('p', { class: 'em-gal-status em-muted', role: 'status', 'data-testid': 'gallery-status' });
   const saveFigure = h('button', {
@@ -191,10 +196,32 @@ export function mountGallery(container: HTMLElement, opts: GalleryOptions): Gall
             'data-action': 'open',
             onclick: () => opts.onOpen(structuredClone(e)),
           }),
+          e.kind === 'controller' && e.state.genome && opts.exportOf
+            ? h('button', {
+                class: 'em-btn',
+                type: 'button',
+                text: exporting === e.id ? 'Close export' : 'Export…',
+                'data-action': 'export-motion-open',
+                'aria-expanded': String(exporting === e.id),
+                onclick: () => {
+                  exporting = exporting === e.id ? null : e.id;
+                  render();
+                },
+              })
+            : null,
           del,
         ),
+        exporting === e.id ? exportPanel(e) : null,
       ),
     );
+  }
+
+  /** The export form of one saved controller (its motion computed when the form opens). */
+  function exportPanel(e: GalleryEntry): HTMLElement {
+    const subject = opts.exportOf!(e);
+    if (typeof subject === 'string') return h('p', { class: 'em-gal-export em-muted', role: 'status', text: subject });
+    const form = mountExportForm(() => subject, { idPrefix: 'gallery-export', compact: true });
+    return h('div', { class: 'em-gal-export', 'data-testid': 'gallery-export' }, form.element);
   }
 
   async function remove(id: string): Promise<void> {

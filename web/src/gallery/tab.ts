@@ -10,6 +10,10 @@ import type { SharedState } from '../config/schema';
 import { mountGallery, type GalleryView } from './gallery-view';
 import type { GalleryDraft, GalleryEntry } from './store';
 import { figureThumbnail } from './thumbnail';
+import type { ConfigJson } from '../app/catalog';
+import type { ExportSubject } from '../export/panel';
+import type { Lens } from '../render/lens';
+import { PAGE_TRACE_STEPS } from '../ui/traces';
 
 export interface GalleryTabDeps {
   getState(): AppState;
@@ -17,6 +21,26 @@ export interface GalleryTabDeps {
   /** Opens a saved state as a link would be opened. */
   open(state: SharedState, how: string): void;
   core: CoreForCheck;
+  /** The page's core, for the traces that exports start from. */
+  lens?(): Lens | null;
+}
+
+/** The motion of a saved controller, for the export form (or why there is none). */
+function exportSubjectOf(deps: GalleryTabDeps, entry: GalleryEntry): ExportSubject | string {
+  const lens = deps.lens?.();
+  const physics = deps.getState().catalog?.physics;
+  if (!lens || !physics) return 'The core is not ready yet.';
+  if (!entry.state.genome) return 'A saved figure has no motion; save a controller to export one.';
+  const { figure, fitness } = entry.state.config;
+  const config: ConfigJson = { figure, physics, fitness };
+  const facts = lens.factsOrNull(config);
+  if (!facts) return 'The core refuses this entry’s configuration.';
+  if (facts.steps > PAGE_TRACE_STEPS) return 'This motion is too long to compute here: open it in Watch and export it from there.';
+  try {
+    return { trace: lens.trace(config, Float64Array.from(entry.state.genome)), figure, title: entry.name };
+  } catch (error) {
+    return `The motion could not be computed: ${error instanceof Error ? error.message : String(error)}`;
+  }
 }
 
 /** Mounts the gallery into `#gallery-mount`; null when the page has none. */
@@ -53,6 +77,7 @@ export function mountGalleryTab(deps: GalleryTabDeps): GalleryView | null {
       dispatch(noticeAction('info', `Opened “${entry.name}” from the gallery.`));
       if (!entry.state.genome) dispatch({ type: 'tab', tab: 'evolve' });
     },
+    exportOf: (entry) => exportSubjectOf(deps, entry),
     source: {
       figure: () => draftFor('figure'),
       controller: () => draftFor('controller'),

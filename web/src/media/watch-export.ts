@@ -1,9 +1,11 @@
 /**
  * The Watch view's export buttons: the current frame as PNG, the whole replay as a WebM
- * video (played once at 1×, then the replay settings are put back).
+ * video (played once at 1×, then the replay settings are put back), and the motion for
+ * animators (BVH, glTF, Lottie, sprite sheet, strobe picture: web/src/export/).
  */
 import { noticeAction, type Action, type AppState } from '../app/state';
 import { h } from '../editor/dom';
+import { mountExportForm } from '../export/panel';
 import { exportPng, exportWebm, RecordingError } from './export';
 
 export interface WatchExportDeps {
@@ -42,6 +44,23 @@ export function mountWatchExport(deps: WatchExportDeps): WatchExport | null {
     onclick: () => void record(),
   });
   transport.append(h('span', { class: 'em-media', role: 'group', 'aria-label': 'Export' }, png, webm));
+  const form = mountExportForm(
+    () => {
+      const w = getState().watch;
+      return w.trace && w.source ? { trace: w.trace, figure: w.source.config.figure, title: title() } : null;
+    },
+    { idPrefix: 'watch-export' },
+  );
+  form.element.id = 'watch-motion-export';
+  transport.after(
+    h(
+      'details',
+      { class: 'export-box', id: 'watch-export-box' },
+      h('summary', { text: 'Export the motion for animation tools: BVH, glTF, Lottie, sprite sheet, strobe picture' }),
+      form.element,
+    ),
+  );
+  let shown: unknown = null;
 
   async function record(): Promise<void> {
     const w = getState().watch;
@@ -82,6 +101,10 @@ export function mountWatchExport(deps: WatchExportDeps): WatchExport | null {
       // The replay played through once (it stops at the end with loop off): the video is done.
       if (recording?.started && !state.watch.playing) recording.resolve();
       if (!recording) for (const b of [png, webm]) b.disabled = !state.watch.trace;
+      if (state.watch.trace !== shown) {
+        shown = state.watch.trace;
+        form.update();
+      }
     },
   };
 }

@@ -11,6 +11,7 @@ import { snapSpeed } from '../app/watch';
 import { fitCamera, followCamera, followStep, replayScale, type Camera } from '../render/camera';
 import { drawBackdrop, drawCom, drawFigure, drawGroundMarks, drawTrail, fitCanvas } from '../render/figure';
 import type { GenomeLayout } from '../render/lens';
+import { drawStrobe } from '../render/strobe-canvas';
 import { comTrail, contactsOf, poseAt, traceExtent, type Pose, type Trace } from '../render/trace';
 import { byId, h, setAttr, setText } from './dom';
 import type { Part } from './shell';
@@ -29,6 +30,8 @@ export function createWatchView(deps: ViewDeps): Part {
   const speed = byId('watch-speed');
   const loop = byId<HTMLInputElement>('watch-loop');
   const follow = byId<HTMLInputElement>('watch-follow');
+  const strobe = byId<HTMLInputElement>('watch-strobe');
+  const strobeEvery = byId<HTMLInputElement>('watch-strobe-every');
   const gauges = byId('watch-gauges');
   const table = byId<HTMLTableElement>('watch-rules');
   const ruleChip = byId('watch-rule-chip');
@@ -41,6 +44,8 @@ export function createWatchView(deps: ViewDeps): Part {
   });
   loop.addEventListener('change', () => dispatch({ type: 'watch-loop', loop: loop.checked }));
   follow.addEventListener('change', () => draw(deps.getState()));
+  strobe.addEventListener('change', () => draw(deps.getState()));
+  strobeEvery.addEventListener('input', () => draw(deps.getState()));
   byId('watch-random').addEventListener('click', () => session.watchRandom());
   byId('watch-pending-cancel').addEventListener('click', () => session.cancelTrace());
   // Space toggles play while the Watch view is shown (not while typing in a field).
@@ -111,7 +116,11 @@ export function createWatchView(deps: ViewDeps): Part {
     lastDrawTime = w.time;
     drawBackdrop(ctx, cam, width, height);
     drawGroundMarks(ctx, cam, width);
-    drawTrail(ctx, cam, comTrail(trace, pose.frame));
+    const every = Number(strobeEvery.value);
+    const strobeOn = strobe.checked && w.source && every >= 10 && every <= 5000;
+    strobeEvery.setAttribute('aria-invalid', String(strobe.checked && !strobeOn));
+    canvas.dataset.strobePoses = String(strobeOn ? drawStrobe(ctx, cam, trace, w.source!.config.figure, rods, w.time, every) : 0);
+    if (!strobeOn) drawTrail(ctx, cam, comTrail(trace, pose.frame));
     drawFigure(ctx, cam, { nodes: pose.nodes, rods }, undefined, {
       contacts: contactsOf(trace, pose.senses),
       noTouch: w.source?.noTouch ?? [],
