@@ -201,6 +201,7 @@ test('Watch shows the strobe and exports it, BVH, glTF and a sprite sheet; bad c
     return { w: img.naturalWidth, h: img.naturalHeight };
   }, readFileSync(sheet!).toString('base64'));
   expect(size).toEqual(atlas.meta.size);
+  await page.locator('#watch').screenshot({ path: `${ARTIFACTS}/export-watch.png` });
   expect(errors).toEqual([]);
 });
 
