@@ -201,6 +201,39 @@ test('Watch shows the strobe and exports it, BVH, glTF and a sprite sheet; bad c
     return { w: img.naturalWidth, h: img.naturalHeight };
   }, readFileSync(sheet!).toString('base64'));
   expect(size).toEqual(atlas.meta.size);
+  // As a game draws a frame: the frame map's rectangle of the sheet, placed by its pivot on
+  // the ground under the centre of mass. Every node of the trace must land on a drawn dot.
+  type Frame = { frame: { x: number; y: number; w: number; h: number }; pivot: { x: number; y: number } };
+  const meta = (
+    atlas.meta as unknown as { evomotion: { pixelsPerMetre: number; frames: { name: string; time: number; com: [number, number] }[] } }
+  ).evomotion;
+  const probes = meta.frames.flatMap(({ name, time, com }) => {
+    const f = (atlas.frames as unknown as Record<string, Frame>)[name]!;
+    const want = nodesAt(time);
+    return Array.from({ length: trace.nodeCount }, (_, n) => ({
+      x: f.frame.x + f.pivot.x * f.frame.w + (want[2 * n]! - com[0]) * meta.pixelsPerMetre,
+      y: f.frame.y + f.pivot.y * f.frame.h - want[2 * n + 1]! * meta.pixelsPerMetre,
+    })).concat([{ x: f.frame.x + 1, y: f.frame.y + 1 }]);
+  });
+  const alphas = await page.evaluate(
+    async ({ b64, probes }) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.naturalWidth;
+      c.height = img.naturalHeight;
+      const ctx = c.getContext('2d')!;
+      ctx.drawImage(img, 0, 0);
+      return probes.map((p) => ctx.getImageData(Math.round(p.x), Math.round(p.y), 1, 1).data[3]!);
+    },
+    { b64: readFileSync(sheet!).toString('base64'), probes },
+  );
+  const per = trace.nodeCount + 1;
+  alphas.forEach((a, i) => {
+    if (i % per === trace.nodeCount) expect(a, `cell corner of frame ${Math.floor(i / per)}`).toBe(0);
+    else expect(a, `node ${i % per} of frame ${Math.floor(i / per)}`).toBeGreaterThan(200);
+  });
   await page.locator('#watch').screenshot({ path: `${ARTIFACTS}/export-watch.png` });
   expect(errors).toEqual([]);
 });
