@@ -88,6 +88,7 @@ export function nodeRun(
   seed: number,
   figure = DEFAULT_FORM.figure,
   problem = DEFAULT_FORM.problem,
+  physics: Record<string, unknown> = {},
 ): { best: number; genome: number[]; curve: number[] } {
   const c = nodeCore();
   const presets = JSON.parse(c.presets_json()) as {
@@ -97,7 +98,7 @@ export function nodeRun(
   };
   const config = {
     figure: presets.figures.find((f) => f.id === figure)!.figure,
-    physics: presets.physics,
+    physics: { ...(presets.physics as Record<string, unknown>), ...physics },
     fitness: presets.problems.find((p) => p.id === problem)!.fitness,
   };
   const run = new c.SearchRun(JSON.stringify({ config, algorithm: { preset }, budget, seed }));

@@ -5,7 +5,7 @@
  * the editors follow. Pure updates over the catalogue, the Evolve form and this slice.
  */
 import { canonicalJson } from '../config/canonical';
-import type { Figure, Fitness } from '../config/schema';
+import type { Figure, Fitness, PhysicsSettings } from '../config/schema';
 import type { FigureCheck } from '../editor/check';
 import { describeFitness } from '../editor/terms';
 import type { Catalog, FigurePreset, ProblemPreset } from './catalog';
@@ -47,7 +47,9 @@ export type EditorAction =
   /** After every edit of the drawing, with its check (only a valid figure reaches the form). */
   | { type: 'editor-figure'; figure: Figure; check: FigureCheck }
   /** After every valid composition of the fitness editor. */
-  | { type: 'editor-fitness'; fitness: Fitness };
+  | { type: 'editor-fitness'; fitness: Fitness }
+  /** After every accepted change of the physics editor: the fields it changed. */
+  | { type: 'editor-physics'; physics: Partial<PhysicsSettings> };
 
 /** The parts of the app state the editors change. */
 export interface Editing {
@@ -114,6 +116,8 @@ export function updateEditing(s: Editing, action: EditorAction): Editing {
       };
       return { catalog: next, form: { ...form, figure: CUSTOM_FIGURE }, editor: { ...editor, figure } };
     }
+    case 'editor-physics':
+      return { ...s, catalog: { ...catalog, physics: { ...catalog.physics, ...action.physics } } };
     case 'editor-fitness': {
       const preset = problemPresetOf(catalog, action.fitness);
       if (preset) {

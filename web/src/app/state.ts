@@ -155,6 +155,7 @@ function step(state: AppState, action: Action): AppState {
         replacedWorkers: state.replacedWorkers + 1,
       };
     case 'editor-figure':
+    case 'editor-physics':
     case 'editor-fitness': {
       const edited = updateEditing({ catalog: state.catalog, form: state.evolve.form, editor: state.editor }, action);
       return { ...state, catalog: edited.catalog, evolve: { ...state.evolve, form: edited.form }, editor: edited.editor };

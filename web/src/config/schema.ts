@@ -277,7 +277,7 @@ export const SharedStateSchema = v.strictObject(
 
 // The configuration's types are the core's, generated from its Rust types; the schemas
 // above are checked against them below.
-export type { AlgorithmSpec, Config, Figure, Fitness, PhysicsSettings, Rod } from '../generated/core-types';
+export type { AlgorithmSpec, Config, Figure, Fitness, PhysicsModel, PhysicsSettings, Rod } from '../generated/core-types';
 /** One weighted term of the fitness, as the core spells it. */
 export type FitnessTerm = Core.WeightedTerm;
 export type TermKind = FitnessTerm['term'];

@@ -10,6 +10,7 @@ import { parseFigure, parseFitness, type Figure, type Fitness } from '../config/
 import type { Lens } from '../render/lens';
 import { h } from './dom';
 import { mountFitnessEditor, type FitnessEditor } from './fitness-editor';
+import { mountPhysicsEditor } from './physics-editor';
 import { mountRodEditor, type LayoutInfo, type RodEditor } from './rod-editor';
 import { describeFitness } from './terms';
 
@@ -70,7 +71,8 @@ export function mountEditorTab(deps: EditorTabDeps): EditorTab | null {
   if (!mount || !figure.ok || !fitness.ok) return null;
   const rodCard = card('Figure', 'Draw the rods; the drawing is the pose at t = 0. Valid edits go straight to the Evolve form.');
   const fxCard = card('Fitness', 'A weighted sum of terms, higher is better; the five problems are presets.');
-  mount.replaceChildren(rodCard, fxCard);
+  const physicsCard = card('Physics', 'How the joints move: the study’s servos, or motors with a strength that can yield.');
+  mount.replaceChildren(rodCard, fxCard, physicsCard);
   const rodEditor = mountRodEditor(rodCard, {
     figure: figure.value,
     validate: deps.validateFigure,
@@ -83,6 +85,14 @@ export function mountEditorTab(deps: EditorTabDeps): EditorTab | null {
     describe: (f) => fitnessTextOf(deps.lens(), getState(), f),
     onChange: (f) => dispatch({ type: 'editor-fitness', fitness: f }),
   });
+
+  const physicsEditor = catalog
+    ? mountPhysicsEditor(physicsCard, {
+        physics: catalog.physics,
+        onChange: (physics) => dispatch({ type: 'editor-physics', physics }),
+      })
+    : null;
+  let shownPhysics = catalog?.physics ?? null;
 
   /** What the editors show now (to tell their own edits from a figure or fitness chosen elsewhere). */
   let shownFigure: EditedFigure | null = editor.figure;
@@ -101,6 +111,10 @@ export function mountEditorTab(deps: EditorTabDeps): EditorTab | null {
         shownFitness = fx;
         const parsed = parseFitness(fx.json);
         if (!fx.byEditor && parsed.ok) fitnessEditor.setFitness(parsed.value);
+      }
+      if (state.catalog && state.catalog.physics !== shownPhysics) {
+        shownPhysics = state.catalog.physics;
+        physicsEditor?.setPhysics(shownPhysics);
       }
       if (state.tab === 'editor' && tab !== 'editor') rodEditor.refresh();
       tab = state.tab;
