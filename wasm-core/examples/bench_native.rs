@@ -1,6 +1,7 @@
 //! Native evaluation throughput of the default problem (Mr. Star-Man jump, default
 //! physics), single thread: `cargo run --release --example bench_native -- [--genomes N]
-//! [--min-seconds S] [--dt SECONDS] [--lanes]` (`--dt` replaces the default step, to compare
+//! [--min-seconds S] [--dt SECONDS] [--lanes] [--dynamic]` (`--dynamic` simulates the
+//! strength-limited articulated model, docs/physics.md §11; `--dt` replaces the default step, to compare
 //! the cost of a step across physics versions at equal step counts; `--lanes` evaluates
 //! batches of 100 genomes two at a time in SIMD lanes, `Scenario::evaluate_batch`, instead of
 //! one genome at a time with `Scenario::evaluate`). The genomes are `Scenario::random_genome(seed)` for seeds 0..N,
@@ -23,6 +24,10 @@ fn main() {
     let min_seconds: f64 = arg(&args, "--min-seconds", 3.0);
     let mut config = Config::default_problem();
     config.physics.dt = arg(&args, "--dt", config.physics.dt);
+    let dynamic = args.iter().any(|a| a == "--dynamic");
+    if dynamic {
+        config.physics.model = evomotion_core::physics::PhysicsModel::Dynamic;
+    }
     let scenario = Scenario::new(config).expect("the default problem is valid");
     let pool: Vec<Vec<f64>> = (0..genomes).map(|seed| scenario.random_genome(seed)).collect();
 
@@ -54,7 +59,12 @@ fn main() {
     let p = &scenario.config.physics;
     println!(
         "{{\"engine\":\"{}\",\"evaluations\":{evals},\"seconds\":{seconds:.4},\"evalsPerSec\":{:.2},\"cpuSeconds\":{cpu:.2},\"evalsPerCpuSec\":{:.2},\"genomes\":{genomes},\"passes\":{passes},\"stepsPerEval\":{},\"dt\":{},\"duration\":{},\"meanFitness\":{mean:.6},\"bestFitness\":{best:.6},\"invalid\":{},\"fitnessHash\":\"{:016x}\"}}",
-        if lanes { "native (lanes)" } else { "native" },
+        match (dynamic, lanes) {
+            (true, true) => "native dynamic (lanes)",
+            (true, false) => "native dynamic",
+            (false, true) => "native (lanes)",
+            (false, false) => "native",
+        },
         evals as f64 / seconds,
         evals as f64 / cpu,
         p.steps(),

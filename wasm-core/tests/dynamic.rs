@@ -1,4 +1,4 @@
-//! The strength-limited articulated model (docs/physics.md §2): what a figure can and
+//! The strength-limited articulated model (docs/physics.md §11): what a figure can and
 //! cannot do with its motors, the energy balance of every step, the motors' bounds and
 //! momentum in flight — on random, garbage and evolved controllers, figures and problems.
 

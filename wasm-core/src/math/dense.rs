@@ -1,4 +1,4 @@
-//! Small dense linear algebra for the articulated model (docs/physics.md §2): a Cholesky
+//! Small dense linear algebra for the articulated model (docs/physics.md §11): a Cholesky
 //! factorisation of the generalized mass matrix (symmetric positive definite, at most
 //! [`DENSE`] rows) and Gaussian elimination with partial pivoting for the contact rows
 //! (sliding friction makes them non-symmetric). Fixed-size arrays: nothing allocates.

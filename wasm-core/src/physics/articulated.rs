@@ -1,4 +1,4 @@
-//! The articulated body's equations of motion (docs/physics.md §2.1).
+//! The articulated body's equations of motion (docs/physics.md §11.1).
 //!
 //! Generalized velocities u = (vₓ, v_y, ω, θ̇₁ … θ̇ₖ): the centre of mass's velocity, the
 //! reference rod's angular velocity and one rate per joint, in the order of

@@ -1,6 +1,6 @@
-//! The strength-limited articulated model's step (docs/physics.md §2): the motors (§2.2),
+//! The strength-limited articulated model's step (docs/physics.md §11): the motors (§11.2),
 //! the joint limits and the ground contact (§3) solved together on the full articulated
-//! dynamics (§2.1), then every joule of the step accounted for (§2.4).
+//! dynamics (§11.1), then every joule of the step accounted for (§11.4).
 //!
 //! One step of `dt`: the equations of motion at the step's start give the free momentum
 //! M·u + dt·(f − c); the motors, the limits and the contacts add impulses so that, at the
@@ -39,7 +39,7 @@ const MAX_PASSES: u32 = 32;
 /// Passes in which every row that asks for another mode gets it at once.
 const ALL_AT_ONCE_PASSES: u32 = 4;
 
-/// Where one step's energy went, J (docs/physics.md §2.4).
+/// Where one step's energy went, J (docs/physics.md §11.4).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Balance {
     /// Work of the motors, Σ τ·Δθ.
@@ -128,7 +128,7 @@ pub fn mechanical_energy(body: &BodyData, gravity: f64, state: &State, shape: &S
 }
 
 /// The commanded rate of each joint: the exact approach to its target over one step, at
-/// most ω_max, slowed so that braking at α_max stops it at its limits (§2.2).
+/// most ω_max, slowed so that braking at α_max stops it at its limits (§11.2).
 pub(super) fn command(world: &mut World, targets: &[f64], approach: f64) {
     let body = &world.body;
     let dt = world.settings.dt;

@@ -1,4 +1,4 @@
-//! Joint motors with a strength (docs/physics.md §2.2).
+//! Joint motors with a strength (docs/physics.md §11.2).
 //!
 //! The controller's meaning is the study's: a rule gives each joint a target angle θ⁰ and
 //! an approach fraction, and the motor asks for the rate that covers that fraction of the

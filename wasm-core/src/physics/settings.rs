@@ -14,7 +14,7 @@ pub enum PhysicsModel {
     #[serde(rename = "kinematicShape")]
     Kinematic,
     /// Every joint a degree of freedom of the full articulated dynamics, driven by a motor
-    /// of limited torque and power (docs/physics.md §2).
+    /// of limited torque and power (docs/physics.md §11).
     Dynamic,
 }
 

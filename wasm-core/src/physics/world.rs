@@ -411,7 +411,7 @@ impl World {
                 w.body.subtree_nodes[p] |= w.body.subtree_nodes[r];
             }
         }
-        // Motor strength scales with the figure's weight and the rod's length (§2.2).
+        // Motor strength scales with the figure's weight and the rod's length (§11.2).
         let weight = w.body.mass * settings.gravity.max(9.81);
         for r in 0..n {
             let length = w.body.length[r];
