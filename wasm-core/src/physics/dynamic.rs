@@ -25,6 +25,7 @@ use super::contact::{self, Contact};
 use super::motor::{self, JointRow};
 use super::world::{BodyData, Shape, State, World, MASK, SLOTS};
 use super::{Invalid, PhysicsSettings};
+use crate::figure::MAX_RODS;
 use crate::math::dense::{cholesky, cholesky_solve, solve_general, DENSE};
 use crate::math::{at_least, clamp, Vec2};
 
@@ -36,6 +37,8 @@ const SLIDE_NEG: u8 = 3;
 
 /// Most corrections of the active-set guess per step.
 const MAX_PASSES: u32 = 32;
+/// Contact rows of the small work arrays (two nodes, or four sliding).
+const FEW: usize = 4;
 /// Passes in which every row that asks for another mode gets it at once.
 const ALL_AT_ONCE_PASSES: u32 = 4;
 
@@ -279,7 +282,7 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
         rows_j[j] = JointRow::new(motors.command[r], state.theta[r], body.limits[r], strength, dt, motors.mode[r]);
     }
     // The contacts' rows; the last step's impulses pick their first modes.
-    let mut rows_c = [NO_ROWS; SLOTS];
+    let mut rows_c = [NO_ROWS; MAX_RODS + 1]; // one per node at most
     let add_contact = |rows: &mut Rows, i: usize, warm: (f64, f64)| {
         let y = state.com.y + (shape.q[i] - shape.shape_com).y;
         rows.node = i;
@@ -307,7 +310,7 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
             art.node_rows(i, shape.q[i], &mut x, &mut yv);
             let y = state.com.y + (shape.q[i] - shape.shape_com).y;
             if y + dt * dot(&yv, &u, dofs) < 0.0 {
-                add_contact(&mut rows_c[count & MASK], i, (0.0, 0.0));
+                add_contact(&mut rows_c[count], i, (0.0, 0.0));
                 listed |= 1 << i;
                 count += 1;
             }
@@ -577,6 +580,31 @@ impl Problem<'_> {
     /// solved by projected Gauss–Seidel in contact space (the fallback), whatever their
     /// modes. Returns the Gauss–Seidel sweeps.
     fn solve_modes(&self, joints: &mut [JointRow], contacts: &mut [Rows], u: &mut [f64; DOFS], exact: bool) -> u32 {
+        // Work arrays sized to the rows in use: most steps have a few.
+        let rows: usize = contacts
+            .iter()
+            .map(|ct| match (exact, ct.mode) {
+                (false, _) => 2,
+                (true, APART) => 0,
+                (true, STICK) => 2,
+                _ => 1,
+            })
+            .sum();
+        if rows <= FEW {
+            self.solve_rows::<FEW>(joints, contacts, u, exact)
+        } else {
+            self.solve_rows::<DENSE>(joints, contacts, u, exact)
+        }
+    }
+
+    /// [`solve_modes`](Self::solve_modes) with at most `M` contact rows.
+    fn solve_rows<const M: usize>(
+        &self,
+        joints: &mut [JointRow],
+        contacts: &mut [Rows],
+        u: &mut [f64; DOFS],
+        exact: bool,
+    ) -> u32 {
         let art = self.art;
         let dofs = art.dofs;
         // The unknown velocities: the centre of mass, the turning, the pushing joints.
@@ -622,11 +650,11 @@ impl Problem<'_> {
         cholesky_solve(&h, t, &mut z0[2..2 + t]);
         // Contact rows in the unknowns: a (the row), M⁻¹·d (d its impulse direction).
         let mut m = 0;
-        let mut a_rows = [[0.0; DOFS]; DENSE];
-        let mut y_cols = [[0.0; DOFS]; DENSE];
-        let mut target = [0.0; DENSE]; // the row's goal less what the known rates give
-        let mut owner = [(0usize, false); DENSE]; // (contact, is tangent)
-        let mut dirs = [[0.0; DOFS]; DENSE];
+        let mut a_rows = [[0.0; DOFS]; M];
+        let mut y_cols = [[0.0; DOFS]; M];
+        let mut target = [0.0; M]; // the row's goal less what the known rates give
+        let mut owner = [(0usize, false); M]; // (contact, is tangent)
+        let mut dirs = [[0.0; DOFS]; M];
         let inv_m = 1.0 / art.mass[0][0];
         for (k, ct) in contacts.iter().enumerate() {
             if exact && ct.mode == APART {
@@ -671,11 +699,11 @@ impl Problem<'_> {
                 m += 1;
             }
         }
-        let mut lambda = [0.0; DENSE];
+        let mut lambda = [0.0; M];
         let mut sweeps = 0;
         if m > 0 {
-            let mut w = [[0.0; DENSE]; DENSE];
-            let mut free_v = [0.0; DENSE]; // each row's velocity without contact impulses
+            let mut w = [[0.0; M]; M];
+            let mut free_v = [0.0; M]; // each row's velocity without contact impulses
             for r in 0..m {
                 let mut az0 = 0.0;
                 for p in 0..d {
@@ -755,15 +783,15 @@ impl Problem<'_> {
     /// its node meets its floor, and every friction impulse stays in the cone and opposes
     /// the slip: no contact impulse does positive work.
     #[allow(clippy::too_many_arguments)]
-    fn contact_gauss_seidel(
+    fn contact_gauss_seidel<const M: usize>(
         &self,
         contacts: &[Rows],
-        w: &[[f64; DENSE]; DENSE],
-        free_v: &[f64; DENSE],
-        target: &[f64; DENSE],
-        owner: &[(usize, bool); DENSE],
+        w: &[[f64; M]; M],
+        free_v: &[f64; M],
+        target: &[f64; M],
+        owner: &[(usize, bool); M],
         m: usize,
-        lambda: &mut [f64; DENSE],
+        lambda: &mut [f64; M],
     ) -> u32 {
         let mut v = *free_v;
         for r in 0..m {
