@@ -5,47 +5,87 @@
 #   2. lint                       (Biome, rustfmt, clippy: scripts/lint.sh)
 #   3. build the WASM core        (wasm-pack)
 #   4. cargo test                 (native Rust tests)
-#   5. vitest run                 (tests/unit and tests/wasm, on the real WASM build)
-#   6. build the web app          (tsc + vite build -> dist/)
-#   7. playwright test            (tests/e2e in headless Chromium against dist/)
+#   5. vitest unit                (tests/unit: pure TypeScript, files in parallel)
+#   6. vitest wasm                (tests/wasm on the real WASM build, one file at a time)
+#   7. build the web app          (tsc + vite build -> dist/)
+#   8. playwright test            (tests/e2e in headless Chromium against dist/)
 #
 # A failing build stops the run. A failing test runner does not stop the others, so one
-# run shows every runner's summary; the exit status is non-zero if anything failed.
+# run shows every runner's summary; the exit status is non-zero if anything failed. The
+# summary gives each step's wall time.
+#
+# With TEST_REPORTS=DIR, each runner also writes a per-test report there (vitest and
+# Playwright: JUnit XML; cargo: its own output, one `test NAME ... ok|FAILED` line per
+# test): what scripts/soak.sh counts.
 set -uo pipefail
 export PATH="$HOME/.cargo/bin:$PATH"
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 declare -a results=()
 failed=0
+reports="${TEST_REPORTS:-}"
+if [ -n "$reports" ]; then
+  mkdir -p "$reports"
+  reports="$(cd "$reports" && pwd)"
+fi
+t_all=$SECONDS
 
 step() { printf '\n\033[1;35m==> %s\033[0m\n' "$1"; }
-record() { # name status
-  if [ "$2" = 0 ]; then results+=("ok      $1"); else results+=("FAILED  $1 (exit $2)"); failed=1; fi
+record() { # name status seconds
+  local t
+  t=$(printf '%4ss' "$3")
+  if [ "$2" = 0 ]; then results+=("ok      $t  $1"); else results+=("FAILED  $t  $1 (exit $2)"); failed=1; fi
 }
 summary() {
   printf '\n\033[1;35m==> summary\033[0m\n'
   printf '  %s\n' "${results[@]}"
+  printf '  total   %4ss\n' "$((SECONDS - t_all))"
 }
 must() { # name command... : a step the later ones depend on
   local name="$1"; shift
   step "$name"
+  local t0=$SECONDS
   "$@"; local rc=$?
-  record "$name" "$rc"
+  record "$name" "$rc" "$((SECONDS - t0))"
   if [ "$rc" != 0 ]; then summary; exit "$rc"; fi
 }
 run() { # name command... : a test runner
   local name="$1"; shift
   step "$name"
-  "$@"; record "$name" $?
+  local t0=$SECONDS
+  "$@"; local rc=$?
+  record "$name" "$rc" "$((SECONDS - t0))"
+}
+
+# Per-test report options (empty without TEST_REPORTS).
+vitest_report() { # project
+  [ -n "$reports" ] && printf '%s\n' --reporter=default --reporter=junit "--outputFile.junit=$reports/vitest-$1.xml"
+}
+cargo_test() {
+  if [ -n "$reports" ]; then
+    bash scripts/test-rust.sh 2>&1 | tee "$reports/cargo.txt"
+    return "${PIPESTATUS[0]}"
+  fi
+  bash scripts/test-rust.sh
+}
+playwright_test() {
+  if [ -n "$reports" ]; then
+    PLAYWRIGHT_JUNIT_OUTPUT_NAME="$reports/playwright.xml" npx --no-install playwright test --reporter=list,junit
+    return
+  fi
+  npx --no-install playwright test
 }
 
 must "setup"            bash scripts/setup.sh --test
 run  "lint"             bash scripts/lint.sh
 must "build wasm"       bash scripts/build-wasm.sh
-run  "cargo test"       bash scripts/test-rust.sh
-run  "vitest"           npx --no-install vitest run
+run  "cargo test"       cargo_test
+# shellcheck disable=SC2046 # one option per line
+run  "vitest unit"      npx --no-install vitest run --project unit $(vitest_report unit)
+# shellcheck disable=SC2046
+run  "vitest wasm"      npx --no-install vitest run --project wasm --no-file-parallelism $(vitest_report wasm)
 must "build web"        npm run --silent build:web
-run  "playwright e2e"   npx --no-install playwright test
+run  "playwright e2e"   playwright_test
 
 summary
 exit "$failed"

@@ -20,6 +20,8 @@ export interface FakeEndpointOptions {
 
 export interface FakeEndpoint extends WorkerEndpoint {
   received: RequestMessage[];
+  /** Replies delivered (or, terminated, dropped at their delivery time) so far. */
+  settled: number;
   terminated: boolean;
   /** Simulates the worker crashing. */
   crash(message: string): void;
@@ -32,6 +34,7 @@ export function fakeEndpoint(loadCore: CoreLoader, options: FakeEndpointOptions 
   let onError: (message: string) => void = () => {};
   const ep: FakeEndpoint = {
     received: [],
+    settled: 0,
     terminated: false,
     listen(m, e) {
       onMessage = m;
@@ -50,6 +53,7 @@ export function fakeEndpoint(loadCore: CoreLoader, options: FakeEndpointOptions 
       void handle(request).then(({ message: reply }) => {
         setTimeout(() => {
           if (!ep.terminated || options.lateReplies) onMessage(clone(reply));
+          ep.settled++;
         }, wait);
       });
     },

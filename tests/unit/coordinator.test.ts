@@ -2,6 +2,7 @@
 import { describe, expect, it } from 'vitest';
 import type { AlgorithmChoice } from '../../web/src/config/schema';
 import { checkpointCounts, checkpointsOf, Coordinator, defaultParallelism, joinMigrants } from '../../web/src/workers/coordinator';
+import { Control } from '../../web/src/workers/coordinator/control';
 
 describe('coordinator helpers', () => {
   it('checkpoint counts match the core (every N, plus the end)', () => {
@@ -33,5 +34,42 @@ describe('coordinator helpers', () => {
 
   it('refuses a pool size below 1', () => {
     expect(() => new Coordinator(() => ({ post() {}, listen() {}, terminate() {} }), 0)).toThrow(RangeError);
+  });
+});
+
+describe('Control: pause, hold and stop of one job', () => {
+  it('parks once at the gate while paused or held, and opens when neither', async () => {
+    let parks = 0;
+    const c = new Control(() => parks++);
+    await c.gate(); // running: passes at once
+    expect(parks).toBe(0);
+    c.pause();
+    const release = c.hold();
+    let through = false;
+    const gate = c.gate().then(() => (through = true));
+    await Promise.resolve();
+    expect(parks).toBe(1);
+    c.resume(); // still held
+    await Promise.resolve();
+    expect(through).toBe(false);
+    expect(c.paused).toBe(true);
+    release();
+    release(); // a second release does nothing
+    await gate;
+    expect(through).toBe(true);
+    expect(parks).toBe(1);
+    expect(c.paused).toBe(false);
+  });
+
+  it('stop opens a held or paused gate, and a stopped job is never paused', async () => {
+    const c = new Control();
+    c.hold();
+    c.pause();
+    const gate = c.gate();
+    c.stop();
+    await gate;
+    expect(c.paused).toBe(false);
+    c.pause();
+    expect(c.paused).toBe(false);
   });
 });

@@ -178,14 +178,18 @@ describe('WorkerPool', () => {
 
   it('drops quietly a reply that arrives after terminate()', async () => {
     const warn = vi.spyOn(console, 'warn').mockImplementation(() => {});
+    let ep: FakeEndpoint | null = null;
     const pool = await WorkerPool.start({
       size: 1,
-      createEndpoint: () => fakeEndpoint(() => fakeCoreModule(), { delay: (r) => (r.method === 'init' ? 0 : 20), lateReplies: true }),
+      createEndpoint: () =>
+        (ep = fakeEndpoint(() => fakeCoreModule(), { delay: (r) => (r.method === 'init' ? 0 : 20), lateReplies: true })),
     });
+    const settled = ep!.settled;
     const pending = pool.call('figure', {});
     pool.terminate();
     await expect(pending).rejects.toThrow(/terminated/);
-    await new Promise((r) => setTimeout(r, 60));
+    // Once the late reply has been delivered (however long that takes), nothing was said.
+    await vi.waitFor(() => expect(ep!.settled).toBe(settled + 1), { timeout: 10_000 });
     expect(warn).not.toHaveBeenCalled();
     warn.mockRestore();
   });

@@ -261,8 +261,8 @@ describe('a crashed worker is replaced and its work redone', () => {
 describe('onBest: the best controller so far', () => {
   let fast: Coordinator;
   beforeAll(async () => {
-    // Callbacks every step (not every ~100 ms): many bests during short runs.
-    fast = new Coordinator(() => startCoreNodeWorker(), 3, { stepMs: 1 });
+    // Callbacks after every reply (not every ~100 ms): many bests during short runs.
+    fast = new Coordinator(() => startCoreNodeWorker(), 3, { stepMs: 0 });
     await fast.start();
   }, 60_000);
   afterAll(() => fast.close());
@@ -294,7 +294,7 @@ describe('onBest: the best controller so far', () => {
           for (const b of bests) expect(Object.is(check.evaluate(b.genome)[0], b.fitness)).toBe(true);
           heard.push(bests.map((b) => b.evaluations));
         }
-        // Callbacks every step: several bests heard (seed 3 improves over several batches).
+        // Callbacks after every reply: several bests heard (seed 3 improves over several batches).
         expect(heard[heard.length - 1]!.length).toBeGreaterThan(1);
       } finally {
         check.free();
@@ -304,80 +304,140 @@ describe('onBest: the best controller so far', () => {
   );
 
   it('a stopped run’s last best is its result’s best', async () => {
-    const h = coordinators.get(2)!.runSearch({ id: 'best-stop', spec: spec('GGA-1', 40_000, 4) }, 'sliced');
-    const bests = collectBests(h);
-    await new Promise((r) => setTimeout(r, 300));
-    h.stop();
-    const r = await h.result;
-    expect(r.stopped).toBe(true);
-    expectBests(bests, r, 'stopped GGA-1');
+    // Stopped by the test hook once 1,000 evaluations are known: a generation boundary,
+    // far from the end of the budget on any machine.
+    const c = new Coordinator(() => startCoreNodeWorker(), 2, {
+      hooks: { onStep: (at) => at.id === 'best-stop' && at.evaluations >= 1000 && at.stop() },
+    });
+    try {
+      await c.start();
+      const h = c.runSearch({ id: 'best-stop', spec: spec('GGA-1', 40_000, 4) }, 'sliced');
+      const bests = collectBests(h);
+      const r = await h.result;
+      expect(r.stopped).toBe(true);
+      expect(r.evaluations).toBeGreaterThanOrEqual(1000);
+      expect(r.evaluations).toBeLessThan(40_000);
+      expectBests(bests, r, 'stopped GGA-1');
+    } finally {
+      c.close();
+    }
   }, 60_000);
 });
 
+/**
+ * Pause, stop and abort happen where the coordinator's test hooks say, after so many
+ * evaluations, not after a sleep; a paused run is looked at once it stands still
+ * (`onParked`). Each test has a coordinator of its own, so that one failing cannot leave
+ * another's workers busy.
+ */
 describe('pause, resume, stop', () => {
+  /** Resolves when a run of `id` first stands still, with its evaluations then. */
+  const parkedOnce = () => {
+    let resolve!: (evaluations: number) => void;
+    const parked = new Promise<number>((r) => (resolve = r));
+    return { parked, onParked: (at: { evaluations: number }) => resolve(at.evaluations) };
+  };
+
   it('stop keeps what was found: a prefix of the full curve', async () => {
-    const c = coordinators.get(2)!;
-    // A budget far beyond what runs in the half second before the stop (most of SSGA-1's
-    // children are recalled, docs/physics.md §10).
-    const s = spec('SSGA-1', 2_000_000, 1);
-    const h = c.runSearch({ id: 'stop', spec: s });
-    let seen = 0;
-    h.onProgress((p) => {
-      seen = p.evaluations;
+    const first = parkedOnce();
+    const c = new Coordinator(() => startCoreNodeWorker(), 2, {
+      hooks: { onParked: first.onParked, onStep: (at) => at.evaluations >= 500 && at.stop() },
     });
-    h.pause();
-    await new Promise((r) => setTimeout(r, 150));
-    expect(seen).toBeLessThan(2000); // paused: at most the first step ran
-    h.resume();
-    await new Promise((r) => setTimeout(r, 300));
-    h.stop();
-    const r = await h.result;
-    expect(r.stopped).toBe(true);
-    expect(r.evaluations).toBeGreaterThan(0);
-    expect(r.evaluations).toBeLessThan(2_000_000);
-    const run = new core.SearchRun(JSON.stringify({ ...s, budget: r.evaluations }));
-    run.step(0xffffffff);
-    expect(Array.from(r.curve)).toEqual(Array.from(run.curve_from(0)));
-    run.free();
+    try {
+      await c.start();
+      const s = spec('SSGA-1', 2_000_000, 1);
+      const h = c.runSearch({ id: 'stop', spec: s });
+      let seen = 0;
+      h.onProgress((p) => {
+        seen = p.evaluations;
+      });
+      h.pause(); // before its first step lands: it stands still after the steps in flight
+      const parkedAt = await first.parked;
+      expect(seen).toBe(parkedAt); // what it did is shown
+      expect(parkedAt).toBeLessThan(500); // the first two steps at most (8 and 16 evaluations)
+      h.resume();
+      const r = await h.result;
+      expect(r.stopped).toBe(true);
+      expect(r.evaluations).toBeGreaterThanOrEqual(500);
+      expect(r.evaluations).toBeLessThan(2_000_000);
+      const run = new core.SearchRun(JSON.stringify({ ...s, budget: r.evaluations }));
+      run.step(0xffffffff);
+      expect(Array.from(r.curve)).toEqual(Array.from(run.curve_from(0)));
+      run.free();
+    } finally {
+      c.close();
+    }
   }, 60_000);
 
   it('a lineage run paused stands still where its replicas agree, and resumed ends as if never paused', async () => {
-    const c = coordinators.get(2)!;
-    const s = spec('SPHC-1', 40_000, 3);
-    const h = c.runSearch({ id: 'pause-lineages', spec: s }, 'lineages');
-    let seen = 0;
-    let curveEnd = 0;
-    h.onProgress((p) => {
-      seen = p.evaluations;
+    const first = parkedOnce();
+    // Paused by the hook at its first exchange with evaluations, far from the end.
+    let pausedOnce = false;
+    const c = new Coordinator(() => startCoreNodeWorker(), 2, {
+      hooks: {
+        onParked: first.onParked,
+        onStep: (at) => {
+          if (pausedOnce || at.evaluations === 0) return;
+          pausedOnce = true;
+          at.pause();
+        },
+      },
     });
-    h.onCurve((start, values) => {
-      curveEnd = start + values.length;
-    });
-    await new Promise((r) => setTimeout(r, 150));
-    h.pause();
-    await new Promise((r) => setTimeout(r, 400));
-    const paused = seen;
-    await new Promise((r) => setTimeout(r, 300));
-    expect(seen).toBe(paused); // nothing moves while paused
-    expect(curveEnd).toBe(paused); // and what was climbed is shown
-    expect(paused).toBeGreaterThan(0);
-    expect(paused).toBeLessThan(40_000);
-    h.resume();
-    const r = await h.result;
-    expect(r.stopped).toBe(false);
-    expectSame(r, reference(s), 'SPHC-1 lineages paused and resumed');
+    try {
+      await c.start();
+      const s = spec('SPHC-1', 40_000, 3);
+      const h = c.runSearch({ id: 'pause-lineages', spec: s }, 'lineages');
+      let seen = 0;
+      let curveEnd = 0;
+      let heardWhileParked = 0;
+      let parked = false;
+      h.onProgress((p) => {
+        seen = p.evaluations;
+        if (parked) heardWhileParked++;
+      });
+      h.onCurve((start, values) => {
+        curveEnd = start + values.length;
+        if (parked) heardWhileParked++;
+      });
+      const paused = await first.parked;
+      parked = true;
+      expect(seen).toBe(paused); // where it stands is shown
+      expect(curveEnd).toBe(paused); // and what was climbed
+      expect(paused).toBeGreaterThan(0);
+      expect(paused).toBeLessThan(40_000);
+      // Standing still: nothing more is heard however long it stays paused (a turn of the
+      // event loop for the replies a wrongly running run would send; a correct one sends none).
+      await new Promise((r) => setTimeout(r, 50));
+      expect(heardWhileParked).toBe(0);
+      expect(seen).toBe(paused);
+      parked = false;
+      h.resume();
+      const r = await h.result;
+      expect(r.stopped).toBe(false);
+      expectSame(r, reference(s), 'SPHC-1 lineages paused and resumed');
+    } finally {
+      c.close();
+    }
   }, 60_000);
 
   it('an aborted comparison resolves every job as stopped', async () => {
-    const c = coordinators.get(2)!;
     const ac = new AbortController();
-    // Budgets far beyond what two workers do in the 200 ms before the abort (half-second
-    // motions, most children recalled): no job may end on its own.
-    const jobs = [0, 1, 2, 3].map((seed) => ({ id: `a${seed}`, spec: spec('SHC', 2_000_000, seed) }));
-    setTimeout(() => ac.abort(), 200);
-    const rs = await c.runJobs(jobs, undefined, ac.signal);
-    expect(rs.every((r) => r.stopped)).toBe(true);
-    expect(rs[3]!.evaluations).toBe(0); // never started
+    // Aborted by the hook at the first step of the first job: no job can end on its own.
+    const c = new Coordinator(() => startCoreNodeWorker(), 2, {
+      hooks: { onStep: (at) => at.id === 'a0' && at.evaluations > 0 && ac.abort() },
+    });
+    try {
+      await c.start();
+      const jobs = [0, 1, 2, 3].map((seed) => ({ id: `a${seed}`, spec: spec('SHC', 2_000_000, seed) }));
+      const rs = await c.runJobs(jobs, undefined, ac.signal);
+      expect(ac.signal.aborted).toBe(true);
+      expect(rs.every((r) => r.stopped)).toBe(true);
+      expect(rs[0]!.evaluations).toBeGreaterThan(0);
+      expect(rs[2]!.evaluations).toBe(0); // never started
+      expect(rs[3]!.evaluations).toBe(0);
+    } finally {
+      c.close();
+    }
   }, 60_000);
 });
 

@@ -129,15 +129,25 @@ describe('session on the real coordinator', () => {
     const dispatch = (a: Action): void => {
       state = update(state, a);
     };
-    const coordinator = new Coordinator(() => fakeEndpoint(() => loadCoreNode()), 2);
+    // The run is held (the coordinator's test hook) once 50 evaluations are known, so the
+    // stop comes mid-run on any machine.
+    let release: (() => void) | null = null;
+    const coordinator = new Coordinator(() => fakeEndpoint(() => loadCoreNode()), 2, {
+      hooks: {
+        onStep: (at) => {
+          if (!release && at.evaluations > 50) release = at.hold();
+        },
+      },
+    });
     await coordinator.start();
     try {
       dispatch({ type: 'catalog', catalog: lens.catalog });
       const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens, traces: () => traces });
       dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'SHC', budget: 100_000, seed: 0, parallelism: 'whole' } });
       session.startEvolve();
-      await until(() => (state.evolve.run?.evaluations ?? 0) > 50);
+      await until(() => release !== null);
       session.stopEvolve();
+      release!();
       await until(() => state.evolve.run?.status === 'stopped');
       const run = state.evolve.run!;
       expect(run.evaluations).toBeLessThan(100_000);
@@ -166,10 +176,17 @@ describe('session on the real coordinator', () => {
       () => fakeEndpoint(() => loadCoreNode()),
       (workers) => dispatch({ type: 'workers', workers }),
     );
+    // Held (the coordinator's test hook) after 20 evaluations, so the crash comes mid-run.
+    let release: (() => void) | null = null;
     const coordinator = new Coordinator(() => tracker.makeEndpoint(), 2, {
       onWorkerReplaced: (index, message) => {
         tracker.replacing(index);
         dispatch({ type: 'worker-replaced', index, message, at: 0 });
+      },
+      hooks: {
+        onStep: (at) => {
+          if (!release && at.evaluations > 20) release = at.hold();
+        },
       },
     });
     await coordinator.start();
@@ -177,14 +194,13 @@ describe('session on the real coordinator', () => {
       expect(state.workers.map((w) => w.state)).toEqual(['ready', 'ready']);
       dispatch({ type: 'catalog', catalog: lens.catalog });
       const session = createSession({ getState: () => state, dispatch, search: () => coordinator, lens: () => lens, traces: () => traces });
-      // RG&T simulates every genome (nothing to recall), so the run is still going when the
-      // workers crash.
       dispatch({ type: 'evolve-form', patch: { problem: 'jump', algorithm: 'RGT', budget: 600, seed: 5, parallelism: 'whole' } });
       session.startEvolve();
-      await until(() => (state.evolve.run?.evaluations ?? 0) > 20);
+      await until(() => release !== null);
       // Whole runs go to the first free worker: crash both to be sure to hit it.
       expect(tracker.crash(0)).toBe(true);
       tracker.crash(1);
+      release!();
       await until(() => state.evolve.run?.status === 'done');
       const alone = new pkg.SearchRun(
         JSON.stringify({ config: parseCoreConfig(pkg.default_config_json()), algorithm: { preset: 'RGT' }, budget: 600, seed: 5 }),

@@ -12,7 +12,7 @@ import { createLens, type Lens } from './render/lens';
 import { type EditorAndSharing, wireEditorAndSharing } from './editor/integration'; // editor, gallery, share links, media
 import { trackWorkers } from './ui/engine';
 import { createSession } from './ui/session';
-import { installTestHooks } from './ui/test-hooks';
+import { coordinatorTestHooks, installTestHooks, instrumentCore } from './ui/test-hooks';
 import { createView, watchInputLatency } from './ui/view';
 import { loadCoreBrowser } from './wasm/browser';
 import { Coordinator } from './workers/coordinator';
@@ -26,6 +26,8 @@ import { CoreLoadError } from './wasm/core';
 const TEST_SEED = 1;
 
 const params = parsePageParams(location.search);
+// With ?debug=1 the e2e tests count the page's own simulating calls of the core.
+if (params.debug) instrumentCore(corePkg);
 let state: AppState = params.tab ? { ...initialState, tab: params.tab } : initialState;
 let coordinator: Coordinator | null = null;
 let lens: Lens | null = null;
@@ -102,6 +104,7 @@ async function boot(): Promise<void> {
   const tracker = trackWorkers(size, startCoreWebWorker, (workers) => dispatch({ type: 'workers', workers }));
   const c = new Coordinator(() => tracker.makeEndpoint(), size, {
     warmUp: true,
+    ...(params.debug && { hooks: coordinatorTestHooks }),
     onWorkerReplaced: (index, reason) => {
       tracker.replacing(index);
       dispatch({ type: 'worker-replaced', index, message: reason, at: Date.now() });

@@ -4,7 +4,8 @@
  *
  * - `?workers=N` (1–8): the pool size, instead of min(hardwareConcurrency, 8). Results do
  *   not depend on it; the determinism e2e test runs the same search with different N.
- * - `?debug=1`: exposes `window.__evomotionTest` (crash a worker, replay any genome).
+ * - `?debug=1`: exposes `window.__evomotionTest` (crash a worker, replay any genome, hold a
+ *   run at an exact point, count the page's own simulating calls of the core).
  * - `?tab=watch|compare|…`: the view to open with.
  */
 import { MAX_POOL_SIZE } from '../workers/pool';

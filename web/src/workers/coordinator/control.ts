@@ -6,28 +6,56 @@ import { WorkerFailure, type RunStatus } from '../protocol';
 import { CATALOGUE } from '../../generated/catalogue';
 import { checkpointsOf, type ArchiveReport, type BestReport, type Elite, type JobProgress, type JobResult } from './jobs';
 
-/** Pause / stop state of one job. */
+/**
+ * Pause / stop state of one job. A hold ({@link Control.hold}, the coordinator's test
+ * hooks) stands the job still as a pause does, without being the user's pause.
+ */
 export class Control {
-  paused = false;
+  private userPaused = false;
+  private holds = 0;
   stopped = false;
   private wake: (() => void)[] = [];
 
+  /** `onPark`: called once each time the job comes to stand still at its gate. */
+  constructor(private readonly onPark?: () => void) {}
+
+  /** Paused or held: no new request is sent. */
+  get paused(): boolean {
+    return !this.stopped && (this.userPaused || this.holds > 0);
+  }
   pause(): void {
-    if (!this.stopped) this.paused = true;
+    if (!this.stopped) this.userPaused = true;
   }
   resume(): void {
-    this.paused = false;
+    this.userPaused = false;
     this.flush();
   }
   stop(): void {
     this.stopped = true;
-    this.paused = false;
+    this.userPaused = false;
     this.flush();
   }
-  /** Resolves when not paused (immediately if running or stopped). */
-  gate(): Promise<void> {
-    if (!this.paused) return Promise.resolve();
-    return new Promise((resolve) => this.wake.push(resolve));
+  /** Stands the job still until the returned function is called (once; later calls do nothing). */
+  hold(): () => void {
+    this.holds++;
+    let released = false;
+    return () => {
+      if (released) return;
+      released = true;
+      this.holds--;
+      this.flush();
+    };
+  }
+  /** Resolves when neither paused nor held (at once if running or stopped). */
+  async gate(): Promise<void> {
+    let parked = false;
+    while (this.paused) {
+      if (!parked) {
+        parked = true;
+        this.onPark?.();
+      }
+      await new Promise<void>((resolve) => this.wake.push(resolve));
+    }
   }
   private flush(): void {
     const w = this.wake;
@@ -51,6 +79,10 @@ export class Sink {
   readonly progressCbs: ((p: JobProgress) => void)[] = [];
   readonly bestCbs: ((best: BestReport) => void)[] = [];
   readonly archiveCbs: ((update: ArchiveReport) => void)[] = [];
+  /** Called with the evaluations so far after each reply a run mode takes in (the coordinator's test hook). */
+  onStep: ((evaluations: number) => void) | null = null;
+  /** The progress last passed to {@link flush}. */
+  private latest: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'> | null = null;
   /** A mapped run's archive as far as known, the cells changed since the last flush, its measures. */
   private readonly elites = new Map<number, Elite>();
   private readonly changed = new Set<number>();
@@ -119,14 +151,18 @@ export class Sink {
   /**
    * Passes new curve values, the best and progress to the listeners: throttled, and in a
    * task of its own, so that the coordinator sends the workers their next request before
-   * the page redraws; `force` passes everything at once (a pause, the end).
+   * the page redraws; `force` passes everything at once (a pause, the end). A run mode
+   * calls it (unforced) after every reply it takes in, which is when `onStep` hears of it.
    */
   flush(progress: Omit<JobProgress, 'id' | 'budget' | 'evalsPerSecond'>, force = false): void {
     const t = now();
-    if (force) {
+    this.latest = progress;
+    if (!force) this.onStep?.(progress.evaluations);
+    if (force || this.intervalMs <= 0) {
+      // An interval of 0 (tests): every reply is passed on at once, none coalesced.
       this.pending = null;
       this.lastFlush = t;
-      this.emit(progress, true, t);
+      this.emit(progress, force, t);
       return;
     }
     if (t - this.lastFlush < this.intervalMs) return;
@@ -139,6 +175,11 @@ export class Sink {
       this.pending = null;
       if (p) this.emit(p, false, now());
     }, 0);
+  }
+
+  /** Passes on at once everything known (a run that comes to stand still shows where it stands). */
+  flushNow(): void {
+    if (this.latest) this.flush(this.latest, true);
   }
 
   /** The job is over (ended or failed): a flush still waiting passes nothing on. */

@@ -57,10 +57,16 @@
  * - Messages: a whole run steps ~`stepMs` (100 ms) of evaluations per message (two in
  *   flight: the worker never waits for the page; a stop or pause ends after the queued one), a
  *   lineage run climbs ~3 × `stepMs` per exchange (one round trip), a sliced run one generation, a deme run one epoch; `Float64Array`s are transferred.
- *   Progress, curve and best callbacks fire at most every ~`stepMs` (and at the end). A
+ *   Progress, curve and best callbacks fire at most every ~`stepMs` (and at the end; after
+ *   every reply with `stepMs: 0`, whose whole runs then step one evaluation at a time). A
  *   worker sends the best genome only with a step reply after the best improved.
  * - `onBest` hears strictly better bests only (the last one is the result's best, genome
  *   bit for bit); `evaluations` is the count after which that best was first found.
+ * - A paused run stands still once the requests in flight have landed, and its listeners
+ *   then hear all it knows (`hooks.onParked` tells when).
+ * - Test hooks (`hooks`): `onStep` hears every reply a run takes in, with its evaluations,
+ *   and may pause, stop or hold the run right there; so a test acts at an exact point,
+ *   whatever the machine's speed.
  * - `runJobs(…, signal)`: aborting stops the running jobs (they keep what they found)
  *   and skips the rest; every job still resolves, with `stopped: true`.
  */
@@ -72,6 +78,7 @@ import { runDemes } from './demes';
 import {
   defaultParallelism,
   usableParallelism,
+  type CoordinatorHooks,
   type CoordinatorOptions,
   type JobProgress,
   type JobResult,
@@ -96,6 +103,7 @@ export class Coordinator {
   private readonly initTimeoutMs: number;
   private readonly warmUp: boolean;
   private readonly onWorkerReplaced: ((index: number, reason: string) => void) | undefined;
+  private readonly hooks: CoordinatorHooks;
   private closed = false;
   /** The workers as the run modes use them. */
   private readonly workers: Workers;
@@ -119,6 +127,7 @@ export class Coordinator {
     this.initTimeoutMs = options.initTimeoutMs ?? 30_000;
     this.onWorkerReplaced = options.onWorkerReplaced;
     this.warmUp = options.warmUp === true;
+    this.hooks = options.hooks ?? {};
     for (let index = 0; index < size; index++) {
       this.slots.push({ index, pool: null, busy: true, generation: 0, replacing: null, opened: new Set() });
     }
@@ -146,8 +155,7 @@ export class Coordinator {
 
   /** One run over the pool. */
   runSearch(job: RunJob, parallelism: Parallelism = defaultParallelism(job.spec)): RunHandle {
-    const ctl = new Control();
-    const sink = new Sink(job.id, job.spec.budget, this.stepMs);
+    const { ctl, sink } = this.track(job);
     this.controls.add(ctl);
     const usable = usableParallelism(job.spec, parallelism);
     const mode = this.slots.length === 1 && (usable === 'sliced' || usable === 'lineages') ? 'whole' : usable;
@@ -186,7 +194,8 @@ export class Coordinator {
     signal?: AbortSignal,
     onResult?: (result: JobResult, index: number) => void,
   ): Promise<JobResult[]> {
-    const ctls = jobs.map(() => new Control());
+    const tracked = jobs.map((job) => this.track(job));
+    const ctls = tracked.map((t) => t.ctl);
     for (const c of ctls) this.controls.add(c);
     const abort = (): void =>
       ctls.forEach((c) => {
@@ -197,7 +206,7 @@ export class Coordinator {
     try {
       return await Promise.all(
         jobs.map(async (job, i) => {
-          const sink = new Sink(job.id, job.spec.budget, this.stepMs);
+          const sink = tracked[i]!.sink;
           if (onProgress) sink.progressCbs.push(onProgress);
           try {
             const r = await runWhole(this.workers, job, ctls[i]!, sink);
@@ -215,6 +224,21 @@ export class Coordinator {
       signal?.removeEventListener('abort', abort);
       for (const c of ctls) this.controls.delete(c);
     }
+  }
+
+  /** A job's control and sink, wired to the test hooks. */
+  private track(job: RunJob): { ctl: Control; sink: Sink } {
+    const { onStep, onParked } = this.hooks;
+    const sink = new Sink(job.id, job.spec.budget, this.stepMs);
+    const ctl = new Control(() => {
+      sink.flushNow(); // a run that stands still shows where it stands
+      onParked?.({ id: job.id, evaluations: sink.known });
+    });
+    if (onStep) {
+      sink.onStep = (evaluations) =>
+        onStep({ id: job.id, evaluations, pause: () => ctl.pause(), stop: () => ctl.stop(), hold: () => ctl.hold() });
+    }
+    return { ctl, sink };
   }
 
   /** Terminates every worker; running jobs end as stopped or fail. */

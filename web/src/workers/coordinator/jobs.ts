@@ -98,6 +98,30 @@ export interface CoordinatorOptions {
    * workers/handler.ts).
    */
   warmUp?: boolean;
+  /** Points where a test acts on a run at an exact place, whatever the machine's speed. */
+  hooks?: CoordinatorHooks;
+}
+
+/** Where a run stands after one of its replies was taken in, before its next request. */
+export interface StepPoint {
+  id: string;
+  /** Evaluations known so far. */
+  evaluations: number;
+  pause(): void;
+  stop(): void;
+  /** Stands the run still, as a pause does (without being one), until the returned function is called. */
+  hold(): () => void;
+}
+
+/**
+ * Test hooks: they let a test pause, stop, hold or abort a run after an exact number of
+ * evaluations (or replies), and know when it stands still, instead of waiting for wall time.
+ */
+export interface CoordinatorHooks {
+  /** After every reply a run takes in (a step, a generation, an exchange, an epoch). */
+  onStep?(at: StepPoint): void;
+  /** The run stands still (paused or held) and its listeners have heard all it knows. */
+  onParked?(at: { id: string; evaluations: number }): void;
 }
 
 /**
