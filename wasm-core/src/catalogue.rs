@@ -13,6 +13,7 @@ use crate::figure::{MAX_RODS, ROD_LENGTH, ROD_MASS};
 use crate::fitness::DESCRIPTOR_COUNT;
 use crate::fitness::{Descriptor, Term, MAX_TERMS};
 use crate::physics::settings::{PhysicsSettings, MAX_STEPS, PHYSICS_RANGES};
+use crate::scenario::MAX_TICKS;
 use crate::search::archive::{Grid, ELITE_HEADER, MAX_BINS};
 use crate::search::presets::{
     default_comparison, preset, preset_names, study_preset_names, AlgorithmId, ABLATIONS, MAX_POPULATION,
@@ -49,7 +50,7 @@ pub fn catalogue() -> Value {
             "maxBudget": MAX_BUDGET,
             "maxPopulation": MAX_POPULATION,
         },
-        "physics": { "defaults": PhysicsSettings::default(), "ranges": PHYSICS_RANGES, "maxSteps": MAX_STEPS },
+        "physics": { "defaults": PhysicsSettings::default(), "ranges": PHYSICS_RANGES, "maxSteps": MAX_STEPS, "maxTicks": MAX_TICKS },
         "algorithms": algorithms,
         "algorithmParameters": PARAMETER_RANGES,
         "ablations": ABLATIONS,

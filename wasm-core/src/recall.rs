@@ -35,6 +35,13 @@ const CAPACITY: usize = 256;
 const TRAIL_BYTES: usize = 32 << 20;
 /// Fewest entries kept, however long the motions.
 const FEWEST: usize = 8;
+/// Most bytes of trails a batch gathers while its motions are simulated (every lane keeps
+/// its trail until the batch ends). A batch whose trails would take more, or a motion whose
+/// trail alone is more than [`TRAIL_BYTES`] / [`FEWEST`], is simulated without trails and
+/// remembered not at all: the same bits, only not recalled later. Without this bound a
+/// long motion controlled every step (a million ticks: about 1 GB of trail for each lane)
+/// ran the WebAssembly instance out of memory.
+const BATCH_TRAIL_BYTES: usize = 256 << 20;
 /// Best rules a reference keeps per tick ([`Ranked`]): a genome that differs from it in
 /// fewer rules is followed by scoring only its own rules.
 const RANKED: usize = 4;
@@ -133,11 +140,15 @@ impl Recall {
     ) -> Vec<(Evaluation, [f64; DESCRIPTOR_COUNT])> {
         let mut out: Vec<Option<(Evaluation, [f64; DESCRIPTOR_COUNT])>> = vec![None; genomes.len()];
         let mut missed = Vec::new();
+        // Trails are kept (and motions remembered) only while they fit the byte bounds.
+        let mut keep = false;
         if self.enabled {
             // Entries kept: as many whole motions of this scenario as the bytes allow.
             let physics = &scenario.config.physics;
             let per_tick = 8 * scenario.layout.senses + 1 + std::mem::size_of::<Ranked>();
             let trail_bytes = (physics.steps() / physics.steps_per_tick().max(1) + 1) * per_tick;
+            keep =
+                trail_bytes <= TRAIL_BYTES / FEWEST && trail_bytes.saturating_mul(genomes.len()) <= BATCH_TRAIL_BYTES;
             self.capacity = (TRAIL_BYTES / trail_bytes.max(1)).clamp(FEWEST, CAPACITY);
             self.entries.truncate(self.capacity);
             for (k, genome) in genomes.iter().enumerate() {
@@ -156,7 +167,7 @@ impl Recall {
             simulated.push((k, eval, d, progress));
         };
         // Trails only when they are remembered: the loop that keeps none is the leaner one.
-        if self.enabled {
+        if keep {
             scenario.evaluate_lanes::<true>(&rows, describe, &mut collect);
         } else {
             scenario.evaluate_lanes::<false>(&rows, describe, &mut collect);

@@ -92,6 +92,68 @@ impl Evaluation {
 /// Values in a flat trace header.
 pub const TRACE_HEADER: usize = 8;
 
+/// Most control ticks one evaluation may have (its steps ÷ steps per tick). A replay keeps
+/// a frame of every tick, so this bounds what a trace takes: at 100,000 ticks a figure of
+/// 16 rods (72 values a frame) needs about 120 MB of WebAssembly memory for its trace
+/// (frames, then their flat copy) and Mr. Star-Man about 50 MB; at 10 million ticks (a
+/// control tick every step of the finest dt over the longest motion) a trace would need
+/// far more than the 4 GB a WebAssembly instance can have. The default problem has 500.
+pub const MAX_TICKS: usize = 100_000;
+
+/// Control ticks of one evaluation under `physics`.
+pub fn control_ticks(physics: &PhysicsSettings) -> usize {
+    physics.steps() / physics.steps_per_tick().max(1)
+}
+
+/// Refuses physics whose evaluations would have more than [`MAX_TICKS`] control ticks,
+/// saying what to change (the physics ranges are checked first, by `PhysicsSettings`).
+fn check_ticks(physics: &PhysicsSettings) -> Result<(), String> {
+    let ticks = control_ticks(physics);
+    if ticks <= MAX_TICKS {
+        return Ok(());
+    }
+    let per = physics.duration / MAX_TICKS as f64;
+    let longest = physics.control_interval * MAX_TICKS as f64;
+    Err(format!(
+        "physics: {} control ticks per evaluation (duration {} s ÷ control interval {} s) are too many; at most {} are \
+         allowed, since a replay keeps a frame of every tick. Lengthen the control interval to at least {} s or \
+         shorten the duration to at most {} s.",
+        grouped(ticks),
+        tidy(physics.duration),
+        tidy(physics.control_interval),
+        grouped(MAX_TICKS),
+        tidy(per),
+        tidy(longest)
+    ))
+}
+
+/// `n` with thousands separators (10,000,000).
+fn grouped(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// `x` with at most 4 significant digits and no trailing zeros (0.0012, 1.2, 120).
+fn tidy(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (3 - libm::floor(libm::log10(x.abs())) as i32).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// One replay frame, taken at every control tick.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
@@ -126,6 +188,7 @@ impl Scenario {
     pub fn new(config: Config) -> Result<Scenario, ConfigError> {
         let topology = config.figure.validate().map_err(ConfigError::Figure)?;
         config.physics.validate().map_err(ConfigError::Physics)?;
+        check_ticks(&config.physics).map_err(ConfigError::Physics)?;
         config.fitness.validate().map_err(ConfigError::Fitness)?;
         let layout = GenomeLayout::new(&config.figure, &topology);
         let world0 = World::new(&config.figure, &topology, &config.physics);

@@ -6,6 +6,7 @@
 import { LIMITS, parseFigure, type Figure } from '../config/schema';
 import type { FigureCheck } from '../generated/core-types';
 import { parseFigureCheck } from '../wasm/core-json';
+import { errorMessage } from '../wasm/core';
 import { coreCanCheck, structuralIssues, topologyOf, type EditorDoc, type FigureIssue } from './model';
 
 export type { FigureCheck };
@@ -59,7 +60,7 @@ export function checkFigure(doc: EditorDoc, figure: Figure, validate?: ValidateF
             kind: 'check',
             rod: null,
             node: null,
-            message: `The figure could not be checked: ${error instanceof Error ? error.message : String(error)}`,
+            message: `The figure could not be checked: ${errorMessage(error)}`,
           },
         ],
       };

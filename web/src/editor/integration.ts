@@ -18,6 +18,7 @@ import { mountShareCard } from '../config/share-card';
 import type { KeyValueStorage } from '../config/startup';
 import { mountGalleryTab } from '../gallery/tab';
 import { mountWatchExport } from '../media/watch-export';
+import { errorMessage } from '../wasm/core';
 import type { Lens } from '../render/lens';
 import type { Session } from '../ui/session';
 import { mountEditorTab } from './tab';
@@ -46,7 +47,7 @@ export interface EditorAndSharing {
   currentState(withGenome: boolean): SharedState | null;
 }
 
-const messageOf = (error: unknown): string => (error instanceof Error ? error.message : String(error));
+const messageOf = (error: unknown): string => errorMessage(error);
 
 /**
  * Never lets a failure here break the rest of the app: a problem while wiring or

@@ -370,6 +370,7 @@ export const CATALOGUE = {
       "speedGuard": 4.0
     },
     "maxSteps": 10000000,
+    "maxTicks": 100000,
     "ranges": [
       {
         "integer": false,

@@ -15,6 +15,7 @@ import type { Lens } from '../render/lens';
 import type { Trace } from '../render/trace';
 import { parallelismOf } from '../workers/coordinator';
 import { TraceCancelled, type TraceJob, type Traces } from './traces';
+import { errorMessage } from '../wasm/core';
 
 export interface Session {
   startEvolve(): void;
@@ -64,7 +65,7 @@ export function createSession(deps: {
 
   const loaded = (source: WatchSource, autoplay: boolean | undefined, trace: Trace | null, failure: unknown): Trace | null => {
     const lens = deps.lens();
-    let error = failure === null ? null : failure instanceof Error ? failure.message : String(failure);
+    let error = failure === null ? null : errorMessage(failure);
     if (trace && !trace.valid && lens) error = lens.invalidReason(trace.reasonCode);
     const fitnessText = lens?.factsOrNull(source.config)?.fitnessText ?? '';
     // A controller no search scored (NaN) scores what its trace says.
@@ -167,7 +168,7 @@ export function createSession(deps: {
       try {
         spec = runSpecFor(state.catalog, f);
       } catch (e) {
-        notice('error', e instanceof Error ? e.message : String(e));
+        notice('error', errorMessage(e));
         return;
       }
       dispatch({ type: 'evolve-started', id, spec, at: now() });
@@ -194,7 +195,7 @@ export function createSession(deps: {
         },
         (e: unknown) => {
           if (handle === h) handle = null;
-          dispatch({ type: 'evolve-failed', id, message: e instanceof Error ? e.message : String(e), at: now() });
+          dispatch({ type: 'evolve-failed', id, message: errorMessage(e), at: now() });
         },
       );
     },
@@ -258,7 +259,7 @@ export function createSession(deps: {
       try {
         planned = compareJobs(state.catalog, state.compare.form);
       } catch (e) {
-        notice('error', e instanceof Error ? e.message : String(e));
+        notice('error', errorMessage(e));
         return;
       }
       if (planned.length === 0) return;
@@ -281,7 +282,7 @@ export function createSession(deps: {
           },
           (e: unknown) => {
             if (compareAbort === abort) compareAbort = null;
-            dispatch({ type: 'compare-failed', message: e instanceof Error ? e.message : String(e), at: now() });
+            dispatch({ type: 'compare-failed', message: errorMessage(e), at: now() });
           },
         );
     },
@@ -300,7 +301,7 @@ export function createSession(deps: {
       try {
         spec = { ...runSpecFor(state.catalog, f), grid: f.grid };
       } catch (e) {
-        notice('error', e instanceof Error ? e.message : String(e));
+        notice('error', errorMessage(e));
         return;
       }
       const id = `atlas-${state.atlas.started + 1}`;
@@ -319,7 +320,7 @@ export function createSession(deps: {
         },
         (e: unknown) => {
           if (atlasHandle === h) atlasHandle = null;
-          dispatch({ type: 'atlas-failed', id, message: e instanceof Error ? e.message : String(e), at: now() });
+          dispatch({ type: 'atlas-failed', id, message: errorMessage(e), at: now() });
         },
       );
     },

@@ -31,7 +31,13 @@ export class CoreLoadError extends Error {
   }
 }
 
+/**
+ * An error's message for people. A WebAssembly trap (a `WebAssembly.RuntimeError`, whose
+ * message is a bare word such as "unreachable") becomes a sentence that says what
+ * happened and what to change ({@link trapMessage}).
+ */
 export function errorMessage(error: unknown): string {
+  if (isTrap(error)) return trapMessage((error as Error).message);
   if (error instanceof Error) return error.message || error.name;
   if (typeof error === 'string') return error;
   try {
@@ -45,4 +51,30 @@ export function errorMessage(error: unknown): string {
 export function fileNameOf(url: string): string {
   const clean = url.split(/[?#]/)[0] ?? url;
   return clean.slice(clean.lastIndexOf('/') + 1) || clean;
+}
+
+/** True for a WebAssembly trap (the core stopped on an instruction, not with a message of its own). */
+export function isTrap(error: unknown): boolean {
+  const RuntimeError = (globalThis as { WebAssembly?: { RuntimeError?: new () => Error } }).WebAssembly?.RuntimeError;
+  return (RuntimeError !== undefined && error instanceof RuntimeError) || (error instanceof Error && error.name === 'RuntimeError');
+}
+
+/**
+ * A WebAssembly trap in words. The core's own refusals come as sentences; a trap means it
+ * stopped mid-computation: "unreachable" is what Rust's abort on a failed allocation (or a
+ * panic) compiles to, so it is most likely a configuration that needs more memory than
+ * the browser gives a worker.
+ */
+export function trapMessage(trap: string): string {
+  const word = trap.trim() || 'a trap';
+  if (/unreachable|out of memory|memory access out of bounds|allocation/i.test(word)) {
+    return (
+      `The physics core stopped: it most likely ran out of memory (WebAssembly "${word}"). ` +
+      'Make the motion lighter: a shorter duration, a longer control interval or fewer rods; then try again.'
+    );
+  }
+  return (
+    `The physics core stopped on an internal error (WebAssembly "${word}"). ` +
+    'Reload the page and try a preset figure and problem; if it happens again, please report it with the configuration.'
+  );
 }
