@@ -17,6 +17,7 @@ import type { Audit, Variant } from '../web/src/generated/core-types';
 import { parseAudit } from '../web/src/wasm/core-json';
 import { loadCoreNode } from '../web/src/wasm/node';
 import { parseRecords, sortRecords, stableJson, STUDY_FORMAT, type RunRecord, type Study } from './study';
+import { AUDIT_HELP } from './help';
 import { intOption, parseOptions, runCommand, UsageError } from './usage';
 
 export interface AuditRow {
@@ -182,12 +183,6 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
   );
   return `${out.join('\n')}\n`;
 }
-
-const AUDIT_HELP = `usage: npm run audit -- results/DIR [--refine N] [--quiet]
-
-  Re-simulates every run's best controller of a study at dt/N (default 4) and with each
-  contact parameter ×¼ and ×4; writes DIR/audit.csv and DIR/audit.json (with a share link
-  per run) and prints the table per preset.`;
 
 export async function main(argv: string[]): Promise<number> {
   return runCommand('audit', async () => {

@@ -6,7 +6,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, collectErrors, debug, nodeRun, openApp } from './helpers';
+import { ARTIFACTS, collectErrors, debug, nodeRun, openApp, runHooks } from './helpers';
 
 async function setUp(page: Page, presets: string[], runs: number, budget: number): Promise<void> {
   await page.click('#tab-compare');
@@ -112,12 +112,14 @@ test('a comparison runs its jobs on the workers and shows chart, box plot, table
 
 test('a comparison stopped part-way keeps the finished runs', async ({ page }) => {
   test.setTimeout(60_000);
-  await openApp(page);
+  await openApp(page, '?debug=1');
+  const hooks = runHooks(page);
   await setUp(page, ['SHC', 'RGT'], 4, 20_000);
+  await hooks.holdAt(100); // the first job to reach 100 evaluations waits there: the stop comes mid-run
   await page.click('#compare-start');
-  await expect.poll(async () => (await debug(page)).compare.finished, { timeout: 1000 }).toBe(0);
-  await page.waitForTimeout(1500);
+  await hooks.held();
   await page.click('#compare-stop');
+  await hooks.release();
   await expect(page.locator('#compare-progress')).toHaveAttribute('data-status', 'stopped', { timeout: 20_000 });
   const d = await debug(page);
   expect(d.compare.finished).toBe(8); // every job resolves, stopped ones with what they found

@@ -7,7 +7,7 @@
 import { expect, test, type Page } from '@playwright/test';
 import type { PhysicsSettings } from '../../web/src/config/schema';
 import type { TestHooks } from '../../web/src/ui/test-hooks';
-import { ARTIFACTS, collectErrors, debug, nodeCore, nodeRun, openApp, startRun } from './helpers';
+import { ARTIFACTS, collectErrors, debug, nodeCore, nodeRun, openApp, runHooks, startRun } from './helpers';
 
 const hooks = (page: Page) => ({
   crash: (i: number) => page.evaluate((i) => (window as unknown as { __evomotionTest: TestHooks }).__evomotionTest.crashWorker(i), i),
@@ -22,10 +22,12 @@ const hooks = (page: Page) => ({
 test('a worker that crashes mid-run is replaced, shown, and the run ends with the same result', async ({ page }) => {
   test.setTimeout(90_000);
   await openApp(page, '?debug=1&workers=2');
-  // Long enough that the crash comes mid-run (sliced, 2 workers do about 15,000 a second).
+  // Held after 500 evaluations, so that the crash comes mid-run on any machine.
+  await runHooks(page).holdAt(500);
   await startRun(page, { algorithm: 'SPHC-1', budget: 20_000, seed: 7, parallelism: 'sliced' });
-  await expect.poll(async () => (await debug(page)).evolve!.evaluations, { timeout: 20_000 }).toBeGreaterThan(500);
+  await runHooks(page).held();
   expect(await hooks(page).crash(1)).toBe(true);
+  await runHooks(page).release();
   // The page says what happened, and keeps going.
   await expect(page.locator('#notices .notice.warn')).toContainText('Worker 2 stopped', { timeout: 10_000 });
   await expect(page.locator('#notices')).toContainText('replaced');

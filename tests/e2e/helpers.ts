@@ -4,6 +4,8 @@ import { fileURLToPath } from 'node:url';
 import { expect, type Page } from '@playwright/test';
 import * as core from '../../wasm-core/pkg/evomotion_core.js';
 import { DEFAULT_FORM } from '../../web/src/app/evolve';
+import { encodeSharePayload, type SharedState } from '../../web/src/config/share';
+import { LAST_STATE_KEY } from '../../web/src/config/startup';
 
 export const ARTIFACTS = 'test-artifacts';
 mkdirSync(ARTIFACTS, { recursive: true });
@@ -37,10 +39,24 @@ export async function openApp(page: Page, query = ''): Promise<void> {
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
 }
 
-/** Waits until the app has saved its last state (it saves 400 ms after the last change). */
+/**
+ * Waits until the app has saved its current state as its last state (it saves a moment
+ * after the last change): until what localStorage holds is the encoding of the state the
+ * page shows now, however long the save takes.
+ */
 export async function lastStateSaved(page: Page): Promise<void> {
-  await page.waitForTimeout(700);
-  await page.waitForFunction(() => (localStorage.getItem('evomotion.lastState.v1') ?? '').length > 0);
+  await expect
+    .poll(
+      async () => {
+        const [state, stored] = await page.evaluate((key) => {
+          const share = (window as unknown as { __evomotionShare?: { state(withGenome: boolean): unknown } }).__evomotionShare;
+          return [share?.state(false) ?? null, localStorage.getItem(key)] as const;
+        }, LAST_STATE_KEY);
+        return state !== null && stored === encodeSharePayload(state as SharedState);
+      },
+      { timeout: 30_000 },
+    )
+    .toBe(true);
 }
 
 /** Collects page errors and console errors, to assert there were none. */
@@ -107,4 +123,52 @@ export function nodeRun(
   } finally {
     run.free();
   }
+}
+
+type WithHooks = { __evomotionTest: import('../../web/src/ui/test-hooks').TestHooks };
+
+/**
+ * The app's test hooks (`?debug=1`): a run is held at an exact number of evaluations, and
+ * the test knows when it stands still, so that a pause, a stop or a crash comes at a
+ * point that no machine's speed can move.
+ */
+export const runHooks = (page: Page) => ({
+  /** The next run that reaches `evaluations` is held there (not paused) until `release`. */
+  holdAt: (evaluations: number) => page.evaluate((n) => (window as unknown as WithHooks).__evomotionTest.holdAt(n), evaluations),
+  /** Waits until the run is held; its evaluations then. */
+  held: async (): Promise<number> => {
+    const h = await page.waitForFunction(() => (window as unknown as WithHooks).__evomotionTest.held(), undefined, { timeout: 60_000 });
+    return ((await h.jsonValue()) as { evaluations: number }).evaluations;
+  },
+  release: () => page.evaluate(() => (window as unknown as WithHooks).__evomotionTest.release()),
+  /** Waits until a run has come to stand still `n` times in all; the evaluations at the `n`-th. */
+  parked: async (n = 1): Promise<number> => {
+    const h = await page.waitForFunction((k) => (window as unknown as WithHooks).__evomotionTest.parks()[k - 1], n, { timeout: 60_000 });
+    return ((await h.jsonValue()) as { evaluations: number }).evaluations;
+  },
+  /** The page's own calls of the core's simulating methods. */
+  coreCalls: () => page.evaluate(() => (window as unknown as WithHooks).__evomotionTest.coreCalls()),
+  /** The most steps of a trace the page computed itself. */
+  pageTraceSteps: () => page.evaluate(() => (window as unknown as WithHooks).__evomotionTest.pageTraceSteps()),
+});
+
+/** The core's search and evaluation methods: none may run on the page (searches and batches run in workers). */
+export const SEARCH_CALLS = [
+  'SearchRun.step',
+  'SearchRun.next_batch',
+  'SearchRun.report',
+  'SearchRun.replay',
+  'SearchRun.climb',
+  'SearchRun.replay_climbed',
+  'DemeRun.epoch',
+  'DemeRun.receive',
+  'Core.evaluate_batch',
+  'Core.evaluate_outcomes',
+  'Tracer.advance',
+];
+
+/** The page's calls of {@link SEARCH_CALLS} (an empty object when there were none). */
+export async function pageSearchCalls(page: Page): Promise<Record<string, number>> {
+  const calls = await runHooks(page).coreCalls();
+  return Object.fromEntries(Object.entries(calls).filter(([k]) => SEARCH_CALLS.includes(k)));
 }

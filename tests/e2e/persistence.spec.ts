@@ -4,7 +4,7 @@
  * a link pasted into an open tab opens; leaving during a run asks first.
  */
 import { expect, test, type Page } from '@playwright/test';
-import { lastStateSaved as saved, openApp, startRun } from './helpers';
+import { lastStateSaved as saved, openApp, runHooks, startRun } from './helpers';
 
 const share = (page: Page) =>
   page.evaluate(() => (window as unknown as { __evomotionShare: { link(): string | null } }).__evomotionShare.link());
@@ -104,8 +104,10 @@ test('re-sharing an opened controller keeps it', async ({ browser }) => {
 });
 
 test('leaving during a run asks first', async ({ page }) => {
-  await openApp(page, '?workers=1');
+  await openApp(page, '?workers=1&debug=1');
+  await runHooks(page).holdAt(1); // still running when the page closes, on any machine
   await startRun(page, { budget: 400_000 });
+  await runHooks(page).held();
   await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'running');
   const dialog = page.waitForEvent('dialog');
   await page.close({ runBeforeUnload: true });

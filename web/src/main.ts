@@ -12,7 +12,7 @@ import { createLens, type Lens } from './render/lens';
 import { type EditorAndSharing, wireEditorAndSharing } from './editor/integration'; // editor, gallery, share links, media
 import { trackWorkers } from './ui/engine';
 import { createSession } from './ui/session';
-import { coordinatorTestHooks, installTestHooks, instrumentCore } from './ui/test-hooks';
+import { coordinatorTestHooks, installTestHooks, instrumentCore, traceTestHook } from './ui/test-hooks';
 import { createView, watchInputLatency } from './ui/view';
 import { loadCoreBrowser } from './wasm/browser';
 import { Coordinator } from './workers/coordinator';
@@ -33,7 +33,11 @@ let coordinator: Coordinator | null = null;
 let lens: Lens | null = null;
 
 // Replays too long for the page are traced on a worker of their own, started when first needed.
-const traces = createTraces({ lens: () => lens, startWorker: () => WorkerPool.start({ size: 1, createEndpoint: startCoreWebWorker }) });
+const traces = createTraces({
+  lens: () => lens,
+  startWorker: () => WorkerPool.start({ size: 1, createEndpoint: startCoreWebWorker }),
+  ...(params.debug && { afterPiece: traceTestHook }),
+});
 const session = createSession({
   getState: () => state,
   dispatch: (a) => dispatch(a),

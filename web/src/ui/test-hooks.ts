@@ -29,6 +29,19 @@ export interface TestHooks {
   coreCalls(): Record<string, number>;
   /** The most simulation steps of any replay trace the page computed itself (0 if none). */
   pageTraceSteps(): number;
+  /** True while a worker trace stands held after its first piece (see {@link traceTestHook}). */
+  traceHeld(): boolean;
+  /** Lets a held worker trace go on. */
+  releaseTrace(): void;
+}
+
+/**
+ * Set before the page's script runs (Playwright's `addInitScript`), since a shared link's
+ * replay starts as the page boots: `holdTrace` holds the first worker trace after its
+ * first piece, until `releaseTrace()`.
+ */
+interface TestInit {
+  holdTrace?: boolean;
 }
 
 /** What the coordinator's hooks saw (module state: the coordinator is built before the hooks are installed). */
@@ -85,7 +98,25 @@ export function instrumentCore(pkg: typeof Pkg): void {
 declare global {
   interface Window {
     __evomotionTest?: TestHooks;
+    __evomotionTestInit?: TestInit;
   }
+}
+
+const traceHold = { held: false, release: null as (() => void) | null };
+
+/** The trace worker's test hook (`createTraces({ afterPiece })`) with `?debug=1`. */
+export function traceTestHook(): Promise<void> | void {
+  const init = window.__evomotionTestInit;
+  if (!init?.holdTrace) return;
+  init.holdTrace = false; // once
+  traceHold.held = true;
+  return new Promise<void>((resolve) => {
+    traceHold.release = () => {
+      traceHold.held = false;
+      traceHold.release = null;
+      resolve();
+    };
+  });
 }
 
 export function installTestHooks(deps: {
@@ -117,5 +148,7 @@ export function installTestHooks(deps: {
     parks: () => runs.parks.map((p) => ({ ...p })),
     coreCalls: () => ({ ...calls }),
     pageTraceSteps: () => pageTraceSteps,
+    traceHeld: () => traceHold.held,
+    releaseTrace: () => traceHold.release?.(),
   };
 }

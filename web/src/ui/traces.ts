@@ -36,7 +36,12 @@ export interface Traces {
   inWorker(config: ConfigJson, genome: Float64Array, onProgress: (progress: number) => void): TraceJob;
 }
 
-export function createTraces(deps: { lens: () => Lens | null; startWorker: () => Promise<WorkerPool> }): Traces {
+export function createTraces(deps: {
+  lens: () => Lens | null;
+  startWorker: () => Promise<WorkerPool>;
+  /** A test hook: heard after every piece, before the next; the trace waits for what it returns. */
+  afterPiece?: (progress: number) => Promise<void> | void;
+}): Traces {
   let worker: Promise<WorkerPool> | null = null;
   let next = 0;
   return {
@@ -64,6 +69,7 @@ export function createTraces(deps: { lens: () => Lens | null; startWorker: () =>
             const step = await pool.call('traceStep', { key, maxSteps: WORKER_PIECE_STEPS });
             done = step.done;
             onProgress(step.progress);
+            await deps.afterPiece?.(step.progress);
           }
         } catch (error) {
           await pool.call('traceClose', { key, keep: false }).catch(() => {});
