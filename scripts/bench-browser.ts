@@ -28,6 +28,16 @@
  * in the Compare view, 19 presets × 10 runs × 40,000, and timed). The browser's
  * best fitness must equal the direct run's, or the benchmark fails; the rates themselves
  * never fail it.
+ *
+ * Responsiveness (the timings the e2e tests do not assert, reported with their targets):
+ * - click latency during a 400,000-evaluation SPHC-1 run on 2 workers: twelve rounds of
+ *   clicks (switching views, changing the replay speed), each click's time from the
+ *   event's creation to the end of its handlers (`__evomotion.inputLatencyMs`, which
+ *   includes any wait for a busy main thread); target: every click under 200 ms;
+ * - the page's longest main-thread task (the long-task observer) while a link with the
+ *   heaviest legal physics (10 million steps) opens and its replay is computed on the
+ *   trace worker, from the moment the app is ready to the replay shown; target: none over
+ *   200 ms.
  */
 import { existsSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -40,6 +50,8 @@ import { startCoreNodeWorker } from '../web/src/workers/node-endpoint';
 import { transferablesOf } from '../web/src/workers/protocol';
 import type { CoreModule, SearchModule } from '../web/src/wasm/core';
 import { loadCoreNode } from '../web/src/wasm/node';
+import { encodeShareUrl, type SharedState } from '../web/src/config/share';
+import { CATALOGUE } from '../web/src/generated/catalogue';
 
 const { values } = parseArgs({
   options: {
@@ -304,6 +316,92 @@ async function browserFigure10(page: Page): Promise<{ seconds: number; evaluatio
   return { seconds: d.compare.elapsedMs / 1000, evaluations: d.compare.evaluations };
 }
 
+// ---------- responsiveness ----------
+interface Responsiveness {
+  clicks: number[];
+  longTasks: number[];
+  replaySeconds: number;
+}
+
+/** Click latencies (ms) during a long SPHC-1 run on 2 workers. */
+async function clickLatency(page: Page): Promise<number[]> {
+  await openPage(page, 2);
+  await page.selectOption('#evolve-algorithm', PRESET);
+  await page.fill('#evolve-seed', '0');
+  await page.fill('#evolve-budget', '400000');
+  await page.click('#evolve-start');
+  await page.waitForFunction(
+    () => ((window as unknown as { __evomotion: PageDebug }).__evomotion.evolve?.evaluations ?? 0) > 500,
+    undefined,
+    {
+      polling: 200,
+      timeout: 120_000,
+    },
+  );
+  const before = await page.evaluate(
+    () => (window as unknown as { __evomotion: { inputLatencyMs: unknown[] } }).__evomotion.inputLatencyMs.length,
+  );
+  for (let i = 0; i < 12; i++) {
+    await page.click(i % 2 ? '#tab-evolve' : '#tab-watch');
+    if (i % 3 === 0) {
+      await page.click('#tab-watch');
+      await page.click(`#watch-speed [data-speed="${['0.5', '2', '4'][(i / 3) % 3]}"]`);
+      await page.click('#tab-evolve');
+    }
+    await page.waitForTimeout(250);
+  }
+  const lat = await page.evaluate(
+    (from) =>
+      (window as unknown as { __evomotion: { inputLatencyMs: { ms: number }[] } }).__evomotion.inputLatencyMs.slice(from).map((x) => x.ms),
+    before,
+  );
+  await page.click('#evolve-stop');
+  return lat;
+}
+
+/** The longest main-thread tasks (ms) while the heaviest legal link opens and replays. */
+async function heavyLinkTasks(page: Page): Promise<{ tasks: number[]; seconds: number }> {
+  await openPage(page, 2);
+  const state = (await page.evaluate(() =>
+    (window as unknown as { __evomotionShare: { state(g: boolean): unknown } }).__evomotionShare.state(false),
+  )) as SharedState;
+  const range = (name: string) => CATALOGUE.physics.ranges.find((r) => r.name === name)!;
+  const dt = range('dt').min;
+  const physics = { ...state.config.physics, dt, duration: Math.min(range('duration').max, CATALOGUE.physics.maxSteps * dt) };
+  const config = { ...state.config, physics };
+  const c = new core.Core(JSON.stringify(config));
+  const genome = Array.from(c.random_genome(5));
+  c.free();
+  const link = encodeShareUrl({ ...state, config, genome } as SharedState, page.url());
+  const fresh = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  try {
+    await fresh.addInitScript(() => {
+      const w = window as unknown as { __longTasks: number[]; __readyAt: number };
+      w.__longTasks = [];
+      w.__readyAt = Number.POSITIVE_INFINITY;
+      const ready = (): boolean => document.querySelector('#status')?.getAttribute('data-phase') === 'ready';
+      new MutationObserver(() => {
+        if (ready() && !Number.isFinite(w.__readyAt)) w.__readyAt = performance.now();
+      }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-phase'] });
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) if (e.startTime >= w.__readyAt) w.__longTasks.push(e.duration);
+      }).observe({ type: 'longtask', buffered: true });
+    });
+    await fresh.goto(link);
+    await fresh.waitForSelector('#status[data-phase="ready"]', { timeout: 60_000 });
+    const t0 = Date.now();
+    await fresh.waitForFunction(() => /^(valid|invalid)$/.test(document.getElementById('watch')?.dataset.state ?? ''), undefined, {
+      polling: 500,
+      timeout: 600_000,
+    });
+    const seconds = (Date.now() - t0) / 1000;
+    const tasks = await fresh.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
+    return { tasks, seconds };
+  } finally {
+    await fresh.close();
+  }
+}
+
 // ---------- run ----------
 const server = await preview({ preview: { port, strictPort: true, host: '127.0.0.1' }, logLevel: 'warn' });
 const browser = await chromium.launch({
@@ -324,6 +422,7 @@ let study: { preset: string; rate: number; recalled: number }[] = [];
 let figure10Run: { seconds: number; evaluations: number } | undefined;
 let split: ReturnType<typeof lineageSplit> | undefined;
 const profiles: { mode: Parallelism; workers: number; messages: number; bytes: number; rate: number }[] = [];
+let responsiveness: Responsiveness | undefined;
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
   // Each run between two direct runs: D E1 D E2 D P D L D, then Dc C2 Dc.
@@ -369,6 +468,9 @@ try {
         `direct ×${compareRuns} ${r(c0)}, Compare 2 workers ${r(c2)}, direct ×${compareRuns} ${r(c1)} evaluations/s`,
     );
   }
+  const clicks = await clickLatency(page);
+  const heavy = await heavyLinkTasks(page);
+  responsiveness = { clicks, longTasks: heavy.tasks, replaySeconds: heavy.seconds };
   // The lineage split: ~40 rounds (about 100 ms of a worker's work) per exchange.
   split = lineageSplit(Math.min(budget, 20_000), 40);
   study = studyRates(studyBudget);
@@ -462,6 +564,23 @@ if (split)
       `${((split.share / split.imbalance) * 2).toFixed(2)}×.`,
   );
 console.log(`\nBest fitness identical in Chromium and in the direct runs: ${agree ? 'yes' : 'NO'}.`);
+if (responsiveness) {
+  const { clicks, longTasks, replaySeconds } = responsiveness;
+  const sorted = [...clicks].sort((a, b) => a - b);
+  const median = sorted[Math.floor(sorted.length / 2)] ?? Number.NaN;
+  const worst = Math.max(0, ...clicks);
+  const longest = Math.max(0, ...longTasks);
+  const met = (v: number): string => (v <= 200 ? 'met' : 'MISSED');
+  console.log('\n## Responsiveness\n');
+  console.log('| measure | value | target | |');
+  console.log('|---|---:|---:|---|');
+  console.log(
+    `| click latency during a 400,000-evaluation ${PRESET} run, 2 workers (${clicks.length} clicks) | median ${median.toFixed(1)} ms, max ${worst.toFixed(1)} ms | every click ≤ 200 ms | ${met(worst)} |`,
+  );
+  console.log(
+    `| longest main-thread task while the heaviest legal link opens and replays (${longTasks.length} over 50 ms; replay ${replaySeconds.toFixed(1)} s) | ${longest.toFixed(0)} ms | ≤ 200 ms | ${met(longest)} |`,
+  );
+}
 console.log(`\nMessages on the Node coordinator (one ${PRESET} run; both directions; typed-array bytes moved):\n`);
 console.log('| parallelism | workers | messages per 1,000 evaluations | kB per 1,000 evaluations | eval/s |');
 console.log('|---|---:|---:|---:|---:|');

@@ -52,6 +52,8 @@ const TARGET_RAPIER_RATIO = 50; // WASM ÷ rapier2d at the same settings
 const BATCH = 100; // genomes per evaluate_batch call
 const WARM_UP_SECONDS = 1; // untimed WASM calls before measuring
 const BASELINE_COMMIT = '78647e7'; // main before evaluation in lanes: the v3 scalar core
+// Its full id: a shallow clone lacks the commit, and fetches it by this id (git cannot fetch an abbreviation).
+const BASELINE_SHA = '78647e719d85798d10975ad6e5fcbc0d1b4d09ce';
 const TARGET_LANES_OVER_BASELINE = 2; // WASM lanes ÷ the v3 scalar core
 const SEARCH_PRESET = 'SPHC-1'; // the search workload: the Evolve view's default run
 const SEARCH_BUDGET = 2000; // evaluations per timed search run (seed 0)
@@ -148,6 +150,26 @@ if (WITH_RAPIER) {
   RAPIER_BIN = path.join(targetDir(RAPIER_DIR), 'release', 'rapier-star');
 }
 
+/**
+ * Makes sure BASELINE_COMMIT is in the local history: a shallow clone (`git clone --depth 1`,
+ * as CI makes) lacks it, and fetches that one commit from `origin` (depth 1: only its tree).
+ */
+function ensureBaselineCommit() {
+  const have = () => spawnSync('git', ['-C', ROOT, 'cat-file', '-e', `${BASELINE_SHA}^{commit}`], { env, stdio: 'ignore' }).status === 0;
+  if (have()) return;
+  say(`fetching commit ${BASELINE_COMMIT} (not in this clone's history) from origin`);
+  const r = spawnSync('git', ['-C', ROOT, 'fetch', '--quiet', '--depth', '1', 'origin', BASELINE_SHA], {
+    env,
+    stdio: ['ignore', 'inherit', 'inherit'],
+  });
+  if (r.status !== 0 || !have()) {
+    throw new Error(
+      `commit ${BASELINE_COMMIT} (the v3 scalar core the bench compares against) is not in this clone and could not be fetched ` +
+        `from origin; run \`git fetch origin ${BASELINE_SHA}\` (or \`git fetch --unshallow\`) where origin is reachable`,
+    );
+  }
+}
+
 /** The WASM package of the core at BASELINE_COMMIT, built as scripts/build-wasm.sh builds it
  * (wasm-pack, then wasm-opt -O3) on the first run and kept in the target dir. */
 function baselinePkg() {
@@ -159,7 +181,8 @@ function baselinePkg() {
   const work = `${dir}.partial`;
   rmSync(work, { recursive: true, force: true });
   mkdirSync(work, { recursive: true });
-  execFileSync('bash', ['-c', `git -C "${ROOT}" archive ${BASELINE_COMMIT} wasm-core | tar -x -C "${work}"`], { env });
+  ensureBaselineCommit();
+  execFileSync('bash', ['-c', `git -C "${ROOT}" archive ${BASELINE_SHA} wasm-core | tar -x -C "${work}"`], { env });
   const wasmPack = ['--log-level', 'warn', 'build', 'wasm-core', '--release', '--target', 'web', '--out-dir', 'pkg'];
   const r = spawnSync('wasm-pack', [...wasmPack, '--out-name', 'evomotion_core', '--', '--locked'], {
     cwd: work,
