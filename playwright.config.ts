@@ -14,9 +14,9 @@ export default defineConfig({
   fullyParallel: false,
   workers: 1,
   forbidOnly: !!process.env.CI,
-  // One retry on CI only, so a machine hiccup does not block a landing; Playwright
-  // still reports such a test as "flaky" in its summary, so it stays visible.
-  retries: process.env.CI ? 1 : 0,
+  // No retries: no test depends on the machine's speed (docs/testing.md), so a failure is
+  // a bug to see, not a hiccup to retry; `npm run soak` checks that on a loaded machine.
+  retries: 0,
   timeout: 60_000,
   reporter: [['list']],
   use: {

@@ -388,7 +388,7 @@ async function heavyLinkTasks(page: Page): Promise<{ tasks: number[]; seconds: n
       }).observe({ type: 'longtask', buffered: true });
     });
     await fresh.goto(link);
-    await fresh.waitForSelector('#status[data-phase="ready"]', { timeout: 60_000 });
+    await fresh.waitForSelector('#status[data-phase="ready"]', { state: 'attached', timeout: 60_000 });
     const t0 = Date.now();
     await fresh.waitForFunction(() => /^(valid|invalid)$/.test(document.getElementById('watch')?.dataset.state ?? ''), undefined, {
       polling: 500,
