@@ -96,7 +96,12 @@ node -e 'const [a, b] = process.versions.node.split(".").map(Number); process.ex
   die "Node.js $(node --version) is too old: EvoMotion needs Node.js 20.19 or newer."
 
 # npm ci writes node_modules/.package-lock.json; if the lock file is newer, reinstall.
-if [ -f node_modules/.package-lock.json ] && [ ! package-lock.json -nt node_modules/.package-lock.json ]; then
+# A node_modules that is a link (a worktree or a clone sharing another checkout's
+# packages) is never reinstalled from here: npm ci would empty the directory it points to,
+# under the other checkout's feet; a fresh checkout's lock file is always "newer".
+if [ -L node_modules ] && [ -f node_modules/.package-lock.json ]; then
+  say "npm packages: node_modules links to $(readlink node_modules); left as it is (run npm ci there to update it)"
+elif [ -f node_modules/.package-lock.json ] && [ ! package-lock.json -nt node_modules/.package-lock.json ]; then
   say "npm packages: up to date"
 else
   say "installing npm packages (npm ci)"
