@@ -12,7 +12,7 @@ import { createLens, type Lens } from './render/lens';
 import { type EditorAndSharing, wireEditorAndSharing } from './editor/integration'; // editor, gallery, share links, media
 import { trackWorkers } from './ui/engine';
 import { createSession } from './ui/session';
-import { installTestHooks } from './ui/test-hooks';
+import { coordinatorTestHooks, installTestHooks, instrumentCore, traceTestHook } from './ui/test-hooks';
 import { createView, watchInputLatency } from './ui/view';
 import { loadCoreBrowser } from './wasm/browser';
 import { Coordinator } from './workers/coordinator';
@@ -26,12 +26,18 @@ import { CoreLoadError } from './wasm/core';
 const TEST_SEED = 1;
 
 const params = parsePageParams(location.search);
+// With ?debug=1 the e2e tests count the page's own simulating calls of the core.
+if (params.debug) instrumentCore(corePkg);
 let state: AppState = params.tab ? { ...initialState, tab: params.tab } : initialState;
 let coordinator: Coordinator | null = null;
 let lens: Lens | null = null;
 
 // Replays too long for the page are traced on a worker of their own, started when first needed.
-const traces = createTraces({ lens: () => lens, startWorker: () => WorkerPool.start({ size: 1, createEndpoint: startCoreWebWorker }) });
+const traces = createTraces({
+  lens: () => lens,
+  startWorker: () => WorkerPool.start({ size: 1, createEndpoint: startCoreWebWorker }),
+  ...(params.debug && { afterPiece: traceTestHook }),
+});
 const session = createSession({
   getState: () => state,
   dispatch: (a) => dispatch(a),
@@ -102,6 +108,7 @@ async function boot(): Promise<void> {
   const tracker = trackWorkers(size, startCoreWebWorker, (workers) => dispatch({ type: 'workers', workers }));
   const c = new Coordinator(() => tracker.makeEndpoint(), size, {
     warmUp: true,
+    ...(params.debug && { hooks: coordinatorTestHooks }),
     onWorkerReplaced: (index, reason) => {
       tracker.replacing(index);
       dispatch({ type: 'worker-replaced', index, message: reason, at: Date.now() });

@@ -372,6 +372,7 @@ export const CATALOGUE = {
       "speedGuard": 4.0
     },
     "maxSteps": 10000000,
+    "maxTicks": 100000,
     "ranges": [
       {
         "integer": false,
