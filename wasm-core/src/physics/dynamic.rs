@@ -87,6 +87,16 @@ pub struct Motors {
     pub balance: Balance,
     /// The world's kinematics (`scratch.shape`) and `energy` are those of its state.
     pub(super) fresh: bool,
+    /// The step's work space, kept between steps so that no step clears it.
+    work: Work,
+}
+
+/// The step's equations and rows.
+#[derive(Clone, Debug)]
+struct Work {
+    art: Articulated,
+    factor: [[f64; DOFS]; DOFS], // Cholesky factor of H
+    rows: [Rows; MAX_RODS + 1],  // one per node at most
 }
 
 impl Motors {
@@ -108,6 +118,7 @@ impl Motors {
             ground_impulse: 0.0,
         },
         fresh: false,
+        work: Work { art: Articulated::ZERO, factor: [[0.0; DOFS]; DOFS], rows: [NO_ROWS; MAX_RODS + 1] },
     };
 }
 
@@ -159,7 +170,7 @@ pub(super) fn command(world: &mut World, targets: &[f64], approach: f64) {
 }
 
 /// One contact's rows in the generalized velocities.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 struct Rows {
     node: usize,
     y: f64,
@@ -228,8 +239,9 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
         }
     }
     // The equations of motion at the step's start.
-    let mut art = Articulated::ZERO;
+    let art = &mut motors.work.art;
     art.build(body, shape, omega0);
+    let art = &motors.work.art;
     let dofs = art.dofs;
     let joints = body.rods - 1;
     let mut u0 = [0.0; DOFS];
@@ -249,22 +261,22 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
         }
         rhs[a] = m - dt * art.bias[a];
     }
-    let mut chol = [[0.0; DOFS]; DOFS];
+    let chol = &mut motors.work.factor;
     for a in 2..dofs {
         chol[a - 2][..dofs - 2].copy_from_slice(&art.mass[a][2..dofs]);
     }
-    if !cholesky(&mut chol, dofs - 2) {
+    if !cholesky(chol, dofs - 2) {
         return Err(Invalid::NonFinite);
     }
     let mut free = [0.0; DOFS];
     free[0] = state.vel.x;
     free[1] = state.vel.y - g * dt;
     free[2..dofs].copy_from_slice(&rhs[2..dofs]);
-    cholesky_solve(&chol, dofs - 2, &mut free[2..dofs]);
+    cholesky_solve(chol, dofs - 2, &mut free[2..dofs]);
     let weight_impulse = body.mass * g.max(9.81) * dt;
     let tol = settings.contact_tolerance * weight_impulse;
     let problem = Problem {
-        art: &art,
+        art,
         rhs,
         free,
         mu: settings.friction,
@@ -282,7 +294,7 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
         rows_j[j] = JointRow::new(motors.command[r], state.theta[r], body.limits[r], strength, dt, motors.mode[r]);
     }
     // The contacts' rows; the last step's impulses pick their first modes.
-    let mut rows_c = [NO_ROWS; MAX_RODS + 1]; // one per node at most
+    let rows_c = &mut motors.work.rows;
     let add_contact = |rows: &mut Rows, i: usize, warm: (f64, f64)| {
         let y = state.com.y + (shape.q[i] - shape.shape_com).y;
         rows.node = i;
@@ -590,15 +602,19 @@ impl Problem<'_> {
                 _ => 1,
             })
             .sum();
-        if rows <= FEW {
-            self.solve_rows::<FEW>(joints, contacts, u, exact)
-        } else {
-            self.solve_rows::<DENSE>(joints, contacts, u, exact)
+        // Turning unknowns: ω and the joints that push at their bounds.
+        let turning = 1 + joints.iter().filter(|r| !r.fixed_rate()).count();
+        match (rows <= FEW, turning <= FEW) {
+            (true, true) => self.solve_rows::<FEW, FEW>(joints, contacts, u, exact),
+            (true, false) => self.solve_rows::<FEW, DOFS>(joints, contacts, u, exact),
+            (false, true) => self.solve_rows::<DENSE, FEW>(joints, contacts, u, exact),
+            (false, false) => self.solve_rows::<DENSE, DOFS>(joints, contacts, u, exact),
         }
     }
 
-    /// [`solve_modes`](Self::solve_modes) with at most `M` contact rows.
-    fn solve_rows<const M: usize>(
+    /// [`solve_modes`](Self::solve_modes) with at most `M` contact rows and `T` turning
+    /// unknowns.
+    fn solve_rows<const M: usize, const T: usize>(
         &self,
         joints: &mut [JointRow],
         contacts: &mut [Rows],
@@ -628,7 +644,7 @@ impl Problem<'_> {
         }
         // Turning block of the unknowns, and its right side with the known rates moved over.
         let t = d - 2;
-        let mut h = [[0.0; DOFS]; DOFS];
+        let mut h = [[0.0; T]; T];
         let mut z0 = [0.0; DOFS];
         for p in 0..t {
             let a = index[2 + p];
