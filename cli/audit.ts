@@ -126,6 +126,15 @@ export function auditCsv(rows: AuditRow[]): string {
     'takeoffBound',
     'takeoffRatio',
     'unsettledSteps',
+    'windowForceBW',
+    'stepForceBW',
+    'strengthBound',
+    'strengthRatio',
+    'motorWorkJ',
+    'contactWorkJ',
+    'energyResidualJ',
+    'energyCorrectionJ',
+    'peakPowerWPerKg',
   ];
   const lines = [header.join(',')];
   for (const r of rows) {
@@ -145,6 +154,15 @@ export function auditCsv(rows: AuditRow[]): string {
         s.takeoffBound,
         s.takeoffRatio,
         s.unsettledSteps,
+        s.windowForce,
+        s.stepForce,
+        s.strengthBound,
+        s.strengthRatio,
+        s.motorWork,
+        s.contactWork,
+        s.energyResidual,
+        s.energyCorrection,
+        s.peakPower,
       ].join(','),
     );
   }
@@ -155,8 +173,8 @@ export function auditCsv(rows: AuditRow[]): string {
 export function auditTable(study: Study, rows: AuditRow[], refine: number): string {
   const fine = `dt/${refine}`;
   const out = [
-    `| preset | runs | median change at ${fine} | worst | median contact spread | worst | peak push-off (BW, 20 ms) | peak landing (BW·s) | flights (median) | take-off / bound (worst) |`,
-    '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|',
+    `| preset | runs | median change at ${fine} | worst | median contact spread | worst | peak push-off (BW, 20 ms) | peak landing (BW·s) | flights (median) | take-off / bound (worst) | 20 ms force, every step (BW) | one-step force (BW) | take-off / strength bound (worst) |`,
+    '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|',
   ];
   const spread = (r: AuditRow): number => Math.max(0, ...r.audit.variants.filter((v) => v.name.startsWith('contact')).map(changeOf));
   const fineChange = (r: AuditRow): number => changeOf(r.audit.variants.find((v) => v.name === fine)!);
@@ -168,7 +186,9 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
     out.push(
       `| ${preset} | ${rs.length} | ${pct(median(f))} | ${pct(Math.max(...f))} | ${pct(median(c))} | ${pct(Math.max(...c))} | ` +
         `${fmt(Math.max(...rs.map((r) => r.audit.stats.pushForce)), 1)} | ${fmt(Math.max(...rs.map((r) => r.audit.stats.landingImpulse)), 3)} | ` +
-        `${median(rs.map((r) => r.audit.stats.flights))} | ${fmt(Math.max(...rs.map((r) => r.audit.stats.takeoffRatio)), 2)} |`,
+        `${median(rs.map((r) => r.audit.stats.flights))} | ${fmt(Math.max(...rs.map((r) => r.audit.stats.takeoffRatio)), 2)} | ` +
+        `${fmt(Math.max(...rs.map((r) => r.audit.stats.windowForce)), 1)} | ${fmt(Math.max(...rs.map((r) => r.audit.stats.stepForce)), 0)} | ` +
+        `${fmt(Math.max(...rs.map((r) => r.audit.stats.strengthRatio)), 2)} |`,
     );
   }
   const f = rows.map(fineChange);
@@ -179,8 +199,20 @@ export function auditTable(study: Study, rows: AuditRow[], refine: number): stri
   out.push(
     `All ${rows.length} runs: at ${fine} the median change is ${pct(median(f))} (${share(f, 0.03)} under 3%); with the contact parameters ×¼ and ×4 ` +
       `the median spread is ${pct(median(c))} (${share(c, 0.05)} under 5%); peak push-off ${fmt(Math.max(...rows.map((r) => r.audit.stats.pushForce)), 1)} body weights; ` +
-      `take-off speed at most ${fmt(Math.max(...rows.map((r) => r.audit.stats.takeoffRatio)), 2)} × the kinematic bound.`,
+      `take-off speed at most ${fmt(Math.max(...rows.map((r) => r.audit.stats.takeoffRatio)), 2)} × the kinematic bound and ` +
+      `${fmt(Math.max(...rows.map((r) => r.audit.stats.strengthRatio)), 2)} × the strength bound; counting every step, the 20 ms ground force ` +
+      `reaches ${fmt(Math.max(...rows.map((r) => r.audit.stats.windowForce)), 1)} body weights and one step ${fmt(Math.max(...rows.map((r) => r.audit.stats.stepForce)), 0)}.`,
   );
+  const dynamic = rows.filter((r) => r.audit.stats.motorWork !== 0);
+  if (dynamic.length > 0) {
+    out.push('');
+    out.push(
+      `Energy, in every step of the ${dynamic.length} strength-limited motions: the balance's largest residual is ` +
+        `${Math.max(...dynamic.map((r) => r.audit.stats.energyResidual)).toExponential(1)} J and the ground's largest work ` +
+        `${Math.max(...dynamic.map((r) => r.audit.stats.contactWork)).toExponential(1)} J; the motors delivered at most ` +
+        `${fmt(Math.max(...dynamic.map((r) => r.audit.stats.peakPower)), 1)} W/kg.`,
+    );
+  }
   return `${out.join('\n')}\n`;
 }
 

@@ -4,7 +4,7 @@
 //! contact solver's parameters. Evolution exploits whatever the model gets wrong; these
 //! numbers make such exploits visible (docs/physics.md, "Auditing evolved motions").
 
-use crate::physics::{Invalid, PhysicsSettings, World};
+use crate::physics::{Invalid, PhysicsModel, PhysicsSettings, World};
 use crate::scenario::{Config, ConfigError, Scenario};
 use serde::Serialize;
 
@@ -42,6 +42,31 @@ pub struct MotionStats {
     pub takeoff_ratio: f64,
     /// Steps whose contact solve needed the Gauss–Seidel stage.
     pub unsettled_steps: usize,
+    /// Highest summed ground force averaged over [`PUSH_WINDOW`], over every step, landings
+    /// included, in body weights.
+    pub window_force: f64,
+    /// Highest summed ground force of one step (its impulse / dt), in body weights: for a
+    /// landing an impulse, which grows as 1/dt.
+    pub step_force: f64,
+    /// Take-off speed against the fastest the figure's strength allows at the take-off with
+    /// the fastest ratio: by work and energy, ½·M·v² ≤ E₀ − M·g·y + Σ P_max·T, with E₀ the
+    /// mechanical energy when the stance began, y the centre of mass's height at take-off and
+    /// T the stance's duration (every motor at full power throughout), m/s. Computed for
+    /// either model with the settings' joint power (for the study's servos: what a figure of
+    /// that strength could do).
+    pub strength_bound: f64,
+    /// Largest ratio of take-off speed to [`strength_bound`](Self::strength_bound).
+    pub strength_ratio: f64,
+    /// Dynamic model: the motors' work over the motion, J.
+    pub motor_work: f64,
+    /// Dynamic model: the ground's largest work in a step, J (≤ 0 up to rounding).
+    pub contact_work: f64,
+    /// Dynamic model: the energy balance's largest residual in a step, J (≤ 0 up to rounding).
+    pub energy_residual: f64,
+    /// Dynamic model: energy the steps' correction removed over the motion, J.
+    pub energy_correction: f64,
+    /// Dynamic model: the largest power a motor delivered, per kilogram of the figure, W/kg.
+    pub peak_power: f64,
 }
 
 /// The physical record of `genome`'s motion in `scenario`.
@@ -49,6 +74,7 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
     let world0 = scenario.initial_world();
     let dt = scenario.config.physics.dt;
     let g = scenario.config.physics.gravity.max(9.81);
+    let g_actual = scenario.config.physics.gravity;
     let weight = world0.body.mass * g;
     let window = ((PUSH_WINDOW / dt).round() as usize).max(1);
     let mut forces = vec![0.0; window];
@@ -63,7 +89,22 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
         takeoff_bound: 0.0,
         takeoff_ratio: 0.0,
         unsettled_steps: 0,
+        window_force: 0.0,
+        step_force: 0.0,
+        strength_bound: 0.0,
+        strength_ratio: 0.0,
+        motor_work: 0.0,
+        contact_work: f64::NEG_INFINITY,
+        energy_residual: f64::NEG_INFINITY,
+        energy_correction: 0.0,
+        peak_power: 0.0,
     };
+    let dynamic = scenario.config.physics.model == PhysicsModel::Dynamic;
+    let mass = world0.body.mass;
+    let power: f64 =
+        (0..world0.rod_count()).filter(|&r| r != world0.reference()).map(|r| world0.motor_bounds(r).1).sum();
+    // Mechanical energy when the current stance began, and its steps.
+    let mut stance: Option<(f64, usize)> = None;
     let mut pushed = vec![0usize; world0.node_count()]; // steps each node has pushed in a row
                                                         // The world before the current step (the pose its contact solve used), and the pose
                                                         // at the start of the last contact step.
@@ -83,6 +124,18 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
         }
         let total: f64 = impulses.iter().sum();
         forces[step % window] = total / dt;
+        stats.step_force = stats.step_force.max(total / dt / weight);
+        if step + 1 >= window {
+            stats.window_force = stats.window_force.max(forces.iter().sum::<f64>() / window as f64 / weight);
+        }
+        if dynamic {
+            let b = &w.motors.balance;
+            stats.motor_work += b.motor_work;
+            stats.contact_work = stats.contact_work.max(b.contact_work);
+            stats.energy_residual = stats.energy_residual.max(b.residual());
+            stats.energy_correction += b.correction;
+            stats.peak_power = stats.peak_power.max(b.peak_power / mass);
+        }
         if arrival {
             stats.landing_impulse = stats.landing_impulse.max(total / weight);
         }
@@ -101,12 +154,24 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
                 stats.push_force = stats.push_force.max(mean / weight);
             }
             last_contact = Some((before.clone(), w.clone()));
+            let started = stance.map_or_else(|| energy_of(&before), |(e, _)| e);
+            stance = Some((started, stance.map_or(1, |(_, n)| n + 1)));
         } else {
             pushing_run = 0;
             if air_run == 0 {
                 if let Some((pose, after)) = last_contact.take() {
                     takeoff(&pose, &after, &mut stats);
+                    if let Some((started, steps)) = stance {
+                        let budget = started - mass * g_actual * after.state.com.y + power * steps as f64 * dt;
+                        let bound = libm::sqrt(2.0 * budget.max(0.0) / mass);
+                        let speed = after.state.vel.y;
+                        if speed > 0.0 && speed / bound > stats.strength_ratio {
+                            stats.strength_ratio = speed / bound;
+                            stats.strength_bound = bound;
+                        }
+                    }
                 }
+                stance = None;
             }
             air_run += 1;
         }
@@ -115,9 +180,20 @@ pub fn motion_stats(scenario: &Scenario, genome: &[f64]) -> MotionStats {
     if air_run >= window {
         stats.flights += 1;
     }
+    if !dynamic {
+        stats.contact_work = 0.0;
+        stats.energy_residual = 0.0;
+    }
     stats.fitness = eval.fitness;
     stats.invalid = eval.invalid.map(Invalid::message);
     stats
+}
+
+/// Mechanical energy of `world` after a step, J.
+fn energy_of(world: &World) -> f64 {
+    let mut w = world.clone();
+    w.refresh();
+    w.energy()
 }
 
 /// Account for the take-off after the contact step that started at `pose` and ended at

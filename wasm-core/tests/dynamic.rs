@@ -161,6 +161,11 @@ fn evolved_motions_balance_every_joule() {
         assert!(e.invalid.is_none());
         assert_eq!(e.fitness.to_bits(), run.best_fitness.to_bits());
         assert!(peak_torque > 0.0);
+        // The audit counts every step and bounds every take-off by the figure's strength.
+        let stats = evomotion_core::audit::motion_stats(&scenario, &run.best_genome);
+        assert!(stats.energy_residual <= 1e-9 && stats.contact_work <= 1e-9, "{what}: {stats:?}");
+        assert!(stats.strength_ratio <= 1.0 + 1e-9, "{what}: take-off {} × the strength bound", stats.strength_ratio);
+        assert!(stats.motor_work != 0.0 && stats.window_force > 0.0 && stats.step_force >= stats.window_force);
     }
 }
 

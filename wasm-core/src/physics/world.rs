@@ -441,6 +441,11 @@ impl World {
         self.body.rods
     }
 
+    /// The reference rod (the one without a joint).
+    pub fn reference(&self) -> usize {
+        self.body.reference
+    }
+
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
         self.body.rods + 1

@@ -582,7 +582,50 @@ takeoffRatio: number,
 /**
  * Steps whose contact solve needed the Gauss–Seidel stage.
  */
-unsettledSteps: number, };
+unsettledSteps: number, 
+/**
+ * Highest summed ground force averaged over [`PUSH_WINDOW`], over every step, landings
+ * included, in body weights.
+ */
+windowForce: number, 
+/**
+ * Highest summed ground force of one step (its impulse / dt), in body weights: for a
+ * landing an impulse, which grows as 1/dt.
+ */
+stepForce: number, 
+/**
+ * Take-off speed against the fastest the figure's strength allows at the take-off with
+ * the fastest ratio: by work and energy, ½·M·v² ≤ E₀ − M·g·y + Σ P_max·T, with E₀ the
+ * mechanical energy when the stance began, y the centre of mass's height at take-off and
+ * T the stance's duration (every motor at full power throughout), m/s. Computed for
+ * either model with the settings' joint power (for the study's servos: what a figure of
+ * that strength could do).
+ */
+strengthBound: number, 
+/**
+ * Largest ratio of take-off speed to [`strength_bound`](Self::strength_bound).
+ */
+strengthRatio: number, 
+/**
+ * Dynamic model: the motors' work over the motion, J.
+ */
+motorWork: number, 
+/**
+ * Dynamic model: the ground's largest work in a step, J (≤ 0 up to rounding).
+ */
+contactWork: number, 
+/**
+ * Dynamic model: the energy balance's largest residual in a step, J (≤ 0 up to rounding).
+ */
+energyResidual: number, 
+/**
+ * Dynamic model: energy the steps' correction removed over the motion, J.
+ */
+energyCorrection: number, 
+/**
+ * Dynamic model: the largest power a motor delivered, per kilogram of the figure, W/kg.
+ */
+peakPower: number, };
 
 /**
  * One variant of the physics an audit re-simulates with.
