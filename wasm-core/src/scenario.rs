@@ -574,6 +574,41 @@ impl Simulation {
         self.progress.finish(scenario)
     }
 
+    /// Simulate to the end with the rule at each control tick given, not chosen: `rules[k]`
+    /// is active from tick k (rule `rules[0]` from t = 0; the last one stays once the list
+    /// ends). Open loop: the senses are measured but decide nothing. With the rules a
+    /// closed-loop motion chose at another step, this replays that motion's commands at this
+    /// scenario's step — what separates integration error from the controller's switching
+    /// (a convergence study's first part). `on_step` sees the world after every step.
+    pub fn advance_open_loop(&mut self, scenario: &Scenario, rules: &[usize], mut on_step: impl FnMut(&World)) {
+        let steps = scenario.config.physics.steps();
+        let per_tick = scenario.config.physics.steps_per_tick();
+        let progress = &mut self.progress;
+        let no_touch = progress.no_touch(scenario);
+        let Some(controller) = progress.controller.as_mut() else { return };
+        let mut tick = 0;
+        let rule_at = |k: usize| rules.get(k).or(rules.last()).copied().unwrap_or(0);
+        controller.active = rule_at(0);
+        let world = &mut self.world;
+        while progress.steps_done < steps && progress.invalid.is_none() {
+            progress.steps_done += 1;
+            let controller = progress.controller.as_ref().expect("a decoded genome");
+            world.servo(controller.active_targets(), controller.active_approach());
+            let prev_x = world.state.com.x;
+            if let Err(reason) = world.step() {
+                progress.invalid = Some(reason);
+                break;
+            }
+            progress.record(&*world, prev_x, no_touch);
+            on_step(world);
+            if progress.tick(scenario, &*world, per_tick) {
+                world.open_force_window();
+                tick += 1;
+                progress.controller.as_mut().expect("a decoded genome").active = rule_at(tick);
+            }
+        }
+    }
+
     /// The behaviour descriptors of the finished motion (NaN when `eval` is invalid).
     fn descriptors(&self, eval: &Evaluation) -> [f64; DESCRIPTOR_COUNT] {
         self.progress.descriptors(eval)

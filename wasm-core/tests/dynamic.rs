@@ -183,3 +183,27 @@ fn batches_and_single_evaluations_agree_bit_for_bit() {
         assert_eq!(scenario.evaluate(g).fitness.to_bits(), e.fitness.to_bits());
     }
 }
+
+#[test]
+fn open_loop_replay_of_a_motions_rules_is_the_motion() {
+    // Given the rules its controller chose at every tick, at the same step, a motion is
+    // replayed bit for bit (the convergence study's open loop differs only in the step).
+    for model in [PhysicsModel::Kinematic, PhysicsModel::Dynamic] {
+        let config = Config {
+            figure: presets::star_man(),
+            physics: PhysicsSettings { model, duration: 1.5, ..Default::default() },
+            fitness: problems::walk(),
+        };
+        let scenario = Scenario::new(config).expect("valid");
+        for seed in 0..4 {
+            let genome = scenario.random_genome(seed);
+            let mut rules = Vec::new();
+            let mut sim = scenario.start(&genome, |_, c, _| rules.push(c.active));
+            sim.advance(&scenario, usize::MAX, |_, c, _| rules.push(c.active), |_| {});
+            let closed = sim.finish(&scenario);
+            let mut open = scenario.start(&genome, |_, _, _| {});
+            open.advance_open_loop(&scenario, &rules, |_| {});
+            assert_eq!(open.finish(&scenario).fitness.to_bits(), closed.fitness.to_bits(), "{model:?} seed {seed}");
+        }
+    }
+}
