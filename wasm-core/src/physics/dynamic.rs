@@ -95,8 +95,7 @@ pub struct Motors {
 #[derive(Clone, Debug)]
 struct Work {
     art: Articulated,
-    factor: [[f64; DOFS]; DOFS], // Cholesky factor of H
-    rows: [Rows; MAX_RODS + 1],  // one per node at most
+    rows: [Rows; MAX_RODS + 1], // one per node at most
 }
 
 impl Motors {
@@ -118,7 +117,7 @@ impl Motors {
             ground_impulse: 0.0,
         },
         fresh: false,
-        work: Work { art: Articulated::ZERO, factor: [[0.0; DOFS]; DOFS], rows: [NO_ROWS; MAX_RODS + 1] },
+        work: Work { art: Articulated::ZERO, rows: [NO_ROWS; MAX_RODS + 1] },
     };
 }
 
@@ -189,7 +188,7 @@ const NO_ROWS: Rows =
 struct Problem<'a> {
     art: &'a Articulated,
     rhs: [f64; DOFS],  // free momentum M·u + dt·(f − c)
-    free: [f64; DOFS], // M⁻¹·rhs: the velocities without any row
+    free: [f64; DOFS], // the start's velocities after gravity (exact for the centre of mass)
     mu: f64,
     eps: f64,
     slack: f64,     // velocity slack of the contacts, m/s
@@ -261,18 +260,12 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
         }
         rhs[a] = m - dt * art.bias[a];
     }
-    let chol = &mut motors.work.factor;
-    for a in 2..dofs {
-        chol[a - 2][..dofs - 2].copy_from_slice(&art.mass[a][2..dofs]);
-    }
-    if !cholesky(chol, dofs - 2) {
+    if !rhs[2..dofs].iter().all(|x| x.is_finite()) {
         return Err(Invalid::NonFinite);
     }
-    let mut free = [0.0; DOFS];
-    free[0] = state.vel.x;
+    // The velocities at the step's start after gravity: what first guesses read.
+    let mut free = u0;
     free[1] = state.vel.y - g * dt;
-    free[2..dofs].copy_from_slice(&rhs[2..dofs]);
-    cholesky_solve(chol, dofs - 2, &mut free[2..dofs]);
     let weight_impulse = body.mass * g.max(9.81) * dt;
     let tol = settings.contact_tolerance * weight_impulse;
     let problem = Problem {
@@ -661,8 +654,11 @@ impl Problem<'_> {
         }
         z0[0] = self.free[0];
         z0[1] = self.free[1];
-        let ok = cholesky(&mut h, t);
-        debug_assert!(ok, "a principal block of a positive definite matrix");
+        if !cholesky(&mut h, t) {
+            // Not positive definite: only a state gone wrong gets here; the step ends invalid.
+            u.fill(f64::NAN);
+            return 0;
+        }
         cholesky_solve(&h, t, &mut z0[2..2 + t]);
         // Contact rows in the unknowns: a (the row), M⁻¹·d (d its impulse direction).
         let mut m = 0;
