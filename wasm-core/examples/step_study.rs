@@ -9,8 +9,8 @@
 //! (b) run closed loop at dt/`refine` (the controller choosing again): the fitness change and
 //!     the first tick whose rule choice differs from the motion at dt.
 //!
-//! Run: `cargo run --release --example step_study -- [budget] [model] [refine] [seeds]`
-//! (defaults: 4000 evaluations, `dynamic` (or `kinematic`), 10, 2 seeds) — five presets ×
+//! Run: `cargo run --release --example step_study -- [budget] [model] [refine] [seeds] [dt ms]`
+//! (defaults: 4000 evaluations, `dynamic` (or `kinematic`), 10, 2 seeds, the default step) — five presets ×
 //! jump, walk and leap × seeds, on two threads. Prints a row per motion and a summary per
 //! problem.
 
@@ -89,7 +89,7 @@ fn main() {
     };
     let refine: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(10.0);
     let seeds: u64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(2);
-    let dt = PhysicsSettings::default().dt;
+    let dt = args.get(5).and_then(|s| s.parse::<f64>().ok()).map_or(PhysicsSettings::default().dt, |ms| ms * 1e-3);
     let jobs: Vec<(&'static str, &'static str, u64)> =
         PROBLEMS.iter().flat_map(|p| PRESETS.iter().flat_map(move |a| (0..seeds).map(move |s| (*p, *a, s)))).collect();
     let rows: Vec<Row> = std::thread::scope(|scope| {
