@@ -13,6 +13,8 @@
 //   3. rapier2d-f64            (bench/rapier-star, the same figure and controller in a
 //                               general engine; rapier's default solver, and one tuned
 //                               for joint tracking),
+//   4. the strength-limited articulated model (docs/physics.md §11) in the native and the WASM
+//                               core (one genome per call), and its SPHC-1 run with recall,
 // all on the same genomes (`random_genome(seed)`, seeds 0..N-1), each engine single-threaded.
 // Prints a table with the ratios and the speed targets, and writes it to
 // bench/results/latest.json. Expects `npm run build:wasm` to have run (the npm script does).
@@ -57,6 +59,8 @@ const BASELINE_SHA = '78647e719d85798d10975ad6e5fcbc0d1b4d09ce';
 const TARGET_LANES_OVER_BASELINE = 2; // WASM lanes ÷ the v3 scalar core
 const SEARCH_PRESET = 'SPHC-1'; // the search workload: the Evolve view's default run
 const SEARCH_BUDGET = 2000; // evaluations per timed search run (seed 0)
+const TARGET_DYNAMIC_OVER_STUDY = 0.5; // WASM: the strength-limited model ÷ the study's servos, one genome per call
+const TARGET_DYNAMIC_RECALL = 10; // WASM, strength-limited model: a SPHC-1 run with recall ÷ its simulated rate
 
 function option(name, fallback) {
   const i = process.argv.indexOf(name);
@@ -321,8 +325,17 @@ async function wasmBench() {
   // recalled from their parents' motions (docs/physics.md §10) unless `recall` is false.
   const searchSpec = JSON.stringify({ config, algorithm: { preset: SEARCH_PRESET }, budget: SEARCH_BUDGET, seed: 0 });
   let recallCounts = null;
+  // The core of BASELINE_COMMIT predates the joints' strength settings (they only act on the
+  // strength-limited model): its run leaves them out.
+  const { jointStrength: _strength, jointPower: _power, ...baselinePhysics } = config.physics;
+  const baselineSpec = JSON.stringify({
+    config: { ...config, physics: baselinePhysics },
+    algorithm: { preset: SEARCH_PRESET },
+    budget: SEARCH_BUDGET,
+    seed: 0,
+  });
   const search = (module, recall = true) => {
-    const run = new module.SearchRun(searchSpec);
+    const run = new module.SearchRun(module === baselinePkgModule ? baselineSpec : searchSpec);
     if (!recall) run.set_recall(false);
     while (!run.done()) run.step(1000);
     const best = run.best_fitness();
@@ -339,6 +352,33 @@ async function wasmBench() {
   const searchLanes = timed('search', () => ({ sink: search(pkg, false), evals: SEARCH_BUDGET }));
   say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations (in lanes, children recalled)`);
   const searchRecall = timed('search (recall)', () => ({ sink: search(pkg), evals: SEARCH_BUDGET }));
+  // The strength-limited articulated model (docs/physics.md §11): the same genomes, one per
+  // call (its step has no lane form yet), and the search with its children recalled.
+  const dynamicConfig = { ...config, physics: { ...config.physics, model: 'dynamic' } };
+  const dynamicCore = new pkg.Core(JSON.stringify(dynamicConfig));
+  const dynamicFits = genomes.map((g) => dynamicCore.evaluate(g)[0]);
+  const t0 = process.hrtime.bigint();
+  do
+    genomes.forEach((g) => {
+      dynamicCore.evaluate(g);
+    });
+  while (Number(process.hrtime.bigint() - t0) / 1e9 < WARM_UP_SECONDS);
+  say('WASM in Node: Core.evaluate on the strength-limited model, one genome per call');
+  const dynamicSingle = timed('evaluate (dynamic)', () => {
+    let sink = 0;
+    for (const g of genomes) sink += dynamicCore.evaluate(g)[0];
+    return { sink, evals: genomes.length };
+  });
+  const dynamicSpec = JSON.stringify({ config: dynamicConfig, algorithm: { preset: SEARCH_PRESET }, budget: SEARCH_BUDGET, seed: 0 });
+  const dynamicSearch = () => {
+    const run = new pkg.SearchRun(dynamicSpec);
+    while (!run.done()) run.step(1000);
+    const best = run.best_fitness();
+    run.free();
+    return best;
+  };
+  say(`WASM in Node: a ${SEARCH_PRESET} run of ${SEARCH_BUDGET} evaluations on the strength-limited model (children recalled)`);
+  const dynamicSearchRecall = timed('search (dynamic, recall)', () => ({ sink: dynamicSearch(), evals: SEARCH_BUDGET }));
   const common = {
     genomes: GENOMES,
     stepsPerEval: Math.round(config.physics.duration / config.physics.dt),
@@ -393,6 +433,24 @@ async function wasmBench() {
       otherLoad: searchRecall.otherLoad,
       nicedLoad: searchRecall.nicedLoad,
     },
+    {
+      engine: 'wasm dynamic (evaluate)',
+      ...dynamicSingle.result,
+      ...common,
+      meanFitness: dynamicFits.filter(Number.isFinite).reduce((a, b) => a + b, 0) / Math.max(1, dynamicFits.filter(Number.isFinite).length),
+      fitnessHash: fnv1a(dynamicFits),
+      otherLoad: dynamicSingle.otherLoad,
+      nicedLoad: dynamicSingle.nicedLoad,
+    },
+    {
+      engine: `wasm dynamic (${SEARCH_PRESET} run, recall)`,
+      ...dynamicSearchRecall.result,
+      ...common,
+      meanFitness: Number.NaN,
+      fitnessHash: null,
+      otherLoad: dynamicSearchRecall.otherLoad,
+      nicedLoad: dynamicSearchRecall.nicedLoad,
+    },
   ];
 }
 
@@ -433,7 +491,10 @@ async function round() {
   say('native core, batches in SIMD lanes');
   const lanesRun = sampled(() => runJson(NATIVE_BIN, [...args, '--lanes']));
   const nativeLanes = { ...lanesRun.result, otherLoad: lanesRun.otherLoad, nicedLoad: lanesRun.nicedLoad };
-  const [wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, searchRecall] = await wasmBench();
+  say('native core, the strength-limited model, one genome at a time');
+  const dynamicRun = sampled(() => runJson(NATIVE_BIN, [...args, '--dynamic']));
+  const nativeDynamic = { ...dynamicRun.result, otherLoad: dynamicRun.otherLoad, nicedLoad: dynamicRun.nicedLoad };
+  const [wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, searchRecall, wasmDynamic, dynamicSearchRecall] = await wasmBench();
   const rapier = [];
   if (RAPIER_BIN) {
     say('rapier2d-f64, default solver');
@@ -443,7 +504,20 @@ async function round() {
     const b = sampled(() => runJson(RAPIER_BIN, [...args, '--pgs-iterations', '4']));
     rapier.push({ ...b.result, label: 'rapier2d (4 PGS iterations)', otherLoad: b.otherLoad, nicedLoad: b.nicedLoad });
   }
-  return { native, nativeLanes, wasmBaseline, wasm, wasmBatch, searchBaseline, searchLanes, searchRecall, rapier };
+  return {
+    native,
+    nativeLanes,
+    wasmBaseline,
+    wasm,
+    wasmBatch,
+    searchBaseline,
+    searchLanes,
+    searchRecall,
+    nativeDynamic,
+    wasmDynamic,
+    dynamicSearchRecall,
+    rapier,
+  };
 }
 
 const rounds = [];
@@ -477,6 +551,9 @@ const wasmBatch = acrossRounds((r) => r.wasmBatch);
 const searchBaseline = acrossRounds((r) => r.searchBaseline);
 const searchLanes = acrossRounds((r) => r.searchLanes);
 const searchRecall = acrossRounds((r) => r.searchRecall);
+const nativeDynamic = acrossRounds((r) => r.nativeDynamic);
+const wasmDynamic = acrossRounds((r) => r.wasmDynamic);
+const dynamicSearchRecall = acrossRounds((r) => r.dynamicSearchRecall);
 const rapier = rounds[0].rapier.map((_, i) => acrossRounds((r) => r.rapier[i]));
 const load1 = os.loadavg();
 
@@ -491,6 +568,9 @@ const rows = [
   { label: `WASM core of ${BASELINE_COMMIT}, a ${SEARCH_PRESET} run (v3 scalar)`, ...searchBaseline },
   { label: `WASM core, a ${SEARCH_PRESET} run (lanes)`, ...searchLanes },
   { label: `WASM core, a ${SEARCH_PRESET} run (lanes and recall)`, ...searchRecall },
+  { label: 'native core, strength-limited model', ...nativeDynamic },
+  { label: 'WASM core, strength-limited model, evaluate', ...wasmDynamic },
+  { label: `WASM core, strength-limited model, a ${SEARCH_PRESET} run (recall)`, ...dynamicSearchRecall },
   ...rapier,
 ];
 const rapierDefault = rapier[0];
@@ -509,6 +589,9 @@ const R = {
   searchBaseline: (r) => r.searchBaseline,
   searchLanes: (r) => r.searchLanes,
   searchRecall: (r) => r.searchRecall,
+  nativeDynamic: (r) => r.nativeDynamic,
+  wasmDynamic: (r) => r.wasmDynamic,
+  dynamicSearchRecall: (r) => r.dynamicSearchRecall,
   rapier: (r) => r.rapier[0],
   rapierTuned: (r) => r.rapier[1],
 };
@@ -526,6 +609,10 @@ const ratioDetail = {
   nativeOverRapier: ratioAcross(R.native, R.rapier),
   wasmOverRapierTuned: ratioAcross(R.wasm, R.rapierTuned),
   nativeOverRapierTuned: ratioAcross(R.native, R.rapierTuned),
+  dynamicOverStudyWasm: ratioAcross(R.wasmDynamic, R.wasm),
+  dynamicOverStudyNative: ratioAcross(R.nativeDynamic, R.native),
+  dynamicRecallOverScalar: ratioAcross(R.dynamicSearchRecall, R.wasmDynamic),
+  dynamicWasmOverRapier: ratioAcross(R.wasmDynamic, R.rapier),
 };
 const ratios = Object.fromEntries(Object.entries(ratioDetail).map(([k, v]) => [k, v ? v.median : null]));
 const ratiosPerCpuSecond = Object.fromEntries(
@@ -564,6 +651,17 @@ const targets = {
           met: ratios.wasmLanesOverRapier >= TARGET_RAPIER_RATIO,
         },
 };
+targets.dynamicOverStudy = {
+  target: TARGET_DYNAMIC_OVER_STUDY,
+  value: ratios.dynamicOverStudyWasm,
+  met: ratios.dynamicOverStudyWasm >= TARGET_DYNAMIC_OVER_STUDY,
+};
+targets.dynamicRecall = {
+  target: TARGET_DYNAMIC_RECALL,
+  value: ratios.dynamicRecallOverScalar,
+  met: ratios.dynamicRecallOverScalar >= TARGET_DYNAMIC_RECALL,
+};
+const sameDynamicFitness = rounds.every((r) => r.wasmDynamic.fitnessHash === r.nativeDynamic.fitnessHash);
 const sameFitness = rounds.every((r) =>
   [r.nativeLanes, r.wasmBaseline, r.wasm, r.wasmBatch].every((e) => e.fitnessHash === r.native.fitnessHash),
 );
@@ -616,6 +714,10 @@ lines.push(
   `per CPU-second           lanes/scalar WASM ${fmt(ratiosPerCpuSecond.wasmLanesOverScalar, 2)}×, lanes/v3 scalar WASM ${fmt(ratiosPerCpuSecond.wasmLanesOverBaseline, 2)}×, native ${fmt(ratiosPerCpuSecond.nativeLanesOverScalar, 2)}×; WASM/native ${fmt(ratiosPerCpuSecond.wasmOverNative, 2)}×, WASM/rapier2d ${fmt(ratiosPerCpuSecond.wasmOverRapier, 1)}×, native/rapier2d ${fmt(ratiosPerCpuSecond.nativeOverRapier, 1)}×`,
 );
 lines.push(
+  `strength-limited model   WASM / study's servos WASM ${rounded(ratioDetail.dynamicOverStudyWasm, 2)}; native ${rounded(ratioDetail.dynamicOverStudyNative, 2)}; ` +
+    `WASM / rapier2d ${rounded(ratioDetail.dynamicWasmOverRapier, 1)}; fitness native and WASM ${sameDynamicFitness ? 'bit-identical' : 'DIFFER'}`,
+);
+lines.push(
   `fitness, every path      ${sameFitness ? `bit-identical (native and WASM, scalar and lanes, and the core of ${BASELINE_COMMIT})` : `DIFFER (native ${native.fitnessHash}, WASM ${wasm.fitnessHash})`}`,
 );
 lines.push('');
@@ -628,6 +730,12 @@ lines.push(
 );
 lines.push(
   `target: WASM ≥ ${fmt(TARGET_WASM_EVALS)} evaluations/s     ${verdict(targets.wasmEvalsPerSec.met)} (${fmt(wasmBatch.evalsPerSec)}/s, lanes; ${fmt(searchRecall.evalsPerSec)}/s in a ${SEARCH_PRESET} run)`,
+);
+lines.push(
+  `target: strength-limited ≥ ${TARGET_DYNAMIC_OVER_STUDY}× the study's servos, WASM  ${verdict(targets.dynamicOverStudy.met)} (${fmt(ratios.dynamicOverStudyWasm, 2)}×, one genome per call)`,
+);
+lines.push(
+  `target: strength-limited ${SEARCH_PRESET} run with recall ≥ ${TARGET_DYNAMIC_RECALL}× its simulated rate  ${verdict(targets.dynamicRecall.met)} (${fmt(ratios.dynamicRecallOverScalar, 2)}×)`,
 );
 if (targets.wasmOverRapier) {
   lines.push(
