@@ -25,7 +25,7 @@ pub fn cholesky<const N: usize>(a: &mut [[f64; N]; N], n: usize) -> bool {
         if d.is_nan() || d <= 0.0 {
             return false;
         }
-        let d = libm::sqrt(d);
+        let d = d.sqrt(); // the IEEE instruction (correctly rounded), not libm's software square root
         a[j][j] = d;
         let inv = 1.0 / d;
         for i in j + 1..n {

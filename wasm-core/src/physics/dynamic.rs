@@ -155,7 +155,7 @@ pub(super) fn command(world: &mut World, targets: &[f64], approach: f64) {
         let room = if rate > 0.0 { hi - theta } else { theta - lo };
         let towards = if rate > 0.0 { change } else { -change };
         let rate = if rate != 0.0 && rate * (rate + towards) > room * (2.0 * alpha) {
-            let speed = libm::sqrt(change * change + at_least(room, 0.0) * (8.0 * alpha)) - change;
+            let speed = (change * change + at_least(room, 0.0) * (8.0 * alpha)).sqrt() - change;
             if rate > 0.0 {
                 speed * 0.5
             } else {
@@ -266,7 +266,7 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
     // The velocities at the step's start after gravity: what first guesses read.
     let mut free = u0;
     free[1] = state.vel.y - g * dt;
-    let weight_impulse = body.mass * g.max(9.81) * dt;
+    let weight_impulse = body.mass * at_least(g, 9.81) * dt;
     let tol = settings.contact_tolerance * weight_impulse;
     let problem = Problem {
         art,
@@ -335,8 +335,8 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
         let torque = m / dt;
         motors.torque[r] = torque;
         motors.mode[r] = row.mode;
-        balance.peak_power = balance.peak_power.max(torque * rate);
-        balance.peak_torque = balance.peak_torque.max(torque.abs());
+        balance.peak_power = at_least(balance.peak_power, torque * rate);
+        balance.peak_torque = at_least(balance.peak_torque, torque.abs());
     }
     let mut turn_impulse = 0.0;
     for i in 0..=body.rods {
@@ -396,7 +396,7 @@ pub(super) fn step(world: &mut World) -> Result<(), Invalid> {
     let allowed = energy_before + balance.motor_work + balance.limit_work + balance.contact_work;
     if energy > allowed && internal > 0.0 {
         let excess = energy - allowed;
-        let keep = libm::sqrt(at_least(1.0 - excess / internal, 0.0));
+        let keep = at_least(1.0 - excess / internal, 0.0).sqrt();
         for j in 0..joints {
             let r = body.joints[j & MASK] as usize & MASK;
             state.rates[r] *= keep;
@@ -666,7 +666,7 @@ impl Problem<'_> {
         let mut y_cols = [[0.0; DOFS]; M];
         let mut target = [0.0; M]; // the row's goal less what the known rates give
         let mut owner = [(0usize, false); M]; // (contact, is tangent)
-        let mut dirs = [[0.0; DOFS]; M];
+        let mut slides = [0.0; M]; // σμ of a sliding contact's normal row, else 0
         let inv_m = 1.0 / art.mass[0][0];
         for (k, ct) in contacts.iter().enumerate() {
             if exact && ct.mode == APART {
@@ -677,17 +677,15 @@ impl Problem<'_> {
                 SLIDE_NEG if exact => -self.mu,
                 _ => 0.0,
             };
-            let mut dn = ct.n;
-            if sm != 0.0 {
-                for a in 0..dofs {
-                    dn[a] -= sm * ct.t[a];
-                }
-            }
             let tangent_row = !exact || ct.mode == STICK;
-            for (row, dir, goal, tangent) in [(&ct.n, &dn, ct.floor, false), (&ct.t, &ct.t, 0.0, true)] {
+            for (row, goal, tangent) in [(&ct.n, ct.floor, false), (&ct.t, 0.0, true)] {
                 if tangent && !tangent_row {
                     continue;
                 }
+                // The impulse's direction: the row itself, or for a slide the normal row
+                // less σμ times the tangent row.
+                let slide = if tangent { 0.0 } else { sm };
+                let dir = |a: usize| if slide == 0.0 { row[a] } else { row[a] - slide * ct.t[a] };
                 let mut offset = 0.0;
                 for b in 3..dofs {
                     if is_known[b] {
@@ -698,16 +696,16 @@ impl Problem<'_> {
                     a_rows[m][p] = row[index[p]];
                 }
                 let mut y = [0.0; DOFS];
-                y[0] = dir[0] * inv_m;
-                y[1] = dir[1] * inv_m;
+                y[0] = dir(0) * inv_m;
+                y[1] = dir(1) * inv_m;
                 for p in 0..t {
-                    y[2 + p] = dir[index[2 + p]];
+                    y[2 + p] = dir(index[2 + p]);
                 }
                 cholesky_solve(&h, t, &mut y[2..2 + t]);
                 y_cols[m] = y;
                 target[m] = goal - offset;
                 owner[m] = (k, tangent);
-                dirs[m] = *dir;
+                slides[m] = slide;
                 m += 1;
             }
         }
@@ -778,7 +776,10 @@ impl Problem<'_> {
                     s += art.mass[a][b] * u[b];
                 }
                 for r in 0..m {
-                    s -= dirs[r][a] * lambda[r];
+                    let (k, tangent) = owner[r];
+                    let ct = &contacts[k];
+                    let dir = if tangent { ct.t[a] } else { ct.n[a] - slides[r] * ct.t[a] };
+                    s -= dir * lambda[r];
                 }
                 row.impulse = s;
             } else {
@@ -844,7 +845,7 @@ impl Problem<'_> {
                         v[q] += w[q][r] * change;
                     }
                 }
-                largest = largest.max(change.abs());
+                largest = at_least(largest, change.abs());
             }
             if largest <= self.tol * 1e-3 {
                 break;

@@ -22,6 +22,8 @@
 //! with b = dt·min(τ_max, P_max/|θ̇*|). The limits stop a joint without bounce (the
 //! limit's impulse does no positive work), as the ground stops a node.
 
+use crate::math::{at_least, at_most};
+
 /// The motor holds the commanded rate.
 pub const HOLD: u8 = 0;
 /// The motor pushes toward higher angles at its bound and falls short of the rate.
@@ -58,8 +60,8 @@ impl JointRow {
     pub fn new(command: f64, theta: f64, limits: (f64, f64), strength: (f64, f64), dt: f64, mode: u8) -> Self {
         let ((lo, hi), (torque_max, power_max)) = (limits, strength);
         let inv_dt = 1.0 / dt;
-        let low = ((lo - theta) * inv_dt).min(0.0);
-        let high = ((hi - theta) * inv_dt).max(0.0);
+        let low = at_most((lo - theta) * inv_dt, 0.0);
+        let high = at_least((hi - theta) * inv_dt, 0.0);
         let command = command.clamp(low, high);
         let speed = command.abs();
         let torque = if speed * torque_max > power_max { power_max / speed } else { torque_max };
