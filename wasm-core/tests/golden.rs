@@ -9,7 +9,7 @@
 use evomotion_core::experiment::{Algorithm, Run, RunSpec};
 use evomotion_core::figure::presets;
 use evomotion_core::fitness::problems;
-use evomotion_core::physics::PhysicsSettings;
+use evomotion_core::physics::{PhysicsModel, PhysicsSettings};
 use evomotion_core::scenario::{fnv1a_f64, Config, Scenario};
 use evomotion_core::search::preset_names;
 use evomotion_core::PHYSICS_VERSION;
@@ -234,4 +234,63 @@ fn a_trace_computed_in_pieces_equals_the_trace_at_once() {
             assert_eq!(pieces.len(), whole.len());
         }
     }
+}
+
+/// The strength-limited model's goldens (`dynamic.json`): the determinism cases with
+/// `"model": "dynamic"`, and a short SPHC-1 run with recall on the default problem. That
+/// model is not the default yet, so its results may change without a PHYSICS_VERSION bump
+/// (regenerate with `UPDATE_GOLDEN=1`); they must agree with the WASM build's
+/// (`tests/wasm/golden.test.ts`).
+fn dynamic_goldens() -> Value {
+    let physics = PhysicsSettings { model: PhysicsModel::Dynamic, ..Default::default() };
+    let mut rows = vec![];
+    for (fig, prob, seed) in cases() {
+        let fitness = problems::all().into_iter().find(|p| p.0 == prob).unwrap().2;
+        let s =
+            Scenario::new(Config { figure: presets::by_id(fig).unwrap(), physics: physics.clone(), fitness }).unwrap();
+        let g = s.random_genome(seed);
+        let e = s.evaluate(&g);
+        rows.push(json!({
+            "figure": fig,
+            "problem": prob,
+            "seed": seed,
+            "fitnessBits": format!("{:016x}", e.fitness.to_bits()),
+            "traceHash": format!("{:016x}", fnv1a_f64(&s.trace_flat(&g))),
+        }));
+    }
+    let mut config = Config::default_problem();
+    config.physics = physics;
+    let spec = RunSpec {
+        config,
+        algorithm: Algorithm::Preset { preset: "SPHC-1".into() },
+        budget: SEARCH_BUDGET,
+        seed: SEARCH_SEED,
+        grid: None,
+    };
+    let mut run = Run::new(&spec).unwrap();
+    run.step(SEARCH_BUDGET);
+    let d = run.driver();
+    json!({
+        "cases": rows,
+        "search": {
+            "preset": "SPHC-1",
+            "budget": SEARCH_BUDGET,
+            "seed": SEARCH_SEED,
+            "bestFitnessBits": format!("{:016x}", d.best_fitness().to_bits()),
+            "curveHash": format!("{:016x}", fnv1a_f64(d.curve())),
+        },
+    })
+}
+
+#[test]
+fn dynamic_results_match_the_committed_goldens() {
+    let path = golden_dir().join("dynamic.json");
+    let now = dynamic_goldens();
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
+        return;
+    }
+    let committed: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/dynamic.json")).unwrap();
+    assert_eq!(committed, now, "the strength-limited model's results changed: regenerate tests/golden/dynamic.json");
 }
