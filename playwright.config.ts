@@ -17,7 +17,11 @@ export default defineConfig({
   // No retries: no test depends on the machine's speed (docs/testing.md), so a failure is
   // a bug to see, not a hiccup to retry; `npm run soak` checks that on a loaded machine.
   retries: 0,
-  timeout: 60_000,
+  // Safety nets, never the thing tested (docs/testing.md): a test waits for states, and
+  // these bound how long a hung one takes to report. On a loaded 2-core machine the
+  // slowest tests take a few times as long as alone.
+  timeout: 180_000,
+  expect: { timeout: 30_000 },
   reporter: [['list']],
   use: {
     baseURL: `http://127.0.0.1:${PORT}/`,
@@ -49,8 +53,10 @@ export default defineConfig({
   webServer: {
     command: `npx --no-install vite preview --port ${PORT} --strictPort --host 127.0.0.1`,
     url: `http://127.0.0.1:${PORT}/`,
-    reuseExistingServer: !process.env.CI,
-    timeout: 60_000,
+    // Never a server that is already there: on a shared machine it may be another
+    // checkout's, serving another build (PREVIEW_PORT moves this one).
+    reuseExistingServer: false,
+    timeout: 120_000,
     stdout: 'ignore',
     stderr: 'pipe',
   },

@@ -18,6 +18,10 @@ export default defineConfig({
   },
   test: {
     environment: 'node',
+    // Safety nets, never the thing tested (docs/testing.md): vitest's 5 s default is
+    // within reach of a slow test on a loaded 2-core machine.
+    testTimeout: 120_000,
+    hookTimeout: 120_000,
     reporters: ['default'],
     projects: [
       { extends: true, test: { name: 'unit', include: ['tests/unit/**/*.test.ts'] } },

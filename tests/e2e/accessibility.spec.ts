@@ -21,7 +21,6 @@ for (const size of [
   { name: 'phone', width: 390, height: 844 },
 ]) {
   test(`every view passes axe-core at ${size.name} width`, async ({ page }) => {
-    test.setTimeout(120_000);
     await page.setViewportSize({ width: size.width, height: size.height });
     await openApp(page);
     // With content: a finished run's chart and best, its replay in Watch.

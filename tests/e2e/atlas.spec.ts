@@ -73,7 +73,7 @@ test('fill a map, watch a cell, share it, open the link fresh: the same motion',
   const fresh = await (await browser.newContext()).newPage();
   fresh.on('pageerror', (e) => errors.push(e.message));
   await ready(fresh, link);
-  await expect(fresh.locator('body')).toHaveAttribute('data-shared-fitness', String(fitness), { timeout: 10_000 });
+  await expect(fresh.locator('body')).toHaveAttribute('data-shared-fitness', String(fitness), { timeout: 60_000 });
   await expect(fresh.locator('.notice').filter({ hasText: 'exactly as when it was shared' })).toBeVisible();
   await expect(fresh.getByRole('tab', { name: 'Watch' })).toHaveAttribute('aria-selected', 'true');
 

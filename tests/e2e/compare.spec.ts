@@ -30,7 +30,6 @@ test('the default selection is the 19 study presets and CMA-ES, 10 runs of 40,00
 });
 
 test('a comparison runs its jobs on the workers and shows chart, box plot, tables and exports', async ({ page }) => {
-  test.setTimeout(120_000);
   const errors = collectErrors(page);
   await openApp(page);
   const presets = ['RGT', 'SHC', 'SPHC-1', 'EP2-1'];
@@ -111,7 +110,6 @@ test('a comparison runs its jobs on the workers and shows chart, box plot, table
 });
 
 test('a comparison stopped part-way keeps the finished runs', async ({ page }) => {
-  test.setTimeout(60_000);
   await openApp(page, '?debug=1');
   const hooks = runHooks(page);
   await setUp(page, ['SHC', 'RGT'], 4, 20_000);
@@ -120,7 +118,7 @@ test('a comparison stopped part-way keeps the finished runs', async ({ page }) =
   await hooks.held();
   await page.click('#compare-stop');
   await hooks.release();
-  await expect(page.locator('#compare-progress')).toHaveAttribute('data-status', 'stopped', { timeout: 20_000 });
+  await expect(page.locator('#compare-progress')).toHaveAttribute('data-status', 'stopped', { timeout: 60_000 });
   const d = await debug(page);
   expect(d.compare.finished).toBe(8); // every job resolves, stopped ones with what they found
   await expect(page.locator('#compare-summary tbody tr')).toHaveCount(2);

@@ -21,7 +21,6 @@ for (const { workers, parallelism } of cases) {
   test(`SPHC-1, seed 4, ${BUDGET} evaluations on ${workers} worker(s), ${parallelism}: the best fitness of Node's WASM`, async ({
     page,
   }) => {
-    test.setTimeout(60_000);
     const expected = nodeRun('SPHC-1', BUDGET, 4);
     await openApp(page, `?workers=${workers}`);
     await expect(page.locator('#status')).toHaveAttribute('data-workers-started', String(workers));
@@ -37,7 +36,6 @@ for (const { workers, parallelism } of cases) {
 }
 
 test('a DGA run spread as islands over 2 workers matches Node too', async ({ page }) => {
-  test.setTimeout(60_000);
   const expected = nodeRun('DGA-1', 600, 2);
   await openApp(page, '?workers=2');
   await startRun(page, { algorithm: 'DGA-1', budget: 600, seed: 2, parallelism: 'demes' });

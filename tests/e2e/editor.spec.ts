@@ -107,7 +107,7 @@ test('build a figure by mouse, evolve it, share the link, and the fresh page get
   fresh.on('pageerror', (e) => errors.push(e.message));
   await ready(fresh, link);
   await expect(fresh.locator('body')).toHaveAttribute('data-link-status', 'opened');
-  await expect(fresh.locator('body')).toHaveAttribute('data-shared-fitness', String(shared.fitness), { timeout: 10_000 });
+  await expect(fresh.locator('body')).toHaveAttribute('data-shared-fitness', String(shared.fitness), { timeout: 60_000 });
   await expect(fresh.locator('.notice').filter({ hasText: 'exactly as when it was shared' })).toBeVisible();
   await expect(fresh.getByRole('tab', { name: 'Watch' })).toHaveAttribute('aria-selected', 'true');
   await expect(fresh.locator('#watch-fitness')).toContainText(shared.fitness.toFixed(4));

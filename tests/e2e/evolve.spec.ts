@@ -9,7 +9,6 @@ import { expect, test } from '@playwright/test';
 import { ARTIFACTS, collectErrors, debug, nodeRun, openApp, runHooks, startRun } from './helpers';
 
 test('Evolve: start, pause, resume and finish a run, with live progress and chart', async ({ page }) => {
-  test.setTimeout(120_000);
   const errors = collectErrors(page);
   await openApp(page, '?debug=1');
   const hooks = runHooks(page);
@@ -68,7 +67,6 @@ test('Evolve: start, pause, resume and finish a run, with live progress and char
 });
 
 test('Watch: the best controller replayed with play/pause, speed, scrubber, rules and gauges', async ({ page }) => {
-  test.setTimeout(90_000);
   const errors = collectErrors(page);
   await openApp(page);
   await startRun(page, { algorithm: 'SPHC-1', budget: 2000, seed: 1 });
@@ -141,7 +139,6 @@ test('Watch: the best controller replayed with play/pause, speed, scrubber, rule
 });
 
 test('a run stopped halfway keeps what it found, and Watch shows it', async ({ page }) => {
-  test.setTimeout(60_000);
   await openApp(page, '?debug=1');
   const hooks = runHooks(page);
   await hooks.holdAt(200); // the stop comes after 200 evaluations at least, long before the end
@@ -149,7 +146,7 @@ test('a run stopped halfway keeps what it found, and Watch shows it', async ({ p
   await hooks.held();
   await page.click('#evolve-stop');
   await hooks.release();
-  await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'stopped', { timeout: 10_000 });
+  await expect(page.locator('#evolve-progress')).toHaveAttribute('data-status', 'stopped', { timeout: 60_000 });
   const d = await debug(page);
   expect(d.evolve!.evaluations).toBeLessThan(200_000);
   expect(Number.isFinite(d.evolve!.bestFitness)).toBe(true);
@@ -165,7 +162,6 @@ test('a run stopped halfway keeps what it found, and Watch shows it', async ({ p
 });
 
 test('Watch shows the best controller so far while a run is going (onBest)', async ({ page }) => {
-  test.setTimeout(60_000);
   const errors = collectErrors(page);
   await openApp(page, '?debug=1');
   const hooks = runHooks(page);

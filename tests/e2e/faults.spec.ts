@@ -20,7 +20,6 @@ const hooks = (page: Page) => ({
 });
 
 test('a worker that crashes mid-run is replaced, shown, and the run ends with the same result', async ({ page }) => {
-  test.setTimeout(90_000);
   await openApp(page, '?debug=1&workers=2');
   // Held after 500 evaluations, so that the crash comes mid-run on any machine.
   await runHooks(page).holdAt(500);
@@ -29,7 +28,7 @@ test('a worker that crashes mid-run is replaced, shown, and the run ends with th
   expect(await hooks(page).crash(1)).toBe(true);
   await runHooks(page).release();
   // The page says what happened, and keeps going.
-  await expect(page.locator('#notices .notice.warn')).toContainText('Worker 2 stopped', { timeout: 10_000 });
+  await expect(page.locator('#notices .notice.warn')).toContainText('Worker 2 stopped', { timeout: 60_000 });
   await expect(page.locator('#notices')).toContainText('replaced');
   await expect(page.locator('#chip-text')).toContainText('1 replaced');
   await page.screenshot({ path: `${ARTIFACTS}/fault-worker-replaced.png`, fullPage: true });

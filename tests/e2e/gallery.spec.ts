@@ -92,7 +92,6 @@ test('save a figure and a controller, reload, find them, open one, export, impor
 });
 
 test('the replay exports as a PNG frame and a WebM video', async ({ page }) => {
-  test.setTimeout(90_000);
   await ready(page);
   await evolveBriefly(page, 100);
   await page.getByRole('tab', { name: 'Watch' }).click();

@@ -37,7 +37,6 @@ async function heavyLink(page: Page): Promise<string> {
 }
 
 test('the heaviest legal link is replayed on a worker, never on the page, with progress and cancel', async ({ page, context }) => {
-  test.setTimeout(120_000);
   await openApp(page, '?debug=1');
   const link = await heavyLink(page);
   expect(link).toContain('debug=1'); // the fresh page has the test hooks too

@@ -81,7 +81,8 @@ const CASES: { name: string; physics: (p: Physics) => Physics; rods: boolean }[]
 
 for (const c of CASES) {
   test(`the heaviest accepted configuration replays and evaluates in the browser: ${c.name}`, async ({ page, context }) => {
-    test.setTimeout(300_000);
+    // Safety nets only: alone it takes about half a minute, on a loaded 2-core machine two.
+    test.setTimeout(900_000);
     await openApp(page);
     const state = await currentState(page);
     const physics = c.physics(state.config.physics as Physics);
@@ -94,13 +95,13 @@ for (const c of CASES) {
     await expect(fresh.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
     // Watch replays it (on the trace worker: it is far beyond the page's own bound).
     const watch = fresh.locator('#watch');
-    await expect(watch).toHaveAttribute('data-state', /^(valid|invalid)$/, { timeout: 240_000 });
+    await expect(watch).toHaveAttribute('data-state', /^(valid|invalid)$/, { timeout: 600_000 });
     expect(Number(await watch.getAttribute('data-fitness'))).toBe(fitness);
 
     // Evolve evaluates it in the workers: one SHC evaluation, the same as in Node.
     await fresh.click('#tab-evolve');
     await startRun(fresh, { algorithm: 'SHC', budget: 1, seed: 0 });
-    await expect(fresh.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 240_000 });
+    await expect(fresh.locator('#evolve-progress')).toHaveAttribute('data-status', 'done', { timeout: 600_000 });
     const d = await debug(fresh);
     expect(d.evolve!.evaluations).toBe(1);
     expect(d.evolve!.bestFitness).toBe(oneEvaluation(accepted));
