@@ -8,7 +8,8 @@
 #   5. vitest unit                (tests/unit: pure TypeScript, files in parallel)
 #   6. vitest wasm                (tests/wasm on the real WASM build, one file at a time)
 #   7. build the web app          (tsc + vite build -> dist/)
-#   8. playwright test            (tests/e2e in headless Chromium against dist/)
+#   8. playwright test            (tests/e2e in headless Chromium against dist/, served on
+#                                  port 4178 or the next free one, or PREVIEW_PORT)
 #
 # A failing build stops the run. A failing test runner does not stop the others, so one
 # run shows every runner's summary; the exit status is non-zero if anything failed. The
@@ -29,6 +30,19 @@ if [ -n "$reports" ]; then
   reports="$(cd "$reports" && pwd)"
 fi
 t_all=$SECONDS
+# Playwright's server: port 4178, or the next free one when another checkout's tests hold
+# it (a machine shared by several checkouts); PREVIEW_PORT chooses one.
+if [ -z "${PREVIEW_PORT:-}" ]; then
+  PREVIEW_PORT=$(node -e '
+    const net = require("node:net");
+    const tryPort = (p) => {
+      const s = net.createServer();
+      s.once("error", () => (p < 4278 ? tryPort(p + 1) : (console.log(4178), process.exit(0))));
+      s.listen(p, "127.0.0.1", () => s.close(() => console.log(p)));
+    };
+    tryPort(4178);')
+fi
+export PREVIEW_PORT
 
 step() { printf '\n\033[1;35m==> %s\033[0m\n' "$1"; }
 record() { # name status seconds
