@@ -10,8 +10,7 @@
 # per run) and killed when the run ends, when the soak is interrupted and on any exit.
 # Each run writes its log and per-test reports (TEST_REPORTS, see scripts/test.sh) to
 # test-artifacts/soak/STAMP/run-I/; the summary is test-artifacts/soak/STAMP/summary.txt.
-# The Playwright server listens on PREVIEW_PORT (default here 4179, so that a soak does
-# not meet another checkout's `npm test` on 4178).
+# The Playwright server takes a free port (scripts/test.sh), or PREVIEW_PORT.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -21,7 +20,6 @@ if ! [[ "$runs" =~ ^[1-9][0-9]*$ ]]; then
   exit 2
 fi
 hog_seconds="${SOAK_HOG_SECONDS:-1800}"
-export PREVIEW_PORT="${PREVIEW_PORT:-4179}"
 stamp="$(date -u +%Y%m%dT%H%M%SZ)"
 out="test-artifacts/soak/$stamp"
 mkdir -p "$out"
