@@ -130,3 +130,41 @@ describe('atlas goldens (same file as cargo test): runs mapped on a behaviour gr
     }
   });
 });
+
+const dynamicGolden = JSON.parse(readFileSync(fileURLToPath(new URL('../golden/dynamic.json', import.meta.url)), 'utf8')) as {
+  cases: { figure: string; problem: string; seed: number; fitnessBits: string; traceHash: string }[];
+  search: { preset: string; budget: number; seed: number; bestFitnessBits: string; curveHash: string };
+};
+
+describe('strength-limited model goldens (same file as cargo test)', () => {
+  const physics = () => ({ ...(presets.physics as Record<string, unknown>), model: 'dynamic' });
+  it.each(dynamicGolden.cases.map((c) => [`${c.figure}/${c.problem}/seed ${c.seed}`, c] as const))('%s', (_, c) => {
+    const figure = presets.figures.find((f) => f.id === c.figure)?.figure;
+    const fitness = presets.problems.find((p) => p.id === c.problem)?.fitness;
+    const instance = new core.Core(JSON.stringify({ figure, physics: physics(), fitness }));
+    try {
+      const genome = instance.random_genome(c.seed);
+      expect(f64Bits(instance.evaluate(genome)[0] ?? NaN)).toBe(c.fitnessBits);
+      expect(fnv1aF64(instance.trace(genome))).toBe(c.traceHash);
+      const batch = instance.evaluate_batch(Float64Array.from([...genome, ...genome]));
+      expect(f64Bits(batch[instance.eval_stride()] ?? NaN)).toBe(c.fitnessBits);
+    } finally {
+      instance.free();
+    }
+  });
+
+  it(`${dynamicGolden.search.preset}, ${dynamicGolden.search.budget} evaluations with recall`, () => {
+    const config = parseCoreConfig(core.default_config_json());
+    const { preset, budget, seed } = dynamicGolden.search;
+    const run = new core.SearchRun(
+      JSON.stringify({ config: { ...config, physics: { ...config.physics, model: 'dynamic' } }, algorithm: { preset }, budget, seed }),
+    );
+    try {
+      while (!run.done()) run.step(10_000);
+      expect(f64Bits(run.best_fitness())).toBe(dynamicGolden.search.bestFitnessBits);
+      expect(fnv1aF64(run.curve_from(0))).toBe(dynamicGolden.search.curveHash);
+    } finally {
+      run.free();
+    }
+  });
+});
