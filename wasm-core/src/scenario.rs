@@ -539,14 +539,28 @@ impl Simulation {
         scenario: &Scenario,
         max_steps: usize,
         mut on_tick: impl FnMut(&World, &Controller, &[f64]),
-        mut on_step: impl FnMut(&World),
+        on_step: impl FnMut(&World),
     ) -> bool {
+        self.run(scenario, max_steps, |world, controller, sense| on_tick(world, controller, sense), on_step);
+        self.done(scenario)
+    }
+
+    /// The evaluation loop: up to `max_steps` steps, `at_tick` after every control tick
+    /// (with the controller, which it may change), `on_step` after every step.
+    #[inline(always)]
+    fn run(
+        &mut self,
+        scenario: &Scenario,
+        max_steps: usize,
+        mut at_tick: impl FnMut(&World, &mut Controller, &[f64]),
+        mut on_step: impl FnMut(&World),
+    ) {
         let steps = scenario.config.physics.steps();
         let per_tick = scenario.config.physics.steps_per_tick();
         let progress = &mut self.progress;
         let no_touch = progress.no_touch(scenario);
         if progress.controller.is_none() || progress.invalid.is_some() {
-            return true;
+            return;
         }
         let world = &mut self.world;
         let end = steps.min(progress.steps_done.saturating_add(max_steps));
@@ -563,10 +577,9 @@ impl Simulation {
             on_step(world);
             if progress.tick(scenario, &*world, per_tick) {
                 world.open_force_window();
-                on_tick(world, progress.controller.as_ref().expect("a decoded genome"), &progress.sense);
+                at_tick(world, progress.controller.as_mut().expect("a decoded genome"), &progress.sense);
             }
         }
-        self.done(scenario)
     }
 
     /// The evaluation of the motion so far (call when [`done`](Self::done)).
@@ -580,33 +593,17 @@ impl Simulation {
     /// closed-loop motion chose at another step, this replays that motion's commands at this
     /// scenario's step — what separates integration error from the controller's switching
     /// (a convergence study's first part). `on_step` sees the world after every step.
-    pub fn advance_open_loop(&mut self, scenario: &Scenario, rules: &[usize], mut on_step: impl FnMut(&World)) {
-        let steps = scenario.config.physics.steps();
-        let per_tick = scenario.config.physics.steps_per_tick();
-        let progress = &mut self.progress;
-        let no_touch = progress.no_touch(scenario);
-        let Some(controller) = progress.controller.as_mut() else { return };
-        let mut tick = 0;
+    pub fn advance_open_loop(&mut self, scenario: &Scenario, rules: &[usize], on_step: impl FnMut(&World)) {
         let rule_at = |k: usize| rules.get(k).or(rules.last()).copied().unwrap_or(0);
-        controller.active = rule_at(0);
-        let world = &mut self.world;
-        while progress.steps_done < steps && progress.invalid.is_none() {
-            progress.steps_done += 1;
-            let controller = progress.controller.as_ref().expect("a decoded genome");
-            world.servo(controller.active_targets(), controller.active_approach());
-            let prev_x = world.state.com.x;
-            if let Err(reason) = world.step() {
-                progress.invalid = Some(reason);
-                break;
-            }
-            progress.record(&*world, prev_x, no_touch);
-            on_step(world);
-            if progress.tick(scenario, &*world, per_tick) {
-                world.open_force_window();
-                tick += 1;
-                progress.controller.as_mut().expect("a decoded genome").active = rule_at(tick);
-            }
+        if let Some(controller) = self.progress.controller.as_mut() {
+            controller.active = rule_at(0);
         }
+        let mut tick = 0;
+        let given = |_: &World, controller: &mut Controller, _: &[f64]| {
+            tick += 1;
+            controller.active = rule_at(tick);
+        };
+        self.run(scenario, usize::MAX, given, on_step);
     }
 
     /// The behaviour descriptors of the finished motion (NaN when `eval` is invalid).

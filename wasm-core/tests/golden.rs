@@ -36,16 +36,13 @@ fn cases() -> Vec<(&'static str, &'static str, u64)> {
     out
 }
 
-fn compute() -> Value {
+/// The determinism cases' rows under `physics`.
+fn case_rows(physics: &PhysicsSettings) -> Vec<Value> {
     let mut rows = vec![];
     for (fig, prob, seed) in cases() {
         let fitness = problems::all().into_iter().find(|p| p.0 == prob).unwrap().2;
-        let s = Scenario::new(Config {
-            figure: presets::by_id(fig).unwrap(),
-            physics: PhysicsSettings::default(),
-            fitness,
-        })
-        .unwrap();
+        let s =
+            Scenario::new(Config { figure: presets::by_id(fig).unwrap(), physics: physics.clone(), fitness }).unwrap();
         let g = s.random_genome(seed);
         let e = s.evaluate(&g);
         let trace = s.trace_flat(&g);
@@ -59,7 +56,11 @@ fn compute() -> Value {
             "traceHash": format!("{:016x}", fnv1a_f64(&trace)),
         }));
     }
-    json!({ "physicsVersion": PHYSICS_VERSION, "cases": rows })
+    rows
+}
+
+fn compute() -> Value {
+    json!({ "physicsVersion": PHYSICS_VERSION, "cases": case_rows(&PhysicsSettings::default()) })
 }
 
 #[test]
@@ -243,21 +244,7 @@ fn a_trace_computed_in_pieces_equals_the_trace_at_once() {
 /// (`tests/wasm/golden.test.ts`).
 fn dynamic_goldens() -> Value {
     let physics = PhysicsSettings { model: PhysicsModel::Dynamic, ..Default::default() };
-    let mut rows = vec![];
-    for (fig, prob, seed) in cases() {
-        let fitness = problems::all().into_iter().find(|p| p.0 == prob).unwrap().2;
-        let s =
-            Scenario::new(Config { figure: presets::by_id(fig).unwrap(), physics: physics.clone(), fitness }).unwrap();
-        let g = s.random_genome(seed);
-        let e = s.evaluate(&g);
-        rows.push(json!({
-            "figure": fig,
-            "problem": prob,
-            "seed": seed,
-            "fitnessBits": format!("{:016x}", e.fitness.to_bits()),
-            "traceHash": format!("{:016x}", fnv1a_f64(&s.trace_flat(&g))),
-        }));
-    }
+    let rows = case_rows(&physics);
     let mut config = Config::default_problem();
     config.physics = physics;
     let spec = RunSpec {
@@ -282,15 +269,27 @@ fn dynamic_goldens() -> Value {
     })
 }
 
+/// With `UPDATE_GOLDEN` set, write `now` to the golden file `name` (and give None); else
+/// the committed file.
+fn written_or_committed(name: &str, now: &Value) -> Option<Value> {
+    let path = golden_dir().join(name);
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(now).unwrap() + "\n").unwrap();
+        return None;
+    }
+    Some(
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("tests/golden/{name}")))
+            .unwrap(),
+    )
+}
+
 #[test]
 fn dynamic_results_match_the_committed_goldens() {
-    let path = golden_dir().join("dynamic.json");
     let now = dynamic_goldens();
-    if std::env::var("UPDATE_GOLDEN").is_ok() {
-        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
-        return;
+    if let Some(committed) = written_or_committed("dynamic.json", &now) {
+        assert_eq!(
+            committed, now,
+            "the strength-limited model's results changed: regenerate tests/golden/dynamic.json"
+        );
     }
-    let committed: Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/dynamic.json")).unwrap();
-    assert_eq!(committed, now, "the strength-limited model's results changed: regenerate tests/golden/dynamic.json");
 }

@@ -47,10 +47,11 @@ pub struct Contact {
     mode: u8,
 }
 
-const APART: u8 = 0;
-const STICK: u8 = 1;
-const SLIDE_POS: u8 = 2;
-const SLIDE_NEG: u8 = 3;
+/// Contact modes of the active-set solves (this one, and the articulated model's).
+pub(super) const APART: u8 = 0;
+pub(super) const STICK: u8 = 1;
+pub(super) const SLIDE_POS: u8 = 2;
+pub(super) const SLIDE_NEG: u8 = 3;
 
 /// Most corrections of the active-set guess per step; one or two suffice almost always.
 const MAX_PASSES: u32 = 24;
@@ -145,10 +146,24 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
     [x0, x1, x2]
 }
 
+/// The mode of a contact that pushed with impulses (`normal` > 0, `tangent`), N·s: sliding
+/// if its friction is on the cone's edge (against the slide), else sticking.
+#[inline(always)]
+pub(super) fn pushing_mode(normal: f64, tangent: f64, mu: f64) -> u8 {
+    let edge = mu * normal * (1.0 - 1e-9);
+    if tangent >= edge {
+        SLIDE_NEG
+    } else if tangent <= -edge {
+        SLIDE_POS
+    } else {
+        STICK
+    }
+}
+
 /// The mode a contact joins in: sliding if it moves along the ground at `vt` (m/s) by more
 /// than `slack`, else sticking.
 #[inline(always)]
-fn landing_mode(vt: f64, slack: f64) -> u8 {
+pub(super) fn landing_mode(vt: f64, slack: f64) -> u8 {
     if vt > slack {
         SLIDE_POS
     } else if vt < -slack {
@@ -181,14 +196,7 @@ pub fn solve_modes(contacts: &mut [Contact], body: &Body, u: [f64; 3]) -> ([f64;
     // ground joins sticking or sliding as it moves.
     for ct in contacts.iter_mut() {
         ct.mode = if ct.normal > 0.0 {
-            let edge = mu * ct.normal * (1.0 - 1e-9);
-            if ct.tangent >= edge {
-                SLIDE_NEG
-            } else if ct.tangent <= -edge {
-                SLIDE_POS
-            } else {
-                STICK
-            }
+            pushing_mode(ct.normal, ct.tangent, mu)
         } else if ct.velocity(u).y < -at_least(ct.y, 0.0) * inv_dt {
             landing_mode(ct.velocity(u).x, slack)
         } else {

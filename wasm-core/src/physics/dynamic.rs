@@ -7,8 +7,9 @@
 //! new velocities u′, every joint is on its rate–impulse relation ([`motor`]) and every
 //! contact obeys the rigid ground's rules (restitution 0, Coulomb friction). An active-set
 //! stage guesses each row's mode (the last step's first), solves that guess exactly and
-//! corrects it until it is consistent; projected Gauss–Seidel finishes where it does not
-//! settle. The positions then move with u′ (semi-implicit Euler).
+//! corrects it until it is consistent; where it does not settle, the contacts that push are
+//! jammed (Painlevé's paradox, `Problem::solve`) and, failing that, projected Gauss–Seidel
+//! on the contacts finishes. The positions then move with u′ (semi-implicit Euler).
 //!
 //! **Energy.** The motors' work Σ λ·θ̇′ and the contacts' Σ P·v′ are what the step may
 //! change the mechanical energy by. The discrete step can miss that balance by its own
@@ -21,19 +22,13 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::articulated::{Articulated, DOFS};
-use super::contact::{self, Contact};
+use super::contact::{self, landing_mode, pushing_mode, Contact, APART, SLIDE_NEG, SLIDE_POS, STICK};
 use super::motor::{self, JointRow};
 use super::world::{BodyData, Shape, State, World, MASK, SLOTS};
 use super::{Invalid, PhysicsSettings};
 use crate::figure::MAX_RODS;
 use crate::math::dense::{cholesky, cholesky_solve, solve_general, DENSE};
 use crate::math::{at_least, clamp, Vec2};
-
-/// Contact modes (as in the kinematic model's solve).
-const APART: u8 = 0;
-const STICK: u8 = 1;
-const SLIDE_POS: u8 = 2;
-const SLIDE_NEG: u8 = 3;
 
 /// Most corrections of the active-set guess per step.
 const MAX_PASSES: u32 = 32;
@@ -434,14 +429,7 @@ impl Problem<'_> {
         let mu = self.mu;
         for ct in contacts.iter_mut() {
             ct.mode = if ct.normal > 0.0 {
-                let edge = mu * ct.normal * (1.0 - 1e-9);
-                if ct.tangent >= edge {
-                    SLIDE_NEG
-                } else if ct.tangent <= -edge {
-                    SLIDE_POS
-                } else {
-                    STICK
-                }
+                pushing_mode(ct.normal, ct.tangent, mu)
             } else if dot(&ct.n, &self.free, dofs) < ct.floor {
                 landing_mode(dot(&ct.t, &self.free, dofs), self.slack)
             } else {
@@ -564,16 +552,7 @@ impl Problem<'_> {
             }
         }
         for ct in contacts.iter_mut() {
-            let edge = mu * ct.normal * (1.0 - 1e-9);
-            ct.mode = if ct.normal <= 0.0 {
-                APART
-            } else if ct.tangent >= edge {
-                SLIDE_NEG
-            } else if ct.tangent <= -edge {
-                SLIDE_POS
-            } else {
-                STICK
-            };
+            ct.mode = if ct.normal <= 0.0 { APART } else { pushing_mode(ct.normal, ct.tangent, mu) };
         }
         sweeps
     }
@@ -852,17 +831,5 @@ impl Problem<'_> {
             }
         }
         sweep
-    }
-}
-
-/// The mode a contact joins in: sliding if it moves along the ground faster than `slack`.
-#[inline(always)]
-fn landing_mode(vt: f64, slack: f64) -> u8 {
-    if vt > slack {
-        SLIDE_POS
-    } else if vt < -slack {
-        SLIDE_NEG
-    } else {
-        STICK
     }
 }
