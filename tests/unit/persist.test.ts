@@ -1,5 +1,5 @@
-/** The last state: saved to storage once changes settle, only when it changed, never throwing. */
-import { afterEach, describe, expect, it, vi } from 'vitest';
+/** The last state: saved to storage at every change (so a reload right after an edit keeps it), only when it changed, never throwing. */
+import { describe, expect, it } from 'vitest';
 import { sharedStateOf } from '../../web/src/app/sharing';
 import { update } from '../../web/src/app/state';
 import { saveLastStateOnChange } from '../../web/src/config/persist';
@@ -7,12 +7,7 @@ import { LAST_STATE_KEY, loadLastState, type KeyValueStorage } from '../../web/s
 import { ready } from '../support/app-state';
 
 describe('the last state', () => {
-  afterEach(() => {
-    vi.useRealTimers();
-  });
-
-  it('is saved once changes settle, and only when it changed', () => {
-    vi.useFakeTimers();
+  it('is saved at once on every change, and only when it changed', () => {
     const data = new Map<string, string>();
     const writes: string[] = [];
     const storage: KeyValueStorage = {
@@ -25,21 +20,17 @@ describe('the last state', () => {
     let state = ready();
     const saver = saveLastStateOnChange(() => state, storage);
     saver.changed();
+    expect(writes).toEqual([LAST_STATE_KEY]);
     state = update(state, { type: 'evolve-form', patch: { seed: 77 } });
     saver.changed();
-    vi.advanceTimersByTime(399);
-    expect(writes).toEqual([]);
-    vi.advanceTimersByTime(1);
-    expect(writes).toEqual([LAST_STATE_KEY]);
+    expect(writes).toEqual([LAST_STATE_KEY, LAST_STATE_KEY]);
     expect(loadLastState(storage)).toEqual(sharedStateOf(state, false));
     expect(loadLastState(storage)!.seed).toBe(77);
     saver.changed();
-    vi.advanceTimersByTime(400);
-    expect(writes).toHaveLength(1);
+    expect(writes).toHaveLength(2);
   });
 
   it('is not saved, and nothing throws, when storage refuses it', () => {
-    vi.useFakeTimers();
     const storage: KeyValueStorage = {
       getItem: () => null,
       setItem: () => {
@@ -47,8 +38,7 @@ describe('the last state', () => {
       },
     };
     const saver = saveLastStateOnChange(ready, storage);
-    saver.changed();
-    expect(() => vi.advanceTimersByTime(400)).not.toThrow();
+    expect(() => saver.changed()).not.toThrow();
     expect(loadLastState(storage)).toBeNull();
   });
 });

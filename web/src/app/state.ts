@@ -10,6 +10,7 @@ import { initialCompare, updateCompare, type CompareAction, type CompareState } 
 import { followForm, initialEditor, updateEditing, type EditorAction, type EditorState } from './editor';
 import { initialEvolve, updateEvolve, type EvolveAction, type EvolveState } from './evolve';
 import { initialShare, opening, replayNotice, type ShareAction, type ShareState } from './sharing';
+import type { KeptWork, Restored } from './keep';
 import { initialWatch, updateWatch, type WatchAction, type WatchState } from './watch';
 import type { CoreInfo, FailureInfo, FigureGeometry } from '../workers/protocol';
 import type { WorkerStatus } from '../workers/pool';
@@ -75,6 +76,10 @@ export type Action =
   | { type: 'notice'; level: Notice['level']; text: string; at: number }
   | { type: 'dismiss-notice'; id: number }
   | { type: 'worker-replaced'; index: number; message: string; at: number }
+  /** The results kept from the last visit (each part only where nothing newer is there). */
+  | { type: 'keep-results'; restored: Restored; at: number }
+  /** The work in progress kept from the last visit: the forms, the chart choices, the open view. */
+  | { type: 'keep-work'; work: KeptWork }
   | EvolveAction
   | WatchAction
   | CompareAction
@@ -154,6 +159,10 @@ function step(state: AppState, action: Action): AppState {
         ),
         replacedWorkers: state.replacedWorkers + 1,
       };
+    case 'keep-results':
+      return restoreResults(state, action.restored, action.at);
+    case 'keep-work':
+      return restoreWork(state, action.work);
     case 'editor-figure':
     case 'editor-fitness': {
       const edited = updateEditing({ catalog: state.catalog, form: state.evolve.form, editor: state.editor }, action);
@@ -196,4 +205,26 @@ export function parseEvaluation(seed: number, values: ArrayLike<number>): Evalua
     reasonCode: values[2]!,
     terms: Array.from(values).slice(3),
   };
+}
+
+function restoreResults(state: AppState, r: Restored, at: number): AppState {
+  let next = state;
+  if (r.run && !state.evolve.run)
+    next = { ...next, evolve: { ...next.evolve, run: r.run, started: Math.max(next.evolve.started, r.started) } };
+  if (r.compare && state.compare.status === 'idle') next = { ...next, compare: { ...next.compare, ...r.compare, cursor: null } };
+  if (r.atlas && !state.atlas.shown)
+    next = {
+      ...next,
+      atlas: { ...next.atlas, shown: r.atlas.shown, selected: r.atlas.selected, started: Math.max(next.atlas.started, r.atlas.started) },
+    };
+  return r.notices.reduce((s, text) => addNotice(s, 'info', text, at), next);
+}
+
+function restoreWork(state: AppState, w: KeptWork): AppState {
+  const c = w.compare;
+  let compare = updateCompare(state.compare, { type: 'compare-form', patch: c.form });
+  compare = { ...compare, hidden: [...c.hidden], logX: c.logX === true, targets: c.targets };
+  const atlas = { ...state.atlas, form: { ...state.atlas.form, ...w.atlas.form } };
+  const tab = state.tab === 'evolve' && isTab(w.tab) ? w.tab : state.tab;
+  return { ...state, compare, atlas, tab };
 }

@@ -1,36 +1,29 @@
 /**
  * Keeps the user's work across reloads: the app's state as a link carries it (without the
- * controller) is saved to localStorage shortly after it changes, and opened again at the
- * next start (config/startup.ts); leaving during a run asks first.
+ * controller) is saved to localStorage on every change (synchronously, so a reload right
+ * after an edit keeps it), and opened again at the next start (config/startup.ts); leaving
+ * during a run asks first. The results and the rest of the work: config/keep.ts.
  */
 import { isActive } from '../app/evolve';
 import { sharedStateOf } from '../app/sharing';
 import type { AppState } from '../app/state';
 import { saveLastState, type KeyValueStorage } from './startup';
 
-/** Quiet time after the last change before the state is saved (ms). */
-const SAVE_DELAY = 400;
-
 export interface LastStateSaver {
-  /** Call when the shared state may have changed: it is saved once things settle. */
+  /** Call when the shared state may have changed: it is saved now (when it did change). */
   changed(): void;
 }
 
 export function saveLastStateOnChange(getState: () => AppState, storage: KeyValueStorage | null): LastStateSaver {
-  let timer: ReturnType<typeof setTimeout> | null = null;
   let lastSaved = '';
   const save = (): void => {
-    timer = null;
     const state = sharedStateOf(getState(), false);
     if (!state) return;
     const key = JSON.stringify(state);
     if (key !== lastSaved && saveLastState(storage, state)) lastSaved = key;
   };
   return {
-    changed() {
-      if (timer) clearTimeout(timer);
-      timer = setTimeout(save, SAVE_DELAY);
-    },
+    changed: save,
   };
 }
 

@@ -19,6 +19,8 @@ export interface EditorTabDeps {
   lens(): Lens | null;
   /** The core's `validate_figure`. */
   validateFigure(json: string): string;
+  /** After every change of the drawing or its undo history. */
+  onHistory?(): void;
 }
 
 export interface EditorTab {
@@ -76,6 +78,7 @@ export function mountEditorTab(deps: EditorTabDeps): EditorTab | null {
     validate: deps.validateFigure,
     layout: (f) => layoutOf(deps.lens(), getState(), f),
     onChange: (f, check) => dispatch({ type: 'editor-figure', figure: f, check }),
+    onHistory: () => deps.onHistory?.(),
   });
   const fitnessEditor: FitnessEditor = mountFitnessEditor(fxCard, {
     fitness: fitness.value,

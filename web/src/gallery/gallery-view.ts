@@ -271,7 +271,7 @@ export function mountGallery(container: HTMLElement, opts: GalleryOptions): Gall
       try {
         const saved = await (await store()).save(draft);
         await api.refresh();
-        say(`Saved “${saved.name}”.`);
+        say(saved.existed ? `This is already in the gallery as “${saved.name}”; it was not saved twice.` : `Saved “${saved.name}”.`);
         return saved;
       } catch (error) {
         say(messageOf(error), true);

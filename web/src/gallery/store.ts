@@ -9,6 +9,7 @@
  */
 import { openDB, type DBSchema, type IDBPDatabase } from 'idb';
 import * as v from 'valibot';
+import { canonicalJson } from '../config/canonical';
 import { nameSchema, parseWith, SharedStateSchema, type SharedState } from '../config/schema';
 
 export type EntryKind = 'figure' | 'controller';
@@ -84,7 +85,8 @@ export interface ImportReport {
 export interface Gallery {
   list(): Promise<GalleryEntry[]>;
   get(id: string): Promise<GalleryEntry | null>;
-  save(draft: GalleryDraft): Promise<GalleryEntry>;
+  /** Saves `draft`; the same figure or controller saved before comes back instead, marked `existed`. */
+  save(draft: GalleryDraft): Promise<GalleryEntry & { existed?: boolean }>;
   remove(id: string): Promise<void>;
   /** The whole gallery as the text of a JSON file. */
   exportJson(): Promise<string>;
@@ -103,6 +105,15 @@ export class GalleryError extends Error {
 /** Checks an entry (from the database or a file). */
 export const parseEntry = (input: unknown): { ok: true; value: GalleryEntry } | { ok: false; error: string } =>
   parseWith(EntrySchema, input) as { ok: true; value: GalleryEntry } | { ok: false; error: string };
+
+/** Tells the page's other tabs (config/tabs.ts' channel) that the gallery changed, so their lists follow. */
+function galleryChanged(): void {
+  const BC = (globalThis as { BroadcastChannel?: typeof BroadcastChannel }).BroadcastChannel;
+  if (!BC) return;
+  const channel = new BC('evomotion');
+  channel.postMessage({ kind: 'gallery', from: 'gallery' });
+  channel.close();
+}
 
 let counter = 0;
 export function newId(now: number = Date.now()): string {
@@ -152,6 +163,9 @@ export async function openGallery(options: { name?: string; now?: () => number }
       return valid(await db.get(GALLERY_STORE, id));
     },
     async save(draft) {
+      const key = canonicalJson(draft.state);
+      const same = (await list()).find((e) => e.kind === draft.kind && canonicalJson(e.state) === key);
+      if (same) return { ...same, existed: true };
       if ((await db.count(GALLERY_STORE)) >= MAX_ENTRIES) {
         throw new GalleryError(`The gallery is full (${MAX_ENTRIES} entries); delete some first.`);
       }
@@ -159,10 +173,12 @@ export async function openGallery(options: { name?: string; now?: () => number }
       const parsed = parseEntry(entry);
       if (!parsed.ok) throw new GalleryError(`This cannot be saved: ${parsed.error}.`);
       await db.put(GALLERY_STORE, parsed.value);
+      galleryChanged();
       return parsed.value;
     },
     async remove(id) {
       await db.delete(GALLERY_STORE, id);
+      galleryChanged();
     },
     async exportJson() {
       const entries = await list();
@@ -205,6 +221,7 @@ export async function openGallery(options: { name?: string; now?: () => number }
         room--;
         report.added++;
       }
+      if (report.added > 0) galleryChanged();
       return report;
     },
     close() {

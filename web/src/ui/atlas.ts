@@ -351,7 +351,13 @@ export function createAtlasView(deps: ViewDeps): Part {
     void openGallery()
       .then((g) => g.save({ kind: 'controller', name, state, fitness: c.e.fitness, thumbnail: figureThumbnail(fig) }))
       .then(
-        () => notice('info', `Saved “${name}” to the gallery.`),
+        (saved) =>
+          notice(
+            'info',
+            saved.existed
+              ? `This motion is already in the gallery as “${saved.name}”; it was not saved twice.`
+              : `Saved “${name}” to the gallery.`,
+          ),
         (e: unknown) => notice('error', `Could not save to the gallery: ${e instanceof Error ? e.message : String(e)}.`),
       );
   });

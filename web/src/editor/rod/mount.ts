@@ -21,6 +21,8 @@ import {
   type EditorState,
   initialState,
   reduce,
+  type SavedHistory,
+  savedHistory,
   type Selection,
   screenOf,
   shownDoc,
@@ -45,6 +47,8 @@ export interface RodEditorOptions {
   validate?: ValidateFigure;
   /** The controller layout for a valid figure; the editor says when it changes. */
   layout?(figure: Figure): LayoutInfo | null;
+  /** After every change of the drawing or its undo history (edits, undo, redo, another figure). */
+  onHistory?(): void;
 }
 
 export interface RodEditor {
@@ -54,6 +58,10 @@ export interface RodEditor {
   /** Shows another figure (undo history starts afresh); does not call onChange. */
   setFigure(figure: Figure): void;
   setTool(tool: Tool): void;
+  /** The drawing and its undo history as they are saved across reloads. */
+  savedHistory(): SavedHistory;
+  /** Shows a saved drawing with its undo history (checked afresh); does not call onChange. */
+  restoreHistory(history: SavedHistory): void;
   undo(): void;
   redo(): void;
   /** Redraws (call when the editor becomes visible or its container was resized). */
@@ -166,11 +174,12 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
     const prev = state;
     for (const action of [measured(), ...actions]) state = reduce(state, action, env);
     if (state === prev) return;
-    if (state.history.present !== prev.history.present && !actions.some((a) => a.type === 'load')) {
+    if (state.history.present !== prev.history.present && !actions.some((a) => a.type === 'load' || a.type === 'restore')) {
       showLayout(true);
       opts.onChange(structuredClone(state.history.present.figure), state.history.present.check);
     }
     render(prev);
+    if (state.history !== prev.history) opts.onHistory?.();
   }
 
   function showLayout(announce: boolean): void {
@@ -322,6 +331,13 @@ export function mountRodEditor(container: HTMLElement, opts: RodEditorOptions): 
       showLayout(false);
     },
     setTool: (tool) => dispatch({ type: 'setTool', tool }),
+    savedHistory: () => savedHistory(state),
+    restoreHistory(history) {
+      dispatch({ type: 'restore', history });
+      layoutChange.hidden = true;
+      lastLayout = null;
+      showLayout(false);
+    },
     undo: () => dispatch({ type: 'undo' }),
     redo: () => dispatch({ type: 'redo' }),
     refresh: () => dispatch({ type: 'fit' }),

@@ -41,6 +41,19 @@ export interface Snapshot {
   check: FigureCheck;
 }
 
+/** One undo step as it is saved: the drawing and its exact figure (the check is recomputed when restored). */
+export interface SavedStep {
+  doc: EditorDoc;
+  figure: Figure;
+}
+
+/** The undo history as it is saved (plain JSON). */
+export interface SavedHistory {
+  past: SavedStep[];
+  present: SavedStep;
+  future: SavedStep[];
+}
+
 export type Drag =
   /** A node being dragged: `doc` is the drawing as dragged so far; it is recorded when the drag ends. */
   | { kind: 'move'; node: number; start: Point; moved: boolean; doc: EditorDoc }
@@ -84,6 +97,8 @@ export interface EditorState {
 export type EditorAction =
   /** Another figure; the undo history starts afresh. */
   | { type: 'load'; figure: Figure }
+  /** A saved undo history (after a reload): its drawings and figures, checked afresh. */
+  | { type: 'restore'; history: SavedHistory }
   /** Start again from a single rod, ready to add rods to its top. */
   | { type: 'newFigure' }
   | { type: 'setTool'; tool: Tool }
@@ -187,6 +202,12 @@ function snapshotOf(doc: EditorDoc, figure: Figure, env: EditorEnv): Snapshot {
 function firstSnapshot(figure: Figure, env: EditorEnv): Snapshot {
   const own = structuredClone(figure);
   return snapshotOf(figureToDoc(own), own, env);
+}
+
+/** The undo history as it is saved: drawings and figures, without the checks. */
+export function savedHistory(s: EditorState): SavedHistory {
+  const step = (snap: Snapshot): SavedStep => ({ doc: snap.doc, figure: snap.figure });
+  return { past: s.history.past.map(step), present: step(s.history.present), future: s.history.future.map(step) };
 }
 
 export function initialState(figure: Figure, env: EditorEnv = {}): EditorState {
@@ -364,6 +385,11 @@ type Handler<A extends EditorAction> = (s: EditorState, a: A, env: EditorEnv) =>
 
 const HANDLERS: { [K in EditorAction['type']]: Handler<Extract<EditorAction, { type: K }>> } = {
   load: (s, a, env) => fit({ ...s, history: timeline(firstSnapshot(a.figure, env)), selection: null, drag: null }),
+  restore: (s, a, env) => {
+    const snap = (step: SavedStep): Snapshot => snapshotOf(step.doc, step.figure, env);
+    const history = { past: a.history.past.map(snap), present: snap(a.history.present), future: a.history.future.map(snap) };
+    return fit({ ...s, history, selection: null, drag: null, notice: null, fieldErrors: NO_ERRORS });
+  },
   newFigure: (s, _, env) =>
     fit({ ...commit(s, placeStanding(newDoc('My figure')), env), selection: { kind: 'node', index: 1 }, tool: 'add', drag: null }),
   setTool: (s, a) => (s.tool === a.tool && !s.drag ? s : { ...s, tool: a.tool, drag: null }),
