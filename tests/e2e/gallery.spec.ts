@@ -52,7 +52,7 @@ test('save a figure and a controller, reload, find them, open one, export, impor
   await page.locator('.em-gal-card[data-kind=controller] [data-action=open]').click();
   await expect(page.getByRole('tab', { name: 'Watch' })).toHaveAttribute('aria-selected', 'true');
   await expect(page.locator('#watch-fitness')).toContainText(best);
-  await expect(page.locator('.notice').filter({ hasText: 'exactly as when it was shared' })).toBeVisible();
+  await expect(page.locator('.notice').filter({ hasText: 'The saved controller scores' })).toContainText('exactly as when it was saved');
   await expect(page.locator('#evolve-figure')).toHaveValue('lamp');
 
   // Export to a file, delete everything, import the file back.

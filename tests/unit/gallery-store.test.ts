@@ -93,7 +93,7 @@ describe('gallery store', () => {
     const report = await g.importJson(JSON.stringify(hostile));
     expect(report.added).toBe(1);
     expect(report.rejected).toHaveLength(6);
-    expect(report.rejected[0]).toMatch(/^Entry 2: name: the entry name contains markup/);
+    expect(report.rejected[0]).toMatch(/^Entry 2: the entry name contains markup/);
     expect(report.rejected.join(' ')).toMatch(/PNG data URL/);
     expect(report.rejected.join(' ')).toMatch(/budget/);
     expect((await g.importJson('{nope')).rejected[0]).toMatch(/not JSON/);

@@ -103,7 +103,7 @@ describe('share links', () => {
     const rods = sampleState().config.figure.rods;
     expectError(
       linkOf(fig({ rods: [{ ...rods[0], mass: -1 }, ...rods.slice(1)] })),
-      /rods\[0\]\.mass: a rod mass \(kg\) must be at least 0.01 \(got -1\)/,
+      /rod 1: a rod mass \(kg\) must be at least 0.01 \(got -1\)/,
     );
     expectError(linkOf(fig({ rods: [{ ...rods[0], length: 1e308 }] })), /at most 100/);
     expectError(linkOf(fig({ rods: Array.from({ length: 3000 }, () => rods[0]) })), /3000 rods; at most 16/);
@@ -121,7 +121,7 @@ describe('share links', () => {
     expectError(linkOf(wire({ genome: [1, 2, 3] })), /genome is not in the link format/);
     expectError(linkOf(wire({ genome: 'AAAA' })), /controller is damaged/);
     expectError(linkOf(wire({ genome: encodeGenome([1, Number.NaN]) })), /gene must be a finite number/);
-    expectError(linkOf(wire({ v: 1 })), /content says 1/);
+    expectError(linkOf(wire({ v: 1 })), /content says format v1/);
     expectError(linkOf(wire({ physics: 1 })), /unknown field "physics"/);
     expectError(linkOf({ ...wire(), config: { ...sampleState().config, physics: { dt: 5 } } }), /physics\.dt/);
     expectError(

@@ -27,7 +27,10 @@ export type ShareAction =
   | { type: 'share-open'; shared: SharedState; at: number }
   | { type: 'share-link'; link: ShareState['link'] }
   /** The replay of an opened controller gave `fitness` here; it was shared with `recorded`, made with physics `madeWith`. */
-  | { type: 'share-replayed'; fitness: number; recorded: number | null; madeWith: number; at: number };
+  | { type: 'share-replayed'; fitness: number; recorded: number | null; madeWith: number; at: number; from?: ReplayedFrom };
+
+/** Where an opened controller came from: a link someone shared, or the user's own gallery. */
+export type ReplayedFrom = 'link' | 'gallery';
 
 export interface Opening {
   catalog: Catalog;
@@ -78,22 +81,25 @@ export function replayNotice(
   recorded: number | null,
   madeWith: number,
   physicsVersion: number,
+  from: ReplayedFrom = 'link',
 ): { level: Notice['level']; text: string } {
+  const what = from === 'gallery' ? 'The saved controller' : 'The shared controller';
+  const when = from === 'gallery' ? 'when it was saved' : 'when it was shared';
   if (recorded === null) {
     return {
       level: 'info',
       text: Number.isFinite(here)
-        ? `The shared controller scores ${fitnessInWords(here)} here.`
-        : 'The shared controller is invalid here (the physics refused the motion).',
+        ? `${what} scores ${fitnessInWords(here)} here.`
+        : `${what} is invalid here (the physics refused the motion).`,
     };
   }
   if (Object.is(recorded, here)) {
-    return { level: 'info', text: `The shared controller scores ${fitnessInWords(here)} here — exactly as when it was shared.` };
+    return { level: 'info', text: `${what} scores ${fitnessInWords(here)} here — exactly as ${when}.` };
   }
   const versions = madeWith !== physicsVersion ? ` (with physics version ${madeWith}; this app runs ${physicsVersion})` : '';
   return {
     level: 'warn',
-    text: `The shared controller scores ${fitnessInWords(here)} here, but scored ${fitnessInWords(recorded)} when it was shared${versions}.`,
+    text: `${what} scores ${fitnessInWords(here)} here, but scored ${fitnessInWords(recorded)} ${when}${versions}.`,
   };
 }
 

@@ -180,7 +180,7 @@ function step(state: AppState, action: Action): AppState {
       return { ...state, share: { ...state.share, link: action.link } };
     case 'share-replayed': {
       const { fitness, recorded, madeWith } = action;
-      const notice = replayNotice(fitness, recorded, madeWith, state.core?.physicsVersion ?? madeWith);
+      const notice = replayNotice(fitness, recorded, madeWith, state.core?.physicsVersion ?? madeWith, action.from);
       return addNotice({ ...state, share: { ...state.share, replay: { fitness, recorded } } }, notice.level, notice.text, action.at);
     }
     default:

@@ -50,6 +50,7 @@ export function openShared(deps: OpenDeps, shared: SharedState, how: string): vo
         recorded: shared.fitness ?? null,
         madeWith: shared.physicsVersion,
         at: Date.now(),
+        from: how === 'from the gallery' ? 'gallery' : 'link',
       });
   });
 }

@@ -6,6 +6,7 @@
  * The same state always gives the same JSON text, so the core parses the same numbers:
  * a run restored from a link reproduces bit for bit. Runtime-agnostic.
  */
+import { coreWords } from './words';
 import type { RunSpec as CoreRunSpec } from '../generated/core-types';
 import { parseSharedState, SCHEMA_VERSION, type AlgorithmChoice, type Config, type SharedState } from './schema';
 
@@ -91,7 +92,7 @@ export function newSharedState(config: unknown, physicsVersion: number, extra: P
   return parsed.value;
 }
 
+/** The core's refusal, in words for people (config/words.ts). */
 function messageOf(error: unknown): string {
-  if (error instanceof Error) return error.message;
-  return typeof error === 'string' ? error : String(error);
+  return coreWords(error instanceof Error ? error.message : typeof error === 'string' ? error : String(error));
 }

@@ -22,7 +22,7 @@ import type { PhysicsModel } from '../generated/core-types';
 import type * as Core from '../generated/core-types';
 import type { Expect, Same } from './same-type';
 
-/** Version of the shared-state schema (the `v` field and the `v1.` link prefix). */
+/** Version of the shared-state schema (the `v` field and the link's `v<version>.` prefix). */
 export const SCHEMA_VERSION = 2 as const;
 
 const CORE_LIMITS = CATALOGUE.limits;
@@ -329,14 +329,62 @@ export function issuePath(issue: v.BaseIssue<unknown>): string {
   return out;
 }
 
-/** One sentence from valibot's issues: the first issue, with where it is. */
+/** What one item of a list is called, by the list's field name. */
+const ITEM_NAMES: Record<string, string> = {
+  rods: 'rod',
+  terms: 'term',
+  noTouch: 'must-not-touch node',
+  genome: 'gene',
+  entries: 'entry',
+  elites: 'elite',
+  presets: 'preset',
+  targets: 'target',
+};
+
+/**
+ * Where an issue is, in words a person reads ("entry 3, rod 1"), not as a schema path
+ * ("entries[2].state.config.figure.rods[0].mass"): the numbered items on the way, counted
+ * from 1. Empty when the issue is about no numbered item (its message names the field).
+ */
+export function issuePlace(issue: v.BaseIssue<unknown>): string {
+  const parts: string[] = [];
+  let parent = '';
+  for (const item of issue.path ?? []) {
+    const key = (item as { key?: unknown }).key;
+    if (typeof key === 'number') parts.push(`${ITEM_NAMES[parent] ?? 'item'} ${key + 1}`);
+    else if (typeof key === 'string') parent = key;
+  }
+  return parts.join(', ');
+}
+
+const shown = (x: unknown): string => {
+  if (x === undefined) return 'nothing';
+  if (x === null) return 'null';
+  if (typeof x === 'string') return JSON.stringify(x.length > 24 ? `${x.slice(0, 24)}…` : x);
+  if (typeof x === 'number' || typeof x === 'boolean') return String(x);
+  return Array.isArray(x) ? 'a list' : 'an object';
+};
+
+const unquote = (s: string): string => s.replace(/^"(.*)"$/, '$1');
+
+/** valibot's own wording ("Invalid key: Expected … but received …") in plain words; a schema's own message as it is. */
+function issueMessage(issue: v.BaseIssue<unknown>): string {
+  if (!issue.message.startsWith('Invalid ')) return issue.message;
+  const last = issue.path?.[issue.path.length - 1] as { key?: unknown } | undefined;
+  if (issue.expected === 'never' && typeof last?.key === 'string') return `“${last.key}” is not a field EvoMotion knows`;
+  if (issue.input === undefined && typeof last?.key === 'string') return `the field “${last.key}” is missing`;
+  if (issue.input === undefined && issue.expected?.startsWith('"')) return `the field “${unquote(issue.expected)}” is missing`;
+  const field = typeof last?.key === 'string' ? `“${last.key}” ` : '';
+  return `${field}should be ${issue.expected ? unquote(issue.expected).replace(/\|/g, ' or ') : 'something else'}, not ${shown(issue.input)}`;
+}
+
+/** One sentence from valibot's issues: the first issue, with where it is (no full stop: the caller ends the sentence). */
 export function describeIssues(issues: readonly v.BaseIssue<unknown>[]): string {
   const first = issues[0];
   if (!first) return 'the data does not match the expected form';
-  // "config." adds nothing for a reader: "figure.rods[3].mass" says where.
-  const where = issuePath(first).replace(/^config\./, '');
+  const where = issuePlace(first);
   const more = issues.length > 1 ? ` (and ${issues.length - 1} more problem${issues.length > 2 ? 's' : ''})` : '';
-  return `${where ? `${where}: ` : ''}${first.message}${more}`;
+  return `${where ? `${where}: ` : ''}${issueMessage(first).replace(/[.]+$/, '')}${more}`;
 }
 
 /** Validate anything against a schema; never throws. */

@@ -1,7 +1,7 @@
 /**
  * Shareable links: the whole configuration in the URL.
  *
- *     https://host/path/#share=v1.<base64url(deflate-raw(UTF-8 JSON))>
+ *     https://host/path/#share=v<SCHEMA_VERSION>.<base64url(deflate-raw(UTF-8 JSON))>
  *
  * The JSON is a {@link SharedState} (see ./schema.ts) with the genome, if any, as
  * base64url little-endian doubles (exact bits). The payload lives in the fragment, so it
@@ -31,7 +31,7 @@ export class ShareEncodeError extends Error {
   }
 }
 
-/** The payload alone, `v1.<base64url>` (what the link carries after `#share=`). */
+/** The payload alone, `v<SCHEMA_VERSION>.<base64url>` (what the link carries after `#share=`). */
 export function encodeSharePayload(state: SharedState): string {
   const checked = parseSharedState(state);
   if (!checked.ok) throw new ShareEncodeError(`this configuration cannot be shared: ${checked.error}`);
@@ -65,7 +65,7 @@ export function hasSharePayload(url: string): boolean {
 const fail = (error: string): DecodeResult => ({ ok: false, error });
 
 /**
- * Decodes a link (a full URL, its fragment, or the bare `v1.…` payload). Never throws.
+ * Decodes a link (a full URL, its fragment, or the bare `v2.…` payload). Never throws.
  */
 export function decodeShareUrl(url: string): DecodeResult {
   try {
@@ -87,7 +87,7 @@ function decode(url: string): DecodeResult {
   const payload = findPayload(url);
   if (payload === null) return fail('The link holds no EvoMotion configuration (it has no #share=… part).');
   const m = /^v(\d{1,6})\.(.*)$/s.exec(payload);
-  if (!m) return fail('The link holds no configuration of a known format (it should start with #share=v1.).');
+  if (!m) return fail(`The link holds no configuration of a known format (it should start with #share=v${SCHEMA_VERSION}.).`);
   const version = Number(m[1]);
   const body = m[2]!;
   if (version > SCHEMA_VERSION || version < 1) {
@@ -167,7 +167,7 @@ function findPayload(url: string): string | null {
 }
 
 function safeDecodeComponent(s: string): string {
-  // base64url and "v1." need no escaping; a percent sign would be a mangled link.
+  // base64url and the "v2." prefix need no escaping; a percent sign would be a mangled link.
   if (!s.includes('%')) return s;
   try {
     return decodeURIComponent(s);

@@ -1,7 +1,7 @@
 /**
  * Versions a shared state can differ in, and what the app says about each:
  *
- * - the **schema version** (`v`, also the `v1.` prefix of the link payload): the shape of
+ * - the **schema version** (`v`, also the `v<version>.` prefix of the link payload, e.g. `v2.`): the shape of
  *   the JSON. Older versions are migrated here step by step; a newer one is refused with
  *   a message saying so.
  * - the **physics version** (the core's PHYSICS_VERSION): the simulation results. A link
@@ -52,7 +52,13 @@ export function migrate(version: number, json: unknown): Migrated {
   }
   let value = json as Record<string, unknown>;
   if (value.v !== version) {
-    return { ok: false, error: `the link's prefix says format v${version} but its content says ${describeValue(value.v)}` };
+    return {
+      ok: false,
+      error:
+        value.v === undefined
+          ? `the link's prefix says format v${version} but its content names no format version`
+          : `the link's prefix says format v${version} but its content says ${typeof value.v === 'number' ? `format v${value.v}` : describeValue(value.v)}`,
+    };
   }
   for (let k = version; k < SCHEMA_VERSION; k++) {
     const step = MIGRATIONS[k];

@@ -555,7 +555,8 @@ export function createAtlasView(deps: ViewDeps): Part {
       if (state.catalog && (state.catalog !== prev?.catalog || a.form !== prev?.atlas.form)) fillForm(state.catalog, a.form);
       const s = a.shown;
       const active = atlasActive(s);
-      start.disabled = !state.catalog || active;
+      // A form with a refused field cannot start (the refusal is shown beside it).
+      start.disabled = !state.catalog || active || errors.size > 0;
       stop.disabled = !active || s?.status === 'stopping';
       saveArchive.disabled = !s || s.elites.size === 0;
       svgButton.disabled = !s || s.elites.size === 0;
