@@ -301,6 +301,44 @@ export function createAtlasView(deps: ViewDeps): Part {
     const cell = cellAt(e.target);
     if (cell !== null) session.watchElite(cell);
   });
+  // By keys: the arrows move to the next filled cell that way (up is higher), Home to the
+  // fittest cell, Enter plays the chosen one in Watch.
+  map.addEventListener('keydown', (e) => {
+    const { shown: s, selected } = deps.getState().atlas;
+    if (!s || s.elites.size === 0) return;
+    const step: Record<string, [number, number]> = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] };
+    if (e.key === 'Enter' || e.key === ' ') {
+      e.preventDefault();
+      if (selected !== null && s.elites.has(selected)) session.watchElite(selected);
+      return;
+    }
+    const fittest = (): number => [...s.elites.values()].sort((a, b) => b.fitness - a.fitness || a.cell - b.cell)[0]!.cell;
+    if (e.key === 'Home') {
+      e.preventDefault();
+      dispatch({ type: 'atlas-select', cell: fittest() });
+      return;
+    }
+    const d = step[e.key];
+    if (!d) return;
+    e.preventDefault();
+    if (selected === null || !s.elites.has(selected)) {
+      dispatch({ type: 'atlas-select', cell: fittest() });
+      return;
+    }
+    let [bx, by] = binsOf(s.grid, selected);
+    for (;;) {
+      bx += d[0];
+      by += d[1];
+      if (bx < 0 || by < 0 || bx >= s.grid.x.bins || by >= s.grid.y.bins) return;
+      const cell = by * s.grid.x.bins + bx;
+      if (s.elites.has(cell)) {
+        dispatch({ type: 'atlas-select', cell });
+        return;
+      }
+    }
+  });
+  // "Open archive…" is a button (reachable by Tab, pressed by Enter or Space) for the hidden file input.
+  byId<HTMLButtonElement>('atlas-open-button').addEventListener('click', () => openInput.click());
 
   // --- the chosen cell ---
   const chosen = (): { s: AtlasShown; e: ArchiveElite } | null => {

@@ -301,7 +301,16 @@ export function significanceTable(r: CompareResults, tests: readonly PairTest[] 
     );
   };
   return [
-    el('thead', {}, el('tr', {}, el('th'), ...ranked.map((x) => el('th', { scope: 'col', class: 'vert' }, el('span', {}, x.preset))))),
+    el(
+      'thead',
+      {},
+      el(
+        'tr',
+        {},
+        el('th', { scope: 'col' }, el('span', { class: 'sr-only' }, 'Preset against')),
+        ...ranked.map((x) => el('th', { scope: 'col', class: 'vert' }, el('span', {}, x.preset))),
+      ),
+    ),
     el('tbody', {}, ...ranked.map((a) => el('tr', {}, el('th', { scope: 'row' }, a.preset), ...ranked.map((b) => cell(a, b))))),
     el(
       'caption',
@@ -379,7 +388,7 @@ export function targetsTable(view: FixedTargetView, r: CompareResults): VNode[] 
       el(
         'tr',
         {},
-        el('th'),
+        el('th', { scope: 'col' }, el('span', { class: 'sr-only' }, 'Per target')),
         ...view.targets.flatMap(() => ['runs', 'median evals', 'ERT'].map((t) => el('th', { scope: 'col', class: 'muted small' }, t))),
       ),
     ),

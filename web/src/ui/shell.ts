@@ -16,12 +16,25 @@ export interface Part {
 export function createShell(dispatch: (a: Action) => void): Part {
   const tabs = TABS.map((t) => ({ tab: t, button: byId(`tab-${t}`), view: byId(`view-${t}`) }));
   for (const { tab, button } of tabs) button.addEventListener('click', () => dispatch({ type: 'tab', tab }));
-  // Arrow keys move between tabs (the WAI-ARIA tabs pattern).
+  // The WAI-ARIA tabs pattern: arrow keys move to the next or previous tab (wrapping),
+  // Home and End to the first and last; the tab gets the focus and opens.
   byId('tab-evolve').parentElement!.addEventListener('keydown', (e) => {
-    if (e.key !== 'ArrowLeft' && e.key !== 'ArrowRight') return;
     const i = tabs.findIndex((t) => t.button === document.activeElement);
     if (i < 0) return;
-    const next = tabs[(i + (e.key === 'ArrowRight' ? 1 : tabs.length - 1)) % tabs.length]!;
+    const n = tabs.length;
+    const to =
+      e.key === 'ArrowRight' || e.key === 'ArrowDown'
+        ? (i + 1) % n
+        : e.key === 'ArrowLeft' || e.key === 'ArrowUp'
+          ? (i + n - 1) % n
+          : e.key === 'Home'
+            ? 0
+            : e.key === 'End'
+              ? n - 1
+              : -1;
+    if (to < 0) return;
+    e.preventDefault();
+    const next = tabs[to]!;
     next.button.focus();
     dispatch({ type: 'tab', tab: next.tab as Tab });
   });
@@ -40,6 +53,8 @@ export function createShell(dispatch: (a: Action) => void): Part {
           view.hidden = !on;
         }
         document.body.dataset.tab = state.tab;
+        // Each view opens at its top (not at the scroll position of the one before).
+        if (prev) window.scrollTo({ top: 0, left: 0 });
       }
 
       // Engine status (the foundation's checks read these attributes).

@@ -35,9 +35,31 @@ export function createView(deps: ViewDeps): View {
     createAtlasView(deps),
   ];
   let prev: AppState | null = null;
+  // The button last focused: when a render disables it (Start while the run goes on), the
+  // focus goes to an enabled button of its own row (Pause, Stop), not to the page; when
+  // none is enabled yet (Stop while the run stops), it waits for one, or for the button
+  // itself to come back.
+  let focused: HTMLElement | null = null;
+  document.addEventListener('focusin', (e) => {
+    focused = e.target instanceof HTMLElement ? e.target : null;
+  });
+  const keepFocus = (): void => {
+    const b = focused;
+    if (!(b instanceof HTMLButtonElement)) return;
+    const active = document.activeElement;
+    if (active !== b && active !== document.body && active !== null) return;
+    if (!b.disabled) {
+      if (active !== b && b.isConnected) b.focus({ preventScroll: true });
+      return;
+    }
+    const row = b.parentElement;
+    const next = row ? [...row.querySelectorAll<HTMLButtonElement>(':scope > button')].find((x) => !x.disabled && !x.hidden) : undefined;
+    next?.focus({ preventScroll: true });
+  };
   return {
     render(state) {
       for (const p of parts) p.render(state, prev);
+      keepFocus();
       prev = state;
     },
   };
