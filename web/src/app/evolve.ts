@@ -33,6 +33,8 @@ export interface EvolveRun {
   evalsPerSecond: number;
   curve: LiveCurve;
   best: BestSoFar | null;
+  /** Every improvement of the best, oldest first (at most {@link MAX_IMPROVEMENTS}: the first and the latest). */
+  improvements: BestSoFar[];
   error: string | null;
   /** Wall-clock start and end (ms, `Date.now()`), for the elapsed time. */
   startedAt: number;
@@ -67,6 +69,17 @@ export const DEFAULT_FORM: EvolveForm = {
 
 /** The study's own set-up: Mr. Star-Man's jump with its budget of 40,000 evaluations. */
 export const STUDY_FORM: Partial<EvolveForm> & { budget: number } = { figure: 'star-man', problem: 'jump', budget: 40_000 };
+
+/** Improvements a run keeps for its film strip (the first, and the latest ones). */
+export const MAX_IMPROVEMENTS = 48;
+
+/** `list` with `best` added when it improves on the last; the first is always kept. */
+export function withImprovement(list: readonly BestSoFar[], best: BestSoFar): BestSoFar[] {
+  const last = list[list.length - 1];
+  if (!Number.isFinite(best.fitness) || (last && last.fitness >= best.fitness)) return list as BestSoFar[];
+  const next = [...list, best];
+  return next.length > MAX_IMPROVEMENTS ? [next[0]!, ...next.slice(next.length - MAX_IMPROVEMENTS + 1)] : next;
+}
 
 export const initialEvolve: EvolveState = { form: DEFAULT_FORM, run: null, started: 0 };
 
@@ -107,6 +120,7 @@ export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveSt
         evalsPerSecond: 0,
         curve: emptyCurve(spec.budget),
         best: null,
+        improvements: [],
         error: null,
         startedAt: action.at,
         endedAt: null,
@@ -134,7 +148,9 @@ export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveSt
       return withRun(state, action.id, (run) => ({ ...run, curve: appendCurve(run.curve, action.start, action.values) }));
     case 'evolve-best':
       return withRun(state, action.id, (run) =>
-        run.best && run.best.fitness >= action.best.fitness ? run : { ...run, best: action.best },
+        run.best && run.best.fitness >= action.best.fitness
+          ? run
+          : { ...run, best: action.best, improvements: withImprovement(run.improvements, action.best) },
       );
     case 'evolve-paused':
       return withRun(state, action.id, (run) => (run.status === 'running' ? { ...run, status: 'paused', pausedAt: action.at } : run));
@@ -148,6 +164,7 @@ export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveSt
       const r = action.result;
       return withRun(state, r.id, (run) => {
         const valid = r.bestGenome.length > 0 && Number.isFinite(r.bestFitness);
+        const best = valid ? { genome: r.bestGenome, fitness: r.bestFitness, evaluations: r.evaluations } : run.best;
         return {
           ...run,
           status: r.stopped ? 'stopped' : 'done',
@@ -155,7 +172,8 @@ export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveSt
           bestFitness: r.bestFitness,
           invalid: r.invalid,
           curve: appendCurve(run.curve, 0, r.curve),
-          best: valid ? { genome: r.bestGenome, fitness: r.bestFitness, evaluations: r.evaluations } : run.best,
+          best,
+          improvements: best && valid ? withImprovement(run.improvements, best) : run.improvements,
           endedAt: action.at,
           ...unpause(run, action.at),
         };

@@ -172,7 +172,12 @@ export function restoredFrom(raw: unknown, physicsVersion: number): Restored | n
     const bestOk = kr.best === null || (kr.best && isF64(kr.best.genome) && typeof kr.best.fitness === 'number');
     if (values && bestOk) {
       const curve = appendCurve(emptyCurve(Math.max(kr.budget, values.length)), 0, values);
-      run = { ...kr, curve };
+      const improvements = Array.isArray(kr.improvements)
+        ? kr.improvements.filter((b) => b && isF64(b.genome) && typeof b.fitness === 'number' && typeof b.evaluations === 'number')
+        : kr.best
+          ? [kr.best]
+          : [];
+      run = { ...kr, curve, improvements };
       if (!isEnded(kr.status)) {
         run = { ...run, status: 'stopped', endedAt: when, pausedAt: null, evalsPerSecond: 0 };
         notices.push(

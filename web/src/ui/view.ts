@@ -9,6 +9,7 @@ import type { Lens } from '../render/lens';
 import { createAtlasView } from './atlas';
 import { createCompareView } from './compare';
 import { createEvolveView } from './evolve';
+import { createFilmStrip } from './film';
 import type { Session } from './session';
 import { createShell, type Part } from './shell';
 import { createWatchView } from './watch';
@@ -33,6 +34,7 @@ export function createView(deps: ViewDeps): View {
     createWatchView(deps),
     createCompareView(deps),
     createAtlasView(deps),
+    createFilmStrip(deps),
   ];
   let prev: AppState | null = null;
   // The button last focused: when a render disables it (Start while the run goes on), the
