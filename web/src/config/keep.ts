@@ -191,7 +191,8 @@ export function mountKeeper(deps: KeeperDeps, db: Promise<ResultsDb | null>): Ke
       const raw = storage?.getItem(WORK_KEY);
       const work = raw && catalog ? parseWork(JSON.parse(raw), catalog) : null;
       if (work) {
-        deps.dispatch({ type: 'keep-work', work });
+        // A link opened at startup shows its own view, not the one the last visit ended on.
+        deps.dispatch({ type: 'keep-work', work: s.share.link === 'opened' ? { ...work, tab: s.tab } : work });
         const fig = getState().editor.figure;
         const h = work.editor && fig && work.editor.figureKey === canonicalJson(fig.json) ? parseSavedHistory(work.editor.history) : null;
         if (h && deps.editor) deps.editor.restore(h);

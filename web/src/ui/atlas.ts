@@ -301,8 +301,9 @@ export function createAtlasView(deps: ViewDeps): Part {
     const cell = cellAt(e.target);
     if (cell !== null) session.watchElite(cell);
   });
-  // By keys: the arrows move to the next filled cell that way (up is higher), Home to the
-  // fittest cell, Enter plays the chosen one in Watch.
+  // By keys: the map is a Tab stop; the arrows move to the next filled cell that way (up is
+  // higher), Home to the fittest cell, Enter plays the chosen one in Watch.
+  map.tabIndex = 0;
   map.addEventListener('keydown', (e) => {
     const { shown: s, selected } = deps.getState().atlas;
     if (!s || s.elites.size === 0) return;

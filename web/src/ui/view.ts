@@ -45,6 +45,10 @@ export function createView(deps: ViewDeps): View {
   document.addEventListener('focusin', (e) => {
     focused = e.target instanceof HTMLElement ? e.target : null;
   });
+  // The user moved the focus away (a click elsewhere): nothing to keep.
+  document.addEventListener('focusout', (e) => {
+    if (e.target === focused && !(focused instanceof HTMLButtonElement && focused.disabled)) focused = null;
+  });
   const keepFocus = (): void => {
     const b = focused;
     if (!(b instanceof HTMLButtonElement)) return;
