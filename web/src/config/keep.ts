@@ -89,7 +89,16 @@ const workOf = (s: AppState, editor: KeeperDeps['editor'], now: number): KeptWor
   tab: s.tab,
   compare: { form: s.compare.form, hidden: s.compare.hidden, logX: s.compare.logX, targets: s.compare.targets },
   atlas: { form: s.atlas.form },
-  editor: editor && s.editor.figure ? { figureKey: canonicalJson(s.editor.figure.json), history: editor.saved() } : null,
+  editor: editor && s.editor.figure ? { figureKey: canonicalJson(s.editor.figure.json), history: trimmed(editor.saved()) } : null,
+});
+
+/** Undo steps kept across a reload on each side of the present (localStorage is small and shared by the tabs). */
+export const KEPT_UNDO_STEPS = 50;
+
+const trimmed = (h: SavedHistory): SavedHistory => ({
+  past: h.past.slice(-KEPT_UNDO_STEPS),
+  present: h.present,
+  future: h.future.slice(-KEPT_UNDO_STEPS),
 });
 
 const resultParts = (s: AppState): unknown[] => [
