@@ -82,9 +82,7 @@ test('save a figure and a controller, reload, find them, open one, export, impor
   ];
   writeFileSync(`${ARTIFACTS}/gallery-hostile.json`, JSON.stringify(hostile));
   await page.getByTestId('gallery-import-file').setInputFiles(`${ARTIFACTS}/gallery-hostile.json`);
-  await expect(page.getByTestId('gallery-status')).toContainText(
-    'Imported 1 entry; 1 refused — Entry 1: name: the entry name contains markup',
-  );
+  await expect(page.getByTestId('gallery-status')).toContainText('Imported 1 entry; 1 refused — Entry 1: the entry name contains markup');
   await expect(gallery).toHaveAttribute('data-count', '3');
   expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
   expect(await page.locator('img[src="x"]').count()).toBe(0);
