@@ -9,8 +9,10 @@
 //! (b) run closed loop at dt/`refine` (the controller choosing again): the fitness change and
 //!     the first tick whose rule choice differs from the motion at dt.
 //!
-//! Run: `cargo run --release --example step_study -- [budget] [model] [refine] [seeds] [dt ms]`
-//! (defaults: 4000 evaluations, `dynamic` (or `kinematic`), 10, 2 seeds, the default step) — five presets ×
+//! Run: `cargo run --release --example step_study -- [budget] [model] [refine] [seeds] [dt ms]
+//! [fixture.json]` (defaults: 4000 evaluations, `dynamic` (or `kinematic`), 10, 2 seeds, the
+//! default step; with a fixture path the best controllers are written there, as
+//! `tests/golden/evolved-dynamic.json` that tests/dynamic.rs audits) — five presets ×
 //! jump, walk and leap × seeds, on two threads. Prints a row per motion and a summary per
 //! problem.
 
@@ -23,6 +25,7 @@ const PRESETS: [&str; 5] = ["SPHC-1", "EP2-1", "SHC", "SSGA-1", "GGA-1"];
 const PROBLEMS: [&str; 3] = ["jump", "walk", "leap"];
 
 struct Row {
+    genome: Vec<f64>,
     problem: &'static str,
     preset: &'static str,
     seed: u64,
@@ -124,6 +127,7 @@ fn main() {
                             .position(|(a, b)| a != b)
                             .map(|k| k as f64 * coarse.config.physics.control_interval);
                         out.push(Row {
+                            genome: g.clone(),
                             problem,
                             preset,
                             seed,
@@ -142,6 +146,23 @@ fn main() {
             .collect();
         handles.into_iter().flat_map(|h| h.join().expect("a worker")).collect()
     });
+    if let Some(path) = args.get(6) {
+        let controllers: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "problem": r.problem, "preset": r.preset, "seed": r.seed,
+                    "fitness": r.fitness, "genome": r.genome,
+                })
+            })
+            .collect();
+        let fixture = serde_json::json!({
+            "about": "Best controllers evolved on the strength-limited model by examples/step_study.rs; tests/dynamic.rs audits them.",
+            "model": model, "budget": budget, "dt": dt, "controllers": controllers,
+        });
+        std::fs::write(path, serde_json::to_string_pretty(&fixture).expect("json") + "\n")
+            .expect("the fixture is written");
+    }
     println!("## {model:?} model, dt = {} ms, {budget} evaluations, audited at dt/{refine}", dt * 1e3);
     println!("| problem | preset | seed | fitness | (a) open loop | change | first 1 s change | paths part at | (b) closed loop | change | rule first differs at |");
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");

@@ -207,3 +207,32 @@ fn open_loop_replay_of_a_motions_rules_is_the_motion() {
         }
     }
 }
+
+/// The best controllers of the two-part convergence study on this model
+/// (`tests/golden/evolved-dynamic.json`: five presets × jump, walk and leap × two seeds,
+/// 4,000 evaluations each; regenerate with `cargo run --release --example step_study --
+/// 4000 dynamic 10 2 2.5 ../tests/golden/evolved-dynamic.json`), audited step by step.
+#[test]
+fn evolved_controllers_of_the_study_keep_the_books_and_the_bounds() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/golden/evolved-dynamic.json");
+    let fixture: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("tests/golden/evolved-dynamic.json"))
+            .expect("json");
+    let controllers = fixture["controllers"].as_array().expect("controllers");
+    assert!(controllers.len() >= 30, "five presets × three problems × two seeds");
+    for c in controllers {
+        let problem = c["problem"].as_str().expect("a problem");
+        let fitness = problems::all().into_iter().find(|p| p.0 == problem).expect("a known problem").2;
+        let physics = dynamic(PhysicsSettings { dt: fixture["dt"].as_f64().expect("dt"), ..Default::default() });
+        let scenario = Scenario::new(Config { figure: presets::star_man(), physics, fitness }).expect("valid");
+        let genome: Vec<f64> =
+            c["genome"].as_array().expect("a genome").iter().map(|g| g.as_f64().expect("a gene")).collect();
+        let what = format!("{problem} {} seed {}", c["preset"], c["seed"]);
+        let e = scenario.evaluate_observed(&genome, |w| check_step(w, &what));
+        assert_eq!(e.fitness, c["fitness"].as_f64().expect("a fitness"), "{what}: the recorded fitness");
+        let stats = evomotion_core::audit::motion_stats(&scenario, &genome);
+        assert!(stats.energy_residual <= 1e-9 && stats.contact_work <= 1e-9, "{what}: {stats:?}");
+        assert!(stats.strength_ratio <= 1.0 + 1e-9, "{what}: take-off {} × the strength bound", stats.strength_ratio);
+        assert!(stats.window_force <= 20.0, "{what}: {} body weights over 20 ms", stats.window_force);
+    }
+}
