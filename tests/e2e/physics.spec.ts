@@ -2,7 +2,8 @@
  * The physics editor in headless Chromium: choosing the strength-limited model and a
  * figure's strength in the Editor changes what the Evolve view's workers simulate (the same
  * bits as the core in Node with those settings), travels in the share link, and a value
- * outside the core's range is refused with the range while the last accepted one stays.
+ * outside the core's range is refused with the range while the last accepted one stays; a
+ * reload keeps the choice.
  */
 import { expect, test } from '@playwright/test';
 import { collectErrors, debug, nodeRun, openApp } from './helpers';
@@ -43,5 +44,12 @@ test('the Editor chooses the physics model and the strength; runs and links foll
   );
   expect(shared.model).toBe('dynamic');
   expect(shared.jointStrength).toBe(0.5);
+
+  // A reload keeps the choice: the Editor shows it and the form runs on it.
+  await page.reload();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
+  await page.getByRole('tab', { name: 'Editor' }).click();
+  await expect(page.getByTestId('physics-model')).toHaveValue('dynamic');
+  await expect(page.getByTestId('physics-jointStrength')).toHaveValue('0.5');
   expect(errors).toEqual([]);
 });
