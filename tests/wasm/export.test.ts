@@ -1,10 +1,13 @@
 /**
  * The exports read back by the tools their users rely on: three.js's BVHLoader and
- * GLTFLoader (evaluated with three's AnimationMixer) and the Khronos glTF-Validator. The
+ * GLTFLoader (evaluated with three's AnimationMixer), the Khronos glTF-Validator, and
+ * resvg rendering the strobe picture (the poses and the centre of mass's path drawn where
+ * the trace puts them). The
  * joint positions they give at sampled times must match the core's trace (real WASM build
  * in Node): 1e-6 m for formats that keep doubles, 1e-4 m through 32-bit floats.
  */
 import * as pkg from '@core/evomotion_core.js';
+import { Resvg } from '@resvg/resvg-js';
 import { type AnimationClip, AnimationMixer, LoopOnce, type Object3D, Vector3 } from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
@@ -12,7 +15,9 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { loadSource, type MotionSource } from '../../cli/export-source';
 import { writeBvh } from '../../web/src/export/bvh';
 import { writeGlb } from '../../web/src/export/gltf';
+import { comPath } from '../../web/src/export/index';
 import { checkSampling, childrenOf, type Motion, sampleMotion, tipHasJoint } from '../../web/src/export/motion';
+import { writeStrobe } from '../../web/src/export/strobe';
 import { parseTrace, type Trace } from '../../web/src/render/trace';
 import { loadCoreNode } from '../../web/src/wasm/node';
 
@@ -172,6 +177,81 @@ describe('glTF read by the Khronos glTF-Validator and three.js GLTFLoader', () =
       const err = maxError(m, c.trace, gltf.scene, mixer, nodes, sampled(m));
       console.log(`glTF ${c.name}: ${m.times.length} frames, largest joint error ${err.toExponential(2)} m (32-bit floats)`);
       expect(err).toBeLessThan(1e-4);
+    }
+  });
+});
+
+describe('the strobe picture rendered by resvg', () => {
+  it('draws every sampled pose’s joints and the centre of mass’s path where the trace puts them', () => {
+    for (const c of cases) {
+      const everyMs = 200;
+      const m = sampleMotion(c.trace, c.source.config.figure, { fps: 1000 / everyMs, from: 0, to: c.trace.duration });
+      const path = comPath(c.trace, 0, c.trace.duration);
+      const pic = writeStrobe(m, { everyMs, path });
+      const img = new Resvg(pic.svg, { font: { loadSystemFonts: true, defaultFontFamily: 'DejaVu Sans' }, fitTo: { mode: 'original' } }).render();
+      expect([img.width, img.height]).toEqual([pic.width, pic.height]);
+      const px = img.pixels;
+      const { scale, x0, y1 } = pic.view;
+      const at = (x: number, y: number): [number, number] => [(x - x0) * scale, (y1 - y) * scale];
+      const rgb = (p: [number, number]): [number, number, number] => {
+        const i = 4 * (Math.floor(p[1]) * img.width + Math.floor(p[0]));
+        return [px[i]!, px[i + 1]!, px[i + 2]!];
+      };
+      // The picture's two backgrounds: white sky, #eef2f7 below the ground line.
+      const [, gy] = at(0, 0);
+      const background = (p: [number, number]): [number, number, number] => (p[1] < gy ? [255, 255, 255] : [0xee, 0xf2, 0xf7]);
+      const differs = (p: [number, number]): number => Math.max(...rgb(p).map((v, i) => Math.abs(v - background(p)[i]!)));
+      // The check sees background where nothing is drawn: the sky's top corners.
+      expect(differs([1.5, 1.5])).toBe(0);
+      expect(differs([pic.width - 1.5, 1.5])).toBe(0);
+      // Every node of every pose (the first, faintest, at 12 % opacity) is drawn, unless a
+      // later pose covers it: later poses are drawn over earlier ones, their rods outlined
+      // in white (at most 8 + 3 px wide, so 6.5 px either side of a rod with a margin).
+      const poses = m.nodes.map((nodes) => Array.from({ length: m.rig.nodeCount }, (_, n) => at(nodes[2 * n]!, nodes[2 * n + 1]!)));
+      const toSegment = (p: [number, number], a: [number, number], b: [number, number]): number => {
+        const [dx, dy] = [b[0] - a[0], b[1] - a[1]];
+        const u = Math.max(0, Math.min(1, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy || 1)));
+        return Math.hypot(p[0] - a[0] - u * dx, p[1] - a[1] - u * dy);
+      };
+      const covered = (k: number, p: [number, number]): boolean =>
+        poses.slice(k + 1).some((q) => m.rig.order.some((r) => toSegment(p, q[m.rig.base[r]!]!, q[m.rig.tip[r]!]!) < 6.5));
+      let faintest = 255;
+      let drawn = 0;
+      poses.forEach((pts, k) => {
+        pts.forEach((p, n) => {
+          if (covered(k, p)) return;
+          const d = differs(p);
+          expect(d, `pose ${k} node ${n}`).toBeGreaterThan(10);
+          faintest = Math.min(faintest, d);
+          drawn++;
+        });
+      });
+      expect(drawn).toBeGreaterThanOrEqual(m.rig.nodeCount);
+      for (const [n, p] of poses.at(-1)!.entries()) expect(differs(p), `last pose node ${n}`).toBeGreaterThan(100);
+      // The centre of mass's path is orange (#f97316) at every trace frame, except within
+      // the white rim of the dots marking it at the poses (r = 3 px, drawn over it).
+      const orange = (p: [number, number]): boolean => {
+        const [r, g, b] = rgb(p);
+        return r > 200 && r - b > 140 && g > 70 && g < 170;
+      };
+      const dots = m.com.map((q) => at(q[0]!, q[1]!));
+      let onPath = 0;
+      for (let i = 0; i + 1 < path.length; i += 2) {
+        const p = at(path[i]!, path[i + 1]!);
+        const rim = dots.some((d) => {
+          const r = Math.hypot(d[0] - p[0], d[1] - p[1]);
+          return r > 1.5 && r < 4.5;
+        });
+        if (rim) continue;
+        expect(orange(p), `path point ${i / 2} at ${p.map((v) => v.toFixed(1)).join(', ')} px: ${rgb(p).join(',')}`).toBe(true);
+        onPath++;
+      }
+      for (const [k, d] of dots.entries()) expect(orange(d), `centre of mass at pose ${k}`).toBe(true);
+      console.log(
+        `strobe ${c.name}: ${pic.width}×${pic.height} px, ${drawn} of ${m.times.length * m.rig.nodeCount} pose nodes uncovered by later poses, all drawn (faintest ${faintest}/255 off the background), centre of mass orange at ${onPath} of ${path.length / 2} trace frames and all ${dots.length} pose dots`,
+      );
+      // (A figure at rest keeps its centre of mass under one dot: the jump's checks 28.)
+      expect(onPath).toBeGreaterThan(20);
     }
   });
 });

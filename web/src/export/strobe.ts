@@ -20,11 +20,16 @@ export interface StrobeOptions {
   path: ArrayLike<number>;
 }
 
+/** The strobe and the transform it was drawn with: px = (x − x0)·scale, py = (y1 − y)·scale (y down). */
+export interface StrobePicture extends Picture {
+  view: { scale: number; x0: number; y1: number };
+}
+
 const MARGIN = 0.3;
 const CAPTION = 34;
 const MIN_WIDTH = 760;
 
-export function writeStrobe(m: Motion, o: StrobeOptions): Picture {
+export function writeStrobe(m: Motion, o: StrobeOptions): StrobePicture {
   const e = motionExtent(m);
   for (let i = 0; i + 1 < o.path.length; i += 2) {
     e.minX = Math.min(e.minX, o.path[i]!);
@@ -87,5 +92,5 @@ export function writeStrobe(m: Motion, o: StrobeOptions): Picture {
   }
   const caption = `${m.name} · t = ${m.from.toFixed(2)}–${m.times.at(-1)!.toFixed(2)} s · a pose every ${o.everyMs} ms, older ones fainter · orange: the centre of mass${m.valid ? '' : ' · the simulation turned invalid'}`;
   parts.push(`<text x="12" y="${plot + 22}" font-size="13" fill="#334155">${escapeXml(caption)}</text>`, '</svg>');
-  return { svg: parts.join('\n'), width, height };
+  return { svg: parts.join('\n'), width, height, view: { scale: s, x0, y1 } };
 }
