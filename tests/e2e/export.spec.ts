@@ -2,11 +2,14 @@
  * Motion export in the app: a study's walk opened from a share link, exported from Watch
  * (and the Gallery) as the user would, and each file read back by a real consumer —
  * lottie-web rendering frames in this Chromium, three.js's BVHLoader, the Khronos
- * glTF-Validator, the sprite sheet's PNG decoded by the browser at the size its frame map
- * names — with joint positions compared to the core's trace computed in Node.
+ * glTF-Validator, Phaser loading the sprite sheet as a texture atlas and drawing its frames,
+ * the strobe PNG decoded by the browser against resvg's rendering of the strobe SVG — with
+ * joint positions compared to the core's trace computed in Node.
  */
 import { readFileSync } from 'node:fs';
 import { expect, type Page, test } from '@playwright/test';
+import { Resvg } from '@resvg/resvg-js';
+import type * as PhaserTypes from 'phaser';
 // @ts-expect-error gltf-validator ships no types
 import * as validator from 'gltf-validator';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
@@ -15,6 +18,7 @@ import { parseSharedState, SCHEMA_VERSION } from '../../web/src/config/schema';
 import { encodeShareUrl } from '../../web/src/config/share';
 import { lottieView } from '../../web/src/export/lottie';
 import { sampleMotion } from '../../web/src/export/motion';
+import { writeSprites } from '../../web/src/export/sprites';
 import { parseTrace, type Trace } from '../../web/src/render/trace';
 import { ARTIFACTS, collectErrors, nodeCore, openApp } from './helpers';
 
@@ -144,7 +148,7 @@ test('Watch exports Lottie that lottie-web plays with the trace’s joint positi
   expect(errors).toEqual([]);
 });
 
-test('Watch shows the strobe and exports it, BVH, glTF and a sprite sheet; bad choices are named', async ({ page }) => {
+test('Watch shows the strobe and exports it, BVH and glTF; bad choices are named', async ({ page }) => {
   const errors = collectErrors(page);
   await openWalk(page);
   await page.locator('#watch-follow').uncheck();
@@ -173,9 +177,64 @@ test('Watch shows the strobe and exports it, BVH, glTF and a sprite sheet; bad c
   }
 
   const [svg] = await exportFromWatch(page, 'strobe-svg', '100', '0', '3');
-  expect(readFileSync(svg!, 'utf8')).toContain('a pose every 100 ms');
-  const [png] = await exportFromWatch(page, 'strobe-png', '200', '0', '5');
+  const svgText = readFileSync(svg!, 'utf8');
+  expect(svgText).toContain('a pose every 100 ms');
+  const [png] = await exportFromWatch(page, 'strobe-png', '100', '0', '3');
   expect(readFileSync(png!).subarray(1, 4).toString()).toBe('PNG');
+  // The PNG is the SVG's picture: decoded by the browser, it matches resvg's rendering of
+  // the SVG file (another renderer: antialiasing and glyphs differ a little) and
+  // Chromium's own, at the same size.
+  const resvg = new Resvg(svgText, { font: { loadSystemFonts: true, defaultFontFamily: 'DejaVu Sans' }, fitTo: { mode: 'original' } })
+    .render()
+    .asPng();
+  const diff = await page.evaluate(
+    async ({ png, resvg, svg }) => {
+      const pixels = async (src: string): Promise<ImageData> => {
+        const img = new Image();
+        img.src = src;
+        await img.decode();
+        const c = document.createElement('canvas');
+        c.width = img.naturalWidth;
+        c.height = img.naturalHeight;
+        const ctx = c.getContext('2d')!;
+        ctx.drawImage(img, 0, 0);
+        return ctx.getImageData(0, 0, c.width, c.height);
+      };
+      const a = await pixels(`data:image/png;base64,${png}`);
+      const compare = (b: ImageData) => {
+        if (b.width !== a.width || b.height !== a.height) return { size: [b.width, b.height], mean: 255, off: 1 };
+        let sum = 0;
+        let off = 0;
+        for (let i = 0; i < a.data.length; i += 4) {
+          let worst = 0;
+          for (let ch = 0; ch < 4; ch++) {
+            const d = Math.abs(a.data[i + ch]! - b.data[i + ch]!);
+            sum += d;
+            worst = Math.max(worst, d);
+          }
+          if (worst > 64) off++;
+        }
+        return { size: [b.width, b.height], mean: sum / a.data.length, off: off / (a.width * a.height) };
+      };
+      return {
+        size: [a.width, a.height],
+        resvg: compare(await pixels(`data:image/png;base64,${resvg}`)),
+        chromium: compare(await pixels(`data:image/svg+xml;base64,${btoa(unescape(encodeURIComponent(svg)))}`)),
+      };
+    },
+    { png: readFileSync(png!).toString('base64'), resvg: Buffer.from(resvg).toString('base64'), svg: svgText },
+  );
+  const [w, h] = [Number(/width="(\d+)"/.exec(svgText)![1]), Number(/height="(\d+)"/.exec(svgText)![1])];
+  console.log(
+    `strobe PNG (${diff.size.join('×')} px) against the SVG rendered by resvg: mean difference ${diff.resvg.mean.toFixed(3)}/255, ` +
+      `${(100 * diff.resvg.off).toFixed(3)} % of pixels off by more than 64; by Chromium: ${diff.chromium.mean.toFixed(3)}/255, ${(100 * diff.chromium.off).toFixed(3)} %`,
+  );
+  expect(diff.size).toEqual([w, h]);
+  expect(diff.resvg.size).toEqual([w, h]);
+  expect(diff.resvg.mean).toBeLessThan(1.5);
+  expect(diff.resvg.off).toBeLessThan(0.01);
+  expect(diff.chromium.mean).toBeLessThan(0.5);
+  expect(diff.chromium.off).toBeLessThan(0.001);
 
   const [bvh] = await exportFromWatch(page, 'bvh', '50', '1', '2');
   const { clip } = new BVHLoader().parse(readFileSync(bvh!, 'utf8'));
@@ -187,54 +246,194 @@ test('Watch shows the strobe and exports it, BVH, glTF and a sprite sheet; bad c
   expect(report.issues.numErrors).toBe(0);
   expect(report.issues.numWarnings).toBe(0);
 
+  await page.locator('#watch').screenshot({ path: `${ARTIFACTS}/export-watch.png` });
+  expect(errors).toEqual([]);
+});
+
+test('Watch’s sprite sheet loads in Phaser as a texture atlas; the frames it draws put the joints where the trace does', async ({
+  page,
+  browser,
+}) => {
+  const errors = collectErrors(page);
+  await openWalk(page);
   const [sheet, map] = await exportFromWatch(page, 'sprites', '10', '0', '2');
-  const atlas = JSON.parse(readFileSync(map!, 'utf8')) as {
-    frames: Record<string, { frame: { x: number; y: number; w: number; h: number } }>;
+  // What the exporter meant: the same sampling and sheet in Node.
+  const m = sampleMotion(trace, source.config.figure, { fps: 10, from: 0, to: 2 });
+  const intended = JSON.parse(writeSprites(m, { image: sheet!.slice(`${ARTIFACTS}/export-`.length) }).json) as {
+    frames: Record<string, { frame: { x: number; y: number; w: number; h: number }; pivot: { x: number; y: number } }>;
     meta: { image: string; size: { w: number; h: number } };
   };
-  expect(Object.keys(atlas.frames)).toHaveLength(21);
-  expect(sheet!.endsWith(atlas.meta.image)).toBe(true);
-  const size = await page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    return { w: img.naturalWidth, h: img.naturalHeight };
-  }, readFileSync(sheet!).toString('base64'));
-  expect(size).toEqual(atlas.meta.size);
-  // As a game draws a frame: the frame map's rectangle of the sheet, placed by its pivot on
-  // the ground under the centre of mass. Every node of the trace must land on a drawn dot.
-  type Frame = { frame: { x: number; y: number; w: number; h: number }; pivot: { x: number; y: number } };
-  const meta = (
-    atlas.meta as unknown as { evomotion: { pixelsPerMetre: number; frames: { name: string; time: number; com: [number, number] }[] } }
-  ).evomotion;
-  const probes = meta.frames.flatMap(({ name, time, com }) => {
-    const f = (atlas.frames as unknown as Record<string, Frame>)[name]!;
+  const base = intended.meta.image.replace(/\.png$/, '');
+  const names = Object.keys(intended.frames);
+  expect(names).toHaveLength(21);
+
+  // Phaser in a page of its own, from node_modules, with the two files as a game serves them.
+  const other = await (await browser.newContext()).newPage();
+  const pageErrors = collectErrors(other);
+  const files: Record<string, [string, Buffer]> = {
+    '/': ['text/html', Buffer.from('<!doctype html><html><body style="margin:0"></body></html>')],
+    '/phaser.min.js': ['text/javascript', readFileSync('node_modules/phaser/dist/phaser.min.js')],
+    '/walk.png': ['image/png', readFileSync(sheet!)],
+    '/walk.json': ['application/json', readFileSync(map!)],
+  };
+  await other.route('http://game.test/**', async (route) => {
+    const file = files[new URL(route.request().url()).pathname];
+    await (file ? route.fulfill({ contentType: file[0], body: file[1] }) : route.fulfill({ status: 404 }));
+  });
+  await other.goto('http://game.test/');
+  await other.addScriptTag({ url: 'http://game.test/phaser.min.js' });
+  const cell = Object.values(intended.frames)[0]!.frame;
+  // Each frame drawn as a sprite at a place of the test's choosing, in a grid of slots.
+  const columns = 7;
+  const slot = { w: cell.w + 24, h: cell.h + 24 };
+  const places = names.map((_, k) => ({
+    x: (k % columns) * slot.w + Math.round(slot.w / 2),
+    y: Math.floor(k / columns) * slot.h + cell.h + 4,
+  }));
+  const read = (await other.evaluate(
+    ({ base, fps, count, places, width, height }) =>
+      new Promise<unknown>((resolve, reject) => {
+        const Phaser = (window as unknown as { Phaser: typeof PhaserTypes }).Phaser;
+        const game = new Phaser.Game({
+          type: Phaser.CANVAS,
+          width,
+          height,
+          backgroundColor: '#000000',
+          banner: false,
+          audio: { noAudio: true },
+          scale: { mode: Phaser.Scale.NONE },
+          scene: {
+            preload(this: PhaserTypes.Scene) {
+              this.load.on('loaderror', (f: { key: string }) => reject(new Error(`Phaser could not load ${f.key}`)));
+              this.load.atlas('walk', 'walk.png', 'walk.json');
+            },
+            create(this: PhaserTypes.Scene) {
+              const texture = this.textures.get('walk');
+              const names: string[] = texture.getFrameNames();
+              const frames = names.map((n) => {
+                const f = texture.get(n);
+                return {
+                  name: f.name,
+                  x: f.cutX,
+                  y: f.cutY,
+                  w: f.cutWidth,
+                  h: f.cutHeight,
+                  customPivot: f.customPivot,
+                  pivot: [f.pivotX, f.pivotY],
+                };
+              });
+              const anim = this.anims.create({
+                key: 'walk',
+                frames: this.anims.generateFrameNames('walk', { prefix: `${base}_`, suffix: '.png', start: 0, end: count - 1, zeroPad: 4 }),
+                frameRate: fps,
+              });
+              if (!anim) throw new Error('Phaser made no animation');
+              const sprites = anim.frames.map((af, k) => this.add.sprite(places[k]!.x, places[k]!.y, 'walk', af.textureFrame));
+              const origins = sprites.map((s) => ({
+                frame: s.frame.name,
+                origin: [s.originX, s.originY],
+              }));
+              game.events.once('postrender', () => {
+                const ctx = game.canvas.getContext('2d') as CanvasRenderingContext2D;
+                const px = ctx.getImageData(0, 0, width, height);
+                let bin = '';
+                for (let i = 0; i < px.data.length; i += 4) bin += String.fromCharCode(px.data[i]!);
+                resolve({
+                  source: [texture.source[0]!.width, texture.source[0]!.height],
+                  frames,
+                  meta: (texture.customData as { meta: unknown }).meta,
+                  anim: { frames: anim.frames.map((f) => f.textureFrame), msPerFrame: anim.msPerFrame, duration: anim.duration },
+                  origins,
+                  red: btoa(bin),
+                });
+              });
+            },
+          },
+        });
+      }),
+    { base, fps: 10, count: names.length, places, width: columns * slot.w, height: Math.ceil(names.length / columns) * slot.h },
+  )) as {
+    source: [number, number];
+    frames: { name: string; x: number; y: number; w: number; h: number; customPivot: boolean; pivot: [number, number] }[];
+    meta: { size: { w: number; h: number }; evomotion: { pixelsPerMetre: number; fps: number; frames: { name: string; time: number }[] } };
+    anim: { frames: string[]; msPerFrame: number; duration: number };
+    origins: { frame: string; origin: [number, number] }[];
+    red: string;
+  };
+
+  // The frames Phaser gives are the ones the exporter meant.
+  expect(read.source).toEqual([intended.meta.size.w, intended.meta.size.h]);
+  expect(read.frames.map((f) => f.name).sort()).toEqual([...names].sort());
+  for (const f of read.frames) {
+    const want = intended.frames[f.name]!;
+    expect({ x: f.x, y: f.y, w: f.w, h: f.h }, f.name).toEqual(want.frame);
+    expect(f.customPivot, f.name).toBe(true);
+    expect(f.pivot, f.name).toEqual([want.pivot.x, want.pivot.y]);
+  }
+  expect(read.anim.frames).toEqual(names);
+  expect(read.anim.msPerFrame).toBeCloseTo(100, 9);
+  expect(read.origins.map((o) => o.frame)).toEqual(names);
+  read.origins.forEach((o) => {
+    expect(o.origin).toEqual([intended.frames[o.frame]!.pivot.x, intended.frames[o.frame]!.pivot.y]);
+  });
+  const meta = read.meta.evomotion;
+  expect(meta.pixelsPerMetre).toBe(100);
+  expect(meta.fps).toBe(10);
+  expect(meta.frames.map((f) => f.name)).toEqual(names);
+  meta.frames.forEach((f, k) => {
+    expect(f.time).toBeCloseTo(m.times[k]!, 12);
+  });
+
+  // The joints as Phaser drew them: each node is a light dot (white, or amber on the
+  // ground) on darker rods; its centre is the centroid of red (rods have red ≤ 56), found
+  // near where the trace puts it: the sprite's place (its pivot, on the ground under the
+  // centre of mass) + (x − com x, −y) · pixels per metre. Nodes closer than 10 px to
+  // another node of the same pose are skipped (their dots overlap).
+  const red = Buffer.from(read.red, 'base64');
+  const width = columns * slot.w;
+  const s = meta.pixelsPerMetre;
+  let worst = 0;
+  let checked = 0;
+  let skipped = 0;
+  meta.frames.forEach(({ time }, k) => {
     const want = nodesAt(time);
-    return Array.from({ length: trace.nodeCount }, (_, n) => ({
-      x: f.frame.x + f.pivot.x * f.frame.w + (want[2 * n]! - com[0]) * meta.pixelsPerMetre,
-      y: f.frame.y + f.pivot.y * f.frame.h - want[2 * n + 1]! * meta.pixelsPerMetre,
-    })).concat([{ x: f.frame.x + 1, y: f.frame.y + 1 }]);
+    const f = Math.round(time / 0.01);
+    const comX = trace.frames[f * trace.stride + 2]!;
+    const pts = Array.from({ length: trace.nodeCount }, (_, n) => [
+      places[k]!.x + (want[2 * n]! - comX) * s,
+      places[k]!.y - want[2 * n + 1]! * s,
+    ]);
+    pts.forEach(([x, y], n) => {
+      if (pts.some(([u, v], j) => j !== n && Math.hypot(u! - x!, v! - y!) < 10)) {
+        skipped++;
+        return;
+      }
+      let sw = 0;
+      let sx = 0;
+      let sy = 0;
+      for (let py = Math.floor(y! - 5); py <= Math.ceil(y! + 5); py++) {
+        for (let px = Math.floor(x! - 5); px <= Math.ceil(x! + 5); px++) {
+          if (Math.hypot(px + 0.5 - x!, py + 0.5 - y!) > 5) continue;
+          const w = Math.min(1, Math.max(0, (red[py * width + px]! - 100) / 148));
+          sw += w;
+          sx += w * (px + 0.5);
+          sy += w * (py + 0.5);
+        }
+      }
+      expect(sw, `frame ${k} node ${n}: no dot near (${x!.toFixed(1)}, ${y!.toFixed(1)})`).toBeGreaterThan(10);
+      const err = Math.hypot(sx / sw - x!, sy / sw - y!);
+      worst = Math.max(worst, err);
+      checked++;
+    });
   });
-  const alphas = await page.evaluate(
-    async ({ b64, probes }) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.naturalWidth;
-      c.height = img.naturalHeight;
-      const ctx = c.getContext('2d')!;
-      ctx.drawImage(img, 0, 0);
-      return probes.map((p) => ctx.getImageData(Math.round(p.x), Math.round(p.y), 1, 1).data[3]!);
-    },
-    { b64: readFileSync(sheet!).toString('base64'), probes },
+  console.log(
+    `sprite sheet in Phaser ${await other.evaluate(() => (window as unknown as { Phaser: { VERSION: string } }).Phaser.VERSION)}: ${read.frames.length} frames, ` +
+      `${checked} joints found, largest distance from the trace ${worst.toFixed(3)} px (${((worst / s) * 1000).toFixed(1)} mm at ${s} px/m); ${skipped} skipped (overlapping dots)`,
   );
-  const per = trace.nodeCount + 1;
-  alphas.forEach((a, i) => {
-    if (i % per === trace.nodeCount) expect(a, `cell corner of frame ${Math.floor(i / per)}`).toBe(0);
-    else expect(a, `node ${i % per} of frame ${Math.floor(i / per)}`).toBeGreaterThan(200);
-  });
-  await page.locator('#watch').screenshot({ path: `${ARTIFACTS}/export-watch.png` });
+  expect(checked).toBeGreaterThan((names.length * trace.nodeCount) / 2);
+  expect(worst).toBeLessThan(1);
+  await other.locator('canvas').screenshot({ path: `${ARTIFACTS}/export-sprites-phaser.png` });
+  expect(pageErrors).toEqual([]);
   expect(errors).toEqual([]);
 });
 

@@ -188,7 +188,10 @@ describe('the strobe picture rendered by resvg', () => {
       const m = sampleMotion(c.trace, c.source.config.figure, { fps: 1000 / everyMs, from: 0, to: c.trace.duration });
       const path = comPath(c.trace, 0, c.trace.duration);
       const pic = writeStrobe(m, { everyMs, path });
-      const img = new Resvg(pic.svg, { font: { loadSystemFonts: true, defaultFontFamily: 'DejaVu Sans' }, fitTo: { mode: 'original' } }).render();
+      const img = new Resvg(pic.svg, {
+        font: { loadSystemFonts: true, defaultFontFamily: 'DejaVu Sans' },
+        fitTo: { mode: 'original' },
+      }).render();
       expect([img.width, img.height]).toEqual([pic.width, pic.height]);
       const px = img.pixels;
       const { scale, x0, y1 } = pic.view;
