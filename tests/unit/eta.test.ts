@@ -28,10 +28,19 @@ function rng(seed: number): () => number {
  * ramps up over a run (a search converging). Reports every `reportMs` of simulated time.
  * Returns the snapshots and the time the comparison ended.
  */
-function simulate(kinds: Kind[], runs: number, budget: number, slots: number, order: 'run-major' | 'preset-major', seed = 1, reportMs = 250) {
+function simulate(
+  kinds: Kind[],
+  runs: number,
+  budget: number,
+  slots: number,
+  order: 'run-major' | 'preset-major',
+  seed = 1,
+  reportMs = 250,
+) {
   const rand = rng(seed);
   const jobs: (EtaJob & { k: Kind; exact: number })[] = [];
-  for (const k of kinds) for (let r = 0; r < runs; r++) jobs.push({ id: `${k.name}#${r}`, kind: k.name, evaluations: 0, budget, k, exact: 0 });
+  for (const k of kinds)
+    for (let r = 0; r < runs; r++) jobs.push({ id: `${k.name}#${r}`, kind: k.name, evaluations: 0, budget, k, exact: 0 });
   const run = order === 'preset-major' ? jobs : [...jobs].sort((a, b) => Number(a.id.split('#')[1]) - Number(b.id.split('#')[1]));
   const snapshots: { at: number; jobs: EtaJob[]; done: number }[] = [];
   const total = jobs.length * budget;
@@ -63,7 +72,11 @@ function simulate(kinds: Kind[], runs: number, budget: number, slots: number, or
     if (t - lastReport >= reportMs) {
       lastReport = t;
       const done = jobs.reduce((n, j) => n + j.evaluations, 0);
-      snapshots.push({ at: t, done, jobs: run.map(({ id, kind, evaluations, budget, finished }) => ({ id, kind, evaluations, budget, finished })) });
+      snapshots.push({
+        at: t,
+        done,
+        jobs: run.map(({ id, kind, evaluations, budget, finished }) => ({ id, kind, evaluations, budget, finished })),
+      });
     }
   }
   return { snapshots, end: t, total };
@@ -81,16 +94,14 @@ const STUDY: Kind[] = [
 
 function worstError(kinds: Kind[], runs: number, budget: number, slots: number, order: 'run-major' | 'preset-major', seed = 1, from = 0.1) {
   const { snapshots, end, total } = simulate(kinds, runs, budget, slots, order, seed);
-  const est = new EtaEstimator({ slots, priorSecondsPerEval: 1 / 1800, });
+  const est = new EtaEstimator({ slots, priorSecondsPerEval: 1 / 1800 });
   let worst = 0;
-  let firstAfter10: number | null = null;
   let prev: { at: number; s: number } | null = null;
   let worstJump = 1;
   for (const s of snapshots) {
     const eta = est.observe(s.at, s.jobs).seconds;
     const actual = (end - s.at) / 1000;
     if (s.done >= from * total && actual > 0.5) {
-      firstAfter10 ??= eta;
       worst = Math.max(worst, Math.abs(eta - actual) / actual);
       if (prev) {
         const counted = prev.s - (s.at - prev.at) / 1000;

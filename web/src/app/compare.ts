@@ -306,3 +306,15 @@ export function compareTotals(state: CompareState): { done: number; total: numbe
   }
   return { done, total, perSecond, finished };
 }
+
+/**
+ * The order the jobs are run in: run-major (the first run of every preset, then the
+ * second, …), so every preset's rate is measured early and the time-left estimate
+ * (app/eta.ts) prices the rest from measurements rather than from a guess.
+ */
+export function runOrder<T extends { run: number }>(jobs: readonly T[]): T[] {
+  return jobs
+    .map((j, i) => ({ j, i }))
+    .sort((a, b) => a.j.run - b.j.run || a.i - b.i)
+    .map(({ j }) => j);
+}

@@ -217,7 +217,10 @@ export class EtaEstimator {
   /** The jobs' remaining times laid out on the slots in run order: the last slot's end. */
   private rawSeconds(jobs: readonly EtaJob[]): number {
     const byId = new Map(jobs.map((j) => [j.id, j]));
-    const ordered = [...this.order.map((id) => byId.get(id)).filter((j): j is EtaJob => !!j), ...jobs.filter((j) => !this.order.includes(j.id))];
+    const ordered = [
+      ...this.order.map((id) => byId.get(id)).filter((j): j is EtaJob => !!j),
+      ...jobs.filter((j) => !this.order.includes(j.id)),
+    ];
     const left = ordered.filter((j) => !j.finished && j.evaluations < j.budget);
     if (left.length === 0) return 0;
     // Jobs under way hold their slots first; the queued ones follow in order.

@@ -1,12 +1,14 @@
 /**
  * The Watch view's export buttons: the current frame as PNG, the whole replay as a WebM
- * video (played once at 1×, then the replay settings are put back), and the motion for
+ * video (played once at 1×, then the replay settings are put back), the replay as an
+ * animated GIF (each frame's time drawn on the same canvas and read back), and the motion for
  * animators (BVH, glTF, Lottie, sprite sheet, strobe picture: web/src/export/).
  */
 import { noticeAction, type Action, type AppState } from '../app/state';
 import { h } from '../editor/dom';
 import { mountExportForm } from '../export/panel';
-import { exportPng, exportWebm, RecordingError } from './export';
+import { downloadBlob, exportPng, exportWebm, RecordingError, safeFileName } from './export';
+import { encodeGif } from './gif';
 
 export interface WatchExportDeps {
   getState(): AppState;
@@ -43,7 +45,15 @@ export function mountWatchExport(deps: WatchExportDeps): WatchExport | null {
     'data-action': 'export-webm',
     onclick: () => void record(),
   });
-  transport.append(h('span', { class: 'em-media', role: 'group', 'aria-label': 'Export' }, png, webm));
+  const gif = h('button', {
+    class: 'btn small',
+    type: 'button',
+    text: 'GIF',
+    title: 'Save the whole replay as an animated GIF (for places where video does not play)',
+    'data-action': 'export-gif',
+    onclick: () => void makeGif(),
+  });
+  transport.append(h('span', { class: 'em-media', role: 'group', 'aria-label': 'Export' }, png, webm, gif));
   const form = mountExportForm(
     () => {
       const w = getState().watch;
@@ -96,11 +106,35 @@ export function mountWatchExport(deps: WatchExportDeps): WatchExport | null {
     }
   }
 
+  async function makeGif(): Promise<void> {
+    const w = getState().watch;
+    if (!w.trace || recording) return;
+    const { time, playing } = w;
+    const busy = { resolve: () => {}, started: false };
+    recording = busy;
+    gif.disabled = true;
+    gif.textContent = 'Making GIF…';
+    try {
+      dispatch({ type: 'watch-pause' });
+      const bytes = await encodeGif(canvas!, w.trace.duration, (t) => dispatch({ type: 'watch-seek', time: t }));
+      downloadBlob(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'image/gif' }), safeFileName(title(), 'gif'));
+      notice('info', 'The replay was saved as an animated GIF.');
+    } catch (error) {
+      notice('error', `The GIF could not be made: ${String(error)}`);
+    } finally {
+      recording = null;
+      dispatch({ type: 'watch-seek', time });
+      if (playing) dispatch({ type: 'watch-play' });
+      gif.disabled = false;
+      gif.textContent = 'GIF';
+    }
+  }
+
   return {
     render(state) {
       // The replay played through once (it stops at the end with loop off): the video is done.
       if (recording?.started && !state.watch.playing) recording.resolve();
-      if (!recording) for (const b of [png, webm]) b.disabled = !state.watch.trace;
+      if (!recording) for (const b of [png, webm, gif]) b.disabled = !state.watch.trace;
       if (state.watch.trace !== shown) {
         shown = state.watch.trace;
         form.update();

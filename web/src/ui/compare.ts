@@ -8,7 +8,9 @@
  * on the page the parts {@link planCompareDraw} names, as compare-draw.ts draws them.
  */
 import { parseWhole, type Catalog } from '../app/catalog';
-import { COMPARE_FIELDS, type CompareField, type CompareState, type PresetSelection } from '../app/compare';
+import { COMPARE_FIELDS, type CompareField, type CompareState, compareTotals, type PresetSelection, runOrder } from '../app/compare';
+import { basisText, EtaEstimator } from '../app/eta';
+import * as fmt from '../app/format';
 import type { AppState } from '../app/state';
 import { presetColor } from '../plot/colors';
 import { createCompareChart, type CompareChart } from '../plot/compare';
@@ -21,6 +23,7 @@ import {
   compareResults,
   comparisonTitle,
   controlsOff,
+  WORKER_RATE_GUESS,
   cursorReadout,
   estimateText,
   fixedTargets,
@@ -207,6 +210,31 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     }
   };
 
+  // The time-left estimate of the comparison under way (app/eta.ts), new for each one.
+  let eta: { startedAt: number; est: EtaEstimator } | null = null;
+  const etaText = (s: CompareState): { text: string; basis: string } | null => {
+    if (s.status !== 'running') return null;
+    if (!eta || eta.startedAt !== s.startedAt) {
+      const slots = Math.max(1, deps.getState().poolSize);
+      eta = { startedAt: s.startedAt, est: new EtaEstimator({ slots, priorSecondsPerEval: 1 / WORKER_RATE_GUESS }) };
+    }
+    const e = eta.est.observe(
+      Date.now(),
+      runOrder(s.jobs).map((j) => ({
+        id: j.id,
+        kind: j.preset,
+        evaluations: j.evaluations,
+        budget: j.budget,
+        finished: !!s.results[j.id],
+      })),
+    );
+    const t = compareTotals(s);
+    return {
+      text: `${t.perSecond > 0 ? `${fmt.rate(t.perSecond)} · ` : ''}about ${fmt.duration(e.seconds)} left`,
+      basis: `Time left from ${basisText(e.basis)}; recalled evaluations run about ten times faster, so each preset is priced by its own rate.`,
+    };
+  };
+
   const drawProgress = (s: CompareState, build: boolean): void => {
     if (build) {
       grid.replaceChildren(...jobRows(s.jobs).map(toDom));
@@ -235,7 +263,9 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
     pill.dataset.status = s.status;
     setText(pill, p.pill);
     setText(byId('compare-count'), p.count);
-    setText(byId('compare-eta'), p.eta);
+    const e = etaText(s);
+    setText(byId('compare-eta'), e ? e.text : p.eta);
+    setText(byId('compare-eta-basis'), e ? e.basis : '');
   };
 
   /** Static layer: box plot and tables, from the results alone. */

@@ -6,6 +6,7 @@
 import { configFor, MAX_UI_BUDGET, parseWhole, type Catalog } from '../app/catalog';
 import { curveValues } from '../app/curve';
 import { activeRate, elapsedSeconds, isActive, STUDY_FORM, type EvolveForm, type RunStatus } from '../app/evolve';
+import { basisText, EtaEstimator } from '../app/eta';
 import * as fmt from '../app/format';
 import type { Parallelism } from '../app/jobs';
 import { createLiveChart, type LiveChart } from '../plot/live';
@@ -37,6 +38,22 @@ const writeFlag = (key: string): void => {
 /** Frames per second of the best-so-far preview while a run is going on. */
 const PREVIEW_RUNNING_FPS = 20;
 export function createEvolveView(deps: ViewDeps): Part {
+  // The run's time-left estimate (app/eta.ts), on the run's active clock (pauses left out).
+  let eta: { id: string; evaluations: number; est: EtaEstimator; last: ReturnType<EtaEstimator['observe']> } | null = null;
+  const runEta = (run: NonNullable<ReturnType<ViewDeps['getState']>['evolve']['run']>): ReturnType<EtaEstimator['observe']> => {
+    if (!eta || eta.id !== run.id) {
+      const est = new EtaEstimator({ slots: 1, priorSecondsPerEval: 1 / 1800 });
+      eta = { id: run.id, evaluations: -1, est, last: est.at(0) };
+    }
+    if (eta.evaluations !== run.evaluations) {
+      eta.evaluations = run.evaluations;
+      eta.last = eta.est.observe(elapsedSeconds(run, Date.now()) * 1000, [
+        { id: run.id, kind: 'run', evaluations: run.evaluations, budget: run.budget },
+      ]);
+    }
+    return eta.last;
+  };
+
   const { dispatch, session } = deps;
   const form = byId<HTMLFormElement>('evolve-form');
   const figure = byId<HTMLSelectElement>('evolve-figure');
@@ -246,13 +263,19 @@ export function createEvolveView(deps: ViewDeps): Part {
             : run.status === 'running' && run.evaluations === 0
               ? 'starting…'
               : run.status === 'running'
-                ? fmt.duration(fmt.etaSeconds(run.evaluations, run.budget, rate))
+                ? `about ${fmt.duration(runEta(run).seconds)}`
                 : run.status === 'stopping'
                   ? 'stopping…'
                   : run.status === 'done'
                     ? 'done'
                     : '—';
         setText(byId('evolve-eta'), eta);
+        setText(
+          byId('evolve-eta-basis'),
+          run?.status === 'running' && run.evaluations > 0
+            ? `Time left from ${basisText(runEta(run).basis)} (pauses left out); recalled evaluations are about ten times faster, so the rate is learnt as it goes.`
+            : '',
+        );
         setText(byId('evolve-elapsed'), run ? fmt.duration(elapsedSeconds(run, Date.now())) : '—');
         setText(
           byId('evolve-invalid'),

@@ -5,7 +5,7 @@
  */
 import { configFor, MAX_UI_BUDGET, runSpecFor, type ConfigJson } from '../app/catalog';
 import { atlasActive, type AtlasForm } from '../app/atlas';
-import { compareJobs } from '../app/compare';
+import { compareJobs, runOrder } from '../app/compare';
 import { count } from '../app/format';
 import type { BestSoFar } from '../app/evolve';
 import type { JobResult, RunHandle, SearchService } from '../app/jobs';
@@ -268,7 +268,7 @@ export function createSession(deps: {
       dispatch({ type: 'compare-started', jobs: planned.map((p) => p.info), at: now() });
       search
         .runJobs(
-          planned.map((p) => p.job),
+          runOrder(planned.map((p) => ({ ...p.job, run: p.info.run }))).map(({ id, spec }) => ({ id, spec })),
           (progress) => dispatch({ type: 'compare-progress', progress }),
           abort.signal,
           // Per-job results as they end (the coordinator's onResult extension), so the
