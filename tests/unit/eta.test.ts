@@ -1,3 +1,4 @@
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { basisText, EtaEstimator, type EtaJob } from '../../web/src/app/eta';
 
@@ -165,5 +166,55 @@ describe('EtaEstimator', () => {
   it('is 0 once every job is finished', () => {
     const est = new EtaEstimator({ slots: 1, priorSecondsPerEval: 1 });
     expect(est.observe(0, [{ id: 'a', kind: 'x', evaluations: 5, budget: 10, finished: true }]).seconds).toBe(0);
+  });
+});
+
+describe('EtaEstimator on a recorded comparison', () => {
+  // Recorded in headless Chromium on the production build (scripts/measure-eta.ts): 20
+  // presets × 2 runs × 10,000 evaluations on 2 workers of a 2-core machine, each job's
+  // evaluations sampled every ~200 ms (negative: finished). RG&T and CMA-ES recall
+  // nothing and take 3.5–7 s a run; the recalling presets 0.2–1 s.
+  const rec = JSON.parse(readFileSync(new URL('../fixtures/compare-progress.json', import.meta.url), 'utf8')) as {
+    end: number;
+    ids: string[];
+    kinds: string[];
+    budget: number;
+    samples: [number, number[]][];
+  };
+  const replay = () => {
+    const est = new EtaEstimator({ slots: 2, priorSecondsPerEval: 1 / 1800 });
+    const order = rec.ids.map((id, i) => ({ id, i, run: Number(id.split('#')[1]) })).sort((a, b) => a.run - b.run || a.i - b.i);
+    const total = rec.ids.length * rec.budget;
+    return rec.samples.map(([at, es]) => {
+      const jobs = order.map(({ id, i }) => ({
+        id,
+        kind: rec.kinds[i]!,
+        evaluations: Math.abs(es[i]!),
+        budget: rec.budget,
+        finished: es[i]! < 0,
+      }));
+      const done = jobs.reduce((n, j) => n + j.evaluations, 0) / total;
+      const e = est.observe(at, jobs);
+      return { at, done, eta: e.seconds, kinds: e.basis.measuredKinds, actual: (rec.end - at) / 1000 };
+    });
+  };
+
+  it('stays within a factor of two of the time left after 10 %, and moves by leaps only when a preset is first measured', () => {
+    const rows = replay().filter((r) => r.done >= 0.1 && r.actual > 1);
+    const ratios = rows.map((r) => r.eta / r.actual);
+    // Measured: 0.58–1.73 (the last CMA-ES run took half as long as the first, alone on the machine).
+    expect(Math.min(...ratios)).toBeGreaterThan(0.5);
+    expect(Math.max(...ratios)).toBeLessThan(2);
+    // Within ±30 % for most of the way.
+    expect(ratios.filter((q) => Math.abs(q - 1) <= 0.3).length / ratios.length).toBeGreaterThan(0.5);
+    for (let i = 1; i < rows.length; i++) {
+      const counted = rows[i - 1]!.eta - (rows[i]!.at - rows[i - 1]!.at) / 1000;
+      // A preset first measured may move it (CMA-ES, the last of the first round, was priced at
+      // the recalling presets' mean until then); otherwise by less than 40 % (measured: +32 % / −31 %).
+      if (counted > 2 && rows[i]!.kinds === rows[i - 1]!.kinds) {
+        expect(rows[i]!.eta / counted).toBeLessThan(1.4);
+        expect(rows[i]!.eta / counted).toBeGreaterThan(0.65);
+      }
+    }
   });
 });

@@ -73,7 +73,9 @@ interface Bin {
 
 interface Seen {
   evaluations: number;
-  at: number;
+  /** Seconds of slot time not yet set against evaluations (reports that brought none). */
+  pending: number;
+  done: boolean;
 }
 
 export class EtaEstimator {
@@ -85,8 +87,11 @@ export class EtaEstimator {
   /** Per kind, the weighted mean over its latest evaluations whatever the tenth. */
   private readonly recent = new Map<string, number>();
   private readonly seen = new Map<string, Seen>();
+  /** Per job, the time its measured evaluations took and what its kind priced them at. */
+  private readonly own = new Map<string, { time: number; priced: number }>();
   private order: string[] = [];
   private shown = NaN;
+  private prevAt: number | null = null;
   private shownAt = 0;
   private measured = 0;
   private lastJobs: readonly EtaJob[] = [];
@@ -100,36 +105,60 @@ export class EtaEstimator {
 
   /**
    * The jobs' progress at `atMs`. The first call fixes the order they run in (the order
-   * given); a job's evaluations since its previous report over the time between the two
-   * are one measurement of its kind at the tenth it was in.
+   * given). Between two observations the workers spent `slots × Δt` (fewer slots once
+   * fewer jobs are left): a job under way at both ends had its slot the whole time; the
+   * rest of the time went to the jobs that started or ended in between (a short job may
+   * do both), shared in proportion to their evaluations as priced so far. Each job's
+   * time over its evaluations is one measurement of its kind, at the tenths it covers.
+   * Progress reports come in bursts and jobs last a few reports, so this slot account
+   * is what keeps short and slow jobs both measured without bias.
    */
   observe(atMs: number, jobs: readonly EtaJob[]): Eta {
     if (this.order.length === 0) this.order = jobs.map((j) => j.id);
     this.lastJobs = jobs;
-    for (const j of jobs) {
-      const prev = this.seen.get(j.id);
-      const evals = Math.min(j.evaluations, j.budget);
-      if (!prev) {
-        // A job first seen with progress (started before its first report): its
-        // evaluations so far took an unknown time, so only later reports measure it.
-        this.seen.set(j.id, { evaluations: evals, at: atMs });
-        continue;
+    const dt = this.prevAt === null ? 0 : (atMs - this.prevAt) / 1000;
+    if (this.prevAt !== null && dt > 0) {
+      const full: EtaJob[] = [];
+      const partial: { j: EtaJob; from: number; to: number; pending: number }[] = [];
+      let open = 0;
+      for (const j of jobs) {
+        const prev = this.seen.get(j.id) ?? { evaluations: 0, pending: 0, done: false };
+        if (!prev.done) open++;
+        if (prev.done) continue;
+        const evals = Math.min(j.evaluations, j.budget);
+        const ended = !!j.finished || evals >= j.budget;
+        if (prev.evaluations > 0 && !ended) {
+          full.push(j);
+          const pending = prev.pending + dt;
+          if (evals > prev.evaluations) {
+            this.learn(j, prev.evaluations, evals, pending);
+            this.seen.set(j.id, { evaluations: evals, pending: 0, done: false });
+          } else this.seen.set(j.id, { ...prev, pending });
+        } else if (evals > prev.evaluations || ended) {
+          partial.push({ j, from: prev.evaluations, to: evals, pending: prev.pending });
+          this.seen.set(j.id, { evaluations: evals, pending: 0, done: ended });
+        }
       }
-      const n = evals - prev.evaluations;
-      const dt = (atMs - prev.at) / 1000;
-      if (n > 0 && (prev.evaluations === 0 || j.finished || evals >= j.budget)) {
-        // Its first evaluations (when it left the queue is unknown) or its last (when it
-        // ended within the interval is unknown): no measurement.
-        this.seen.set(j.id, { evaluations: evals, at: atMs });
-      } else if (n > 0 && dt > 0) {
-        this.learn(j, prev.evaluations, evals, dt);
-        this.seen.set(j.id, { evaluations: evals, at: atMs });
-      } else if (n > 0) {
-        this.seen.set(j.id, { evaluations: evals, at: prev.at });
-      } else if (j.finished || evals >= j.budget) {
-        this.seen.set(j.id, { evaluations: evals, at: atMs });
+      const rest = Math.min(this.slots, open) * dt - full.length * dt;
+      const priced = partial.map((p) => this.price(p.j, p.from, p.to));
+      const sum = priced.reduce((x, y) => x + y, 0);
+      if (rest > 0 && sum > 0) {
+        partial.forEach((p, i) => {
+          const t = Math.min(dt, (rest * priced[i]!) / sum) + p.pending;
+          // A job just started of a kind not measured yet is left to its next report: its
+          // share here was priced at other kinds' rates.
+          const ended = !!p.j.finished || p.to >= p.j.budget;
+          if (p.to > p.from && t > 0 && (ended || this.profiles.has(p.j.kind))) this.learn(p.j, p.from, p.to, t);
+        });
+      }
+    } else {
+      for (const j of jobs) {
+        const evals = Math.min(j.evaluations, j.budget);
+        // A job first seen under way: its evaluations so far took an unknown time.
+        this.seen.set(j.id, { evaluations: evals, pending: 0, done: !!j.finished || evals >= j.budget });
       }
     }
+    if (this.prevAt === null || dt > 0) this.prevAt = atMs;
     const raw = this.rawSeconds(jobs);
     if (!Number.isFinite(this.shown) || !Number.isFinite(raw)) {
       this.shown = raw;
@@ -160,6 +189,11 @@ export class EtaEstimator {
       this.profiles.set(j.kind, bins);
     }
     const spe = dt / (to - from);
+    // The job's own pace against its kind's price, for the rest of this job.
+    const own = this.own.get(j.id) ?? { time: 0, priced: 0 };
+    own.time += dt;
+    own.priced += this.price(j, from, to);
+    this.own.set(j.id, own);
     const r = this.recent.get(j.kind);
     const wr = 1 - Math.exp(-(to - from) / Math.max(1, this.memory * j.budget));
     this.recent.set(j.kind, r === undefined ? spe : r + wr * (spe - r));
@@ -198,9 +232,35 @@ export class EtaEstimator {
     return count > 0 ? sum / count : this.prior;
   }
 
-  /** Seconds one worker needs for the rest of `j`. */
+  /** Seconds one worker needs for evaluations `from`…`to` of `j`, as priced now. */
+  private price(j: EtaJob, from: number, to: number): number {
+    const width = j.budget / BINS;
+    let a = from;
+    let s = 0;
+    while (a < to) {
+      const b = Math.min(BINS - 1, Math.floor(a / width));
+      const end = b === BINS - 1 ? to : Math.min(to, (b + 1) * width);
+      s += (end - a) * this.spe(j.kind, b);
+      a = end;
+    }
+    return s;
+  }
+
+  /**
+   * Seconds one worker needs for the rest of `j`: its kind's price, moved toward the
+   * job's own pace so far as the job gets on (runs of one kind differ, and a job alone on
+   * the machine runs faster than one sharing it).
+   */
   private jobSeconds(j: EtaJob): number {
     if (j.finished) return 0;
+    const own = this.own.get(j.id);
+    const f = Math.min(1, j.evaluations / j.budget);
+    const k = own && own.priced > 0 ? 1 + f * (own.time / own.priced - 1) : 1;
+    return k * this.kindSeconds(j);
+  }
+
+  /** Seconds one worker needs for the rest of `j` at its kind's rates. */
+  private kindSeconds(j: EtaJob): number {
     const width = j.budget / BINS;
     let a = Math.min(j.evaluations, j.budget);
     let s = 0;
