@@ -49,7 +49,17 @@ export interface EvolveState {
   run: EvolveRun | null;
   /** Runs started in this page (run ids are `run-<n>`). */
   started: number;
+  /** "Show the search": least ms between two batches (generations) of a run; 0 for full speed. */
+  pace: number;
 }
+
+/** The paces offered: ms between two batches of evaluations (0: full speed). */
+export const PACES: readonly { ms: number; label: string }[] = [
+  { ms: 0, label: 'Full speed' },
+  { ms: 150, label: 'Show the search: a batch every 0.15 s' },
+  { ms: 400, label: 'Show the search: a batch every 0.4 s' },
+  { ms: 1000, label: 'Show the search: a batch every second' },
+];
 
 /**
  * What a first run does. Clearance (every node as high off the ground as possible) with EP2-1
@@ -81,7 +91,7 @@ export function withImprovement(list: readonly BestSoFar[], best: BestSoFar): Be
   return next.length > MAX_IMPROVEMENTS ? [next[0]!, ...next.slice(next.length - MAX_IMPROVEMENTS + 1)] : next;
 }
 
-export const initialEvolve: EvolveState = { form: DEFAULT_FORM, run: null, started: 0 };
+export const initialEvolve: EvolveState = { form: DEFAULT_FORM, run: null, started: 0, pace: 0 };
 
 export type EvolveAction =
   | { type: 'evolve-form'; patch: Partial<EvolveForm> }
@@ -92,6 +102,7 @@ export type EvolveAction =
   | { type: 'evolve-paused'; id: string; at: number }
   | { type: 'evolve-resumed'; id: string; at: number }
   | { type: 'evolve-stopping'; id: string }
+  | { type: 'evolve-pace'; ms: number }
   | { type: 'evolve-finished'; result: JobResult; at: number }
   | { type: 'evolve-failed'; id: string; message: string; at: number };
 
@@ -158,6 +169,8 @@ export function updateEvolve(state: EvolveState, action: EvolveAction): EvolveSt
       return withRun(state, action.id, (run) =>
         run.status === 'paused' ? { ...run, status: 'running', ...unpause(run, action.at) } : run,
       );
+    case 'evolve-pace':
+      return state.pace === action.ms ? state : { ...state, pace: Math.max(0, action.ms) };
     case 'evolve-stopping':
       return withRun(state, action.id, (run) => (isActive(run) ? { ...run, status: 'stopping' } : run));
     case 'evolve-finished': {

@@ -228,9 +228,11 @@ export function createCompareView(deps: Pick<ViewDeps, 'dispatch' | 'session' | 
         finished: !!s.results[j.id],
       })),
     );
+    // The mean rate since the start: the sum of the jobs' momentary rates swings tenfold with recall.
     const t = compareTotals(s);
+    const rate = t.done / Math.max(1e-3, (Date.now() - s.startedAt) / 1000);
     return {
-      text: `${t.perSecond > 0 ? `${fmt.rate(t.perSecond)} · ` : ''}about ${fmt.duration(e.seconds)} left`,
+      text: `${t.done > 0 ? `${fmt.rate(rate)} on average · ` : ''}about ${fmt.duration(e.seconds)} left`,
       basis: `Time left from ${basisText(e.basis)}; recalled evaluations run about ten times faster, so each preset is priced by its own rate.`,
     };
   };

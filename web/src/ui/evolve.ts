@@ -5,7 +5,7 @@
  */
 import { configFor, MAX_UI_BUDGET, parseWhole, type Catalog } from '../app/catalog';
 import { curveValues } from '../app/curve';
-import { activeRate, elapsedSeconds, isActive, STUDY_FORM, type EvolveForm, type RunStatus } from '../app/evolve';
+import { activeRate, elapsedSeconds, isActive, PACES, STUDY_FORM, type EvolveForm, type RunStatus } from '../app/evolve';
 import { basisText, EtaEstimator } from '../app/eta';
 import * as fmt from '../app/format';
 import type { Parallelism } from '../app/jobs';
@@ -124,6 +124,9 @@ export function createEvolveView(deps: ViewDeps): Part {
     else session.pauseEvolve();
   });
   stop.addEventListener('click', () => session.stopEvolve());
+  const pace = byId<HTMLSelectElement>('evolve-pace');
+  pace.replaceChildren(...PACES.map((p) => new Option(p.label, String(p.ms))));
+  pace.addEventListener('change', () => session.paceEvolve(Number(pace.value)));
   watchBtn.addEventListener('click', () => session.watchBest());
 
   // --- the preview: the best so far, replayed in a loop (or the pose at t = 0) ---
@@ -224,6 +227,10 @@ export function createEvolveView(deps: ViewDeps): Part {
 
       const active = isActive(run);
       const ready = state.phase === 'ready' && !!state.catalog;
+      if (ev.pace !== prev?.evolve.pace) {
+        pace.value = String(ev.pace);
+        progress.dataset.pace = String(ev.pace);
+      }
       start.dataset.busy = String(active || !ready);
       for (const el of [figure, problem, algorithm, seed, budget, parallelism]) el.disabled = active || !ready;
       start.disabled = active || !ready || errors.size > 0;

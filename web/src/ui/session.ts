@@ -4,6 +4,7 @@
  * the state as an action; nothing here renders.
  */
 import { configFor, MAX_UI_BUDGET, runSpecFor, type ConfigJson } from '../app/catalog';
+import type { RunSpecJson } from '../app/catalog';
 import { atlasActive, type AtlasForm } from '../app/atlas';
 import { compareJobs, runOrder } from '../app/compare';
 import { count } from '../app/format';
@@ -17,9 +18,21 @@ import { parallelismOf } from '../workers/coordinator';
 import { TraceCancelled, type TraceJob, type Traces } from './traces';
 import { errorMessage } from '../wasm/core';
 
+/**
+ * Evaluations in one step of "Show the search": the run's generation when its spec names
+ * a population (per deme, times the demes), at least 10 (a climber's generation of 1
+ * would crawl); 20 for a preset, whose population the core knows.
+ */
+export function generationOf(spec: RunSpecJson): number {
+  const a = spec.algorithm as { population?: number; demes?: number };
+  return a.population ? Math.max(10, a.population * (a.demes ?? 1)) : 20;
+}
+
 export interface Session {
   startEvolve(): void;
   pauseEvolve(): void;
+  /** "Show the search" at `ms` between batches (0: full speed), for this run and the next. */
+  paceEvolve(ms: number): void;
   resumeEvolve(): void;
   stopEvolve(): void;
   /** Replays the current run's best controller in Watch (and switches to it). */
@@ -50,6 +63,8 @@ export function createSession(deps: {
   const { getState, dispatch } = deps;
   const now = deps.now ?? (() => Date.now());
   let handle: RunHandle | null = null;
+  /** Evaluations in one step of the run under way at a pace. */
+  let generation = 10;
   let compareAbort: AbortController | null = null;
   let atlasHandle: RunHandle | null = null;
 
@@ -180,6 +195,8 @@ export function createSession(deps: {
           : f.parallelism;
       const h = search.runSearch({ id, spec }, mode);
       handle = h;
+      generation = generationOf(spec);
+      if (state.evolve.pace > 0) h.setPace({ evaluations: generation, ms: state.evolve.pace });
       h.onProgress((progress) => dispatch({ type: 'evolve-progress', progress }));
       h.onCurve((start, values) => dispatch({ type: 'evolve-curve', id, start, values }));
       h.onBest((best) => {
@@ -198,6 +215,10 @@ export function createSession(deps: {
           dispatch({ type: 'evolve-failed', id, message: errorMessage(e), at: now() });
         },
       );
+    },
+    paceEvolve(ms) {
+      dispatch({ type: 'evolve-pace', ms });
+      handle?.setPace(ms > 0 ? { evaluations: generation, ms } : null);
     },
     pauseEvolve() {
       const run = getState().evolve.run;

@@ -6,6 +6,14 @@ import { WorkerFailure, type RunStatus } from '../protocol';
 import { CATALOGUE } from '../../generated/catalogue';
 import { checkpointsOf, type ArchiveReport, type BestReport, type Elite, type JobProgress, type JobResult } from './jobs';
 
+/** A pace for {@link Control.pace}. */
+export interface Pace {
+  /** Evaluations per step at most. */
+  evaluations: number;
+  /** Least time between two steps, ms. */
+  ms: number;
+}
+
 /**
  * Pause / stop state of one job. A hold ({@link Control.hold}, the coordinator's test
  * hooks) stands the job still as a pause does, without being the user's pause.
@@ -46,8 +54,37 @@ export class Control {
       this.flush();
     };
   }
-  /** Resolves when neither paused nor held (at once if running or stopped). */
+  /**
+   * "Show the search": a run steps at most `evaluations` at a time (whole runs; the
+   * other modes step a generation, an epoch or an exchange anyway) and waits at its gate
+   * until `ms` have passed since its last step, so a person can follow it. The steps are
+   * the same requests as at full speed, only smaller and spaced: the run's results are
+   * identical bit for bit. Null: full speed.
+   */
+  pace: Pace | null = null;
+  private lastBeat = -Infinity;
+  setPace(pace: Pace | null): void {
+    this.pace = pace && pace.ms > 0 ? { evaluations: Math.max(1, Math.floor(pace.evaluations)), ms: pace.ms } : null;
+    this.flush();
+  }
+  /** Waits out the pace (ends early when the pace changes or the job stops). */
+  private async beat(): Promise<void> {
+    while (this.pace && !this.stopped) {
+      const wait = this.lastBeat + this.pace.ms - Date.now();
+      if (wait <= 0) break;
+      await new Promise<void>((resolve) => {
+        const timer = setTimeout(resolve, wait);
+        this.wake.push(() => {
+          clearTimeout(timer);
+          resolve();
+        });
+      });
+    }
+    this.lastBeat = Date.now();
+  }
+  /** Resolves when neither paused nor held (at once if running or stopped), and the pace is waited out. */
   async gate(): Promise<void> {
+    await this.beat();
     let parked = false;
     while (this.paused) {
       if (!parked) {

@@ -175,6 +175,7 @@ export class Coordinator {
       pause: () => ctl.pause(),
       resume: () => ctl.resume(),
       stop: () => ctl.stop(),
+      setPace: (pace) => ctl.setPace(pace),
       result,
       onProgress: (cb) => void sink.progressCbs.push(cb),
       onCurve: (cb) => void sink.curveCbs.push(cb),

@@ -3,6 +3,7 @@
  * how a run spreads over workers ({@link Parallelism}).
  */
 import { CATALOGUE } from '../../generated/catalogue';
+import type { Pace } from './control';
 import type { ArchiveElite } from '../../config/archive';
 import type { RunSpec } from '../../config/run';
 import type { AlgorithmChoice } from '../../config/schema';
@@ -73,6 +74,8 @@ export interface RunHandle {
   resume(): void;
   /** Ends the run at the next step boundary; the result keeps what was found. */
   stop(): void;
+  /** "Show the search": steps of at most `evaluations`, `ms` apart; null for full speed. Same results either way. */
+  setPace(pace: Pace | null): void;
   readonly result: Promise<JobResult>;
   onProgress(cb: (p: JobProgress) => void): void;
   /** Incremental best-so-far for live charts: values for evaluations start, start+1, … */

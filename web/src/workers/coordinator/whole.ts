@@ -35,9 +35,12 @@ export async function runWhole(w: Workers, job: RunJob, ctl: Control, sink: Sink
             if (ctl.stopped) break;
             heard = now();
           }
-          while (queue.length < 2 && !ctl.stopped && !ctl.paused && !status?.done) {
+          // At a pace (Control.pace) one small step at a time, each through the gate.
+          const depth = ctl.pace ? 1 : 2;
+          const size = ctl.pace ? Math.min(chunk, ctl.pace.evaluations) : chunk;
+          while (queue.length < depth && !ctl.stopped && !ctl.paused && !status?.done) {
             const from = evaluations;
-            queue.push({ from, status: w.call(slot, 'runStep', { key, maxEvaluations: chunk, curveFrom: from }) });
+            queue.push({ from, status: w.call(slot, 'runStep', { key, maxEvaluations: size, curveFrom: from }) });
           }
           const step = queue.shift();
           if (!step) continue;
