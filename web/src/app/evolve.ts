@@ -56,9 +56,9 @@ export interface EvolveState {
 /** The paces offered: ms between two batches of evaluations (0: full speed). */
 export const PACES: readonly { ms: number; label: string }[] = [
   { ms: 0, label: 'Full speed' },
-  { ms: 150, label: 'Show the search: a batch every 0.15 s' },
-  { ms: 400, label: 'Show the search: a batch every 0.4 s' },
-  { ms: 1000, label: 'Show the search: a batch every second' },
+  { ms: 150, label: 'Slow: a batch every 0.15 s' },
+  { ms: 400, label: 'Slower: a batch every 0.4 s' },
+  { ms: 1000, label: 'Slowest: a batch every second' },
 ];
 
 /**
