@@ -3,18 +3,8 @@
  * a run (no serious or critical violations), every tab reachable at 390 px, the figure near the top,
  * one h1 and a skip link that moves focus to the content.
  */
-import AxeBuilder from '@axe-core/playwright';
-import { expect, type Page, test } from '@playwright/test';
-import { openApp, startRun } from './helpers';
-
-const TABS = ['evolve', 'watch', 'compare', 'atlas', 'editor', 'gallery'] as const;
-
-async function seriousViolations(page: Page): Promise<string[]> {
-  const result = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa']).analyze();
-  return result.violations
-    .filter((v) => v.impact === 'serious' || v.impact === 'critical')
-    .map((v) => `${v.id} (${v.impact}): ${v.help}; ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
-}
+import { expect, test } from '@playwright/test';
+import { openApp, seriousViolations, startRun, TABS } from './helpers';
 
 for (const size of [
   { name: 'desktop', width: 1400, height: 900 },

@@ -6,7 +6,7 @@
 import { mkdirSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { SCHEMA_VERSION } from '../../web/src/config/schema';
-import { lastStateSaved } from './helpers';
+import { drag, lastStateSaved, nodeAt } from './helpers';
 
 const ARTIFACTS = 'test-artifacts';
 mkdirSync(ARTIFACTS, { recursive: true });
@@ -14,26 +14,6 @@ mkdirSync(ARTIFACTS, { recursive: true });
 async function ready(page: Page, url = './'): Promise<void> {
   await page.goto(url);
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
-}
-
-/** Page coordinates of node `i` of the rod editor. */
-async function nodeAt(page: Page, i: number): Promise<{ x: number; y: number }> {
-  const box = (await page.getByTestId('rod-canvas').boundingBox())!;
-  const p = await page.evaluate(
-    (k) =>
-      (
-        window as unknown as { __evomotionShare: { editor: { nodeScreen(i: number): { x: number; y: number } } } }
-      ).__evomotionShare.editor.nodeScreen(k),
-    i,
-  );
-  return { x: box.x + p.x, y: box.y + p.y };
-}
-
-async function drag(page: Page, from: { x: number; y: number }, to: { x: number; y: number }): Promise<void> {
-  await page.mouse.move(from.x, from.y);
-  await page.mouse.down();
-  await page.mouse.move(to.x, to.y, { steps: 8 });
-  await page.mouse.up();
 }
 
 /** Draws a 4-rod "tripod": a vertical reference rod, then three rods from its top, by mouse. */

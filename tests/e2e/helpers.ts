@@ -1,6 +1,7 @@
 /** Shared steps of the app's e2e flows (Evolve, Watch, Compare, faults). */
 import { mkdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
+import AxeBuilder from '@axe-core/playwright';
 import { expect, type Page } from '@playwright/test';
 import * as core from '../../wasm-core/pkg/evomotion_core.js';
 import { DEFAULT_FORM } from '../../web/src/app/evolve';
@@ -172,4 +173,36 @@ export const SEARCH_CALLS = [
 export async function pageSearchCalls(page: Page): Promise<Record<string, number>> {
   const calls = await runHooks(page).coreCalls();
   return Object.fromEntries(Object.entries(calls).filter(([k]) => SEARCH_CALLS.includes(k)));
+}
+
+/** Page coordinates of node `i` of the rod editor. */
+export async function nodeAt(page: Page, i: number): Promise<{ x: number; y: number }> {
+  const box = (await page.getByTestId('rod-canvas').boundingBox())!;
+  const p = await page.evaluate(
+    (k) =>
+      (
+        window as unknown as { __evomotionShare: { editor: { nodeScreen(i: number): { x: number; y: number } } } }
+      ).__evomotionShare.editor.nodeScreen(k),
+    i,
+  );
+  return { x: box.x + p.x, y: box.y + p.y };
+}
+
+/** A mouse drag from `from` to `to` in page coordinates. */
+export async function drag(page: Page, from: { x: number; y: number }, to: { x: number; y: number }): Promise<void> {
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(to.x, to.y, { steps: 8 });
+  await page.mouse.up();
+}
+
+/** The app's views, as their tabs name them. */
+export const TABS = ['evolve', 'watch', 'compare', 'atlas', 'editor', 'gallery'] as const;
+
+/** axe-core's serious and critical WCAG 2.1 A/AA violations on the page, one line each. */
+export async function seriousViolations(page: Page): Promise<string[]> {
+  const result = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa']).analyze();
+  return result.violations
+    .filter((v) => v.impact === 'serious' || v.impact === 'critical')
+    .map((v) => `${v.id} (${v.impact}): ${v.help}; ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
 }

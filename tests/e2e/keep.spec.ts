@@ -8,7 +8,7 @@
  * Every wait is for a state the page shows (attributes, counts), never for a time.
  */
 import { expect, test, type Page } from '@playwright/test';
-import { debug, openApp, startRun } from './helpers';
+import { debug, drag, nodeAt, openApp, startRun } from './helpers';
 
 /** Waits until the page has read back what it kept (restoring it, if anything). */
 const restored = (page: Page) => expect(page.locator('html')).toHaveAttribute('data-kept-restored', 'true', { timeout: 30_000 });
@@ -24,26 +24,6 @@ async function reload(page: Page): Promise<void> {
   await page.reload();
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'ready', { timeout: 30_000 });
   await restored(page);
-}
-
-/** Page coordinates of node `i` of the rod editor. */
-async function nodeAt(page: Page, i: number): Promise<{ x: number; y: number }> {
-  const box = (await page.getByTestId('rod-canvas').boundingBox())!;
-  const p = await page.evaluate(
-    (k) =>
-      (
-        window as unknown as { __evomotionShare: { editor: { nodeScreen(i: number): { x: number; y: number } } } }
-      ).__evomotionShare.editor.nodeScreen(k),
-    i,
-  );
-  return { x: box.x + p.x, y: box.y + p.y };
-}
-
-async function drag(page: Page, from: { x: number; y: number }, to: { x: number; y: number }): Promise<void> {
-  await page.mouse.move(from.x, from.y);
-  await page.mouse.down();
-  await page.mouse.move(to.x, to.y, { steps: 8 });
-  await page.mouse.up();
 }
 
 const chartState = (page: Page) =>

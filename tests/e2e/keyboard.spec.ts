@@ -6,18 +6,8 @@
  * and Atlas views with results, at both widths. Screenshots of every view at 390 px go
  * to test-artifacts/.
  */
-import AxeBuilder from '@axe-core/playwright';
 import { expect, type Page, test } from '@playwright/test';
-import { ARTIFACTS, openApp } from './helpers';
-
-const TABS = ['evolve', 'watch', 'compare', 'atlas', 'editor', 'gallery'] as const;
-
-async function seriousViolations(page: Page): Promise<string[]> {
-  const result = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa']).analyze();
-  return result.violations
-    .filter((v) => v.impact === 'serious' || v.impact === 'critical')
-    .map((v) => `${v.id} (${v.impact}): ${v.help}; ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
-}
+import { ARTIFACTS, openApp, seriousViolations, TABS } from './helpers';
 
 const focusedId = (page: Page) => page.evaluate(() => document.activeElement?.id ?? document.activeElement?.tagName ?? null);
 
