@@ -97,19 +97,26 @@ fn results_match_the_committed_goldens() {
 pub const SEARCH_BUDGET: usize = 800;
 const SEARCH_SEED: u64 = 3;
 
+/// A search golden's run of `preset` on `config`, done: [`SEARCH_BUDGET`] evaluations from
+/// [`SEARCH_SEED`].
+fn golden_run(config: Config, preset: &str) -> Run {
+    let spec = RunSpec {
+        config,
+        algorithm: Algorithm::Preset { preset: preset.into() },
+        budget: SEARCH_BUDGET,
+        seed: SEARCH_SEED,
+        grid: None,
+    };
+    let mut run = Run::new(&spec).unwrap();
+    run.step(SEARCH_BUDGET);
+    run
+}
+
 fn search_goldens() -> Value {
     let rows: Vec<Value> = preset_names()
         .iter()
         .map(|name| {
-            let spec = RunSpec {
-                config: Config::default_problem(),
-                algorithm: Algorithm::Preset { preset: name.to_string() },
-                budget: SEARCH_BUDGET,
-                seed: SEARCH_SEED,
-                grid: None,
-            };
-            let mut run = Run::new(&spec).unwrap();
-            run.step(SEARCH_BUDGET);
+            let run = golden_run(Config::default_problem(), name);
             let d = run.driver();
             json!({
                 "preset": name,
@@ -247,15 +254,7 @@ fn dynamic_goldens() -> Value {
     let rows = case_rows(&physics);
     let mut config = Config::default_problem();
     config.physics = physics;
-    let spec = RunSpec {
-        config,
-        algorithm: Algorithm::Preset { preset: "SPHC-1".into() },
-        budget: SEARCH_BUDGET,
-        seed: SEARCH_SEED,
-        grid: None,
-    };
-    let mut run = Run::new(&spec).unwrap();
-    run.step(SEARCH_BUDGET);
+    let run = golden_run(config, "SPHC-1");
     let d = run.driver();
     json!({
         "cases": rows,
